@@ -1,0 +1,499 @@
+//! Reads a robot file (format version 1, `shared/spec/robot-description.md`) into a validated
+//! [`Robot`]. Every problem is collected with its key path, so one compile shows them all.
+
+use crate::angle::Angle;
+use crate::diagnostics::{FileError, KeyPath, Problem};
+use crate::model::{
+    inertia_problem, type_name_of, Capsule, Convention, Inertia, Joint, JointKind, Link, Robot,
+    SensorPose, STANDARD_GRAVITY,
+};
+use crate::yaml::{self, Node};
+use nalgebra::Vector3;
+
+/// Parses and validates a robot file. `file` is the path as the user wrote it, used in messages.
+pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
+    let node = yaml::parse(text).map_err(|problem| FileError::single(file, problem))?;
+    let mut reader = Reader::default();
+    let robot = reader.robot(&node);
+    if reader.problems.is_empty() {
+        if let Some(robot) = robot {
+            return Ok(robot);
+        }
+    }
+    let mut problems = reader.problems;
+    if problems.is_empty() {
+        // Every path that yields no robot records why; this guards the contract anyway.
+        problems.push(Problem::at(
+            &KeyPath::root(),
+            "the file does not describe a robot",
+        ));
+    }
+    for problem in &mut problems {
+        problem.location = yaml::locate(text, &problem.path, problem.target);
+    }
+    // Problems of a missing key point at their parent mapping: locate the nearest ancestor.
+    for problem in problems.iter_mut().filter(|p| p.location.is_none()) {
+        let mut path = problem.path.clone();
+        while problem.location.is_none() && path.0.pop().is_some() {
+            problem.location = yaml::locate(text, &path, crate::diagnostics::Target::Value);
+        }
+    }
+    problems.sort_by_key(|p| p.location);
+    Err(FileError {
+        file: file.to_owned(),
+        problems,
+    })
+}
+
+#[derive(Clone, Copy)]
+struct Units {
+    length: f64,
+    degrees: bool,
+    inertia: f64,
+}
+
+impl Default for Units {
+    fn default() -> Self {
+        Units {
+            length: 1.0,
+            degrees: false,
+            inertia: 1.0,
+        }
+    }
+}
+
+#[derive(Default)]
+struct Reader {
+    problems: Vec<Problem>,
+    units: Units,
+}
+
+/// A mapping's entries, checked against the keys the format allows.
+struct Fields<'a> {
+    path: KeyPath,
+    entries: &'a [(String, Node)],
+}
+
+impl<'a> Fields<'a> {
+    fn get(&self, key: &str) -> Option<&'a Node> {
+        self.entries.iter().find(|(k, _)| k == key).map(|(_, v)| v)
+    }
+}
+
+impl Reader {
+    fn problem(&mut self, path: &KeyPath, message: impl Into<String>) {
+        self.problems.push(Problem::at(path, message));
+    }
+
+    /// Checks that `node` is a mapping with only `allowed` keys (reporting unknown ones).
+    fn mapping<'a>(
+        &mut self,
+        node: &'a Node,
+        path: &KeyPath,
+        allowed: &[&str],
+    ) -> Option<Fields<'a>> {
+        let Node::Map(entries) = node else {
+            self.problem(
+                path,
+                format!(
+                    "expected a mapping with keys {}, found {}",
+                    list(allowed),
+                    node.kind()
+                ),
+            );
+            return None;
+        };
+        for (key, _) in entries {
+            if !allowed.contains(&key.as_str()) {
+                self.problems.push(Problem::at_key(
+                    &path.key(key),
+                    format!("unknown key `{key}`; expected one of {}", list(allowed)),
+                ));
+            }
+        }
+        Some(Fields {
+            path: path.clone(),
+            entries,
+        })
+    }
+
+    fn required<'a>(&mut self, fields: &Fields<'a>, key: &str) -> Option<&'a Node> {
+        let found = fields.get(key);
+        if found.is_none() {
+            let what = if fields.path.is_root() {
+                "the file".to_owned()
+            } else {
+                format!("`{}`", fields.path)
+            };
+            self.problem(&fields.path, format!("missing key `{key}` in {what}"));
+        }
+        found
+    }
+
+    fn number(&mut self, node: &Node, path: &KeyPath) -> Option<f64> {
+        match node {
+            Node::Number(v) if v.is_finite() => Some(*v),
+            Node::Number(v) => {
+                self.problem(path, format!("expected a finite number, found {v}"));
+                None
+            }
+            other => {
+                self.problem(path, format!("expected a number, found {}", other.kind()));
+                None
+            }
+        }
+    }
+
+    fn string(&mut self, node: &Node, path: &KeyPath) -> Option<String> {
+        match node {
+            Node::String(s) => Some(s.clone()),
+            other => {
+                self.problem(path, format!("expected a string, found {}", other.kind()));
+                None
+            }
+        }
+    }
+
+    /// One of the listed words.
+    fn choice(&mut self, node: &Node, path: &KeyPath, allowed: &[&str]) -> Option<usize> {
+        let word = self.string(node, path)?;
+        let index = allowed.iter().position(|a| *a == word);
+        if index.is_none() {
+            self.problem(
+                path,
+                format!("unknown value `{word}`; expected one of {}", list(allowed)),
+            );
+        }
+        index
+    }
+
+    fn vector(&mut self, node: &Node, path: &KeyPath) -> Option<[f64; 3]> {
+        let Node::Seq(items) = node else {
+            self.problem(
+                path,
+                format!(
+                    "expected a list of 3 numbers [x, y, z], found {}",
+                    node.kind()
+                ),
+            );
+            return None;
+        };
+        if items.len() != 3 {
+            self.problem(
+                path,
+                format!(
+                    "expected a list of 3 numbers [x, y, z], found {} items",
+                    items.len()
+                ),
+            );
+            return None;
+        }
+        let values: Vec<Option<f64>> = items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| self.number(item, &path.index(i)))
+            .collect();
+        Some([values[0]?, values[1]?, values[2]?])
+    }
+
+    fn length_vector(&mut self, node: &Node, path: &KeyPath) -> Option<Vector3<f64>> {
+        self.vector(node, path)
+            .map(|v| Vector3::from(v) * self.units.length)
+    }
+
+    fn angle(&mut self, node: &Node, path: &KeyPath) -> Option<Angle> {
+        let value = self.number(node, path)?;
+        Some(if self.units.degrees {
+            Angle::from_degrees(value)
+        } else {
+            Angle::from_radians(value)
+        })
+    }
+
+    fn robot(&mut self, node: &Node) -> Option<Robot> {
+        let root = KeyPath::root();
+        let fields = self.mapping(
+            node,
+            &root,
+            &[
+                "name",
+                "description",
+                "convention",
+                "units",
+                "gravity",
+                "sensor",
+                "base",
+                "joints",
+            ],
+        )?;
+        if let Some(units) = fields.get("units") {
+            self.units(units, &root.key("units"));
+        }
+        let name = self
+            .required(&fields, "name")
+            .and_then(|n| self.string(n, &root.key("name")));
+        let type_name = name.as_ref().and_then(|name| match type_name_of(name) {
+            Ok(t) => Some(t),
+            Err(message) => {
+                self.problem(&root.key("name"), message);
+                None
+            }
+        });
+        let description = fields
+            .get("description")
+            .and_then(|d| self.string(d, &root.key("description")));
+        let convention = self
+            .required(&fields, "convention")
+            .and_then(|c| self.choice(c, &root.key("convention"), &["modified", "standard"]))
+            .map(|i| [Convention::Modified, Convention::Standard][i]);
+        let gravity = match fields.get("gravity") {
+            Some(g) => self.vector(g, &root.key("gravity")).map(Vector3::from),
+            None => Some(Vector3::new(0.0, 0.0, -STANDARD_GRAVITY)),
+        };
+        let sensor = match fields.get("sensor") {
+            Some(s) => self.sensor(s, &root.key("sensor")),
+            None => Some(SensorPose::identity()),
+        };
+        let base = match fields.get("base") {
+            Some(b) => self.link(b, &root.key("base"), false).map(Some),
+            None => Some(None),
+        };
+        let joints = self
+            .required(&fields, "joints")
+            .and_then(|j| self.joints(j, &root.key("joints")));
+        Some(Robot {
+            name: name?,
+            type_name: type_name?,
+            description,
+            convention: convention?,
+            gravity: gravity?,
+            sensor: sensor?,
+            base: base?,
+            joints: joints?,
+        })
+    }
+
+    fn units(&mut self, node: &Node, path: &KeyPath) {
+        let Some(fields) = self.mapping(node, path, &["length", "angle", "inertia"]) else {
+            return;
+        };
+        if let Some(n) = fields.get("length") {
+            if let Some(i) = self.choice(n, &path.key("length"), &["m", "mm"]) {
+                self.units.length = [1.0, 1e-3][i];
+            }
+        }
+        if let Some(n) = fields.get("angle") {
+            if let Some(i) = self.choice(n, &path.key("angle"), &["rad", "deg"]) {
+                self.units.degrees = i == 1;
+            }
+        }
+        if let Some(n) = fields.get("inertia") {
+            if let Some(i) = self.choice(n, &path.key("inertia"), &["kg*m^2", "kg*mm^2"]) {
+                self.units.inertia = [1.0, 1e-6][i];
+            }
+        }
+    }
+
+    fn sensor(&mut self, node: &Node, path: &KeyPath) -> Option<SensorPose> {
+        let fields = self.mapping(node, path, &["origin", "rpy"])?;
+        let origin = match fields.get("origin") {
+            Some(o) => self.length_vector(o, &path.key("origin")),
+            None => Some(Vector3::zeros()),
+        };
+        let rpy = match fields.get("rpy") {
+            Some(r) => self.vector(r, &path.key("rpy")).map(|v| {
+                v.map(|a| {
+                    if self.units.degrees {
+                        Angle::from_degrees(a)
+                    } else {
+                        Angle::from_radians(a)
+                    }
+                })
+            }),
+            None => Some([Angle::ZERO; 3]),
+        };
+        Some(SensorPose {
+            origin: origin?,
+            rpy: rpy?,
+        })
+    }
+
+    fn joints(&mut self, node: &Node, path: &KeyPath) -> Option<Vec<Joint>> {
+        let Node::Seq(items) = node else {
+            self.problem(
+                path,
+                format!("expected a list of joints, found {}", node.kind()),
+            );
+            return None;
+        };
+        if items.is_empty() {
+            self.problem(path, "a robot needs at least one joint, found none");
+            return None;
+        }
+        let joints: Vec<Option<Joint>> = items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| self.joint(item, &path.index(i), i))
+            .collect();
+        let joints: Vec<Joint> = joints.into_iter().collect::<Option<_>>()?;
+        for (i, joint) in joints.iter().enumerate() {
+            if let Some(first) = joints[..i].iter().position(|j| j.name == joint.name) {
+                self.problem(
+                    &path.index(i).key("name"),
+                    format!(
+                        "joint name `{}` is already used by joints[{first}]",
+                        joint.name
+                    ),
+                );
+            }
+        }
+        Some(joints)
+    }
+
+    fn joint(&mut self, node: &Node, path: &KeyPath, index: usize) -> Option<Joint> {
+        let fields = self.mapping(
+            node,
+            path,
+            &["name", "type", "alpha", "a", "d", "theta", "link"],
+        )?;
+        let name = match fields.get("name") {
+            Some(n) => self.string(n, &path.key("name")),
+            None => Some(format!("joint{}", index + 1)),
+        };
+        let kind = self
+            .required(&fields, "type")
+            .and_then(|t| self.choice(t, &path.key("type"), &["revolute", "prismatic"]))
+            .map(|i| [JointKind::Revolute, JointKind::Prismatic][i]);
+        let alpha = self
+            .required(&fields, "alpha")
+            .and_then(|n| self.angle(n, &path.key("alpha")));
+        let a = self
+            .required(&fields, "a")
+            .and_then(|n| self.number(n, &path.key("a")));
+        let d = self
+            .required(&fields, "d")
+            .and_then(|n| self.number(n, &path.key("d")));
+        let theta = self
+            .required(&fields, "theta")
+            .and_then(|n| self.angle(n, &path.key("theta")));
+        let link = self
+            .required(&fields, "link")
+            .and_then(|l| self.link(l, &path.key("link"), true));
+        Some(Joint {
+            name: name?,
+            kind: kind?,
+            alpha: alpha?,
+            a: a? * self.units.length,
+            d: d? * self.units.length,
+            theta: theta?,
+            link: link?,
+        })
+    }
+
+    fn link(&mut self, node: &Node, path: &KeyPath, moving: bool) -> Option<Link> {
+        let allowed: &[&str] = if moving {
+            &["mass", "com", "inertia", "capsule"]
+        } else {
+            &["mass", "com", "inertia"]
+        };
+        let fields = self.mapping(node, path, allowed)?;
+        let mass = self
+            .required(&fields, "mass")
+            .and_then(|n| self.number(n, &path.key("mass")));
+        if let Some(m) = mass.filter(|m| *m < 0.0) {
+            self.problem(
+                &path.key("mass"),
+                format!("mass must be >= 0 kg, found {m}"),
+            );
+        }
+        let com = self
+            .required(&fields, "com")
+            .and_then(|n| self.length_vector(n, &path.key("com")));
+        let inertia = self
+            .required(&fields, "inertia")
+            .and_then(|n| self.inertia(n, &path.key("inertia")));
+        if let (Some(m), Some(i)) = (mass, inertia) {
+            if m == 0.0 && !i.is_zero() {
+                self.problem(
+                    &path.key("inertia"),
+                    "a massless link (mass 0) must have zero inertia",
+                );
+            } else if let Some(message) = inertia_problem(&i) {
+                self.problem(&path.key("inertia"), message);
+            }
+        }
+        let capsule = match fields.get("capsule") {
+            Some(c) => self.capsule(c, &path.key("capsule")).map(Some),
+            None => Some(None),
+        };
+        Some(Link {
+            mass: mass.filter(|m| *m >= 0.0)?,
+            com: com?,
+            inertia: inertia?,
+            capsule: capsule?,
+        })
+    }
+
+    fn inertia(&mut self, node: &Node, path: &KeyPath) -> Option<Inertia> {
+        const KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "xz", "yz"];
+        let fields = self.mapping(node, path, &KEYS)?;
+        let mut values = [0.0; 6];
+        let mut complete = true;
+        for (i, key) in KEYS.iter().enumerate() {
+            let value = if i < 3 {
+                self.required(&fields, key)
+                    .and_then(|n| self.number(n, &path.key(key)))
+            } else {
+                match fields.get(key) {
+                    Some(n) => self.number(n, &path.key(key)),
+                    None => Some(0.0),
+                }
+            };
+            match value {
+                Some(v) => values[i] = v * self.units.inertia,
+                None => complete = false,
+            }
+        }
+        let [xx, yy, zz, xy, xz, yz] = values;
+        complete.then_some(Inertia {
+            xx,
+            yy,
+            zz,
+            xy,
+            xz,
+            yz,
+        })
+    }
+
+    fn capsule(&mut self, node: &Node, path: &KeyPath) -> Option<Capsule> {
+        let fields = self.mapping(node, path, &["from", "to", "radius"])?;
+        let from = self
+            .required(&fields, "from")
+            .and_then(|n| self.length_vector(n, &path.key("from")));
+        let to = self
+            .required(&fields, "to")
+            .and_then(|n| self.length_vector(n, &path.key("to")));
+        let radius = self
+            .required(&fields, "radius")
+            .and_then(|n| self.number(n, &path.key("radius")));
+        if let Some(r) = radius.filter(|r| *r <= 0.0) {
+            self.problem(
+                &path.key("radius"),
+                format!("capsule radius must be > 0, found {r}"),
+            );
+        }
+        Some(Capsule {
+            from: from?,
+            to: to?,
+            radius: radius.filter(|r| *r > 0.0)? * self.units.length,
+        })
+    }
+}
+
+fn list(words: &[&str]) -> String {
+    words
+        .iter()
+        .map(|w| format!("`{w}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}

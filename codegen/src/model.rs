@@ -1,0 +1,267 @@
+//! The validated robot model: everything in SI units and radians, checked for physical sense.
+
+use crate::angle::Angle;
+use nalgebra::{Matrix3, Vector3};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Convention {
+    /// Craig: `T(i-1 -> i) = RotX(alpha_{i-1}) TransX(a_{i-1}) RotZ(theta_i) TransZ(d_i)`.
+    Modified,
+    /// `T(i-1 -> i) = RotZ(theta_i) TransZ(d_i) TransX(a_i) RotX(alpha_i)`.
+    Standard,
+}
+
+impl Convention {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Convention::Modified => "modified",
+            Convention::Standard => "standard",
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    Revolute,
+    Prismatic,
+}
+
+/// Symmetric inertia tensor about the centre of mass, in kg*m^2.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Inertia {
+    pub xx: f64,
+    pub yy: f64,
+    pub zz: f64,
+    pub xy: f64,
+    pub xz: f64,
+    pub yz: f64,
+}
+
+impl Inertia {
+    pub fn matrix(&self) -> Matrix3<f64> {
+        Matrix3::new(
+            self.xx, self.xy, self.xz, self.xy, self.yy, self.yz, self.xz, self.yz, self.zz,
+        )
+    }
+
+    pub fn is_zero(&self) -> bool {
+        self.matrix().iter().all(|&v| v == 0.0)
+    }
+}
+
+/// The link's outer surface as a capsule (segment plus radius), in the link's frame, metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Capsule {
+    pub from: Vector3<f64>,
+    pub to: Vector3<f64>,
+    pub radius: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    pub mass: f64,
+    pub com: Vector3<f64>,
+    pub inertia: Inertia,
+    pub capsule: Option<Capsule>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    pub alpha: Angle,
+    pub a: f64,
+    pub d: f64,
+    pub theta: Angle,
+    pub link: Link,
+}
+
+/// Pose of the sensor frame {S} in the base frame {0}.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SensorPose {
+    pub origin: Vector3<f64>,
+    /// roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll).
+    pub rpy: [Angle; 3],
+}
+
+impl SensorPose {
+    pub fn identity() -> Self {
+        SensorPose {
+            origin: Vector3::zeros(),
+            rpy: [Angle::ZERO; 3],
+        }
+    }
+
+    /// Rotation from {S} coordinates to {0} coordinates, with exact entries for quarter turns.
+    pub fn rotation(&self) -> Matrix3<f64> {
+        let (sr, cr) = self.rpy[0].sin_cos();
+        let (sp, cp) = self.rpy[1].sin_cos();
+        let (sy, cy) = self.rpy[2].sin_cos();
+        let rz = Matrix3::new(cy, -sy, 0.0, sy, cy, 0.0, 0.0, 0.0, 1.0);
+        let ry = Matrix3::new(cp, 0.0, sp, 0.0, 1.0, 0.0, -sp, 0.0, cp);
+        let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cr, -sr, 0.0, sr, cr);
+        rz * ry * rx
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    /// `name` as written in the file.
+    pub name: String,
+    /// UpperCamelCase of `name`: the generated type's name.
+    pub type_name: String,
+    pub description: Option<String>,
+    pub convention: Convention,
+    /// m/s^2 in {0}.
+    pub gravity: Vector3<f64>,
+    pub sensor: SensorPose,
+    pub base: Option<Link>,
+    pub joints: Vec<Joint>,
+}
+
+impl Robot {
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    pub fn total_mass(&self) -> f64 {
+        self.base.as_ref().map_or(0.0, |b| b.mass)
+            + self.joints.iter().map(|j| j.link.mass).sum::<f64>()
+    }
+}
+
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// UpperCamelCase of a robot name (`kuka_kr1000_titan` -> `KukaKr1000Titan`), or why it makes
+/// no Rust type name.
+pub fn type_name_of(name: &str) -> Result<String, String> {
+    if name.is_empty() {
+        return Err("the name is empty; it must make a Rust type name".into());
+    }
+    if let Some(bad) = name
+        .chars()
+        .find(|c| !(c.is_ascii_alphanumeric() || *c == '_' || *c == '-'))
+    {
+        return Err(format!(
+            "`{name}` makes no Rust identifier: `{bad}` is not allowed (use ASCII letters, digits, `_` or `-`)"
+        ));
+    }
+    let camel: String = name
+        .split(['_', '-'])
+        .filter(|part| !part.is_empty())
+        .map(|part| {
+            let mut chars = part.chars();
+            let first = chars.next().map(|c| c.to_ascii_uppercase());
+            first.into_iter().chain(chars).collect::<String>()
+        })
+        .collect();
+    match camel.chars().next() {
+        None => Err(format!(
+            "`{name}` makes no Rust identifier: it has no letters or digits"
+        )),
+        Some(c) if !c.is_ascii_alphabetic() => Err(format!(
+            "`{name}` makes no Rust identifier: `{camel}` must start with a letter"
+        )),
+        _ if camel == "Self" => Err(format!("`{name}` makes `Self`, a Rust keyword")),
+        _ => Ok(camel),
+    }
+}
+
+/// Why an inertia tensor about the COM is physically impossible, if it is. Point masses (all
+/// zero) and thin rods (one principal moment zero, the other two equal) are allowed.
+pub fn inertia_problem(inertia: &Inertia) -> Option<String> {
+    let m = inertia.matrix();
+    let eigen = m.symmetric_eigen();
+    let mut p: Vec<f64> = eigen.eigenvalues.iter().copied().collect();
+    p.sort_by(f64::total_cmp);
+    let scale = p.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    // Values in files carry a few significant digits; allow for rounding of that order.
+    let tolerance = 1e-9 * scale;
+    if p[0] < -tolerance {
+        return Some(format!(
+            "not physically possible: principal moment {:.6e} is negative (principal moments {:.6e}, {:.6e}, {:.6e})",
+            p[0], p[0], p[1], p[2]
+        ));
+    }
+    if p[2] > p[0] + p[1] + tolerance {
+        return Some(format!(
+            "not physically possible: principal moments {:.6e}, {:.6e}, {:.6e} break the triangle inequality ({:.6e} > {:.6e} + {:.6e})",
+            p[0], p[1], p[2], p[2], p[0], p[1]
+        ));
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn type_names() {
+        assert_eq!(
+            type_name_of("kuka_kr1000_titan").unwrap(),
+            "KukaKr1000Titan"
+        );
+        assert_eq!(type_name_of("puma-560").unwrap(), "Puma560");
+        assert_eq!(type_name_of("UR5e").unwrap(), "UR5e");
+        assert!(type_name_of("").is_err());
+        assert!(type_name_of("560arm").is_err());
+        assert!(type_name_of("my robot").is_err());
+        assert!(type_name_of("self").is_err());
+        assert!(type_name_of("__").is_err());
+    }
+
+    #[test]
+    fn inertia_checks() {
+        let ok = Inertia {
+            xx: 2.0,
+            yy: 3.0,
+            zz: 4.0,
+            ..Default::default()
+        };
+        assert!(inertia_problem(&ok).is_none());
+        let rod = Inertia {
+            xx: 0.0,
+            yy: 1.0,
+            zz: 1.0,
+            ..Default::default()
+        };
+        assert!(inertia_problem(&rod).is_none());
+        assert!(inertia_problem(&Inertia::default()).is_none());
+        let negative = Inertia {
+            xx: -1.0,
+            yy: 3.0,
+            zz: 4.0,
+            ..Default::default()
+        };
+        assert!(inertia_problem(&negative).unwrap().contains("negative"));
+        let triangle = Inertia {
+            xx: 1.0,
+            yy: 1.0,
+            zz: 3.0,
+            ..Default::default()
+        };
+        assert!(inertia_problem(&triangle).unwrap().contains("triangle"));
+        // Products of inertia can make a diagonal-looking tensor impossible.
+        let product = Inertia {
+            xx: 1.0,
+            yy: 1.0,
+            zz: 1.0,
+            xy: 1.5,
+            ..Default::default()
+        };
+        assert!(inertia_problem(&product).unwrap().contains("negative"));
+    }
+
+    #[test]
+    fn sensor_rotation_is_exact_for_quarter_turns() {
+        let pose = SensorPose {
+            origin: Vector3::zeros(),
+            rpy: [Angle::ZERO, Angle::ZERO, Angle::from_degrees(90.0)],
+        };
+        assert_eq!(
+            pose.rotation(),
+            Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+        );
+    }
+}

@@ -1,0 +1,470 @@
+//! Symbolic scalars. Every operation is simplified as it is recorded (constant folding,
+//! 0*x, 1*x, x+0, -(-x), sign normalisation) and hash-consed into one [`Graph`], so a
+//! subexpression that the recursion builds twice exists once.
+
+use crate::scalar::Scalar;
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::fmt;
+use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+use std::rc::Rc;
+
+pub type Id = u32;
+
+/// A run-time input of a generated function.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Input {
+    Q(usize),
+    Qd(usize),
+    Qdd(usize),
+}
+
+/// One node; children always have smaller ids, so id order is a topological order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Op {
+    /// The bits of a finite f64.
+    Const(u64),
+    Input(Input),
+    Add(Id, Id),
+    Sub(Id, Id),
+    Mul(Id, Id),
+    Neg(Id),
+    Sin(Id),
+    Cos(Id),
+}
+
+#[derive(Default, Debug)]
+pub struct Graph {
+    ops: Vec<Op>,
+    names: Vec<Option<String>>,
+    index: HashMap<Op, Id>,
+}
+
+impl Graph {
+    pub fn new() -> Rc<RefCell<Graph>> {
+        Rc::new(RefCell::new(Graph::default()))
+    }
+
+    pub fn op(&self, id: Id) -> Op {
+        self.ops[id as usize]
+    }
+
+    pub fn name(&self, id: Id) -> Option<&str> {
+        self.names[id as usize].as_deref()
+    }
+
+    pub fn len(&self) -> usize {
+        self.ops.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.ops.is_empty()
+    }
+
+    fn intern(&mut self, op: Op) -> Id {
+        if let Some(&id) = self.index.get(&op) {
+            return id;
+        }
+        let id = Id::try_from(self.ops.len()).expect("expression graph larger than u32 ids");
+        self.ops.push(op);
+        self.names.push(None);
+        self.index.insert(op, id);
+        id
+    }
+
+    pub fn constant(&mut self, value: f64) -> Id {
+        // -0.0 and 0.0 are one constant: nothing downstream distinguishes them.
+        let value = if value == 0.0 { 0.0 } else { value };
+        self.intern(Op::Const(value.to_bits()))
+    }
+
+    pub fn input(&mut self, input: Input) -> Id {
+        self.intern(Op::Input(input))
+    }
+
+    fn value(&self, id: Id) -> Option<f64> {
+        match self.op(id) {
+            Op::Const(bits) => Some(f64::from_bits(bits)),
+            _ => None,
+        }
+    }
+
+    fn negated(&self, id: Id) -> Option<Id> {
+        match self.op(id) {
+            Op::Neg(x) => Some(x),
+            _ => None,
+        }
+    }
+
+    pub fn add(&mut self, a: Id, b: Id) -> Id {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x + y),
+            (Some(x), _) if x == 0.0 => return b,
+            (_, Some(y)) if y == 0.0 => return a,
+            _ => {}
+        }
+        if let Some(y) = self.negated(b) {
+            return self.sub(a, y);
+        }
+        if let Some(x) = self.negated(a) {
+            return self.sub(b, x);
+        }
+        self.intern(Op::Add(a.min(b), a.max(b)))
+    }
+
+    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x - y),
+            (_, Some(y)) if y == 0.0 => return a,
+            (Some(x), _) if x == 0.0 => return self.neg(b),
+            _ => {}
+        }
+        if a == b {
+            return self.constant(0.0);
+        }
+        if let Some(y) = self.negated(b) {
+            return self.add(a, y);
+        }
+        if let Some(x) = self.negated(a) {
+            // -x - b = -(x + b), exactly: IEEE rounding is symmetric in sign.
+            let sum = self.add(x, b);
+            return self.neg(sum);
+        }
+        self.intern(Op::Sub(a, b))
+    }
+
+    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x * y),
+            (Some(x), _) | (_, Some(x)) if x == 0.0 => return self.constant(0.0),
+            (Some(x), _) if x == 1.0 => return b,
+            (_, Some(y)) if y == 1.0 => return a,
+            (Some(x), _) if x < 0.0 => {
+                let positive = self.constant(-x);
+                let product = self.mul(positive, b);
+                return self.neg(product);
+            }
+            (_, Some(y)) if y < 0.0 => {
+                let positive = self.constant(-y);
+                let product = self.mul(a, positive);
+                return self.neg(product);
+            }
+            _ => {}
+        }
+        if let Some(x) = self.negated(a) {
+            let product = self.mul(x, b);
+            return self.neg(product);
+        }
+        if let Some(y) = self.negated(b) {
+            let product = self.mul(a, y);
+            return self.neg(product);
+        }
+        self.intern(Op::Mul(a.min(b), a.max(b)))
+    }
+
+    pub fn neg(&mut self, a: Id) -> Id {
+        match self.op(a) {
+            Op::Const(bits) => self.constant(-f64::from_bits(bits)),
+            Op::Neg(x) => x,
+            // -(x - y) = y - x exactly.
+            Op::Sub(x, y) => self.sub(y, x),
+            _ => self.intern(Op::Neg(a)),
+        }
+    }
+
+    pub fn sin(&mut self, a: Id) -> Id {
+        match self.value(a) {
+            Some(x) => self.constant(x.sin()),
+            None => self.intern(Op::Sin(a)),
+        }
+    }
+
+    pub fn cos(&mut self, a: Id) -> Id {
+        match self.value(a) {
+            Some(x) => self.constant(x.cos()),
+            None => self.intern(Op::Cos(a)),
+        }
+    }
+
+    /// Names a node for the generated code; the first name given wins.
+    pub fn set_name(&mut self, id: Id, name: String) {
+        if matches!(self.op(id), Op::Const(_) | Op::Input(_)) {
+            return;
+        }
+        let slot = &mut self.names[id as usize];
+        if slot.is_none() {
+            *slot = Some(name);
+        }
+    }
+
+    /// Evaluates the nodes listed in `outputs` for the given inputs, in graph order, exactly as
+    /// the emitted code does (same operations, same association).
+    pub fn evaluate(&self, outputs: &[Id], input: impl Fn(Input) -> f64) -> Vec<f64> {
+        let needed = self.reachable(outputs);
+        let mut values = vec![0.0; self.ops.len()];
+        for id in 0..self.ops.len() {
+            if !needed[id] {
+                continue;
+            }
+            let v = |i: Id| values[i as usize];
+            values[id] = match self.ops[id] {
+                Op::Const(bits) => f64::from_bits(bits),
+                Op::Input(i) => input(i),
+                Op::Add(a, b) => v(a) + v(b),
+                Op::Sub(a, b) => v(a) - v(b),
+                Op::Mul(a, b) => v(a) * v(b),
+                Op::Neg(a) => -v(a),
+                Op::Sin(a) => v(a).sin(),
+                Op::Cos(a) => v(a).cos(),
+            };
+        }
+        outputs.iter().map(|&o| values[o as usize]).collect()
+    }
+
+    /// Which nodes the outputs depend on (dead-code removal).
+    pub fn reachable(&self, outputs: &[Id]) -> Vec<bool> {
+        let mut needed = vec![false; self.ops.len()];
+        for &o in outputs {
+            needed[o as usize] = true;
+        }
+        for id in (0..self.ops.len()).rev() {
+            if !needed[id] {
+                continue;
+            }
+            match self.ops[id] {
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
+                    needed[a as usize] = true;
+                    needed[b as usize] = true;
+                }
+                Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => needed[a as usize] = true,
+                Op::Const(_) | Op::Input(_) => {}
+            }
+        }
+        needed
+    }
+}
+
+/// A symbolic scalar: a constant, or a node of a shared graph.
+#[derive(Clone)]
+pub enum Expr {
+    Const(f64),
+    Node(Rc<RefCell<Graph>>, Id),
+}
+
+impl Expr {
+    pub fn input(graph: &Rc<RefCell<Graph>>, input: Input) -> Expr {
+        let id = graph.borrow_mut().input(input);
+        Expr::Node(graph.clone(), id)
+    }
+
+    /// The node id of this expression in `graph` (constants are interned on demand).
+    pub fn id_in(&self, graph: &Rc<RefCell<Graph>>) -> Id {
+        match self {
+            Expr::Const(v) => graph.borrow_mut().constant(*v),
+            Expr::Node(g, id) => {
+                assert!(Rc::ptr_eq(g, graph), "expression from another graph");
+                *id
+            }
+        }
+    }
+
+    fn binary(
+        self,
+        other: Expr,
+        fold: fn(f64, f64) -> f64,
+        op: fn(&mut Graph, Id, Id) -> Id,
+    ) -> Expr {
+        let graph = match (&self, &other) {
+            (Expr::Const(a), Expr::Const(b)) => return Expr::Const(fold(*a, *b)),
+            (Expr::Node(g, _), _) | (_, Expr::Node(g, _)) => g.clone(),
+        };
+        let (a, b) = (self.id_in(&graph), other.id_in(&graph));
+        let id = op(&mut graph.borrow_mut(), a, b);
+        Expr::Node(graph, id).simplified()
+    }
+
+    fn unary(self, fold: fn(f64) -> f64, op: fn(&mut Graph, Id) -> Id) -> Expr {
+        match self {
+            Expr::Const(v) => Expr::Const(fold(v)),
+            Expr::Node(graph, id) => {
+                let result = op(&mut graph.borrow_mut(), id);
+                Expr::Node(graph, result).simplified()
+            }
+        }
+    }
+
+    /// A node that folded to a constant becomes a plain constant again.
+    fn simplified(self) -> Expr {
+        match &self {
+            Expr::Node(g, id) => match g.borrow().op(*id) {
+                Op::Const(bits) => Expr::Const(f64::from_bits(bits)),
+                _ => self.clone(),
+            },
+            Expr::Const(_) => self,
+        }
+    }
+}
+
+impl fmt::Debug for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Expr::Const(v) => write!(f, "{v}"),
+            Expr::Node(g, id) => write!(f, "#{id}:{:?}", g.borrow().op(*id)),
+        }
+    }
+}
+
+impl PartialEq for Expr {
+    fn eq(&self, other: &Self) -> bool {
+        match (self, other) {
+            (Expr::Const(a), Expr::Const(b)) => a == b,
+            (Expr::Node(g, a), Expr::Node(h, b)) => Rc::ptr_eq(g, h) && a == b,
+            _ => false,
+        }
+    }
+}
+
+impl Add for Expr {
+    type Output = Expr;
+    fn add(self, other: Expr) -> Expr {
+        self.binary(other, |a, b| a + b, Graph::add)
+    }
+}
+
+impl Sub for Expr {
+    type Output = Expr;
+    fn sub(self, other: Expr) -> Expr {
+        self.binary(other, |a, b| a - b, Graph::sub)
+    }
+}
+
+impl Mul for Expr {
+    type Output = Expr;
+    fn mul(self, other: Expr) -> Expr {
+        self.binary(other, |a, b| a * b, Graph::mul)
+    }
+}
+
+impl Neg for Expr {
+    type Output = Expr;
+    fn neg(self) -> Expr {
+        self.unary(|a| -a, Graph::neg)
+    }
+}
+
+impl AddAssign for Expr {
+    fn add_assign(&mut self, other: Expr) {
+        *self = self.clone() + other;
+    }
+}
+
+impl SubAssign for Expr {
+    fn sub_assign(&mut self, other: Expr) {
+        *self = self.clone() - other;
+    }
+}
+
+impl MulAssign for Expr {
+    fn mul_assign(&mut self, other: Expr) {
+        *self = self.clone() * other;
+    }
+}
+
+impl num_traits::Zero for Expr {
+    fn zero() -> Self {
+        Expr::Const(0.0)
+    }
+    fn is_zero(&self) -> bool {
+        matches!(self, Expr::Const(v) if *v == 0.0)
+    }
+}
+
+impl num_traits::One for Expr {
+    fn one() -> Self {
+        Expr::Const(1.0)
+    }
+}
+
+impl Scalar for Expr {
+    fn constant(value: f64) -> Self {
+        Expr::Const(value)
+    }
+
+    fn sin_cos(&self) -> (Self, Self) {
+        (
+            self.clone().unary(f64::sin, Graph::sin),
+            self.clone().unary(f64::cos, Graph::cos),
+        )
+    }
+
+    fn named(self, name: impl FnOnce() -> String) -> Self {
+        if let Expr::Node(graph, id) = &self {
+            graph.borrow_mut().set_name(*id, name());
+        }
+        self
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vars() -> (Rc<RefCell<Graph>>, Expr, Expr) {
+        let g = Graph::new();
+        let x = Expr::input(&g, Input::Q(0));
+        let y = Expr::input(&g, Input::Q(1));
+        (g, x, y)
+    }
+
+    #[test]
+    fn folds_identities_and_constants() {
+        let (_, x, _) = vars();
+        let zero = Expr::Const(0.0);
+        let one = Expr::Const(1.0);
+        assert_eq!(zero.clone() * x.clone(), Expr::Const(0.0));
+        assert_eq!(one.clone() * x.clone(), x);
+        assert_eq!(x.clone() + zero.clone(), x);
+        assert_eq!(-(-x.clone()), x);
+        assert_eq!(Expr::Const(2.0) * Expr::Const(3.5), Expr::Const(7.0));
+        assert_eq!(x.clone() - x.clone(), Expr::Const(0.0));
+        assert_eq!(Expr::Const(-1.0) * x.clone(), -x.clone());
+    }
+
+    #[test]
+    fn shares_common_subexpressions_and_commutes() {
+        let (g, x, y) = vars();
+        let a = x.clone() * y.clone();
+        let b = y.clone() * x.clone();
+        assert_eq!(a, b);
+        let before = g.borrow().len();
+        let _again = (x.clone() * y.clone()) + (y.clone() * x.clone());
+        assert_eq!(g.borrow().len(), before + 1, "only the sum is new");
+    }
+
+    #[test]
+    fn pushes_negations_into_subtractions() {
+        let (g, x, y) = vars();
+        let e = x.clone() + (-y.clone());
+        let id = e.id_in(&g);
+        assert!(matches!(g.borrow().op(id), Op::Sub(_, _)));
+        let n = -(x.clone() - y.clone());
+        let id = n.id_in(&g);
+        let yid = y.id_in(&g);
+        assert!(matches!(g.borrow().op(id), Op::Sub(a, _) if a == yid));
+    }
+
+    #[test]
+    fn evaluates_like_f64() {
+        let (g, x, y) = vars();
+        let e = (x.clone() * y.clone() - Expr::Const(2.0) * x.clone())
+            .sin_cos()
+            .0
+            + y.clone();
+        let id = e.id_in(&g);
+        let value = g
+            .borrow()
+            .evaluate(&[id], |i| if i == Input::Q(0) { 0.7 } else { -1.3 })[0];
+        let expected = (0.7f64 * -1.3 - 2.0 * 0.7).sin() + -1.3;
+        assert_eq!(value, expected);
+    }
+}
