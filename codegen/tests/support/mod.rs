@@ -1,0 +1,2 @@
+pub mod physics;
+pub mod random_robot;
