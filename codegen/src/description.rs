@@ -45,6 +45,10 @@ pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
     })
 }
 
+/// Larger numbers are no physical robot's; keeping them out keeps every product the
+/// recursion forms finite.
+const MAX_MAGNITUDE: f64 = 1e12;
+
 #[derive(Clone, Copy)]
 struct Units {
     length: f64,
@@ -105,9 +109,15 @@ impl Reader {
         };
         for (key, _) in entries {
             if !allowed.contains(&key.as_str()) {
+                let hint = closest(key, allowed)
+                    .map(|k| format!(" (did you mean `{k}`?)"))
+                    .unwrap_or_default();
                 self.problems.push(Problem::at_key(
                     &path.key(key),
-                    format!("unknown key `{key}`; expected one of {}", list(allowed)),
+                    format!(
+                        "unknown key `{key}`{hint}; expected one of {}",
+                        list(allowed)
+                    ),
                 ));
             }
         }
@@ -132,11 +142,15 @@ impl Reader {
 
     fn number(&mut self, node: &Node, path: &KeyPath) -> Option<f64> {
         match node {
-            Node::Number(v) if v.is_finite() => Some(*v),
-            Node::Number(v) => {
+            Node::Number(v) if !v.is_finite() => {
                 self.problem(path, format!("expected a finite number, found {v}"));
                 None
             }
+            Node::Number(v) if v.abs() > MAX_MAGNITUDE => {
+                self.problem(path, format!("{v:e} is too large to be a physical value (at most {MAX_MAGNITUDE:e} in magnitude)"));
+                None
+            }
+            Node::Number(v) => Some(*v),
             other => {
                 self.problem(path, format!("expected a number, found {}", other.kind()));
                 None
@@ -496,4 +510,29 @@ fn list(words: &[&str]) -> String {
         .map(|w| format!("`{w}`"))
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// The allowed word a misspelt one most likely meant: at most two edits away.
+fn closest<'a>(word: &str, allowed: &[&'a str]) -> Option<&'a str> {
+    allowed
+        .iter()
+        .map(|a| (edit_distance(word, a), *a))
+        .filter(|(d, _)| *d <= 2)
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, a)| a)
+}
+
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut previous = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let substitution = previous + usize::from(ca != *cb);
+            previous = row[j + 1];
+            row[j + 1] = substitution.min(row[j] + 1).min(previous + 1);
+        }
+    }
+    row[b.len()]
 }

@@ -297,7 +297,10 @@ impl FunctionBody<'_> {
         match self.graph.op(id) {
             Op::Const(bits) => {
                 let v = f64::from_bits(bits);
-                if v < 0.0 {
+                if !v.is_finite() {
+                    // Validation keeps inputs small enough that this never happens; stay total.
+                    (format!("(f64::from_bits({bits:#x}))"), Atom)
+                } else if v < 0.0 {
                     (format!("-{:?}", -v), Unary)
                 } else {
                     (format!("{v:?}"), Atom)
@@ -368,11 +371,16 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
     }
     let joint_names = robot.joints.iter().map(|j| j.name.as_str());
     let name = &robot.name;
-    let total_mass = robot.total_mass();
+    let total_mass = proc_macro2::Literal::f64_unsuffixed(robot.total_mass());
+    let n = proc_macro2::Literal::usize_unsuffixed(n);
     let track = source
         .track
         .map(|path| quote! { const _: &[u8] = include_bytes!(#path); });
-    let doc_lines = docs.iter().map(|line| quote! { #[doc = #line] });
+    // A leading space, as `/// text` would have.
+    let doc_lines = docs.iter().map(|line| {
+        let line = format!(" {line}");
+        quote! { #[doc = #line] }
+    });
     quote! {
         #(#doc_lines)*
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]

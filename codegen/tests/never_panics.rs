@@ -1,0 +1,137 @@
+//! The macro's work (parse, validate, generate) never panics, whatever the file holds: many
+//! mutations of real robot files, each either generating code or returning located problems.
+
+use dh_codegen::{generate, parse_robot, Source};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const PIECES: &[&str] = &[
+    "",
+    " ",
+    "\n",
+    ":",
+    "- ",
+    "[",
+    "]",
+    "{",
+    "}",
+    ",",
+    "'",
+    "\"",
+    "#",
+    "&a",
+    "*a",
+    "!!str ",
+    "~",
+    "null",
+    ".nan",
+    ".inf",
+    "-.inf",
+    "1e999",
+    "-1",
+    "0",
+    "1e-300",
+    "9999999999999999999999",
+    "0x10",
+    "true",
+    "yes",
+    "mass",
+    "inertia",
+    "joints",
+    "prismatic",
+    "standard",
+    "deg",
+    "mm",
+    "kg*mm^2",
+    "\t",
+    "---\n",
+    "...",
+    "  - ",
+    "%YAML 1.2\n",
+    "é",
+    "\u{0}",
+];
+
+fn mutate(text: &str, rng: &mut ChaCha8Rng) -> String {
+    let mut chars: Vec<char> = text.chars().collect();
+    for _ in 0..rng.random_range(1..6) {
+        if chars.is_empty() {
+            break;
+        }
+        let at = rng.random_range(0..chars.len());
+        match rng.random_range(0..4) {
+            0 => {
+                let end = (at + rng.random_range(1..40)).min(chars.len());
+                chars.drain(at..end);
+            }
+            1 => {
+                let piece = PIECES[rng.random_range(0..PIECES.len())];
+                chars.splice(at..at, piece.chars());
+            }
+            2 => {
+                // Duplicate a line: repeated keys, extra joints.
+                let start = chars[..at]
+                    .iter()
+                    .rposition(|&c| c == '\n')
+                    .map_or(0, |p| p + 1);
+                let end = chars[at..]
+                    .iter()
+                    .position(|&c| c == '\n')
+                    .map_or(chars.len(), |p| at + p + 1);
+                let line: Vec<char> = chars[start..end].to_vec();
+                chars.splice(end..end, line);
+            }
+            _ => {
+                if chars[at].is_ascii_digit() {
+                    chars[at] = char::from(b'0' + rng.random_range(0..10u8));
+                } else {
+                    chars[at] = ['-', '9', ' ', 'x', '.'][rng.random_range(0..5)];
+                }
+            }
+        }
+    }
+    chars.into_iter().collect()
+}
+
+#[test]
+fn mutated_robot_files_never_panic() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
+    let originals: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap())
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    let (mut accepted, mut rejected) = (0, 0);
+    for i in 0..3000 {
+        let text = mutate(&originals[i % originals.len()], &mut rng);
+        let outcome = std::panic::catch_unwind(|| match parse_robot("mutated.yaml", &text) {
+            Ok(robot) => {
+                let tokens = generate(
+                    &robot,
+                    &Source {
+                        display_path: "mutated.yaml",
+                        track: None,
+                    },
+                    &quote::quote!(::dh_dynamics),
+                );
+                assert!(!tokens.is_empty());
+                true
+            }
+            Err(error) => {
+                assert!(!error.problems.is_empty());
+                assert!(error.problems.iter().all(|p| !p.message.is_empty()));
+                false
+            }
+        });
+        match outcome {
+            Ok(true) => accepted += 1,
+            Ok(false) => rejected += 1,
+            Err(_) => panic!("panicked on this file:\n{text}"),
+        }
+    }
+    // The mutations must exercise both paths.
+    assert!(
+        accepted > 100 && rejected > 1000,
+        "accepted {accepted}, rejected {rejected}"
+    );
+}

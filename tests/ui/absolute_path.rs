@@ -1,0 +1,3 @@
+dh_dynamics::dh_robot!("/etc/robots/kuka.yaml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+dh_dynamics::dh_robot!(robots / kuka);
+
+fn main() {}

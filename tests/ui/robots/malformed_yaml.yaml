@@ -1,0 +1,4 @@
+name: bad_robot
+convention: modified
+joints: [
+  - type: revolute

@@ -1,0 +1,12 @@
+name: bad_robot
+convention: modified
+joints:
+  - type: revolute
+    alpha: 0
+    a: .nan
+    d: 0.3
+    theta: 0
+    link:
+      mass: 2.0
+      com: [0, 0, 0.1]
+      inertia: {xx: 0.1, yy: 0.1, zz: 0.05}

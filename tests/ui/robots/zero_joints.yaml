@@ -1,0 +1,3 @@
+name: bad_robot
+convention: modified
+joints: []
