@@ -3,9 +3,12 @@
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
 
+/// A labelled joint state: q, qd, qdd.
+type State = (&'static str, [f64; 6], [f64; 6], [f64; 6]);
+
 fn main() {
     let deg = std::f64::consts::PI / 180.0;
-    let states: [(&str, [f64; 6], [f64; 6], [f64; 6]); 4] = [
+    let states: [State; 4] = [
         ("at rest, zero pose", [0.0; 6], [0.0; 6], [0.0; 6]),
         (
             "at rest, arm turned",

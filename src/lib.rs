@@ -1,10 +1,16 @@
 //! Straight-line Newton-Euler dynamics, generated at compile time from a Denavit-Hartenberg
 //! robot file, for base force/torque sensor compensation.
 //!
-//! ```ignore
+//! ```
 //! dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
-//! let w = KukaKr1000Titan::base_wrench(&q, &qd, &qdd);
-//! let compensated = raw - w;
+//!
+//! let (q, qd, qdd) = ([0.1; 6], [0.2; 6], [0.0; 6]);
+//! let raw = dh_dynamics::Wrench::ZERO; // what the sensor reads
+//! let compensated = raw - KukaKr1000Titan::base_wrench(&q, &qd, &qdd);
+//! // At rest the robot weighs on the sensor with its whole mass.
+//! let w = KukaKr1000Titan::gravity_wrench(&q);
+//! assert!((w.force[2] + 9.80665 * KukaKr1000Titan::TOTAL_MASS).abs() < 1e-9);
+//! # let _ = compensated;
 //! ```
 //!
 //! The file format is described in `shared/spec/robot-description.md` (robot description

@@ -74,6 +74,8 @@ impl Angle {
 }
 
 #[cfg(test)]
+// The literals are the point: files write pi/2 as 1.5707963267948966.
+#[allow(clippy::approx_constant)]
 mod tests {
     use super::*;
 

@@ -99,8 +99,8 @@ impl Graph {
     pub fn add(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x + y),
-            (Some(x), _) if x == 0.0 => return b,
-            (_, Some(y)) if y == 0.0 => return a,
+            (Some(0.0), _) => return b,
+            (_, Some(0.0)) => return a,
             _ => {}
         }
         if let Some(y) = self.negated(b) {
@@ -115,8 +115,8 @@ impl Graph {
     pub fn sub(&mut self, a: Id, b: Id) -> Id {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x - y),
-            (_, Some(y)) if y == 0.0 => return a,
-            (Some(x), _) if x == 0.0 => return self.neg(b),
+            (_, Some(0.0)) => return a,
+            (Some(0.0), _) => return self.neg(b),
             _ => {}
         }
         if a == b {
@@ -137,8 +137,8 @@ impl Graph {
         match (self.value(a), self.value(b)) {
             (Some(x), Some(y)) => return self.constant(x * y),
             (Some(x), _) | (_, Some(x)) if x == 0.0 => return self.constant(0.0),
-            (Some(x), _) if x == 1.0 => return b,
-            (_, Some(y)) if y == 1.0 => return a,
+            (Some(1.0), _) => return b,
+            (_, Some(1.0)) => return a,
             (Some(x), _) if x < 0.0 => {
                 let positive = self.constant(-x);
                 let product = self.mul(positive, b);
