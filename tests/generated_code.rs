@@ -14,6 +14,14 @@ dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
 dh_dynamics::dh_robot!("robots/franka_panda.yaml");
 dh_dynamics::dh_robot!("robots/stanford_arm.yaml");
 
+// Seeded random robots (validation/make_random_robots.py): every convention, unit and joint type.
+dh_dynamics::dh_robot!("tests/robots/random_robot_1.yaml");
+dh_dynamics::dh_robot!("tests/robots/random_robot_2.yaml");
+dh_dynamics::dh_robot!("tests/robots/random_robot_3.yaml");
+dh_dynamics::dh_robot!("tests/robots/random_robot_4.yaml");
+dh_dynamics::dh_robot!("tests/robots/random_robot_5.yaml");
+dh_dynamics::dh_robot!("tests/robots/random_robot_6.yaml");
+
 /// Every robot file is compiled above; a new file without a line here fails this test.
 const COVERED: [&str; 3] = ["franka_panda.yaml", "kuka_kr1000.yaml", "stanford_arm.yaml"];
 
@@ -197,4 +205,157 @@ fn kuka_at_rest_reads_its_weight() {
         ["a1", "a2", "a3", "a4", "a5", "a6"]
     );
     assert_eq!(StanfordArm::JOINT_NAMES[2], "joint3");
+}
+
+/// Reference data written by `validation/make_fixtures.py` (Pinocchio and MuJoCo). The
+/// directory can be overridden with `DH_REFERENCE_DIR` (CI points it at freshly made data).
+struct Fixture {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Fixture {
+    fn load(stem: &str) -> Fixture {
+        let dir = std::env::var("DH_REFERENCE_DIR").unwrap_or_else(|_| {
+            concat!(env!("CARGO_MANIFEST_DIR"), "/validation/fixtures").to_owned()
+        });
+        let path = format!("{dir}/{stem}.csv");
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let mut lines = text.lines();
+        let header = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(str::to_owned)
+            .collect();
+        let rows = lines
+            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+            .collect();
+        Fixture { header, rows }
+    }
+
+    fn columns<'a>(&self, row: &'a [f64], names: impl IntoIterator<Item = String>) -> Vec<f64> {
+        names
+            .into_iter()
+            .map(|name| {
+                let k = self
+                    .header
+                    .iter()
+                    .position(|h| *h == name)
+                    .unwrap_or_else(|| panic!("no column {name}"));
+                row[k]
+            })
+            .collect()
+    }
+}
+
+fn check_against_engines<R: RobotDynamics<N>, const N: usize>(stem: &str) -> f64 {
+    let fixture = Fixture::load(stem);
+    assert!(
+        fixture.rows.len() >= 1000,
+        "{stem}: {} states",
+        fixture.rows.len()
+    );
+    let names = |prefix: &str| {
+        (1..=N)
+            .map(move |i| format!("{prefix}{i}"))
+            .collect::<Vec<_>>()
+    };
+    let mut worst: f64 = 0.0;
+    for row in &fixture.rows {
+        let q: [f64; N] = fixture.columns(row, names("q")).try_into().unwrap();
+        let qd: [f64; N] = fixture.columns(row, names("qd")).try_into().unwrap();
+        let qdd: [f64; N] = fixture.columns(row, names("qdd")).try_into().unwrap();
+        let (wrench, tau) = R::base_wrench_and_joint_torques(&q, &qd, &qdd);
+        let gravity = R::gravity_wrench(&q);
+        for engine in ["pin", "mj"] {
+            let col =
+                |keys: &[&str]| fixture.columns(row, keys.iter().map(|k| format!("{engine}_{k}")));
+            let pairs = [
+                (
+                    "force",
+                    wrench.force.as_slice().to_vec(),
+                    col(&["fx", "fy", "fz"]),
+                ),
+                (
+                    "moment",
+                    wrench.torque.as_slice().to_vec(),
+                    col(&["tx", "ty", "tz"]),
+                ),
+                (
+                    "gravity force",
+                    gravity.force.as_slice().to_vec(),
+                    col(&["gfx", "gfy", "gfz"]),
+                ),
+                (
+                    "gravity moment",
+                    gravity.torque.as_slice().to_vec(),
+                    col(&["gtx", "gty", "gtz"]),
+                ),
+                (
+                    "joint torques",
+                    tau.to_vec(),
+                    fixture.columns(row, names(&format!("{engine}_tau"))),
+                ),
+            ];
+            for (what, ours, theirs) in pairs {
+                let scale = theirs.iter().fold(1e-9f64, |m, v| m.max(v.abs()));
+                for (a, b) in ours.iter().zip(&theirs) {
+                    let error = (a - b).abs() / scale;
+                    worst = worst.max(error);
+                    assert!(
+                        error <= 1e-9,
+                        "{stem} {engine} {what}: {a} vs {b} ({error:e} of scale) at q={q:?}"
+                    );
+                }
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn generated_code_agrees_with_pinocchio_and_mujoco() {
+    let worst = [
+        (
+            "kuka_kr1000",
+            check_against_engines::<KukaKr1000Titan, 6>("kuka_kr1000"),
+        ),
+        (
+            "franka_panda",
+            check_against_engines::<FrankaPanda, 7>("franka_panda"),
+        ),
+        (
+            "stanford_arm",
+            check_against_engines::<StanfordArm, 6>("stanford_arm"),
+        ),
+    ];
+    for (robot, error) in worst {
+        println!("{robot}: largest difference {error:.2e} of scale");
+    }
+    assert_eq!(worst.len(), COVERED.len());
+}
+
+#[test]
+fn random_robots_agree_with_pinocchio_and_mujoco() {
+    let worst = [
+        check_against_engines::<RandomRobot1, 1>("random/random_robot_1"),
+        check_against_engines::<RandomRobot2, 2>("random/random_robot_2"),
+        check_against_engines::<RandomRobot3, 3>("random/random_robot_3"),
+        check_against_engines::<RandomRobot4, 5>("random/random_robot_4"),
+        check_against_engines::<RandomRobot5, 8>("random/random_robot_5"),
+        check_against_engines::<RandomRobot6, 12>("random/random_robot_6"),
+    ];
+    println!(
+        "random robots: largest difference {:.2e} of scale",
+        worst.iter().fold(0.0f64, |m, e| m.max(*e))
+    );
+    let files = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/robots"))
+        .unwrap()
+        .count();
+    assert_eq!(
+        files,
+        worst.len(),
+        "every file in tests/robots is compiled and compared"
+    );
 }

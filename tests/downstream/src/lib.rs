@@ -40,7 +40,11 @@ mod tests {
         assert!((tau[0] - 5.0 * (G + 2.0)).abs() < 1e-12);
         let w = Slider::base_wrench(&[0.3], &[1.0], &[2.0]);
         assert!((w.force[2] + 10.0 * G + 5.0 * (G + 2.0)).abs() < 1e-12);
-        assert!((w.torque[1] - 10.0 * G * 0.1).abs() < 1e-12, "{:?}", w.torque);
+        assert!(
+            (w.torque[1] - 10.0 * G * 0.1).abs() < 1e-12,
+            "{:?}",
+            w.torque
+        );
     }
 
     #[test]

@@ -1,0 +1,43 @@
+"""Compares freshly generated reference data with the committed fixtures, so a fixture can
+never go stale: same columns, same inputs, and outputs equal to 1e-12 of their scale.
+
+    python compare_fixtures.py COMMITTED_DIR FRESH_DIR
+"""
+
+import csv
+import pathlib
+import sys
+
+import numpy as np
+
+TOLERANCE = 1e-12
+
+
+def read(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+def main():
+    committed, fresh = (pathlib.Path(p) for p in sys.argv[1:3])
+    names = sorted(p.name for p in fresh.glob("*.csv"))
+    if names != sorted(p.name for p in committed.glob("*.csv")):
+        sys.exit(f"fixture files differ: committed {sorted(p.name for p in committed.glob('*.csv'))}, fresh {names}")
+    for name in names:
+        h1, a = read(committed / name)
+        h2, b = read(fresh / name)
+        if h1 != h2 or a.shape != b.shape:
+            sys.exit(f"{name}: columns or row count changed; regenerate with validation/make_fixtures.py")
+        n_inputs = sum(1 for h in h1 if h.startswith("q"))
+        if not np.array_equal(a[:, :n_inputs], b[:, :n_inputs]):
+            sys.exit(f"{name}: the joint states changed; regenerate with validation/make_fixtures.py")
+        s = np.maximum(np.max(np.abs(a[:, n_inputs:]), axis=1, keepdims=True), 1e-9)
+        err = float(np.max(np.abs(a[:, n_inputs:] - b[:, n_inputs:]) / s))
+        if err > TOLERANCE:
+            sys.exit(f"{name}: references moved by {err:.2e} of their scale; regenerate with validation/make_fixtures.py")
+        print(f"{name}: up to date ({a.shape[0]} states, largest change {err:.1e} of scale)")
+
+
+if __name__ == "__main__":
+    main()
