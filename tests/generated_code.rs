@@ -234,7 +234,7 @@ impl Fixture {
         Fixture { header, rows }
     }
 
-    fn columns<'a>(&self, row: &'a [f64], names: impl IntoIterator<Item = String>) -> Vec<f64> {
+    fn columns(&self, row: &[f64], names: impl IntoIterator<Item = String>) -> Vec<f64> {
         names
             .into_iter()
             .map(|name| {
