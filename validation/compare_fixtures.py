@@ -2,6 +2,7 @@
 never go stale: same columns, same inputs, and outputs equal to 1e-12 of their scale.
 
     python compare_fixtures.py COMMITTED_DIR FRESH_DIR
+    python compare_fixtures.py --plain COMMITTED.csv FRESH.csv   (every column, 1e-9 of its scale)
 """
 
 import csv
@@ -19,7 +20,23 @@ def read(path):
     return rows[0], np.array(rows[1:], dtype=float)
 
 
+def compare_plain(committed, fresh, tolerance=1e-9):
+    """Recorded simulations: same columns and rows, each column equal to 1e-9 of its scale."""
+    h1, a = read(committed)
+    h2, b = read(fresh)
+    if h1 != h2 or a.shape != b.shape:
+        sys.exit(f"{committed}: columns or row count changed; rerun the script that made it")
+    s = np.maximum(np.max(np.abs(a), axis=0), 1e-9)
+    err = float(np.max(np.abs(a - b) / s))
+    if err > tolerance:
+        sys.exit(f"{committed}: moved by {err:.2e} of a column's scale; rerun the script that made it")
+    print(f"{pathlib.Path(committed).name}: up to date ({a.shape[0]} rows, largest change {err:.1e} of scale)")
+
+
 def main():
+    if sys.argv[1] == "--plain":
+        compare_plain(sys.argv[2], sys.argv[3])
+        return
     committed, fresh = (pathlib.Path(p) for p in sys.argv[1:3])
     names = sorted(p.name for p in fresh.glob("*.csv"))
     if names != sorted(p.name for p in committed.glob("*.csv")):

@@ -1,0 +1,381 @@
+//! The source article's case study on the KUKA KR 1000 titan, against a MuJoCo simulation in
+//! the role of ADAMS (`validation/case_study.py` made the data; see its header for the
+//! trajectory, controller and integrator).
+//!
+//! `cargo run --release --example kuka_case_study [-- --out DIR]`
+//!
+//! Prints the article's Table 2 (maximum error per axis, in percent, of the theoretical
+//! compensation against the simulated sensor: max_t |theory - simulation| / max_t |simulation|
+//! * 100) for the simulator's exact joint state and for a state estimated from the encoder
+//! positions alone, plus the compensated reading (raw - compensation). Writes plots and
+//! `summary.json` to DIR (default `target/kuka_case_study`).
+
+mod svg;
+
+use dh_dynamics::Wrench;
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
+
+type Robot = KukaKr1000Titan;
+const N: usize = Robot::DOF;
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/validation/case_study");
+const AXES: [&str; 6] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
+/// The article's Table 2 gives maximum errors between these values over the six axes.
+const ARTICLE_RANGE_PCT: (f64, f64) = (2.478, 4.967);
+
+/// One logged instant of the simulation.
+struct Sample {
+    t: f64,
+    q: [f64; N],
+    qd: [f64; N],
+    qdd: [f64; N],
+    sensor: Wrench,
+}
+
+fn read_csv(name: &str) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
+    let path = format!("{DATA}/{name}");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .ok_or(format!("{path}: empty"))?
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate() {
+        let row: Result<Vec<f64>, _> = line.split(',').map(str::parse).collect();
+        let row = row.map_err(|e| format!("{path}:{}: {e}", i + 2))?;
+        if row.len() != header.len() {
+            return Err(format!(
+                "{path}:{}: {} values for {} columns",
+                i + 2,
+                row.len(),
+                header.len()
+            ));
+        }
+        rows.push(row);
+    }
+    Ok((header, rows))
+}
+
+fn load_simulation() -> Result<Vec<Sample>, String> {
+    let (header, rows) = read_csv("kuka_simulation.csv")?;
+    if header.len() != 1 + 3 * N + 6 {
+        return Err(format!(
+            "kuka_simulation.csv: expected {} columns, found {}",
+            1 + 3 * N + 6,
+            header.len()
+        ));
+    }
+    let take = |row: &[f64], at: usize| -> [f64; N] { std::array::from_fn(|i| row[at + i]) };
+    Ok(rows
+        .iter()
+        .map(|r| Sample {
+            t: r[0],
+            q: take(r, 1),
+            qd: take(r, 1 + N),
+            qdd: take(r, 1 + 2 * N),
+            sensor: Wrench::from_array(std::array::from_fn(|i| r[1 + 3 * N + i])),
+        })
+        .collect())
+}
+
+/// Joint positions sampled at 1 kHz, as encoders give them.
+fn load_encoder() -> Result<(f64, Vec<[f64; N]>), String> {
+    let (_, rows) = read_csv("kuka_encoder_1khz.csv")?;
+    if rows.len() < 4 {
+        return Err("kuka_encoder_1khz.csv: too few samples".into());
+    }
+    let dt = rows[1][0] - rows[0][0];
+    Ok((
+        dt,
+        rows.iter()
+            .map(|r| std::array::from_fn(|i| r[1 + i]))
+            .collect(),
+    ))
+}
+
+/// Velocity and acceleration at sample k from positions up to k only (causal, as a controller
+/// has them): second-order backward differences, errors of order dt^2.
+fn estimate(positions: &[[f64; N]], k: usize, dt: f64) -> Option<([f64; N], [f64; N])> {
+    if k < 3 || k >= positions.len() {
+        return None;
+    }
+    let p = |j: usize, i: usize| positions[k - j][i];
+    let qd = std::array::from_fn(|i| (3.0 * p(0, i) - 4.0 * p(1, i) + p(2, i)) / (2.0 * dt));
+    let qdd = std::array::from_fn(|i| {
+        (2.0 * p(0, i) - 5.0 * p(1, i) + 4.0 * p(2, i) - p(3, i)) / (dt * dt)
+    });
+    Some((qd, qdd))
+}
+
+/// max_t |theory - simulation| / max_t |simulation| * 100, per axis.
+fn table2(theory: &[Wrench], simulation: &[Wrench]) -> [f64; 6] {
+    std::array::from_fn(|axis| {
+        let worst = theory
+            .iter()
+            .zip(simulation)
+            .map(|(a, b)| (a.to_array()[axis] - b.to_array()[axis]).abs())
+            .fold(0.0, f64::max);
+        let peak = simulation
+            .iter()
+            .map(|b| b.to_array()[axis].abs())
+            .fold(0.0, f64::max);
+        100.0 * worst / peak.max(f64::MIN_POSITIVE)
+    })
+}
+
+fn residual_max(theory: &[Wrench], simulation: &[Wrench]) -> [f64; 6] {
+    std::array::from_fn(|axis| {
+        theory
+            .iter()
+            .zip(simulation)
+            .map(|(a, b)| (b.to_array()[axis] - a.to_array()[axis]).abs())
+            .fold(0.0, f64::max)
+    })
+}
+
+fn out_dir() -> Result<PathBuf, String> {
+    let mut args = std::env::args().skip(1);
+    let mut out = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/target/kuka_case_study"
+    ));
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--out" => out = PathBuf::from(args.next().ok_or("--out needs a folder")?),
+            other => {
+                return Err(format!(
+                    "unknown argument `{other}`; usage: kuka_case_study [--out DIR]"
+                ))
+            }
+        }
+    }
+    Ok(out)
+}
+
+fn print_table(title: &str, errors: &[f64; 6]) {
+    println!("\n{title}");
+    println!("  axis       ours [%]    article [%]");
+    for (axis, e) in AXES.iter().zip(errors) {
+        println!(
+            "  {axis:<4} {e:>14.3e}    {:.3} to {:.3}",
+            ARTICLE_RANGE_PCT.0, ARTICLE_RANGE_PCT.1
+        );
+    }
+}
+
+fn json_array(values: &[f64]) -> serde_json::Value {
+    serde_json::Value::from(values.to_vec())
+}
+
+fn run() -> Result<(), String> {
+    let out = out_dir()?;
+    let samples = load_simulation()?;
+    let (dt, positions) = load_encoder()?;
+    let simulation: Vec<Wrench> = samples.iter().map(|s| s.sensor).collect();
+    let exact: Vec<Wrench> = samples
+        .iter()
+        .map(|s| Robot::base_wrench(&s.q, &s.qd, &s.qdd))
+        .collect();
+    let estimated: Vec<Wrench> = samples
+        .iter()
+        .map(|s| {
+            let k = (s.t / dt).round() as usize;
+            let (qd, qdd) =
+                estimate(&positions, k, dt).ok_or(format!("no encoder history at t = {}", s.t))?;
+            Ok(Robot::base_wrench(&positions[k], &qd, &qdd))
+        })
+        .collect::<Result<_, String>>()?;
+
+    let exact_errors = table2(&exact, &simulation);
+    let estimated_errors = table2(&estimated, &simulation);
+    let residual = residual_max(&exact, &simulation);
+    let residual_estimated = residual_max(&estimated, &simulation);
+
+    println!(
+        "KUKA KR 1000 titan case study: {} logged steps over {:.1} s, MuJoCo simulation as the reference",
+        samples.len(),
+        samples.last().map_or(0.0, |s| s.t)
+    );
+    print_table(
+        "Table 2, simulator's exact joint state (max error per axis):",
+        &exact_errors,
+    );
+    print_table(
+        "Table 2, velocities and accelerations estimated from 1 kHz encoder positions:",
+        &estimated_errors,
+    );
+    println!("\nCompensated reading raw - compensation, max |.| per axis:");
+    println!("  exact state:     force [N] {:>10.3e} {:>10.3e} {:>10.3e}   moment [N*m] {:>10.3e} {:>10.3e} {:>10.3e}",
+        residual[0], residual[1], residual[2], residual[3], residual[4], residual[5]);
+    println!("  estimated state: force [N] {:>10.3e} {:>10.3e} {:>10.3e}   moment [N*m] {:>10.3e} {:>10.3e} {:>10.3e}",
+        residual_estimated[0], residual_estimated[1], residual_estimated[2], residual_estimated[3], residual_estimated[4], residual_estimated[5]);
+
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let series =
+        |name: &str, colour: &'static str, dashed: bool, values: &[Wrench], axis: usize| {
+            svg::Series {
+                name: name.into(),
+                colour,
+                dashed,
+                points: samples
+                    .iter()
+                    .zip(values)
+                    .map(|(s, w)| (s.t, w.to_array()[axis]))
+                    .collect(),
+            }
+        };
+    let unit = |axis: usize| if axis < 3 { "N" } else { "N*m" };
+    let panels: Vec<svg::Panel> = (0..6)
+        .map(|axis| svg::Panel {
+            title: format!("{} on the sensor", AXES[axis]),
+            y_label: format!("{} [{}]", AXES[axis], unit(axis)),
+            series: vec![
+                series(
+                    "simulation (MuJoCo sensor)",
+                    "#1f5fbf",
+                    false,
+                    &simulation,
+                    axis,
+                ),
+                series(
+                    "theory (generated Newton-Euler)",
+                    "#e8730c",
+                    true,
+                    &exact,
+                    axis,
+                ),
+            ],
+        })
+        .collect();
+    let residual_panels: Vec<svg::Panel> = (0..6)
+        .map(|axis| {
+            let diff = |theory: &[Wrench]| -> Vec<Wrench> {
+                simulation
+                    .iter()
+                    .zip(theory)
+                    .map(|(s, t)| *s - *t)
+                    .collect()
+            };
+            svg::Panel {
+                title: format!("{}: raw - compensation", AXES[axis]),
+                y_label: format!("{} [{}]", AXES[axis], unit(axis)),
+                series: vec![
+                    series(
+                        "estimated state (1 kHz encoders)",
+                        "#b0302c",
+                        false,
+                        &diff(&estimated),
+                        axis,
+                    ),
+                    series("exact state", "#1f5fbf", false, &diff(&exact), axis),
+                ],
+            }
+        })
+        .collect();
+    let write = |name: &str, text: String| -> Result<(), String> {
+        std::fs::write(out.join(name), text)
+            .map_err(|e| format!("cannot write {}: {e}", out.join(name).display()))
+    };
+    write(
+        "theory_vs_simulation.svg",
+        svg::figure(
+            "KUKA KR 1000 titan: base wrench, theory vs simulation",
+            &panels,
+            3,
+            (620.0, 380.0),
+        ),
+    )?;
+    write(
+        "compensated_residual.svg",
+        svg::figure(
+            "Compensated sensor reading (should stay at zero)",
+            &residual_panels,
+            3,
+            (620.0, 380.0),
+        ),
+    )?;
+
+    let summary = serde_json::json!({
+        "robot": Robot::NAME,
+        "samples": samples.len(),
+        "table2": {
+            "force_error_pct": json_array(&exact_errors[..3]),
+            "moment_error_pct": json_array(&exact_errors[3..]),
+        },
+        "table2_estimated_state": {
+            "force_error_pct": json_array(&estimated_errors[..3]),
+            "moment_error_pct": json_array(&estimated_errors[3..]),
+            "estimator": "second-order backward differences of 1 kHz joint positions",
+        },
+        "residual_max": {
+            "force_n": json_array(&residual[..3]),
+            "moment_nm": json_array(&residual[3..]),
+        },
+        "residual_max_estimated_state": {
+            "force_n": json_array(&residual_estimated[..3]),
+            "moment_nm": json_array(&residual_estimated[3..]),
+        },
+        "article_table2_range_pct": [ARTICLE_RANGE_PCT.0, ARTICLE_RANGE_PCT.1],
+    });
+    let mut text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    let _ = writeln!(text);
+    write("summary.json", text)?;
+    println!("\nPlots and summary.json written to {}", out.display());
+    Ok(())
+}
+
+fn main() {
+    if let Err(error) = run() {
+        eprintln!("error: {error}");
+        std::process::exit(1);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn exact_state_beats_the_goal_on_every_axis() {
+        let samples = load_simulation().unwrap();
+        assert_eq!(samples.len(), 500);
+        let simulation: Vec<Wrench> = samples.iter().map(|s| s.sensor).collect();
+        let exact: Vec<Wrench> = samples
+            .iter()
+            .map(|s| Robot::base_wrench(&s.q, &s.qd, &s.qdd))
+            .collect();
+        for (axis, e) in AXES.iter().zip(table2(&exact, &simulation)) {
+            assert!(e < 1e-6, "{axis}: {e} %"); // the goal is 0.01 %
+        }
+        // Something moves: the simulated force varies by kilonewtons.
+        assert!(
+            simulation
+                .iter()
+                .map(|w| w.force[0].abs())
+                .fold(0.0, f64::max)
+                > 1000.0
+        );
+    }
+
+    #[test]
+    fn estimator_is_exact_on_polynomials_it_should_be() {
+        // Second-order backward differences are exact for quadratics.
+        let dt = 1e-3;
+        let positions: Vec<[f64; N]> = (0..10)
+            .map(|k| {
+                let t = k as f64 * dt;
+                [1.0 + 2.0 * t + 3.0 * t * t; N]
+            })
+            .collect();
+        let (qd, qdd) = estimate(&positions, 6, dt).unwrap();
+        let t = 6.0 * dt;
+        assert!((qd[0] - (2.0 + 6.0 * t)).abs() < 1e-9, "{}", qd[0]);
+        assert!((qdd[0] - 6.0).abs() < 1e-6, "{}", qdd[0]);
+        assert!(estimate(&positions, 2, dt).is_none());
+    }
+}
