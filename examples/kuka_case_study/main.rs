@@ -5,9 +5,9 @@
 //! `cargo run --release --example kuka_case_study [-- --out DIR]`
 //!
 //! Prints the article's Table 2 (maximum error per axis, in percent, of the theoretical
-//! compensation against the simulated sensor: max_t |theory - simulation| / max_t |simulation|
-//! * 100) for the simulator's exact joint state and for a state estimated from the encoder
-//! positions alone, plus the compensated reading (raw - compensation). Writes plots and
+//! compensation against the simulated sensor: 100 max_t |theory - simulation| divided by
+//! max_t |simulation|) for the simulator's exact joint state and for a state estimated from the
+//! encoder positions alone, plus the compensated reading (raw - compensation). Writes plots and
 //! `summary.json` to DIR (default `target/kuka_case_study`).
 
 mod svg;

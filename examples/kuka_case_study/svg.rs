@@ -46,12 +46,11 @@ pub fn figure(title: &str, panels: &[Panel], columns: usize, cell: (f64, f64)) -
     let rows = panels.len().div_ceil(columns);
     let (width, height) = (cell.0 * columns as f64, cell.1 * rows as f64 + 70.0);
     let mut out = String::new();
-    let _ = write!(
+    let _ = writeln!(
         out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="DejaVu Sans, Arial, sans-serif">
 <rect width="100%" height="100%" fill="white"/>
-<text x="{}" y="30" font-size="22" text-anchor="middle" font-weight="bold">{title}</text>
-"#,
+<text x="{}" y="30" font-size="22" text-anchor="middle" font-weight="bold">{title}</text>"#,
         width / 2.0
     );
     if let Some(first) = panels.first() {
@@ -62,10 +61,9 @@ pub fn figure(title: &str, panels: &[Panel], columns: usize, cell: (f64, f64)) -
             } else {
                 ""
             };
-            let _ = write!(
+            let _ = writeln!(
                 out,
-                r#"<line x1="{x}" y1="52" x2="{}" y2="52" stroke="{}" stroke-width="3"{dash}/><text x="{}" y="58" font-size="17">{}</text>
-"#,
+                r#"<line x1="{x}" y1="52" x2="{}" y2="52" stroke="{}" stroke-width="3"{dash}/><text x="{}" y="58" font-size="17">{}</text>"#,
                 x + 40.0,
                 s.colour,
                 x + 48.0,
@@ -94,11 +92,10 @@ pub fn figure(title: &str, panels: &[Panel], columns: usize, cell: (f64, f64)) -
         let (y0, y1) = (y0 - pad, y1 + pad);
         let sx = |x: f64| left + (x - x0) / (x1 - x0).max(1e-300) * (right - left);
         let sy = |y: f64| bottom - (y - y0) / (y1 - y0).max(1e-300) * (bottom - top);
-        let _ = write!(
+        let _ = writeln!(
             out,
             r#"<text x="{}" y="{}" font-size="18" text-anchor="middle" font-weight="bold">{}</text>
-<rect x="{left}" y="{top}" width="{}" height="{}" fill="none" stroke="black"/>
-"#,
+<rect x="{left}" y="{top}" width="{}" height="{}" fill="none" stroke="black"/>"#,
             (left + right) / 2.0,
             oy + 24.0,
             panel.title,
@@ -107,10 +104,9 @@ pub fn figure(title: &str, panels: &[Panel], columns: usize, cell: (f64, f64)) -
         );
         for t in ticks(y0, y1, 5) {
             let y = sy(t);
-            let _ = write!(
+            let _ = writeln!(
                 out,
-                r##"<line x1="{left}" y1="{y}" x2="{right}" y2="{y}" stroke="#ddd"/><text x="{}" y="{}" font-size="14" text-anchor="end">{}</text>
-"##,
+                r##"<line x1="{left}" y1="{y}" x2="{right}" y2="{y}" stroke="#ddd"/><text x="{}" y="{}" font-size="14" text-anchor="end">{}</text>"##,
                 left - 6.0,
                 y + 5.0,
                 label(t)
@@ -118,19 +114,17 @@ pub fn figure(title: &str, panels: &[Panel], columns: usize, cell: (f64, f64)) -
         }
         for t in ticks(x0, x1, 5) {
             let x = sx(t);
-            let _ = write!(
+            let _ = writeln!(
                 out,
-                r##"<line x1="{x}" y1="{top}" x2="{x}" y2="{bottom}" stroke="#eee"/><text x="{x}" y="{}" font-size="14" text-anchor="middle">{}</text>
-"##,
+                r##"<line x1="{x}" y1="{top}" x2="{x}" y2="{bottom}" stroke="#eee"/><text x="{x}" y="{}" font-size="14" text-anchor="middle">{}</text>"##,
                 bottom + 20.0,
                 label(t)
             );
         }
-        let _ = write!(
+        let _ = writeln!(
             out,
             r#"<text x="{}" y="{}" font-size="15" text-anchor="middle">time [s]</text>
-<text x="{}" y="{}" font-size="15" text-anchor="middle" transform="rotate(-90 {} {})">{}</text>
-"#,
+<text x="{}" y="{}" font-size="15" text-anchor="middle" transform="rotate(-90 {} {})">{}</text>"#,
             (left + right) / 2.0,
             bottom + 42.0,
             ox + 22.0,
