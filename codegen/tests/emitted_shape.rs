@@ -1,0 +1,178 @@
+//! What the generated code may contain: straight-line `let`s of f64, no loops, closures,
+//! macros or method calls, calls only to `sin_cos` (at most once per joint and function) and
+//! the `Wrench` constructor, and no constants the folding should have removed.
+
+use dh_codegen::{parse_robot, pretty};
+use syn::visit::Visit;
+
+#[derive(Default)]
+struct Shape {
+    problems: Vec<String>,
+    sin_cos_calls: usize,
+    functions: Vec<(String, usize)>,
+}
+
+fn literal_value(expr: &syn::Expr) -> Option<f64> {
+    match expr {
+        syn::Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Float(f),
+            ..
+        }) => f.base10_parse().ok(),
+        syn::Expr::Lit(syn::ExprLit {
+            lit: syn::Lit::Int(i),
+            ..
+        }) => i.base10_parse::<u64>().ok().map(|v| v as f64),
+        syn::Expr::Paren(p) => literal_value(&p.expr),
+        _ => None,
+    }
+}
+
+impl<'ast> Visit<'ast> for Shape {
+    fn visit_item_impl(&mut self, item: &'ast syn::ItemImpl) {
+        // The trait impl only forwards to the inherent functions.
+        if item.trait_.is_none() {
+            syn::visit::visit_item_impl(self, item);
+        }
+    }
+    fn visit_impl_item_fn(&mut self, f: &'ast syn::ImplItemFn) {
+        let before = self.sin_cos_calls;
+        syn::visit::visit_impl_item_fn(self, f);
+        self.functions
+            .push((f.sig.ident.to_string(), self.sin_cos_calls - before));
+    }
+    fn visit_expr_for_loop(&mut self, _: &'ast syn::ExprForLoop) {
+        self.problems.push("a for loop".into());
+    }
+    fn visit_expr_while(&mut self, _: &'ast syn::ExprWhile) {
+        self.problems.push("a while loop".into());
+    }
+    fn visit_expr_loop(&mut self, _: &'ast syn::ExprLoop) {
+        self.problems.push("a loop".into());
+    }
+    fn visit_expr_closure(&mut self, _: &'ast syn::ExprClosure) {
+        self.problems.push("a closure".into());
+    }
+    fn visit_expr_macro(&mut self, m: &'ast syn::ExprMacro) {
+        self.problems.push(format!(
+            "a macro call {:?}",
+            m.mac.path.segments.last().map(|s| s.ident.to_string())
+        ));
+    }
+    fn visit_expr_method_call(&mut self, m: &'ast syn::ExprMethodCall) {
+        self.problems.push(format!("a method call .{}()", m.method));
+    }
+    fn visit_expr_call(&mut self, call: &'ast syn::ExprCall) {
+        if let syn::Expr::Path(p) = &*call.func {
+            let last = p
+                .path
+                .segments
+                .last()
+                .map(|s| s.ident.to_string())
+                .unwrap_or_default();
+            match last.as_str() {
+                "sin_cos" => self.sin_cos_calls += 1,
+                "from_arrays" => {}
+                other => self.problems.push(format!("a call of {other}")),
+            }
+        }
+        syn::visit::visit_expr_call(self, call);
+    }
+    fn visit_expr_binary(&mut self, b: &'ast syn::ExprBinary) {
+        for side in [&*b.left, &*b.right] {
+            if let Some(v) = literal_value(side) {
+                let trivial = match b.op {
+                    syn::BinOp::Mul(_) => v == 0.0 || v == 1.0,
+                    syn::BinOp::Add(_) | syn::BinOp::Sub(_) => v == 0.0,
+                    _ => false,
+                };
+                if trivial {
+                    self.problems
+                        .push(format!("a {v} operand that folding should remove"));
+                }
+            }
+        }
+        syn::visit::visit_expr_binary(self, b);
+    }
+    fn visit_lit_float(&mut self, f: &'ast syn::LitFloat) {
+        if let Ok(v) = f.base10_parse::<f64>() {
+            if v != 0.0 && v.abs() < 1e-15 {
+                self.problems
+                    .push(format!("the leftover constant {v}: an inexact sin or cos"));
+            }
+        }
+    }
+}
+
+#[test]
+fn generated_code_is_straight_line_and_folded() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let files = [
+        "robots/kuka_kr1000.yaml",
+        "robots/franka_panda.yaml",
+        "robots/stanford_arm.yaml",
+        "tests/robots/random_robot_6.yaml",
+    ];
+    for file in files {
+        let robot = parse_robot(file, &std::fs::read_to_string(dir.join(file)).unwrap()).unwrap();
+        let code = pretty(&robot, file);
+        let parsed = syn::parse_file(&code).unwrap();
+        let mut shape = Shape::default();
+        shape.visit_file(&parsed);
+        assert!(shape.problems.is_empty(), "{file}: {:?}", shape.problems);
+        let generated: Vec<_> = shape
+            .functions
+            .iter()
+            .filter(|(name, _)| {
+                [
+                    "base_wrench",
+                    "gravity_wrench",
+                    "joint_torques",
+                    "base_wrench_and_joint_torques",
+                ]
+                .contains(&name.as_str())
+            })
+            .collect();
+        // Each inherent function appears once; the trait impl only forwards.
+        assert_eq!(
+            generated.iter().filter(|(_, calls)| *calls > 0).count(),
+            4,
+            "{file}: {generated:?}"
+        );
+        for (name, calls) in &shape.functions {
+            assert!(
+                *calls <= robot.dof(),
+                "{file}: {name} calls sin_cos {calls} times for {} joints",
+                robot.dof()
+            );
+        }
+    }
+}
+
+#[test]
+fn expansion_tracks_the_robot_file_for_rebuilds() {
+    // The only test in this binary that sets the variable, so no other test races with it.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .canonicalize()
+        .unwrap();
+    std::env::set_var(dh_codegen::expand::MANIFEST_DIR_OVERRIDE, &root);
+    let input: proc_macro2::TokenStream = "[::dh_dynamics] \"robots/kuka_kr1000.yaml\""
+        .parse()
+        .unwrap();
+    let output = dh_codegen::expand::expand(input).to_string();
+    let tracked = format!(
+        "include_bytes ! ({:?})",
+        root.join("robots/kuka_kr1000.yaml").display().to_string()
+    );
+    assert!(output.contains(&tracked), "no {tracked} in the expansion");
+    assert!(output.contains("pub struct KukaKr1000Titan"));
+    // A bad file is tracked too, so fixing it re-runs the macro.
+    let input: proc_macro2::TokenStream = "[::dh_dynamics] \"tests/ui/robots/negative_mass.yaml\""
+        .parse()
+        .unwrap();
+    let output = dh_codegen::expand::expand(input).to_string();
+    assert!(
+        output.contains("compile_error") && output.contains("include_bytes"),
+        "{output}"
+    );
+}
