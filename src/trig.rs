@@ -5,7 +5,12 @@
 //! Method: x = k pi/2 + r with pi/2 split in three parts (Cody and Waite), r kept as a
 //! double-double, then the classic minimax kernels for sin and cos on [-pi/4, pi/4].
 
-const FRAC_2_PI: f64 = 6.366_197_723_675_813_4e-1;
+// The coefficients are written with all the digits they were published with; each still
+// rounds to the intended f64.
+#![allow(clippy::excessive_precision)]
+
+use std::f64::consts::FRAC_2_PI;
+
 // pi/2 = PIO2_1 + PIO2_2 + PIO2_2T; PIO2_1 and PIO2_2 have 33 significant bits, so k * PIO2_x
 // is exact for |k| < 2^20.
 const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
@@ -53,7 +58,7 @@ fn kernel_cos(x: f64, y: f64) -> f64 {
 /// (sin x, cos x).
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < LIMIT) {
+    if !x.is_finite() || x.abs() >= LIMIT {
         return x.sin_cos();
     }
     let k = (x * FRAC_2_PI).round();
