@@ -16,10 +16,8 @@
 //! The file format is described in `shared/spec/robot-description.md` (robot description
 //! format, version 1); the path is relative to the calling crate's `Cargo.toml`.
 
-mod trig;
 mod wrench;
 
-pub use trig::sin_cos;
 pub use wrench::Wrench;
 
 /// Generates a unit struct named after the robot file's `name` (UpperCamelCase) with `DOF`,
@@ -57,7 +55,6 @@ pub trait RobotDynamics<const N: usize> {
 /// Paths that generated code uses. Not part of the public API.
 #[doc(hidden)]
 pub mod __private {
-    pub use crate::sin_cos;
     pub use crate::Wrench;
     pub use dh_macro::dh_robot_impl;
 }

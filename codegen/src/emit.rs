@@ -236,7 +236,7 @@ impl FunctionBody<'_> {
             let name = body.names[id].as_deref().unwrap_or_default();
             match graph.op(id as Id) {
                 Op::Sin(x) | Op::Cos(x) => {
-                    let argument = body.render(x, Precedence::Sum);
+                    let argument = body.render(x, Precedence::Atom);
                     let partner = (0..graph.len()).find(|&j| {
                         j != id
                             && needed[j]
@@ -253,16 +253,15 @@ impl FunctionBody<'_> {
                                 (other, name)
                             };
                             statements
-                                .push_str(&format!("let ({s}, {c}) = sin_cos({argument});\n"));
+                                .push_str(&format!("let ({s}, {c}) = {argument}.sin_cos();\n"));
                         }
                         None => {
-                            let part = if matches!(graph.op(id as Id), Op::Sin(_)) {
-                                0
+                            let f = if matches!(graph.op(id as Id), Op::Sin(_)) {
+                                "sin"
                             } else {
-                                1
+                                "cos"
                             };
-                            statements
-                                .push_str(&format!("let {name} = sin_cos({argument}).{part};\n"));
+                            statements.push_str(&format!("let {name} = {argument}.{f}();\n"));
                         }
                     }
                 }
@@ -326,8 +325,8 @@ impl FunctionBody<'_> {
             ),
             Op::Neg(a) => (format!("-{}", self.render(a, Unary)), Unary),
             // Never inlined (always bound by `let`), but render something valid regardless.
-            Op::Sin(a) => (format!("sin_cos({}).0", self.render(a, Sum)), Atom),
-            Op::Cos(a) => (format!("sin_cos({}).1", self.render(a, Sum)), Atom),
+            Op::Sin(a) => (format!("{}.sin()", self.render(a, Atom)), Atom),
+            Op::Cos(a) => (format!("{}.cos()", self.render(a, Atom)), Atom),
         }
     }
 }
@@ -454,12 +453,6 @@ fn emit_function(
         }
     };
     let (q, qd, qdd) = (param("q", 0), param("qd", 1), param("qdd", 2));
-    // One argument reduction for both values, inlined (the facade's `sin_cos`).
-    let statements = if recorded.count().sin_cos > 0 {
-        quote! { use #krate::__private::sin_cos; #statements }
-    } else {
-        statements
-    };
     let wrench = |o: &[TokenStream]| {
         let (f, t) = o.split_at(3);
         quote! { #krate::__private::Wrench::from_arrays([#(#f),*], [#(#t),*]) }

@@ -1,5 +1,5 @@
 //! What the generated code may contain: straight-line `let`s of f64, no loops, closures,
-//! macros or method calls, calls only to `sin_cos` (at most once per joint and function) and
+//! macros, calls only to `f64::sin_cos` (at most once per joint and function) and
 //! the `Wrench` constructor, and no constants the folding should have removed.
 
 use dh_codegen::{parse_robot, pretty};
@@ -59,7 +59,11 @@ impl<'ast> Visit<'ast> for Shape {
         ));
     }
     fn visit_expr_method_call(&mut self, m: &'ast syn::ExprMethodCall) {
-        self.problems.push(format!("a method call .{}()", m.method));
+        match m.method.to_string().as_str() {
+            "sin_cos" | "sin" | "cos" => self.sin_cos_calls += 1,
+            other => self.problems.push(format!("a method call .{other}()")),
+        }
+        syn::visit::visit_expr_method_call(self, m);
     }
     fn visit_expr_call(&mut self, call: &'ast syn::ExprCall) {
         if let syn::Expr::Path(p) = &*call.func {
@@ -70,7 +74,6 @@ impl<'ast> Visit<'ast> for Shape {
                 .map(|s| s.ident.to_string())
                 .unwrap_or_default();
             match last.as_str() {
-                "sin_cos" => self.sin_cos_calls += 1,
                 "from_arrays" => {}
                 other => self.problems.push(format!("a call of {other}")),
             }

@@ -1,4 +1,4 @@
-# Random robot 1 (seed 424242), written by validation/make_random_robots.py.
+# random_robot_1: a seeded random robot, written by validation/make_random_robots.py.
 name: random_robot_1
 convention: standard
 units: {length: m, angle: rad, inertia: kg*m^2}

@@ -1,4 +1,4 @@
-# Random robot 2 (seed 424242), written by validation/make_random_robots.py.
+# random_robot_2: a seeded random robot, written by validation/make_random_robots.py.
 name: random_robot_2
 convention: modified
 units: {length: mm, angle: deg, inertia: kg*mm^2}

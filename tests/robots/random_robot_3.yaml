@@ -1,4 +1,4 @@
-# Random robot 3 (seed 424242), written by validation/make_random_robots.py.
+# random_robot_3: a seeded random robot, written by validation/make_random_robots.py.
 name: random_robot_3
 convention: standard
 units: {length: mm, angle: rad, inertia: kg*m^2}

@@ -1,4 +1,4 @@
-# Random robot 4 (seed 424242), written by validation/make_random_robots.py.
+# random_robot_4: a seeded random robot, written by validation/make_random_robots.py.
 name: random_robot_4
 convention: modified
 units: {length: m, angle: deg, inertia: kg*m^2}

@@ -1,4 +1,4 @@
-# Random robot 5 (seed 424242), written by validation/make_random_robots.py.
+# random_robot_5: a seeded random robot, written by validation/make_random_robots.py.
 name: random_robot_5
 convention: standard
 units: {length: m, angle: deg, inertia: kg*mm^2}

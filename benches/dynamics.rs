@@ -1,0 +1,142 @@
+//! ns per call of the generated functions and of the f64 reference recursion (the runtime
+//! algorithm over the model), side by side for every robot, and for random chains of growing
+//! DOF. `benches/run.sh` turns criterion's estimates into BENCHMARKS.md.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use dh_codegen::newton_euler::{reference, Chain};
+use dh_dynamics::RobotDynamics;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+
+dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
+dh_dynamics::dh_robot!("robots/franka_panda.yaml");
+dh_dynamics::dh_robot!("robots/stanford_arm.yaml");
+dh_dynamics::dh_robot!("benches/robots/chain_2.yaml");
+dh_dynamics::dh_robot!("benches/robots/chain_6.yaml");
+dh_dynamics::dh_robot!("benches/robots/chain_12.yaml");
+dh_dynamics::dh_robot!("benches/robots/chain_24.yaml");
+dh_dynamics::dh_robot!("benches/robots/chain_48.yaml");
+
+/// A batch of random states, cycled so the compiler cannot specialise on one.
+struct States<const N: usize> {
+    q: Vec<[f64; N]>,
+    qd: Vec<[f64; N]>,
+    qdd: Vec<[f64; N]>,
+}
+
+impl<const N: usize> States<N> {
+    fn new() -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(99);
+        let mut make = |r: f64| -> Vec<[f64; N]> {
+            (0..64)
+                .map(|_| std::array::from_fn(|_| rng.random_range(-r..r)))
+                .collect()
+        };
+        States {
+            q: make(3.0),
+            qd: make(2.0),
+            qdd: make(5.0),
+        }
+    }
+}
+
+fn load_chain(file: &str) -> Chain {
+    let path = format!("{}/{file}", env!("CARGO_MANIFEST_DIR"));
+    Chain::new(&dh_codegen::parse_robot(file, &std::fs::read_to_string(path).unwrap()).unwrap())
+}
+
+fn bench_robot<R: RobotDynamics<N>, const N: usize>(
+    c: &mut Criterion,
+    label: &str,
+    file: &str,
+    all: bool,
+) {
+    let states = States::<N>::new();
+    let chain = load_chain(file);
+    let zeros = [0.0; N];
+    let mut group = c.benchmark_group(label);
+    let mut k = 0usize;
+    let mut next = || {
+        k = (k + 1) & 63;
+        k
+    };
+    group.bench_function("base_wrench_and_joint_torques/generated", |b| {
+        b.iter(|| {
+            let i = next();
+            R::base_wrench_and_joint_torques(
+                black_box(&states.q[i]),
+                black_box(&states.qd[i]),
+                black_box(&states.qdd[i]),
+            )
+        })
+    });
+    group.bench_function("base_wrench_and_joint_torques/reference", |b| {
+        b.iter(|| {
+            let i = next();
+            reference(
+                &chain,
+                black_box(&states.q[i]),
+                black_box(&states.qd[i]),
+                black_box(&states.qdd[i]),
+            )
+        })
+    });
+    if all {
+        group.bench_function("base_wrench/generated", |b| {
+            b.iter(|| {
+                let i = next();
+                R::base_wrench(
+                    black_box(&states.q[i]),
+                    black_box(&states.qd[i]),
+                    black_box(&states.qdd[i]),
+                )
+            })
+        });
+        group.bench_function("joint_torques/generated", |b| {
+            b.iter(|| {
+                let i = next();
+                R::joint_torques(
+                    black_box(&states.q[i]),
+                    black_box(&states.qd[i]),
+                    black_box(&states.qdd[i]),
+                )
+            })
+        });
+        group.bench_function("gravity_wrench/generated", |b| {
+            b.iter(|| {
+                let i = next();
+                R::gravity_wrench(black_box(&states.q[i]))
+            })
+        });
+        // The reference has one algorithm: each function is a full pass.
+        group.bench_function("gravity_wrench/reference", |b| {
+            b.iter(|| {
+                let i = next();
+                reference(&chain, black_box(&states.q[i]), &zeros, &zeros)
+            })
+        });
+    }
+    group.finish();
+}
+
+fn robots(c: &mut Criterion) {
+    bench_robot::<KukaKr1000Titan, 6>(c, "kuka_kr1000", "robots/kuka_kr1000.yaml", true);
+    bench_robot::<FrankaPanda, 7>(c, "franka_panda", "robots/franka_panda.yaml", true);
+    bench_robot::<StanfordArm, 6>(c, "stanford_arm", "robots/stanford_arm.yaml", true);
+}
+
+fn chains(c: &mut Criterion) {
+    bench_robot::<Chain2, 2>(c, "chain_2", "benches/robots/chain_2.yaml", false);
+    bench_robot::<Chain6, 6>(c, "chain_6", "benches/robots/chain_6.yaml", false);
+    bench_robot::<Chain12, 12>(c, "chain_12", "benches/robots/chain_12.yaml", false);
+    bench_robot::<Chain24, 24>(c, "chain_24", "benches/robots/chain_24.yaml", false);
+    bench_robot::<Chain48, 48>(c, "chain_48", "benches/robots/chain_48.yaml", false);
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = robots, chains
+}
+criterion_main!(benches);
