@@ -68,8 +68,83 @@ fn rot_x(angle: Angle) -> Matrix3<f64> {
     Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
 }
 
+impl BodyInertia {
+    fn zero() -> BodyInertia {
+        BodyInertia {
+            mass: 0.0,
+            first_moment: Vector3::zeros(),
+            inertia_at_origin: Matrix3::zeros(),
+        }
+    }
+
+    /// Adds `other`, given in a frame whose origin is at `offset` and whose axes are
+    /// `rotation` in this body's frame (the parameters are linear, so bodies just add).
+    fn absorb(&mut self, other: &BodyInertia, rotation: &Matrix3<f64>, offset: &Vector3<f64>) {
+        let m = other.mass;
+        let h = rotation * other.first_moment;
+        let p = offset;
+        let identity = Matrix3::identity();
+        self.inertia_at_origin += rotation * other.inertia_at_origin * rotation.transpose()
+            + (identity * p.dot(p) - p * p.transpose()) * m
+            + identity * (2.0 * p.dot(&h))
+            - p * h.transpose()
+            - h * p.transpose();
+        self.first_moment += p * m + h;
+        self.mass += m;
+    }
+}
+
+/// Regroups inertial parameters (as in Khalil and Bennis' base parameters) without changing
+/// any output: the part of a revolute link's parameters that is invariant under rotation about
+/// its joint axis (mass m, first moment MZ along z, inertia diag(J_yy, J_yy, 0)) moves exactly
+/// as if it were fixed to the previous link, and exerts no moment about its own axis, so it
+/// is moved there, from the flange to the base. Every joint torque and the base wrench are
+/// unchanged; the link keeps only what its own rotation sees, and its terms in m*vd vanish.
+fn regroup(steps: &mut [Step], base: &mut BodyInertia) {
+    for j in (0..steps.len()).rev() {
+        if steps[j].kind != JointKind::Revolute {
+            continue;
+        }
+        let body = &mut steps[j].body;
+        let a = body.inertia_at_origin[(1, 1)];
+        let moved = BodyInertia {
+            mass: body.mass,
+            first_moment: Vector3::new(0.0, 0.0, body.first_moment.z),
+            inertia_at_origin: Matrix3::from_diagonal(&Vector3::new(a, a, 0.0)),
+        };
+        body.mass = 0.0;
+        body.first_moment.z = 0.0;
+        body.inertia_at_origin[(0, 0)] -= a;
+        body.inertia_at_origin[(1, 1)] = 0.0;
+        // Frame j in frame j-1 at q_j = 0; the moved part is symmetric about z_j, so the
+        // joint angle does not matter.
+        let step = &steps[j];
+        let rotation = rot_x(step.alpha) * rot_z(step.theta);
+        let offset = rot_x(step.alpha) * Vector3::new(step.a, 0.0, 0.0)
+            + rotation * Vector3::new(0.0, 0.0, step.d);
+        match j {
+            0 => base.absorb(&moved, &rotation, &offset),
+            _ => steps[j - 1].body.absorb(&moved, &rotation, &offset),
+        }
+    }
+}
+
+fn rot_z(angle: Angle) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
 impl Chain {
+    /// The chain the generated code is made from: inertial parameters regrouped.
     pub fn new(robot: &Robot) -> Chain {
+        let mut chain = Chain::without_regrouping(robot);
+        let base = chain.base.get_or_insert_with(BodyInertia::zero);
+        regroup(&mut chain.steps, base);
+        chain
+    }
+
+    /// Each link with its own inertial parameters, as in the file (for comparisons).
+    pub fn without_regrouping(robot: &Robot) -> Chain {
         let joints = &robot.joints;
         let steps = joints
             .iter()
@@ -104,7 +179,7 @@ impl Chain {
                     }
                 }
             })
-            .collect();
+            .collect::<Vec<_>>();
         Chain {
             steps,
             base: robot
@@ -220,32 +295,73 @@ impl<S: Scalar> StepRotation<S> {
     }
 }
 
-/// U = skew(wd) + skew(w) skew(w): U p = wd x p + w x (w x p).
-fn angular_operator<S: Scalar>(w: &Vector3<S>, wd: &Vector3<S>, link: usize) -> Matrix3<S> {
-    let (x, y, z) = (&w.x, &w.y, &w.z);
-    let n = |s: S, what: &str| s.named(|| format!("{what}{link}"));
-    let xx = n(x.clone() * x.clone(), "wxx");
-    let yy = n(y.clone() * y.clone(), "wyy");
-    let zz = n(z.clone() * z.clone(), "wzz");
-    let xy = n(x.clone() * y.clone(), "wxy");
-    let xz = n(x.clone() * z.clone(), "wxz");
-    let yz = n(y.clone() * z.clone(), "wyz");
-    let m = Matrix3::new(
-        -(yy.clone() + zz.clone()),
-        xy.clone() - wd.z.clone(),
-        xz.clone() + wd.y.clone(),
-        xy + wd.z.clone(),
-        -(xx.clone() + zz),
-        yz.clone() - wd.x.clone(),
-        xz - wd.y.clone(),
-        yz + wd.x.clone(),
-        -(xx + yy),
-    );
-    Matrix3::from_fn(|r, k| {
-        m[(r, k)]
-            .clone()
-            .named(|| format!("u{link}_{}{}", r + 1, k + 1))
-    })
+/// The six products w_i w_j of an angular velocity, shared by U and the gyroscopic term.
+struct VelocityProducts<S> {
+    xx: S,
+    yy: S,
+    zz: S,
+    xy: S,
+    xz: S,
+    yz: S,
+}
+
+impl<S: Scalar> VelocityProducts<S> {
+    fn of(w: &Vector3<S>, link: usize) -> Self {
+        let (x, y, z) = (&w.x, &w.y, &w.z);
+        let n = |s: S, what: &str| s.named(|| format!("{what}{link}"));
+        VelocityProducts {
+            xx: n(x.clone() * x.clone(), "wxx"),
+            yy: n(y.clone() * y.clone(), "wyy"),
+            zz: n(z.clone() * z.clone(), "wzz"),
+            xy: n(x.clone() * y.clone(), "wxy"),
+            xz: n(x.clone() * z.clone(), "wxz"),
+            yz: n(y.clone() * z.clone(), "wyz"),
+        }
+    }
+
+    /// U = skew(wd) + skew(w) skew(w), so that U p = wd x p + w x (w x p).
+    fn angular_operator(&self, wd: &Vector3<S>, link: usize) -> Matrix3<S> {
+        let p = self;
+        let m = Matrix3::new(
+            -(p.yy.clone() + p.zz.clone()),
+            p.xy.clone() - wd.z.clone(),
+            p.xz.clone() + wd.y.clone(),
+            p.xy.clone() + wd.z.clone(),
+            -(p.xx.clone() + p.zz.clone()),
+            p.yz.clone() - wd.x.clone(),
+            p.xz.clone() - wd.y.clone(),
+            p.yz.clone() + wd.x.clone(),
+            -(p.xx.clone() + p.yy.clone()),
+        );
+        Matrix3::from_fn(|r, k| {
+            m[(r, k)]
+                .clone()
+                .named(|| format!("u{link}_{}{}", r + 1, k + 1))
+        })
+    }
+
+    /// w x (J w) for a constant symmetric J, as a combination of the products: it costs only
+    /// multiplications by constants (three for a diagonal J) instead of fifteen.
+    fn gyroscopic(&self, j: &Matrix3<f64>) -> Vector3<S> {
+        let p = self;
+        let (jxx, jyy, jzz, jxy, jxz, jyz) = (
+            j[(0, 0)],
+            j[(1, 1)],
+            j[(2, 2)],
+            j[(0, 1)],
+            j[(0, 2)],
+            j[(1, 2)],
+        );
+        let term = |k: f64, v: &S| c::<S>(k) * v.clone();
+        Vector3::new(
+            term(jxz, &p.xy) + term(jyz, &(p.yy.clone() - p.zz.clone())) + term(jzz - jyy, &p.yz)
+                - term(jxy, &p.xz),
+            term(jxy, &p.yz) + term(jxz, &(p.zz.clone() - p.xx.clone())) + term(jxx - jzz, &p.xz)
+                - term(jyz, &p.xy),
+            term(jyz, &p.xz) + term(jxy, &(p.xx.clone() - p.yy.clone())) + term(jyy - jxx, &p.xy)
+                - term(jxz, &p.yz),
+        )
+    }
 }
 
 /// Runs the recursion for joint positions `q`, velocities `qd` and accelerations `qdd` (SI).
@@ -325,13 +441,15 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
         w = named(w, &format!("w{link}"));
         wd = named(wd, &format!("wd{link}"));
         vd = named(vd, &format!("vd{link}"));
-        u = angular_operator(&w, &wd, link);
+        let products = VelocityProducts::of(&w, link);
+        u = products.angular_operator(&wd, link);
 
         let body = &step.body;
         let ms = constant_vector::<S>(&body.first_moment);
         let j = constant_matrix::<S>(&body.inertia_at_origin);
         let force = vd.clone() * c::<S>(body.mass) + mat_vec(&u, &ms);
-        let moment = mat_vec(&j, &wd) + cross(&w, &mat_vec(&j, &w)) + cross(&ms, &vd);
+        let moment =
+            mat_vec(&j, &wd) + products.gyroscopic(&body.inertia_at_origin) + cross(&ms, &vd);
         forces.push(named(force, &format!("fi{link}")));
         moments.push(named(moment, &format!("ni{link}")));
         rotations.push(rotation);

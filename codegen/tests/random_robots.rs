@@ -59,3 +59,29 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(Config { cases: 200, ..Config::default() })]
+
+    /// Regrouping inertial parameters changes no output.
+    #[test]
+    fn regrouping_changes_nothing(text in robot_file(), seed in any::<u64>()) {
+        let robot = parse_robot("random.yaml", &text).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let (regrouped, plain) = (Chain::new(&robot), Chain::without_regrouping(&robot));
+        let n = robot.dof();
+        let mut rng = seed | 1;
+        let mut next = move || {
+            rng ^= rng << 13; rng ^= rng >> 7; rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..5 {
+            let q: Vec<f64> = (0..n).map(|_| 3.0 * next()).collect();
+            let qd: Vec<f64> = (0..n).map(|_| 2.0 * next()).collect();
+            let qdd: Vec<f64> = (0..n).map(|_| 5.0 * next()).collect();
+            let (a, b) = (reference(&regrouped, &q, &qd, &qdd), reference(&plain, &q, &qd, &qdd));
+            close(a.force.as_slice(), b.force.as_slice(), "force")?;
+            close(a.torque.as_slice(), b.torque.as_slice(), "torque")?;
+            close(&a.joint_torques, &b.joint_torques, "joint torques")?;
+        }
+    }
+}
