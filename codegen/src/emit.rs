@@ -218,8 +218,15 @@ impl FunctionBody<'_> {
         };
         let mut statements = String::new();
         let mut done = vec![false; graph.len()];
+        // Library calls clobber every float register: make them first, while nothing else is
+        // live, instead of spilling the whole working set around each one. A trig node whose
+        // argument needs other bound nodes (a joint offset that is no quarter turn needs only
+        // q and a constant) keeps its place.
+        let trig_first: Vec<usize> = (0..graph.len())
+            .filter(|&id| needed[id] && matches!(graph.op(id as Id), Op::Sin(x) | Op::Cos(x) if body.depends_only_on_inputs(x)))
+            .collect();
         let mut inputs_used = [false; 3];
-        for id in 0..graph.len() {
+        for id in trig_first.iter().copied().chain(0..graph.len()) {
             if needed[id] {
                 if let Op::Input(input) = graph.op(id as Id) {
                     inputs_used[match input {
@@ -277,6 +284,18 @@ impl FunctionBody<'_> {
             .map(|&o| body.render(o, Precedence::Sum))
             .collect();
         (statements, outputs, inputs_used)
+    }
+
+    /// Whether a node is computed from inputs and constants alone, with no bound name.
+    fn depends_only_on_inputs(&self, id: Id) -> bool {
+        match self.graph.op(id) {
+            Op::Const(_) | Op::Input(_) => true,
+            _ if self.names[id as usize].is_some() => false,
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
+                self.depends_only_on_inputs(a) && self.depends_only_on_inputs(b)
+            }
+            Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => self.depends_only_on_inputs(a),
+        }
     }
 
     /// A node as an operand that needs at least `min` precedence.
@@ -436,6 +455,7 @@ fn emit_function(
     n: usize,
     krate: &TokenStream,
 ) -> TokenStream {
+    let n = proc_macro2::Literal::usize_unsuffixed(n);
     let (statements, outputs, used) = FunctionBody::build(recorded);
     let statements: TokenStream = statements
         .parse()

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Runs every benchmark and rewrites BENCHMARKS.md: criterion timings of the generated code and
+# the f64 reference, Pinocchio's native rnea on the same robots, operation and instruction
+# counts, and how time, operations, macro expansion and compile time scale with DOF.
+# Takes about 10 minutes; needs nothing installed by hand (it makes validation/.venv).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+results=target/bench-results
+rm -rf "$results" target/criterion
+mkdir -p "$results"
+
+echo "== criterion: generated code and reference" >&2
+cargo bench --bench dynamics >&2
+cargo bench -p dh-codegen --bench expansion >&2
+
+echo "== operation counts" >&2
+cargo run -q --release -p dh-codegen --example op_counts -- robots/*.yaml benches/robots/*.yaml > "$results/op_counts.jsonl"
+
+echo "== instructions per call (callgrind, difference of two runs)" >&2
+cargo build -q --release --example count_instructions
+: > "$results/instructions.txt"
+if command -v valgrind > /dev/null; then
+  for f in base_wrench joint_torques gravity_wrench base_wrench_and_joint_torques; do
+    a=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/count_instructions $f 10000 2>&1 | grep -o 'Collected : [0-9]*' | grep -o '[0-9]*')
+    b=$(valgrind --tool=callgrind --callgrind-out-file=/dev/null target/release/examples/count_instructions $f 20000 2>&1 | grep -o 'Collected : [0-9]*' | grep -o '[0-9]*')
+    echo "$f $(( (b - a) / 10000 ))" >> "$results/instructions.txt"
+  done
+fi
+
+echo "== Pinocchio rnea (C++)" >&2
+bench=$(bash benches/pinocchio/build.sh)
+py=validation/.venv/bin/python
+$py validation/make_fixtures.py --states 64 --out "$results/chain_fixtures" benches/robots/*.yaml >&2
+: > "$results/pinocchio.txt"
+for file in robots/*.yaml benches/robots/*.yaml; do
+  stem=$(basename "$file" .yaml)
+  fixture=validation/fixtures/$stem.csv
+  [ -f "$fixture" ] || fixture=$results/chain_fixtures/$stem.csv
+  $py benches/pinocchio/export_model.py "$file" "$results/$stem.model"
+  echo "$stem $("$bench" "$results/$stem.model" "$fixture")" >> "$results/pinocchio.txt"
+done
+
+echo "== compile time of the generated code (rustc -O, per chain)" >&2
+cargo build -q --release -p dh-dynamics
+: > "$results/compile_time.txt"
+for n in 2 6 12 24 48; do
+  cargo run -q --release -p dh-codegen --example expand -- benches/robots/chain_$n.yaml > "$results/chain_$n.rs"
+  start=$(date +%s.%N)
+  rustc --edition 2021 --crate-type lib -C opt-level=3 --crate-name chain_$n \
+    --extern dh_dynamics=target/release/libdh_dynamics.rlib -L dependency=target/release/deps \
+    "$results/chain_$n.rs" -o "$results/libchain_$n.rlib"
+  end=$(date +%s.%N)
+  echo "chain_$n $(echo "$end - $start" | bc)" >> "$results/compile_time.txt"
+done
+
+python3 benches/report.py "$results" > BENCHMARKS.md
+echo "BENCHMARKS.md written" >&2
