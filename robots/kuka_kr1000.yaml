@@ -18,6 +18,9 @@
 #     physically possible by construction. Link 1 carries a small product of inertia, as a
 #     cast column would.
 # The sensor sits h = 650 mm below the base frame {0}, under the robot's foot (the base link).
+# Capsules (outer surfaces for contact localisation): each link's segment runs from its frame
+# origin towards the next frame's origin, as the printed geometry places them, with the radius
+# of the box used for its inertia.
 name: kuka_kr1000_titan
 description: KUKA KR 1000 titan, Table 1 of the source article; inertial data approximated (see file)
 convention: modified
@@ -44,6 +47,7 @@ joints:
       mass: 1450.0
       com: [250, 400, 0]
       inertia: {xx: 392.7, yy: 267.0, zz: 418.1, xy: -12.5}
+      capsule: {from: [0, 0, 0], to: [600, 1100, 0], radius: 450}
   - name: a2
     type: revolute
     alpha: -90
@@ -54,6 +58,7 @@ joints:
       mass: 900.0
       com: [100, 0, 700]
       inertia: {xx: 235.5, yy: 235.5, zz: 37.5}
+      capsule: {from: [0, 0, -100], to: [0, 0, 1500], radius: 300}
   - name: a3
     type: revolute
     alpha: 0
@@ -64,6 +69,7 @@ joints:
       mass: 700.0
       com: [50, -150, 0]
       inertia: {xx: 58.3, yy: 49.6, zz: 65.9}
+      capsule: {from: [-100, 0, 0], to: [165, 0, 0], radius: 350}
   - name: a4
     type: revolute
     alpha: 90
@@ -74,6 +80,7 @@ joints:
       mass: 450.0
       com: [0, -550, 0]
       inertia: {xx: 81.1, yy: 15.2, zz: 81.1}
+      capsule: {from: [0, 0, 0], to: [0, -1200, 0], radius: 250}
   - name: a5
     type: revolute
     alpha: 90
@@ -84,6 +91,7 @@ joints:
       mass: 150.0
       com: [0, 120, 0]
       inertia: {xx: 4.1, yy: 3.1, zz: 4.1}
+      capsule: {from: [0, 0, 0], to: [0, 372, 0], radius: 200}
   - name: a6
     type: revolute
     alpha: -90
@@ -94,3 +102,4 @@ joints:
       mass: 40.0
       com: [0, 0, 50]
       inertia: {xx: 0.3, yy: 0.3, zz: 0.6}
+      capsule: {from: [0, 0, 0], to: [0, 0, 150], radius: 150}

@@ -16,12 +16,17 @@
 //! The file format is described in `shared/spec/robot-description.md` (robot description
 //! format, version 1); the path is relative to the calling crate's `Cargo.toml`.
 
+pub mod collision;
+pub mod localisation;
 mod wrench;
 
+pub use collision::{Axis, CollisionEvent, CollisionMonitor, MonitorConfig, MonitorError, Status};
+pub use localisation::{locate_contact, Capsule, ContactEstimate, LineOfAction};
 pub use wrench::Wrench;
 
 /// Generates a unit struct named after the robot file's `name` (UpperCamelCase) with `DOF`,
-/// `base_wrench`, `gravity_wrench`, `joint_torques` and `base_wrench_and_joint_torques`.
+/// `base_wrench`, `gravity_wrench`, `joint_torques`, `base_wrench_and_joint_torques` and
+/// `capsules`.
 /// Any problem in the file is a compile error that names the file, the key and the line.
 #[macro_export]
 macro_rules! dh_robot {
@@ -50,6 +55,8 @@ pub trait RobotDynamics<const N: usize> {
         qd: &[f64; N],
         qdd: &[f64; N],
     ) -> (Wrench, [f64; N]);
+    /// Each link's capsule in {S} at `q` (`None` where the file gives none).
+    fn capsules(q: &[f64; N]) -> [Option<Capsule>; N];
 }
 
 /// Paths that generated code uses. Not part of the public API.

@@ -359,3 +359,33 @@ fn random_robots_agree_with_pinocchio_and_mujoco() {
         "every file in tests/robots is compiled and compared"
     );
 }
+
+#[test]
+fn capsules_follow_independent_forward_kinematics() {
+    let robot = load("kuka_kr1000.yaml");
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..200 {
+        let (q, _, _) = random_state::<6>(&mut rng);
+        let generated = KukaKr1000Titan::capsules(&q);
+        let bodies = physics::bodies(&robot, &q);
+        let rt = robot.sensor.rotation().transpose();
+        for (i, (joint, body)) in robot.joints.iter().zip(&bodies).enumerate() {
+            let capsule = joint.link.capsule.expect("every KUKA link has a capsule");
+            let place = |p: nalgebra::Vector3<f64>| {
+                let r = body.pose.fixed_view::<3, 3>(0, 0).into_owned();
+                let o = body.pose.fixed_view::<3, 1>(0, 3).into_owned();
+                rt * (o + r * p - robot.sensor.origin)
+            };
+            let got = generated[i].expect("generated capsule");
+            assert_close(
+                &got.from,
+                place(capsule.from).as_slice(),
+                1e-12,
+                "capsule from",
+            );
+            assert_close(&got.to, place(capsule.to).as_slice(), 1e-12, "capsule to");
+            assert_eq!(got.radius, capsule.radius);
+        }
+    }
+    assert!(FrankaPanda::capsules(&[0.0; 7]).iter().all(Option::is_none));
+}

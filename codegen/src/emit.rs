@@ -389,6 +389,7 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
         docs.push(format!("- `{}`: {}", function.name(), recorded.count()));
         functions.push(emit_function(function, &recorded, n, krate));
     }
+    functions.push(emit_capsules(robot, krate));
     let joint_names = robot.joints.iter().map(|j| j.name.as_str());
     let name = &robot.name;
     let total_mass = proc_macro2::Literal::f64_unsuffixed(robot.total_mass());
@@ -442,6 +443,10 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
                 qdd: &[f64; #n],
             ) -> (#krate::Wrench, [f64; #n]) {
                 Self::base_wrench_and_joint_torques(q, qd, qdd)
+            }
+            #[inline]
+            fn capsules(q: &[f64; #n]) -> [Option<#krate::Capsule>; #n] {
+                Self::capsules(q)
             }
         }
 
@@ -538,6 +543,57 @@ fn emit_function(
                     (#w, [#(#torques),*])
                 }
             }
+        }
+    }
+}
+
+/// `capsules(q)`: each link's capsule in {S} at joint positions q, from straight-line
+/// forward kinematics recorded on the same graph.
+fn emit_capsules(robot: &Robot, krate: &TokenStream) -> TokenStream {
+    let graph = Graph::new();
+    let q: Vec<Expr> = (0..robot.dof())
+        .map(|i| Expr::input(&graph, Input::Q(i)))
+        .collect();
+    let points = crate::kinematics::capsule_points(robot, &q);
+    let outputs = points
+        .iter()
+        .flatten()
+        .flat_map(|p| p.iter().map(|e| e.id_in(&graph)))
+        .collect();
+    let recorded = Recorded { graph, outputs };
+    let (statements, outputs, used) = FunctionBody::build(&recorded);
+    let statements: TokenStream = statements
+        .parse()
+        .expect("emitted statements are valid Rust");
+    let mut values = outputs.iter().map(|o| {
+        o.parse::<TokenStream>()
+            .expect("emitted expressions are valid Rust")
+    });
+    let entries = robot.joints.iter().map(|joint| match &joint.link.capsule {
+        Some(capsule) => {
+            let p: Vec<TokenStream> = values.by_ref().take(6).collect();
+            let (from, to) = p.split_at(3);
+            let radius = proc_macro2::Literal::f64_unsuffixed(capsule.radius);
+            quote! { Some(#krate::Capsule { from: [#(#from),*], to: [#(#to),*], radius: #radius }) }
+        }
+        None => quote! { None },
+    });
+    let n = proc_macro2::Literal::usize_unsuffixed(robot.dof());
+    let q = if used[0] {
+        format_ident!("q")
+    } else {
+        format_ident!("_q")
+    };
+    let cost = format!(" Cost: {}.", recorded.count());
+    quote! {
+        /// Each link's capsule (from the robot file) in {S} at joint positions `q`, `None`
+        /// for links without one: the robot's surface for contact localisation.
+        #[doc = #cost]
+        #[inline]
+        #[must_use]
+        pub fn capsules(#q: &[f64; #n]) -> [Option<#krate::Capsule>; #n] {
+            #statements
+            [#(#entries),*]
         }
     }
 }

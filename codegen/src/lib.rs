@@ -20,3 +20,4 @@ pub mod emit;
 
 pub use emit::{generate, op_counts, pretty, Function, OpCount, Source};
 pub mod expand;
+pub mod kinematics;

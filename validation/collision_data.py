@@ -1,0 +1,227 @@
+"""Simulated data for evaluating collision detection on robots/kuka_kr1000.yaml.
+
+Physics only: the measurement model (sensor noise, bias drift, quantisation, encoder
+quantisation) is applied by the Rust evaluation from a seed, so one dataset serves every
+noise setting. MuJoCo integrates the robot (RK4, 1 ms, computed-torque feed-forward plus PD,
+as in case_study.py) along production-like trajectories:
+
+  pick_and_place  joints 1-6 move between four poses with quintic point-to-point profiles,
+                  0.3 s dwells, about 1.2 s a move;
+  palletising     long joint 1 swings (120 deg) with the arm reaching in and out;
+  seam_following  slow, continuous motion of every joint (sums of sines), as in welding.
+
+Contacts (known force, at a known point on the capsule of one of links 2-6, pushing into the
+surface within 30 deg of its normal) are applied as external forces on the link body:
+  ramp    rises linearly to its peak in 100 ms, holds 150 ms, falls in 100 ms;
+  impact  a 20 ms half-sine.
+Peaks: 25, 50, 100, 200, 500 N. Each trial is a window of 0.6 s at 1 kHz starting at a random
+time of a random trajectory, with the onset at 0.2 s; the robot runs contact-free from the
+trajectory's start to the window, so the state at onset is that of normal operation.
+Collision-free: each trajectory simulated once for its whole cycle without contact.
+
+Output (validation/collision/): *.f32 (little-endian float32 rows) and index.json describing
+columns, trials and contacts.
+
+    python collision_data.py [--trials-per-case N] [--seed S] [--out DIR]
+"""
+
+import argparse
+import json
+import math
+import pathlib
+
+import mujoco
+import numpy as np
+
+import robot_file
+from engines import MujocoRobot
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+DT = 0.001
+DEG = math.pi / 180
+FORCES = [25.0, 50.0, 100.0, 200.0, 500.0]
+PROFILES = ["ramp", "impact"]
+WINDOW = 0.6
+ONSET = 0.2
+COLUMNS = ["t"] + [f"q{i}" for i in range(1, 7)] + [f"qd_cmd{i}" for i in range(1, 7)] + \
+    [f"qdd_cmd{i}" for i in range(1, 7)] + ["fx", "fy", "fz", "tx", "ty", "tz", "contact_n"]
+
+
+def quintic(q0, q1, duration, t):
+    s = min(max(t / duration, 0.0), 1.0)
+    p = 10 * s**3 - 15 * s**4 + 6 * s**5
+    v = (30 * s**2 - 60 * s**3 + 30 * s**4) / duration
+    a = (60 * s - 180 * s**2 + 120 * s**3) / duration**2
+    d = q1 - q0
+    return q0 + d * p, d * v, d * a
+
+
+def point_to_point(poses, move, dwell):
+    """Cyclic joint-space moves between poses with rests between them."""
+    poses = [np.array(p) * DEG for p in poses]
+    period = len(poses) * (move + dwell)
+
+    def at(t):
+        t = t % period
+        k = int(t // (move + dwell))
+        local = t - k * (move + dwell)
+        q0, q1 = poses[k], poses[(k + 1) % len(poses)]
+        if local < dwell:
+            return q0.copy(), np.zeros(6), np.zeros(6)
+        return quintic(q0, q1, move, local - dwell)
+
+    return at, period
+
+
+def seam(t):
+    w = np.array([0.21, 0.17, 0.13, 0.37, 0.29, 0.41]) * 2 * math.pi
+    a = np.array([25, 10, 12, 40, 30, 60]) * DEG
+    c = np.array([0, -15, 20, 0, 30, 0]) * DEG
+    return c + a * np.sin(w * t), a * w * np.cos(w * t), -a * w * w * np.sin(w * t)
+
+
+TRAJECTORIES = {
+    "pick_and_place": point_to_point([[0, -20, 30, 0, 30, 0], [45, -10, 10, 30, 60, 90], [80, -30, 40, -20, 20, 180],
+                                      [30, 0, 0, 10, 45, 45]], move=1.2, dwell=0.3),
+    "palletising": point_to_point([[-60, -10, 20, 0, 40, 0], [60, -30, 45, 0, 20, 90], [-60, 5, -5, 0, 60, 180],
+                                   [60, -20, 30, 0, 30, 270]], move=2.0, dwell=0.5),
+    "seam_following": (seam, 20.0),
+}
+
+
+class Simulation:
+    def __init__(self, robot, trajectory):
+        self.robot = robot
+        self.trajectory = trajectory
+        self.sim = MujocoRobot(robot)
+        self.planner = MujocoRobot(robot)
+        m, d = self.sim.model, self.sim.data
+        m.opt.timestep = DT
+        m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+        q0, _, _ = trajectory(0.0)
+        d.qpos[:] = q0
+        mujoco.mj_forward(m, d)
+        full = np.zeros((m.nv, m.nv))
+        mujoco.mj_fullM(m, d, full)
+        inertia = np.diag(full).copy()
+        self.kp = inertia * 20.0**2
+        self.kd = inertia * 2 * 20.0
+        self.bodies = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, j.name) for j in robot.joints]
+
+    def control(self):
+        d = self.sim.data
+        qr, qdr, qddr = self.trajectory(d.time)
+        _, _, ff = self.planner.dynamics(qr, qdr, qddr)
+        return ff + self.kp * (qr - d.qpos) + self.kd * (qdr - d.qvel), qdr, qddr
+
+    def step(self, contact=None):
+        """One 1 ms step; contact = (link index, point in the link frame, force in the link
+        frame) held over the step. Returns the row logged at the new time."""
+        m, d = self.sim.model, self.sim.data
+        d.xfrc_applied[:] = 0
+        if contact is not None:
+            link, point, force = contact
+            body = self.bodies[link]
+            rotation = d.xmat[body].reshape(3, 3)
+            world_point = d.xpos[body] + rotation @ point
+            world_force = rotation @ force
+            d.xfrc_applied[body, :3] = world_force
+            d.xfrc_applied[body, 3:] = np.cross(world_point - d.xipos[body], world_force)
+        tau, _, _ = self.control()
+        d.qfrc_applied[:] = tau
+        mujoco.mj_step(m, d)
+        # The sensor at the new instant, under the torque the controller applies there.
+        tau, qdr, qddr = self.control()
+        d.qfrc_applied[:] = tau
+        mujoco.mj_forward(m, d)
+        force, torque = self.sim.sensor_reading()
+        magnitude = float(np.linalg.norm(force_on(contact))) if contact is not None else 0.0
+        return [d.time, *d.qpos, *qdr, *qddr, *(-force), *(-torque), magnitude]
+
+
+def force_on(contact):
+    return contact[2]
+
+
+def profile(kind, peak, t):
+    if kind == "ramp":
+        if t < 0:
+            return 0.0
+        if t < 0.1:
+            return peak * t / 0.1
+        if t < 0.25:
+            return peak
+        return peak * max(0.0, 1 - (t - 0.25) / 0.1)
+    return peak * math.sin(math.pi * t / 0.02) if 0 <= t < 0.02 else 0.0
+
+
+def random_contact(robot, rng):
+    """A point on the capsule of one of links 2-6 and an inward push within 30 deg of the
+    normal, in that link's frame (joint frame = link frame for modified D-H)."""
+    link = int(rng.integers(1, 6))
+    capsule = robot.joints[link].capsule
+    a, b, r = capsule["from"], capsule["to"], capsule["radius"]
+    axis = b - a
+    t = rng.uniform(0.1, 0.9)
+    helper = np.array([1.0, 0, 0]) if abs(axis[0]) < 0.9 * np.linalg.norm(axis) else np.array([0, 1.0, 0])
+    e1 = np.cross(axis, helper)
+    e1 /= np.linalg.norm(e1)
+    e2 = np.cross(axis / np.linalg.norm(axis), e1)
+    phi = rng.uniform(0, 2 * math.pi)
+    normal = math.cos(phi) * e1 + math.sin(phi) * e2
+    point = a + t * axis + r * normal
+    # A direction within 30 deg of -normal.
+    tilt = rng.uniform(0, 30 * DEG)
+    spin = rng.uniform(0, 2 * math.pi)
+    tangent = math.cos(spin) * np.cross(normal, e1 if abs(normal @ e1) < 0.9 else e2)
+    tangent /= max(np.linalg.norm(tangent), 1e-12)
+    direction = -math.cos(tilt) * normal + math.sin(tilt) * tangent
+    return link, point, direction / np.linalg.norm(direction)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--trials-per-case", type=int, default=12)
+    parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--out", type=pathlib.Path, default=ROOT / "validation" / "collision")
+    args = parser.parse_args()
+    robot = robot_file.load(ROOT / "robots" / "kuka_kr1000.yaml")
+    rng = np.random.default_rng(args.seed)
+    args.out.mkdir(parents=True, exist_ok=True)
+    index = {"columns": COLUMNS, "dt": DT, "window_s": WINDOW, "onset_s": ONSET, "free": [], "trials": []}
+
+    for name, (trajectory, period) in TRAJECTORIES.items():
+        sim = Simulation(robot, trajectory)
+        rows = [sim.step() for _ in range(int(round(period / DT)))]
+        np.asarray(rows, dtype="<f4").tofile(args.out / f"free_{name}.f32")
+        index["free"].append({"trajectory": name, "file": f"free_{name}.f32", "rows": len(rows), "seconds": period})
+
+    trials = []
+    names = list(TRAJECTORIES)
+    for peak in FORCES:
+        for kind in PROFILES:
+            for _ in range(args.trials_per_case):
+                trials.append((peak, kind, names[int(rng.integers(len(names)))], float(rng.uniform(2.0, 12.0))))
+    with open(args.out / "trials.f32", "wb") as out:
+        for k, (peak, kind, name, start) in enumerate(trials):
+            trajectory, _ = TRAJECTORIES[name]
+            sim = Simulation(robot, trajectory)
+            for _ in range(int(round(start / DT))):
+                sim.step()
+            link, point, direction = random_contact(robot, rng)
+            t0 = sim.sim.data.time + ONSET
+            rows = []
+            for _ in range(int(round(WINDOW / DT))):
+                now = sim.sim.data.time
+                magnitude = profile(kind, peak, now - t0)
+                rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))
+            np.asarray(rows, dtype="<f4").tofile(out)
+            index["trials"].append({"peak_n": peak, "profile": kind, "trajectory": name, "start_s": start,
+                                    "onset_s": t0, "link": link + 1, "point_link_frame": point.tolist(),
+                                    "direction_link_frame": direction.tolist(), "rows": len(rows)})
+    (args.out / "index.json").write_text(json.dumps(index, indent=1) + "\n")
+    print(f"{len(trials)} contact trials, {len(index['free'])} contact-free cycles -> {args.out}")
+
+
+if __name__ == "__main__":
+    main()
