@@ -1,6 +1,6 @@
 //! What the generated code may contain: straight-line `let`s of f64, no loops, closures,
 //! macros, calls only to `f64::sin_cos` (at most once per joint and function) and
-//! the `Wrench` constructor, and no constants the folding should have removed.
+//! the `Wrench` constructor and `Some`, and no constants the folding should have removed.
 
 use dh_codegen::{parse_robot, pretty};
 use syn::visit::Visit;
@@ -74,7 +74,8 @@ impl<'ast> Visit<'ast> for Shape {
                 .map(|s| s.ident.to_string())
                 .unwrap_or_default();
             match last.as_str() {
-                "from_arrays" => {}
+                // The return values: the wrench and `Some(capsule)`.
+                "from_arrays" | "Some" => {}
                 other => self.problems.push(format!("a call of {other}")),
             }
         }
