@@ -53,9 +53,9 @@ pub struct MonitorConfig {
 impl Default for MonitorConfig {
     fn default() -> Self {
         MonitorConfig {
-            force_threshold: 30.0,
-            moment_threshold: 30.0,
-            dynamic_fraction: 0.02,
+            force_threshold: 20.0,
+            moment_threshold: 25.0,
+            dynamic_fraction: 0.005,
             filter_time_constant: 0.002,
             debounce_samples: 3,
             release_samples: 50,

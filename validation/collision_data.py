@@ -1,9 +1,13 @@
 """Simulated data for evaluating collision detection on robots/kuka_kr1000.yaml.
 
+The logged qd_cmd, qdd_cmd are what the controller hands the collision monitor: the commanded
+velocity at the sample and the commanded acceleration of the torque it holds for the next
+step (the desired acceleration at mid-step).
+
 Physics only: the measurement model (sensor noise, bias drift, quantisation, encoder
 quantisation) is applied by the Rust evaluation from a seed, so one dataset serves every
-noise setting. MuJoCo integrates the robot (RK4, 1 ms, computed-torque feed-forward plus PD,
-as in case_study.py) along production-like trajectories:
+noise setting. MuJoCo integrates the robot (RK4, 1 ms; computed-torque feed-forward evaluated at the middle
+of each 1 ms hold, plus PD) along production-like trajectories:
 
   pick_and_place  joints 1-6 move between four poses with quintic point-to-point profiles,
                   0.3 s dwells, about 1.2 s a move;
@@ -11,13 +15,18 @@ as in case_study.py) along production-like trajectories:
   seam_following  slow, continuous motion of every joint (sums of sines), as in welding.
 
 Contacts (known force, at a known point on the capsule of one of links 2-6, pushing into the
-surface within 30 deg of its normal) are applied as external forces on the link body:
-  ramp    rises linearly to its peak in 100 ms, holds 150 ms, falls in 100 ms;
+surface within 30 deg of its normal, drawn again until the point is on the outer surface at
+that pose and a pusher can reach it) are applied as external forces on the link body:
+  ramp    rises linearly to its peak in 50 ms, holds 150 ms, falls in 50 ms (a firm push);
   impact  a 20 ms half-sine.
-Peaks: 25, 50, 100, 200, 500 N. Each trial is a window of 0.6 s at 1 kHz starting at a random
+Peaks: 25, 50, 100, 200, 500 N. Each trial is a window of 0.5 s at 1 kHz starting at a random
 time of a random trajectory, with the onset at 0.2 s; the robot runs contact-free from the
 trajectory's start to the window, so the state at onset is that of normal operation.
 Collision-free: each trajectory simulated once for its whole cycle without contact.
+
+Model mismatch (--mismatch): the simulated robot's link masses are off by up to 2 % and its
+centres of mass by up to 10 mm (uniform, seeded) from the file's, while the controller's
+feed-forward and the monitor keep the file's model.
 
 Output (validation/collision/): *.f32 (little-endian float32 rows) and index.json describing
 columns, trials and contacts.
@@ -26,6 +35,7 @@ columns, trials and contacts.
 """
 
 import argparse
+import copy
 import json
 import math
 import pathlib
@@ -40,8 +50,9 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 DT = 0.001
 DEG = math.pi / 180
 FORCES = [25.0, 50.0, 100.0, 200.0, 500.0]
+SERVO_RAD_S = 60.0
 PROFILES = ["ramp", "impact"]
-WINDOW = 0.6
+WINDOW = 0.5
 ONSET = 0.2
 COLUMNS = ["t"] + [f"q{i}" for i in range(1, 7)] + [f"qd_cmd{i}" for i in range(1, 7)] + \
     [f"qdd_cmd{i}" for i in range(1, 7)] + ["fx", "fy", "fz", "tx", "ty", "tz", "contact_n"]
@@ -89,30 +100,51 @@ TRAJECTORIES = {
 }
 
 
+def perturbed(robot, rng):
+    """A copy with masses off by up to 2 % and centres of mass by up to 10 mm."""
+    robot = copy.deepcopy(robot)
+    for joint in robot.joints:
+        link = joint.link
+        link.mass *= 1.0 + rng.uniform(-0.02, 0.02)
+        offset = rng.normal(size=3)
+        link.com = link.com + offset / np.linalg.norm(offset) * rng.uniform(0.0, 0.010)
+    return robot
+
+
 class Simulation:
-    def __init__(self, robot, trajectory):
+    def __init__(self, robot, trajectory, simulated=None):
         self.robot = robot
         self.trajectory = trajectory
-        self.sim = MujocoRobot(robot)
+        # The simulated robot may differ from the model the controller uses.
+        self.sim = MujocoRobot(simulated or robot)
         self.planner = MujocoRobot(robot)
         m, d = self.sim.model, self.sim.data
         m.opt.timestep = DT
         m.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
-        q0, _, _ = trajectory(0.0)
+        # Start on the trajectory, moving as it moves (the seam never rests).
+        q0, qd0, _ = trajectory(0.0)
         d.qpos[:] = q0
+        d.qvel[:] = qd0
         mujoco.mj_forward(m, d)
         full = np.zeros((m.nv, m.nv))
         mujoco.mj_fullM(m, d, full)
         inertia = np.diag(full).copy()
-        self.kp = inertia * 20.0**2
-        self.kd = inertia * 2 * 20.0
+        # Position loops of about 10 Hz bandwidth, critically damped, as industrial drives have.
+        self.kp = inertia * SERVO_RAD_S**2
+        self.kd = inertia * 2 * SERVO_RAD_S
         self.bodies = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, j.name) for j in robot.joints]
 
     def control(self):
+        """Torque for the next step: feed-forward of the desired motion at the middle of the
+        step it is held for (so holding it costs an error of order dt^2, not dt), plus PD on
+        the tracking error now. Also returns what the controller hands the monitor: the
+        commanded velocity now and the acceleration its held torque commands (mid-step)."""
         d = self.sim.data
-        qr, qdr, qddr = self.trajectory(d.time)
-        _, _, ff = self.planner.dynamics(qr, qdr, qddr)
-        return ff + self.kp * (qr - d.qpos) + self.kd * (qdr - d.qvel), qdr, qddr
+        qr, qdr, _ = self.trajectory(d.time)
+        middle = self.trajectory(d.time + DT / 2)
+        _, _, ff = self.planner.dynamics(*middle)
+        # The acceleration this held torque commands is the one at the middle of the step.
+        return ff + self.kp * (qr - d.qpos) + self.kd * (qdr - d.qvel), qdr, middle[2]
 
     def step(self, contact=None):
         """One 1 ms step; contact = (link index, point in the link frame, force in the link
@@ -147,12 +179,39 @@ def profile(kind, peak, t):
     if kind == "ramp":
         if t < 0:
             return 0.0
-        if t < 0.1:
-            return peak * t / 0.1
-        if t < 0.25:
+        if t < 0.05:
+            return peak * t / 0.05
+        if t < 0.2:
             return peak
-        return peak * max(0.0, 1 - (t - 0.25) / 0.1)
+        return peak * max(0.0, 1 - (t - 0.2) / 0.05)
     return peak * math.sin(math.pi * t / 0.02) if 0 <= t < 0.02 else 0.0
+
+
+def capsules_in_world(sim, robot):
+    d = sim.sim.data
+    out = []
+    for joint, body in zip(robot.joints, sim.bodies):
+        c = joint.capsule
+        r, o = d.xmat[body].reshape(3, 3), d.xpos[body]
+        out.append((o + r @ c["from"], o + r @ c["to"], c["radius"]))
+    return out
+
+
+def reachable(sim, robot, link, point, direction):
+    """The contact point is on the robot's outer surface at this pose and a pusher can come in
+    along the force: neither the point nor 3 m of its approach line is inside another link."""
+    d = sim.sim.data
+    body = sim.bodies[link]
+    r = d.xmat[body].reshape(3, 3)
+    p, u = d.xpos[body] + r @ point, r @ direction
+    others = [c for i, c in enumerate(capsules_in_world(sim, robot)) if i != link]
+    for s in np.arange(0.0, 3.0, 0.005):
+        x = p - u * s
+        for a, b, radius in others:
+            t = np.clip((x - a) @ (b - a) / ((b - a) @ (b - a)), 0.0, 1.0)
+            if np.linalg.norm(x - (a + t * (b - a))) <= radius:
+                return False
+    return True
 
 
 def random_contact(robot, rng):
@@ -181,17 +240,21 @@ def random_contact(robot, rng):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--trials-per-case", type=int, default=12)
+    parser.add_argument("--trials-per-case", type=int, default=8)
+    parser.add_argument("--mismatch", action="store_true", help="simulate a robot that differs from the model")
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--out", type=pathlib.Path, default=ROOT / "validation" / "collision")
     args = parser.parse_args()
     robot = robot_file.load(ROOT / "robots" / "kuka_kr1000.yaml")
     rng = np.random.default_rng(args.seed)
+    simulated = perturbed(robot, np.random.default_rng(args.seed + 1000)) if args.mismatch else None
+    if args.mismatch and args.out == ROOT / "validation" / "collision":
+        args.out = args.out / "mismatch"
     args.out.mkdir(parents=True, exist_ok=True)
-    index = {"columns": COLUMNS, "dt": DT, "window_s": WINDOW, "onset_s": ONSET, "free": [], "trials": []}
+    index = {"mismatch": bool(args.mismatch), "columns": COLUMNS, "dt": DT, "window_s": WINDOW, "onset_s": ONSET, "free": [], "trials": []}
 
     for name, (trajectory, period) in TRAJECTORIES.items():
-        sim = Simulation(robot, trajectory)
+        sim = Simulation(robot, trajectory, simulated)
         rows = [sim.step() for _ in range(int(round(period / DT)))]
         np.asarray(rows, dtype="<f4").tofile(args.out / f"free_{name}.f32")
         index["free"].append({"trajectory": name, "file": f"free_{name}.f32", "rows": len(rows), "seconds": period})
@@ -205,13 +268,18 @@ def main():
     with open(args.out / "trials.f32", "wb") as out:
         for k, (peak, kind, name, start) in enumerate(trials):
             trajectory, _ = TRAJECTORIES[name]
-            sim = Simulation(robot, trajectory)
+            sim = Simulation(robot, trajectory, simulated)
             for _ in range(int(round(start / DT))):
                 sim.step()
-            link, point, direction = random_contact(robot, rng)
-            t0 = sim.sim.data.time + ONSET
-            rows = []
-            for _ in range(int(round(WINDOW / DT))):
+            # Run to the onset, then draw a contact a pusher can reach at that pose.
+            lead = [sim.step() for _ in range(int(round(ONSET / DT)))]
+            for _ in range(200):
+                link, point, direction = random_contact(robot, rng)
+                if reachable(sim, robot, link, point, direction):
+                    break
+            t0 = sim.sim.data.time
+            rows = lead
+            for _ in range(int(round((WINDOW - ONSET) / DT))):
                 now = sim.sim.data.time
                 magnitude = profile(kind, peak, now - t0)
                 rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))

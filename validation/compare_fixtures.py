@@ -3,6 +3,7 @@ never go stale: same columns, same inputs, and outputs equal to 1e-12 of their s
 
     python compare_fixtures.py COMMITTED_DIR FRESH_DIR
     python compare_fixtures.py --plain COMMITTED.csv FRESH.csv   (every column, 1e-9 of its scale)
+    python compare_fixtures.py --f32 COMMITTED_DIR FRESH_DIR      (collision data: identical files)
 """
 
 import csv
@@ -33,7 +34,27 @@ def compare_plain(committed, fresh, tolerance=1e-9):
     print(f"{pathlib.Path(committed).name}: up to date ({a.shape[0]} rows, largest change {err:.1e} of scale)")
 
 
+def compare_f32(committed, fresh):
+    """The collision datasets are float32: regenerated with the pinned engines they must match
+    to the last bit, or to 1e-6 of each column's scale where a library rounds differently."""
+    committed, fresh = pathlib.Path(committed), pathlib.Path(fresh)
+    for path in sorted(committed.glob("*.f32")):
+        a = np.fromfile(path, dtype="<f4").reshape(-1, 26).astype(float)
+        b = np.fromfile(fresh / path.name, dtype="<f4").reshape(-1, 26).astype(float)
+        if a.shape != b.shape:
+            sys.exit(f"{path}: {a.shape[0]} rows, regenerated {b.shape[0]}; rerun validation/collision_data.py")
+        err = float(np.max(np.abs(a - b) / np.maximum(np.max(np.abs(a), axis=0), 1e-9)))
+        if err > 1e-6:
+            sys.exit(f"{path}: moved by {err:.2e} of a column's scale; rerun validation/collision_data.py")
+        print(f"{path.name}: up to date ({a.shape[0]} rows, largest change {err:.1e} of scale)")
+    if (committed / "index.json").read_text() != (fresh / "index.json").read_text():
+        sys.exit(f"{committed}/index.json changed; rerun validation/collision_data.py")
+
+
 def main():
+    if sys.argv[1] == "--f32":
+        compare_f32(sys.argv[2], sys.argv[3])
+        return
     if sys.argv[1] == "--plain":
         compare_plain(sys.argv[2], sys.argv[3])
         return

@@ -10,9 +10,10 @@
 //! encoder positions alone, plus the compensated reading (raw - compensation). Writes plots and
 //! `summary.json` to DIR (default `target/kuka_case_study`).
 
+mod collision;
 mod svg;
 
-use dh_dynamics::Wrench;
+use dh_dynamics::{MonitorConfig, Wrench};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -22,6 +23,8 @@ type Robot = KukaKr1000Titan;
 const N: usize = Robot::DOF;
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/validation/case_study");
 const AXES: [&str; 6] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
+/// The collision-free run lasts a simulated hour.
+const HOUR: f64 = 3600.0;
 /// The article's Table 2 gives maximum errors between these values over the six axes.
 const ARTICLE_RANGE_PCT: (f64, f64) = (2.478, 4.967);
 
@@ -233,6 +236,7 @@ fn run() -> Result<(), String> {
     let panels: Vec<svg::Panel> = (0..6)
         .map(|axis| svg::Panel {
             title: format!("{} on the sensor", AXES[axis]),
+            x_label: "time [s]".into(),
             y_label: format!("{} [{}]", AXES[axis], unit(axis)),
             series: vec![
                 series(
@@ -263,6 +267,7 @@ fn run() -> Result<(), String> {
             };
             svg::Panel {
                 title: format!("{}: raw - compensation", AXES[axis]),
+                x_label: "time [s]".into(),
                 y_label: format!("{} [{}]", AXES[axis], unit(axis)),
                 series: vec![
                     series(
@@ -300,6 +305,71 @@ fn run() -> Result<(), String> {
         ),
     )?;
 
+    // Collision detection on simulated contacts, with the exact model and with mismatch.
+    let root = env!("CARGO_MANIFEST_DIR");
+    let model_text = std::fs::read_to_string(format!("{root}/robots/kuka_kr1000.yaml"))
+        .map_err(|e| e.to_string())?;
+    let model = dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &model_text)
+        .map_err(|e| e.to_string())?;
+    let config = MonitorConfig::default();
+    let exact_model = collision::evaluate(
+        &collision::load(&format!("{DATA}/../collision"))?,
+        &model,
+        config,
+        2026,
+        HOUR,
+    );
+    let mismatch_data = collision::load(&format!("{DATA}/../collision/mismatch"))?;
+    let mismatch = collision::evaluate(&mismatch_data, &model, config, 2027, HOUR);
+    print_collision(
+        &config,
+        &[("exact model", &exact_model), ("model mismatch", &mismatch)],
+    );
+    // What mismatch costs: thresholds raised until it stops raising false alarms.
+    let raised = MonitorConfig {
+        force_threshold: 250.0,
+        moment_threshold: 800.0,
+        dynamic_fraction: 0.03,
+        ..config
+    };
+    let mismatch_raised = collision::evaluate(&mismatch_data, &model, raised, 2028, HOUR);
+    print_collision(
+        &raised,
+        &[("model mismatch, raised thresholds", &mismatch_raised)],
+    );
+    let rate_series = |name: &str, colour: &'static str, r: &collision::Results| svg::Series {
+        name: name.into(),
+        colour,
+        dashed: false,
+        points: r
+            .by_force
+            .iter()
+            .map(|f| {
+                (
+                    f.force_n,
+                    100.0 * r.detection_rate(f.force_n).unwrap_or(0.0),
+                )
+            })
+            .collect(),
+    };
+    write(
+        "detection_rate.svg",
+        svg::figure(
+            "Collision detection rate against contact force (ramps and impacts)",
+            &[svg::Panel {
+                title: "detected contacts".into(),
+                x_label: "peak contact force [N]".into(),
+                y_label: "detected [%]".into(),
+                series: vec![
+                    rate_series("exact model", "#1f5fbf", &exact_model),
+                    rate_series("model mismatch (2 % mass, 10 mm COM)", "#b0302c", &mismatch),
+                ],
+            }],
+            1,
+            (900.0, 480.0),
+        ),
+    )?;
+
     let summary = serde_json::json!({
         "robot": Robot::NAME,
         "samples": samples.len(),
@@ -321,12 +391,120 @@ fn run() -> Result<(), String> {
             "moment_nm": json_array(&residual_estimated[3..]),
         },
         "article_table2_range_pct": [ARTICLE_RANGE_PCT.0, ARTICLE_RANGE_PCT.1],
+        "collision": collision_json(&config, &exact_model, &mismatch, &raised, &mismatch_raised),
     });
     let mut text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
     let _ = writeln!(text);
     write("summary.json", text)?;
     println!("\nPlots and summary.json written to {}", out.display());
     Ok(())
+}
+
+fn collision_results_json(r: &collision::Results) -> serde_json::Value {
+    serde_json::json!({
+        "detection_rate_100n": r.detection_rate(100.0),
+        "delay_ms_p95": r.delay_ms_p95_100n,
+        "delay_ms_p95_impacts": r.delay_ms_p95_impacts_100n,
+        "delay_ms_median": r.delay_ms_median_100n,
+        "false_positives": r.false_positives,
+        "collision_free_seconds": r.collision_free_seconds,
+        "false_alarms_before_onset_in_trials": r.trial_false_alarms,
+        "localisation_error_mm_median": r.localisation_error_mm_median,
+        "localisation_error_mm_p90": r.localisation_error_mm_p90,
+        "localisation_error_mm_median_100n_and_up": r.localisation_error_mm_median_100n_up,
+        "localised_on_the_right_link": r.on_link_fraction,
+        "localised_contacts": r.localised_contacts,
+        "unreachable_contacts_left_out": r.unreachable_contacts,
+        "detection_rate_by_force": r.by_force.iter().map(|f| serde_json::json!({
+            "force_n": f.force_n,
+            "ramp": f.ramp.0 as f64 / f.ramp.1.max(1) as f64,
+            "impact": f.impact.0 as f64 / f.impact.1.max(1) as f64,
+            "all": r.detection_rate(f.force_n),
+            "trials": f.ramp.1 + f.impact.1,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+fn monitor_json(config: &MonitorConfig) -> serde_json::Value {
+    serde_json::json!({
+        "force_threshold_n": config.force_threshold,
+        "moment_threshold_nm": config.moment_threshold,
+        "dynamic_fraction": config.dynamic_fraction,
+        "filter_time_constant_s": config.filter_time_constant,
+        "debounce_samples": config.debounce_samples,
+    })
+}
+
+fn collision_json(
+    config: &MonitorConfig,
+    exact: &collision::Results,
+    mismatch: &collision::Results,
+    raised: &MonitorConfig,
+    mismatch_raised: &collision::Results,
+) -> serde_json::Value {
+    let mut value = collision_results_json(exact);
+    value["model_mismatch"] = collision_results_json(mismatch);
+    let mut with_raised = collision_results_json(mismatch_raised);
+    with_raised["monitor"] = monitor_json(raised);
+    value["model_mismatch_raised_thresholds"] = with_raised;
+    value["monitor"] = monitor_json(config);
+    value["delays_are_for"] = "100 N contacts, ramps and impacts, from onset to the event".into();
+    value
+}
+
+fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results)]) {
+    println!(
+        "\nCollision detection (thresholds {} N / {} N*m + {} of the dynamic wrench, {} ms filter, {} samples debounce):",
+        config.force_threshold, config.moment_threshold, config.dynamic_fraction, config.filter_time_constant * 1e3, config.debounce_samples
+    );
+    let (label, first) = columns[0];
+    println!(
+        "  peak force   ramps detected   impacts detected   {}",
+        columns
+            .iter()
+            .map(|c| format!("{:<16}", c.0))
+            .collect::<String>()
+    );
+    for (k, f) in first.by_force.iter().enumerate() {
+        let rates: String = columns
+            .iter()
+            .map(|(_, r)| {
+                format!(
+                    "{:<16}",
+                    format!(
+                        "{:.1} %",
+                        100.0 * r.detection_rate(r.by_force[k].force_n).unwrap_or(0.0)
+                    )
+                )
+            })
+            .collect();
+        println!(
+            "  {:>7.0} N   {:>4}/{:<4}        {:>4}/{:<4}          {rates}",
+            f.force_n, f.ramp.0, f.ramp.1, f.impact.0, f.impact.1
+        );
+    }
+    let _ = label;
+    for (label, r) in columns {
+        let ms = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.1} ms"));
+        let mm = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.0} mm"));
+        println!(
+            "  {label}: 100 N detected {:.1} %, delay median {} p95 {} (impacts {}); {} false positives in {:.0} s without contact; \
+             localisation error median {} (>= 100 N: {}, p90 {}), right link {:.0} % ({} contacts; {} unreachable ones left out); {} alarms before onset",
+            100.0 * r.detection_rate(100.0).unwrap_or(0.0),
+            ms(r.delay_ms_median_100n),
+            ms(r.delay_ms_p95_100n),
+            ms(r.delay_ms_p95_impacts_100n),
+            r.false_positives,
+            r.collision_free_seconds,
+            mm(r.localisation_error_mm_median),
+            mm(r.localisation_error_mm_median_100n_up),
+            mm(r.localisation_error_mm_p90),
+            100.0 * r.on_link_fraction,
+            r.localised_contacts,
+            r.unreachable_contacts,
+            r.trial_false_alarms
+        );
+    }
 }
 
 fn main() {
@@ -360,6 +538,29 @@ mod tests {
                 .fold(0.0, f64::max)
                 > 1000.0
         );
+    }
+
+    #[test]
+    fn collision_detection_meets_its_goals_with_the_exact_model() {
+        let model_text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/robots/kuka_kr1000.yaml"
+        ))
+        .unwrap();
+        let model = dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &model_text).unwrap();
+        let data = collision::load(&format!("{DATA}/../collision")).unwrap();
+        // A minute of contact-free replay here; the example runs the hour.
+        let r = collision::evaluate(&data, &model, MonitorConfig::default(), 2026, 60.0);
+        assert!(
+            r.detection_rate(100.0).unwrap() >= 0.99,
+            "{:?}",
+            r.detection_rate(100.0)
+        );
+        assert!(r.delay_ms_p95_impacts_100n.unwrap() <= 10.0);
+        assert_eq!((r.false_positives, r.trial_false_alarms), (0, 0));
+        assert!(r.localisation_error_mm_median_100n_up.unwrap() < 50.0);
+        // Nothing is detected that is not there: 25 N is below the thresholds for most.
+        assert!(r.detection_rate(25.0).unwrap() < r.detection_rate(100.0).unwrap());
     }
 
     #[test]

@@ -11,6 +11,7 @@ pub struct Series {
 
 pub struct Panel {
     pub title: String,
+    pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
 }
@@ -123,10 +124,11 @@ pub fn figure(title: &str, panels: &[Panel], columns: usize, cell: (f64, f64)) -
         }
         let _ = writeln!(
             out,
-            r#"<text x="{}" y="{}" font-size="15" text-anchor="middle">time [s]</text>
+            r#"<text x="{}" y="{}" font-size="15" text-anchor="middle">{}</text>
 <text x="{}" y="{}" font-size="15" text-anchor="middle" transform="rotate(-90 {} {})">{}</text>"#,
             (left + right) / 2.0,
             bottom + 42.0,
+            panel.x_label,
             ox + 22.0,
             (top + bottom) / 2.0,
             ox + 22.0,

@@ -1,0 +1,417 @@
+//! Collision detection on simulated data (`validation/collision_data.py`: MuJoCo physics of
+//! the KUKA with known contacts), under a realistic measurement model applied here from a seed:
+//!
+//! - sensor: white noise sigma = 5 N and 5 N*m per axis, a 16-bit converter over +-65 kN and
+//!   +-100 kN*m (2 N and 3 N*m steps), an offset of up to 50 N / 20 N*m taken out by a tare at
+//!   rest, then a linear drift of up to 0.1 N/min and 0.1 N*m/min per axis;
+//! - encoders: positions quantised to 2^-20 turn;
+//! - velocities and accelerations: what the controller commands (its velocity now and the
+//!   acceleration of the torque it holds for the next step); estimating accelerations from
+//!   quantised positions at 1 kHz would be far noisier.
+//!
+//! Each contact trial is replayed with independent noise several times; the contact-free
+//! production cycles are replayed back to back with fresh noise and drift until more than a
+//! simulated hour has passed (the physics of a cycle repeats, the measurement does not).
+
+use dh_codegen::kinematics::link_frames;
+use dh_dynamics::{locate_contact, CollisionMonitor, MonitorConfig, Wrench};
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::Robot;
+
+const N: usize = 6;
+const NOISE_REPEATS: usize = 8;
+
+pub struct Row {
+    pub t: f64,
+    pub q: [f64; N],
+    pub qd: [f64; N],
+    pub qdd: [f64; N],
+    pub wrench: Wrench,
+}
+
+pub struct Trial {
+    pub peak_n: f64,
+    pub impact: bool,
+    pub onset: f64,
+    pub link: usize,
+    pub point: Vector3<f64>,
+    pub direction: Vector3<f64>,
+    pub rows: Vec<Row>,
+}
+
+pub struct Dataset {
+    pub free: Vec<Vec<Row>>,
+    pub trials: Vec<Trial>,
+}
+
+fn rows_from(bytes: &[u8], columns: usize) -> Result<Vec<Row>, String> {
+    if bytes.len() % (4 * columns) != 0 {
+        return Err(format!(
+            "{} bytes is not a whole number of {columns}-column rows",
+            bytes.len()
+        ));
+    }
+    let values: Vec<f64> = bytes
+        .chunks_exact(4)
+        .map(|c| f64::from(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
+        .collect();
+    Ok(values
+        .chunks_exact(columns)
+        .map(|r| Row {
+            t: r[0],
+            q: std::array::from_fn(|i| r[1 + i]),
+            qd: std::array::from_fn(|i| r[7 + i]),
+            qdd: std::array::from_fn(|i| r[13 + i]),
+            wrench: Wrench::from_array(std::array::from_fn(|i| r[19 + i])),
+        })
+        .collect())
+}
+
+pub fn load(dir: &str) -> Result<Dataset, String> {
+    let read = |name: &str| {
+        std::fs::read(format!("{dir}/{name}")).map_err(|e| format!("cannot read {dir}/{name}: {e}"))
+    };
+    let index: serde_json::Value = serde_json::from_slice(&read("index.json")?)
+        .map_err(|e| format!("{dir}/index.json: {e}"))?;
+    let columns = index["columns"].as_array().map_or(0, Vec::len);
+    if columns != 26 {
+        return Err(format!(
+            "{dir}/index.json: expected 26 columns, found {columns}"
+        ));
+    }
+    let mut free = Vec::new();
+    for cycle in index["free"]
+        .as_array()
+        .ok_or("index.json: no free cycles")?
+    {
+        free.push(rows_from(
+            &read(cycle["file"].as_str().ok_or("free cycle without file")?)?,
+            columns,
+        )?);
+    }
+    let all = rows_from(&read("trials.f32")?, columns)?;
+    let mut trials = Vec::new();
+    let mut at = 0;
+    for t in index["trials"].as_array().ok_or("index.json: no trials")? {
+        let count = t["rows"].as_u64().ok_or("trial without rows")? as usize;
+        let p = t["point_link_frame"]
+            .as_array()
+            .ok_or("trial without point")?;
+        let point: Vec<f64> = p.iter().filter_map(serde_json::Value::as_f64).collect();
+        let d = t["direction_link_frame"]
+            .as_array()
+            .ok_or("trial without direction")?;
+        let direction: Vec<f64> = d.iter().filter_map(serde_json::Value::as_f64).collect();
+        if point.len() != 3 || direction.len() != 3 {
+            return Err("trial point or direction is not 3 numbers".into());
+        }
+        let rows = all
+            .get(at..at + count)
+            .ok_or("trials.f32 shorter than its index")?;
+        at += count;
+        trials.push(Trial {
+            peak_n: t["peak_n"].as_f64().unwrap_or(0.0),
+            impact: t["profile"] == "impact",
+            onset: t["onset_s"].as_f64().unwrap_or(0.0),
+            link: t["link"].as_u64().unwrap_or(1) as usize,
+            point: Vector3::new(point[0], point[1], point[2]),
+            direction: Vector3::new(direction[0], direction[1], direction[2]),
+            rows: rows
+                .iter()
+                .map(|r| Row {
+                    t: r.t,
+                    q: r.q,
+                    qd: r.qd,
+                    qdd: r.qdd,
+                    wrench: r.wrench,
+                })
+                .collect(),
+        });
+    }
+    Ok(Dataset { free, trials })
+}
+
+/// The sensor and encoders of one run.
+struct Measurement {
+    rng: ChaCha8Rng,
+    offset: [f64; 6],
+    drift_per_s: [f64; 6],
+}
+
+impl Measurement {
+    const STEP: [f64; 6] = [2.0, 2.0, 2.0, 3.0, 3.0, 3.0];
+    const SIGMA: [f64; 6] = [5.0; 6];
+    const ENCODER_STEP: f64 = std::f64::consts::TAU / 1_048_576.0;
+
+    fn new(seed: u64) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let offset =
+            std::array::from_fn(|k| rng.random_range(-1.0..1.0) * if k < 3 { 50.0 } else { 20.0 });
+        let drift_per_s = std::array::from_fn(|_| rng.random_range(-1.0..1.0) * 0.1 / 60.0);
+        Measurement {
+            rng,
+            offset,
+            drift_per_s,
+        }
+    }
+
+    fn gaussian(&mut self) -> f64 {
+        // Box-Muller.
+        let u1: f64 = self.rng.random_range(f64::MIN_POSITIVE..1.0);
+        let u2: f64 = self.rng.random();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    /// What the sensor reads at `since_tare` seconds after the tare.
+    fn sensor(&mut self, clean: &Wrench, since_tare: f64) -> Wrench {
+        let clean = clean.to_array();
+        Wrench::from_array(std::array::from_fn(|k| {
+            let v = clean[k]
+                + self.offset[k]
+                + self.drift_per_s[k] * since_tare
+                + Self::SIGMA[k] * self.gaussian();
+            (v / Self::STEP[k]).round() * Self::STEP[k]
+        }))
+    }
+
+    fn encoder(q: &[f64; N]) -> [f64; N] {
+        q.map(|x| (x / Self::ENCODER_STEP).round() * Self::ENCODER_STEP)
+    }
+}
+
+fn monitor(
+    config: MonitorConfig,
+    rest: &[Row],
+    sensor: &mut Measurement,
+) -> CollisionMonitor<Robot, N> {
+    let mut m = CollisionMonitor::<Robot, N>::new(config).expect("valid settings");
+    let samples: Vec<(Wrench, [f64; N])> = rest
+        .iter()
+        .map(|r| (sensor.sensor(&r.wrench, 0.0), Measurement::encoder(&r.q)))
+        .collect();
+    m.tare(samples.iter().map(|(w, q)| (w, q)))
+        .expect("finite tare samples");
+    m
+}
+
+fn percentile(values: &mut [f64], p: f64) -> Option<f64> {
+    if values.is_empty() {
+        return None;
+    }
+    values.sort_by(f64::total_cmp);
+    let k = ((p / 100.0) * (values.len() - 1) as f64).round() as usize;
+    Some(values[k])
+}
+
+#[derive(Default)]
+pub struct ForceRow {
+    pub force_n: f64,
+    pub ramp: (usize, usize),
+    pub impact: (usize, usize),
+}
+
+pub struct Results {
+    pub by_force: Vec<ForceRow>,
+    pub delay_ms_p95_100n: Option<f64>,
+    pub delay_ms_p95_impacts_100n: Option<f64>,
+    pub delay_ms_median_100n: Option<f64>,
+    pub false_positives: usize,
+    pub collision_free_seconds: f64,
+    pub trial_false_alarms: usize,
+    pub localisation_error_mm_median: Option<f64>,
+    pub localisation_error_mm_p90: Option<f64>,
+    /// The same for contacts of 100 N and more.
+    pub localisation_error_mm_median_100n_up: Option<f64>,
+    pub on_link_fraction: f64,
+    /// Detected contacts whose point no pusher could reach (inside or behind another link's
+    /// capsule at that pose), left out of the localisation figures.
+    pub unreachable_contacts: usize,
+    pub localised_contacts: usize,
+}
+
+impl Results {
+    pub fn detection_rate(&self, force: f64) -> Option<f64> {
+        self.by_force.iter().find(|r| r.force_n == force).map(|r| {
+            let (d, n) = (r.ramp.0 + r.impact.0, r.ramp.1 + r.impact.1);
+            d as f64 / n.max(1) as f64
+        })
+    }
+}
+
+/// The true contact point and push direction in {S}.
+fn true_contact(
+    robot: &dh_codegen::Robot,
+    q: &[f64; N],
+    trial: &Trial,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let (r, o) = &link_frames::<f64>(robot, q)[trial.link - 1];
+    let rt = robot.sensor.rotation().transpose();
+    (
+        rt * (o + r * trial.point - robot.sensor.origin),
+        rt * (r * trial.direction),
+    )
+}
+
+/// Whether a pusher can reach the contact: the point is not inside another link's capsule and
+/// the line it comes in along (4 m of it, sampled every 5 mm) keeps clear of the other links.
+fn reachable(q: &[f64; N], link: usize, point: &Vector3<f64>, push: &Vector3<f64>) -> bool {
+    let capsules = Robot::capsules(q);
+    (0..800).all(|k| {
+        let x = point - push * (k as f64 * 0.005);
+        capsules
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| i + 1 != link)
+            .all(|(_, c)| {
+                c.map_or(true, |c| {
+                    let (a, b) = (Vector3::from(c.from), Vector3::from(c.to));
+                    let t = ((x - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
+                    (x - (a + (b - a) * t)).norm() > c.radius
+                })
+            })
+    })
+}
+
+/// Runs every trial `NOISE_REPEATS` times and the contact-free cycles for `free_seconds`.
+pub fn evaluate(
+    data: &Dataset,
+    robot: &dh_codegen::Robot,
+    config: MonitorConfig,
+    seed: u64,
+    free_seconds: f64,
+) -> Results {
+    let rest = &data.free[0][..200.min(data.free[0].len())];
+    let mut forces: Vec<f64> = data.trials.iter().map(|t| t.peak_n).collect();
+    forces.sort_by(f64::total_cmp);
+    forces.dedup();
+    let mut by_force: Vec<ForceRow> = forces
+        .iter()
+        .map(|&f| ForceRow {
+            force_n: f,
+            ..Default::default()
+        })
+        .collect();
+    let (mut delays_100, mut delays_impact_100, mut errors, mut errors_100) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut on_link, mut located, mut trial_false_alarms, mut unreachable) =
+        (0usize, 0usize, 0usize, 0usize);
+    for (k, trial) in data.trials.iter().enumerate() {
+        for repeat in 0..NOISE_REPEATS {
+            let mut sensor = Measurement::new(
+                seed ^ ((k * NOISE_REPEATS + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
+            );
+            let mut m = monitor(config, rest, &mut sensor);
+            let mut detected = None;
+            let mut in_contact: Vec<(Wrench, [f64; N], [f64; N])> = Vec::new();
+            for row in &trial.rows {
+                let raw = sensor.sensor(&row.wrench, row.t);
+                let q = Measurement::encoder(&row.q);
+                let Ok(status) = m.update(row.t, &raw, &q, &row.qd, &row.qdd) else {
+                    continue;
+                };
+                if let Some(event) = status.event {
+                    if event.time + 1e-9 < trial.onset {
+                        trial_false_alarms += 1;
+                    } else if detected.is_none() {
+                        detected = Some(event.time - trial.onset);
+                    }
+                }
+                if detected.is_some() && status.in_contact {
+                    in_contact.push((status.compensated, q, row.q));
+                }
+            }
+            let row = by_force
+                .iter_mut()
+                .find(|r| r.force_n == trial.peak_n)
+                .expect("force listed");
+            let cell = if trial.impact {
+                &mut row.impact
+            } else {
+                &mut row.ramp
+            };
+            cell.1 += 1;
+            if let Some(delay) = detected {
+                cell.0 += 1;
+                if trial.peak_n == 100.0 {
+                    delays_100.push(delay * 1e3);
+                    if trial.impact {
+                        delays_impact_100.push(delay * 1e3);
+                    }
+                }
+                // Localise with the mean compensated wrench of the samples carrying at least 70 %
+                // of the peak force: the quasi-static part of a push, where the base sees the
+                // contact wrench itself rather than the servo's transient, and noise averages out.
+                let peak = in_contact
+                    .iter()
+                    .map(|s| s.0.force.norm())
+                    .fold(0.0, f64::max);
+                let strong: Vec<_> = in_contact
+                    .iter()
+                    .filter(|s| s.0.force.norm() >= 0.7 * peak)
+                    .collect();
+                if let Some(&&(_, q_measured, q_true)) = strong.get(strong.len() / 2) {
+                    let sum = strong.iter().fold([0.0; 6], |mut acc, s| {
+                        for (a, v) in acc.iter_mut().zip(s.0.to_array()) {
+                            *a += v;
+                        }
+                        acc
+                    });
+                    let wrench = Wrench::from_array(sum.map(|v| v / strong.len() as f64));
+                    let (truth, push) = true_contact(robot, &q_true, trial);
+                    if !reachable(&q_true, trial.link, &truth, &push) {
+                        unreachable += 1;
+                    } else if let Some(estimate) =
+                        locate_contact(&wrench, &Robot::capsules(&q_measured), 10.0)
+                    {
+                        located += 1;
+                        on_link += usize::from(estimate.link + 1 == trial.link);
+                        let error = (estimate.point - truth).norm() * 1e3;
+                        errors.push(error);
+                        if trial.peak_n >= 100.0 {
+                            errors_100.push(error);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // A simulated hour and more without contact: the production cycles back to back.
+    let mut sensor = Measurement::new(seed ^ 0xf00d);
+    let mut m = monitor(config, rest, &mut sensor);
+    let (mut t, mut false_positives) = (0.0, 0usize);
+    let dt = 1e-3;
+    'hour: loop {
+        for cycle in &data.free {
+            for row in cycle {
+                t += dt;
+                let raw = sensor.sensor(&row.wrench, t);
+                let q = Measurement::encoder(&row.q);
+                if let Ok(status) = m.update(t, &raw, &q, &row.qd, &row.qdd) {
+                    false_positives += usize::from(status.event.is_some());
+                }
+            }
+            if t >= free_seconds {
+                break 'hour;
+            }
+        }
+    }
+    let mut delays_all = delays_100.clone();
+    Results {
+        by_force,
+        delay_ms_p95_100n: percentile(&mut delays_100, 95.0),
+        delay_ms_p95_impacts_100n: percentile(&mut delays_impact_100, 95.0),
+        delay_ms_median_100n: percentile(&mut delays_all, 50.0),
+        false_positives,
+        collision_free_seconds: t,
+        trial_false_alarms,
+        localisation_error_mm_median: percentile(&mut errors.clone(), 50.0),
+        localisation_error_mm_p90: percentile(&mut errors, 90.0),
+        localisation_error_mm_median_100n_up: percentile(&mut errors_100, 50.0),
+        on_link_fraction: on_link as f64 / located.max(1) as f64,
+        unreachable_contacts: unreachable,
+        localised_contacts: located,
+    }
+}
