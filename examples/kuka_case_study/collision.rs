@@ -225,6 +225,9 @@ pub struct Results {
     pub localisation_error_mm_p90: Option<f64>,
     /// The same for contacts of 100 N and more.
     pub localisation_error_mm_median_100n_up: Option<f64>,
+    /// Medians for ramps (quasi-static pushes) and impacts of 100 N and more.
+    pub localisation_error_mm_median_ramps: Option<f64>,
+    pub localisation_error_mm_median_impacts: Option<f64>,
     pub on_link_fraction: f64,
     /// Detected contacts whose point no pusher could reach (inside or behind another link's
     /// capsule at that pose), left out of the localisation figures.
@@ -296,6 +299,7 @@ pub fn evaluate(
         .collect();
     let (mut delays_100, mut delays_impact_100, mut errors, mut errors_100) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut errors_ramps, mut errors_impacts) = (Vec::new(), Vec::new());
     let (mut on_link, mut located, mut trial_false_alarms, mut unreachable) =
         (0usize, 0usize, 0usize, 0usize);
     for (k, trial) in data.trials.iter().enumerate() {
@@ -372,6 +376,12 @@ pub fn evaluate(
                         errors.push(error);
                         if trial.peak_n >= 100.0 {
                             errors_100.push(error);
+                            if trial.impact {
+                                &mut errors_impacts
+                            } else {
+                                &mut errors_ramps
+                            }
+                            .push(error);
                         }
                     }
                 }
@@ -410,6 +420,8 @@ pub fn evaluate(
         localisation_error_mm_median: percentile(&mut errors.clone(), 50.0),
         localisation_error_mm_p90: percentile(&mut errors, 90.0),
         localisation_error_mm_median_100n_up: percentile(&mut errors_100, 50.0),
+        localisation_error_mm_median_ramps: percentile(&mut errors_ramps, 50.0),
+        localisation_error_mm_median_impacts: percentile(&mut errors_impacts, 50.0),
         on_link_fraction: on_link as f64 / located.max(1) as f64,
         unreachable_contacts: unreachable,
         localised_contacts: located,

@@ -363,6 +363,11 @@ fn run() -> Result<(), String> {
                 series: vec![
                     rate_series("exact model", "#1f5fbf", &exact_model),
                     rate_series("model mismatch (2 % mass, 10 mm COM)", "#b0302c", &mismatch),
+                    rate_series(
+                        "mismatch, thresholds 250 N / 800 N*m",
+                        "#2e8b3c",
+                        &mismatch_raised,
+                    ),
                 ],
             }],
             1,
@@ -412,6 +417,8 @@ fn collision_results_json(r: &collision::Results) -> serde_json::Value {
         "localisation_error_mm_median": r.localisation_error_mm_median,
         "localisation_error_mm_p90": r.localisation_error_mm_p90,
         "localisation_error_mm_median_100n_and_up": r.localisation_error_mm_median_100n_up,
+        "localisation_error_mm_median_ramps_100n_and_up": r.localisation_error_mm_median_ramps,
+        "localisation_error_mm_median_impacts_100n_and_up": r.localisation_error_mm_median_impacts,
         "localised_on_the_right_link": r.on_link_fraction,
         "localised_contacts": r.localised_contacts,
         "unreachable_contacts_left_out": r.unreachable_contacts,
@@ -489,7 +496,7 @@ fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results
         let mm = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.0} mm"));
         println!(
             "  {label}: 100 N detected {:.1} %, delay median {} p95 {} (impacts {}); {} false positives in {:.0} s without contact; \
-             localisation error median {} (>= 100 N: {}, p90 {}), right link {:.0} % ({} contacts; {} unreachable ones left out); {} alarms before onset",
+             localisation error median {} (>= 100 N: {}; ramps {}, impacts {}; p90 {}), right link {:.0} % ({} contacts; {} unreachable ones left out); {} alarms before onset",
             100.0 * r.detection_rate(100.0).unwrap_or(0.0),
             ms(r.delay_ms_median_100n),
             ms(r.delay_ms_p95_100n),
@@ -498,6 +505,8 @@ fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results
             r.collision_free_seconds,
             mm(r.localisation_error_mm_median),
             mm(r.localisation_error_mm_median_100n_up),
+            mm(r.localisation_error_mm_median_ramps),
+            mm(r.localisation_error_mm_median_impacts),
             mm(r.localisation_error_mm_p90),
             100.0 * r.on_link_fraction,
             r.localised_contacts,
