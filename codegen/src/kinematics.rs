@@ -2,14 +2,12 @@
 //! the link frames {i} and, from them, each link's capsule in the sensor frame {S}, which the
 //! generated `capsules` function returns for contact localisation.
 
-use crate::angle::Angle;
 use crate::model::{Convention, JointKind, Robot};
+use crate::newton_euler::{
+    angle_sin_cos as constant_sin_cos, c, constant_matrix, constant_vector, mat_vec,
+};
 use crate::scalar::Scalar;
 use nalgebra::{Matrix3, Vector3};
-
-fn c<S: Scalar>(v: f64) -> S {
-    S::constant(v)
-}
 
 fn rot_x<S: Scalar>(s: S, co: S) -> Matrix3<S> {
     Matrix3::new(
@@ -39,24 +37,11 @@ fn rot_z<S: Scalar>(s: S, co: S) -> Matrix3<S> {
     )
 }
 
-fn constant_sin_cos<S: Scalar>(angle: Angle) -> (S, S) {
-    let (s, co) = angle.sin_cos();
-    (c(s), c(co))
-}
-
 fn mat_mul<S: Scalar>(a: &Matrix3<S>, b: &Matrix3<S>) -> Matrix3<S> {
     Matrix3::from_fn(|r, k| {
         a[(r, 0)].clone() * b[(0, k)].clone()
             + a[(r, 1)].clone() * b[(1, k)].clone()
             + a[(r, 2)].clone() * b[(2, k)].clone()
-    })
-}
-
-fn mat_vec<S: Scalar>(m: &Matrix3<S>, v: &Vector3<S>) -> Vector3<S> {
-    Vector3::from_fn(|r, _| {
-        m[(r, 0)].clone() * v.x.clone()
-            + m[(r, 1)].clone() * v.y.clone()
-            + m[(r, 2)].clone() * v.z.clone()
     })
 }
 
@@ -114,12 +99,10 @@ pub fn capsule_points<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<Option<[S; 6]>> 
     let frames = link_frames(robot, q);
     let r_t = robot.sensor.rotation().transpose();
     let to_sensor = |p: Vector3<S>| -> Vector3<S> {
-        let shifted = p - Vector3::new(
-            c(robot.sensor.origin.x),
-            c(robot.sensor.origin.y),
-            c(robot.sensor.origin.z),
-        );
-        mat_vec(&Matrix3::from_fn(|r, k| c(r_t[(r, k)])), &shifted)
+        mat_vec(
+            &constant_matrix(&r_t),
+            &(p - constant_vector(&robot.sensor.origin)),
+        )
     };
     robot
         .joints
@@ -128,9 +111,7 @@ pub fn capsule_points<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<Option<[S; 6]>> 
         .map(|(joint, (rotation, origin))| {
             joint.link.capsule.as_ref().map(|capsule| {
                 let point = |p: &Vector3<f64>| {
-                    to_sensor(
-                        origin.clone() + mat_vec(rotation, &Vector3::new(c(p.x), c(p.y), c(p.z))),
-                    )
+                    to_sensor(origin.clone() + mat_vec(rotation, &constant_vector(p)))
                 };
                 let (a, b) = (point(&capsule.from), point(&capsule.to));
                 [

@@ -208,15 +208,15 @@ pub struct Dynamics<S> {
     pub joint_torques: Vec<S>,
 }
 
-fn c<S: Scalar>(value: f64) -> S {
+pub(crate) fn c<S: Scalar>(value: f64) -> S {
     S::constant(value)
 }
 
-fn constant_vector<S: Scalar>(v: &Vector3<f64>) -> Vector3<S> {
+pub(crate) fn constant_vector<S: Scalar>(v: &Vector3<f64>) -> Vector3<S> {
     Vector3::new(c(v.x), c(v.y), c(v.z))
 }
 
-fn constant_matrix<S: Scalar>(m: &Matrix3<f64>) -> Matrix3<S> {
+pub(crate) fn constant_matrix<S: Scalar>(m: &Matrix3<f64>) -> Matrix3<S> {
     Matrix3::from_fn(|r, k| c(m[(r, k)]))
 }
 
@@ -237,7 +237,7 @@ fn cross<S: Scalar>(a: &Vector3<S>, b: &Vector3<S>) -> Vector3<S> {
     )
 }
 
-fn mat_vec<S: Scalar>(m: &Matrix3<S>, v: &Vector3<S>) -> Vector3<S> {
+pub(crate) fn mat_vec<S: Scalar>(m: &Matrix3<S>, v: &Vector3<S>) -> Vector3<S> {
     Vector3::from_fn(|r, _| {
         m[(r, 0)].clone() * v.x.clone()
             + m[(r, 1)].clone() * v.y.clone()
@@ -246,7 +246,7 @@ fn mat_vec<S: Scalar>(m: &Matrix3<S>, v: &Vector3<S>) -> Vector3<S> {
 }
 
 /// Sine and cosine of a quarter-turn-exact constant angle, as scalars.
-fn angle_sin_cos<S: Scalar>(angle: Angle) -> (S, S) {
+pub(crate) fn angle_sin_cos<S: Scalar>(angle: Angle) -> (S, S) {
     let (s, co) = angle.sin_cos();
     (c(s), c(co))
 }

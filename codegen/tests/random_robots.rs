@@ -10,6 +10,25 @@ use proptest::prelude::*;
 use proptest::test_runner::Config;
 use support::random_robot::robot_file;
 
+/// Five joint states (q, qd, qdd) from a seed; xorshift is enough for test states.
+fn random_states(seed: u64, n: usize) -> Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> {
+    let mut rng = seed | 1; // xorshift never leaves 0
+    let mut next = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    (0..5)
+        .map(|_| {
+            let q = (0..n).map(|_| 3.0 * next()).collect();
+            let qd = (0..n).map(|_| 2.0 * next()).collect();
+            let qdd = (0..n).map(|_| 5.0 * next()).collect();
+            (q, qd, qdd)
+        })
+        .collect()
+}
+
 fn close(generated: &[f64], expected: &[f64], what: &str) -> Result<(), TestCaseError> {
     let scale = expected.iter().fold(1e-9f64, |m, v| m.max(v.abs()));
     for (k, (g, e)) in generated.iter().zip(expected).enumerate() {
@@ -30,16 +49,7 @@ proptest! {
         let chain = Chain::new(&robot);
         let n = robot.dof();
         let recorded: Vec<_> = Function::ALL.iter().map(|&f| (f, record(&chain, f))).collect();
-        let mut rng = seed;
-        let mut next = move || {
-            // xorshift: a tiny deterministic generator, enough for states.
-            rng ^= rng << 13; rng ^= rng >> 7; rng ^= rng << 17;
-            (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        for _ in 0..5 {
-            let q: Vec<f64> = (0..n).map(|_| 3.0 * next()).collect();
-            let qd: Vec<f64> = (0..n).map(|_| 2.0 * next()).collect();
-            let qdd: Vec<f64> = (0..n).map(|_| 5.0 * next()).collect();
+        for (q, qd, qdd) in random_states(seed, n) {
             let full = reference(&chain, &q, &qd, &qdd);
             let zeros = vec![0.0; n];
             let still = reference(&chain, &q, &zeros, &zeros);
@@ -69,15 +79,7 @@ proptest! {
         let robot = parse_robot("random.yaml", &text).map_err(|e| TestCaseError::fail(e.to_string()))?;
         let (regrouped, plain) = (Chain::new(&robot), Chain::without_regrouping(&robot));
         let n = robot.dof();
-        let mut rng = seed | 1;
-        let mut next = move || {
-            rng ^= rng << 13; rng ^= rng >> 7; rng ^= rng << 17;
-            (rng >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        for _ in 0..5 {
-            let q: Vec<f64> = (0..n).map(|_| 3.0 * next()).collect();
-            let qd: Vec<f64> = (0..n).map(|_| 2.0 * next()).collect();
-            let qdd: Vec<f64> = (0..n).map(|_| 5.0 * next()).collect();
+        for (q, qd, qdd) in random_states(seed, n) {
             let (a, b) = (reference(&regrouped, &q, &qd, &qdd), reference(&plain, &q, &qd, &qdd));
             close(a.force.as_slice(), b.force.as_slice(), "force")?;
             close(a.torque.as_slice(), b.torque.as_slice(), "torque")?;

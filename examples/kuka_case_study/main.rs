@@ -464,7 +464,7 @@ fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results
         "\nCollision detection (thresholds {} N / {} N*m + {} of the dynamic wrench, {} ms filter, {} samples debounce):",
         config.force_threshold, config.moment_threshold, config.dynamic_fraction, config.filter_time_constant * 1e3, config.debounce_samples
     );
-    let (label, first) = columns[0];
+    let first = columns[0].1;
     println!(
         "  peak force   ramps detected   impacts detected   {}",
         columns
@@ -490,7 +490,6 @@ fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results
             f.force_n, f.ramp.0, f.ramp.1, f.impact.0, f.impact.1
         );
     }
-    let _ = label;
     for (label, r) in columns {
         let ms = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.1} ms"));
         let mm = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.0} mm"));
