@@ -240,7 +240,7 @@ def random_contact(robot, rng):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--trials-per-case", type=int, default=8)
+    parser.add_argument("--trials-per-case", type=int, default=16)
     parser.add_argument("--mismatch", action="store_true", help="simulate a robot that differs from the model")
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--out", type=pathlib.Path, default=ROOT / "validation" / "collision")
