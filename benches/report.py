@@ -86,4 +86,18 @@ for n in (2, 6, 12, 24, 48):
 out.append("\nOperation counts, expansion and compile time grow linearly with DOF. Time per call does too "
            "while the function's machine code fits the L1 instruction cache (64 KB here): the 24-DOF "
            "function is about 41 KB, the 48-DOF one about 90 KB, and runs at about twice the time per DOF.\n")
+out.append("## Findings\n")
+out.append("- Every joint's sin and cos cost one glibc `sincos` call (LLVM fuses `f64::sin_cos`), about "
+           "7 ns: 6 of them are some 45 ns of the KUKA's one pass. An own inlined `sin_cos` "
+           "(Cody-Waite reduction, minimax kernels) measured 62 ns for six angles against glibc's 43 ns "
+           "and was dropped.")
+out.append("- The KUKA's count (209 multiplications for base wrench and torques together) comes from "
+           "the Khalil-Kleinfinger form, exact regrouping of each revolute link's axis-symmetric "
+           "inertia into its parent (the base wrench and all torques unchanged, tested), the "
+           "gyroscopic term from shared velocity products, and constant folding.")
+out.append("- Robots whose links all carry full inertia tensors and first moments (the Panda's identified "
+           "parameters, the random chains) need about twice the multiplications per joint and reach "
+           "5-6x Pinocchio, not 7x: 383 multiplications and 7 sincos for the Panda.")
+out.append("- Calling the trig functions before any arithmetic (nothing live to spill around the calls) "
+           "took the KUKA from about 100 to about 92 ns.\n")
 print("\n".join(out))
