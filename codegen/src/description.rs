@@ -215,13 +215,18 @@ impl Reader {
             .map(|v| Vector3::from(v) * self.units.length)
     }
 
-    fn angle(&mut self, node: &Node, path: &KeyPath) -> Option<Angle> {
-        let value = self.number(node, path)?;
-        Some(if self.units.degrees {
+    /// A number from the file as an angle, in the file's angle unit.
+    fn to_angle(&self, value: f64) -> Angle {
+        if self.units.degrees {
             Angle::from_degrees(value)
         } else {
             Angle::from_radians(value)
-        })
+        }
+    }
+
+    fn angle(&mut self, node: &Node, path: &KeyPath) -> Option<Angle> {
+        let value = self.number(node, path)?;
+        Some(self.to_angle(value))
     }
 
     fn robot(&mut self, node: &Node) -> Option<Robot> {
@@ -315,15 +320,9 @@ impl Reader {
             None => Some(Vector3::zeros()),
         };
         let rpy = match fields.get("rpy") {
-            Some(r) => self.vector(r, &path.key("rpy")).map(|v| {
-                v.map(|a| {
-                    if self.units.degrees {
-                        Angle::from_degrees(a)
-                    } else {
-                        Angle::from_radians(a)
-                    }
-                })
-            }),
+            Some(r) => self
+                .vector(r, &path.key("rpy"))
+                .map(|v| v.map(|a| self.to_angle(a))),
             None => Some([Angle::ZERO; 3]),
         };
         Some(SensorPose {

@@ -386,8 +386,9 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
     let mut functions = Vec::new();
     for function in Function::ALL {
         let recorded = record(&chain, function);
-        docs.push(format!("- `{}`: {}", function.name(), recorded.count()));
-        functions.push(emit_function(function, &recorded, n, krate));
+        let counts = recorded.count();
+        docs.push(format!("- `{}`: {counts}", function.name()));
+        functions.push(emit_function(function, &recorded, &counts, n, krate));
     }
     functions.push(emit_capsules(robot, krate));
     let joint_names = robot.joints.iter().map(|j| j.name.as_str());
@@ -457,6 +458,7 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
 fn emit_function(
     function: Function,
     recorded: &Recorded,
+    counts: &OpCount,
     n: usize,
     krate: &TokenStream,
 ) -> TokenStream {
@@ -482,7 +484,6 @@ fn emit_function(
         let (f, t) = o.split_at(3);
         quote! { #krate::__private::Wrench::from_arrays([#(#f),*], [#(#t),*]) }
     };
-    let counts = recorded.count();
     let cost = format!(" Cost: {counts}.");
     match function {
         Function::BaseWrench => {
