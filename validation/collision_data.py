@@ -1,8 +1,13 @@
 """Simulated data for evaluating collision detection on robots/kuka_kr1000.yaml.
 
-The logged qd_cmd, qdd_cmd are what the controller hands the collision monitor: the commanded
-velocity at the sample and the commanded acceleration of the torque it holds for the next
-step (the desired acceleration at mid-step).
+The logged qd_cmd, qdd_ff are what the controller hands the collision monitor: the commanded
+velocity at the sample, and the acceleration that the feed-forward torque it holds for the next
+step gives the robot at the measured position and commanded velocity, by its own model
+(M(q)^-1 (tau_ff - h(q, qd_cmd))). Not the desired acceleration itself: the feed-forward is
+computed for the desired state at mid-step, half a step away from the measured one, and the
+difference in gravity and inertia over that half step (up to 13 N*m at the base on these
+trajectories) is not a contact. The contact and the servo's response to it (the PD part of
+the torque) are in neither quantity.
 
 Physics only: the measurement model (sensor noise, bias drift, quantisation, encoder
 quantisation) is applied by the Rust evaluation from a seed, so one dataset serves every
@@ -55,7 +60,7 @@ PROFILES = ["ramp", "impact"]
 WINDOW = 0.5
 ONSET = 0.2
 COLUMNS = ["t"] + [f"q{i}" for i in range(1, 7)] + [f"qd_cmd{i}" for i in range(1, 7)] + \
-    [f"qdd_cmd{i}" for i in range(1, 7)] + ["fx", "fy", "fz", "tx", "ty", "tz", "contact_n"]
+    [f"qdd_ff{i}" for i in range(1, 7)] + ["fx", "fy", "fz", "tx", "ty", "tz", "contact_n"]
 
 
 def quintic(q0, q1, duration, t):
@@ -138,13 +143,13 @@ class Simulation:
         """Torque for the next step: feed-forward of the desired motion at the middle of the
         step it is held for (so holding it costs an error of order dt^2, not dt), plus PD on
         the tracking error now. Also returns what the controller hands the monitor: the
-        commanded velocity now and the acceleration its held torque commands (mid-step)."""
+        commanded velocity now and the acceleration the feed-forward gives at the measured
+        position (see the module's documentation)."""
         d = self.sim.data
         qr, qdr, _ = self.trajectory(d.time)
         middle = self.trajectory(d.time + DT / 2)
         _, _, ff = self.planner.dynamics(*middle)
-        # The acceleration this held torque commands is the one at the middle of the step.
-        return ff + self.kp * (qr - d.qpos) + self.kd * (qdr - d.qvel), qdr, middle[2]
+        return ff + self.kp * (qr - d.qpos) + self.kd * (qdr - d.qvel), qdr, self.planner.forward(d.qpos, qdr, ff)
 
     def step(self, contact=None):
         """One 1 ms step; contact = (link index, point in the link frame, force in the link
@@ -163,12 +168,12 @@ class Simulation:
         d.qfrc_applied[:] = tau
         mujoco.mj_step(m, d)
         # The sensor at the new instant, under the torque the controller applies there.
-        tau, qdr, qddr = self.control()
+        tau, qdr, qdd_ff = self.control()
         d.qfrc_applied[:] = tau
         mujoco.mj_forward(m, d)
         force, torque = self.sim.sensor_reading()
         magnitude = float(np.linalg.norm(force_on(contact))) if contact is not None else 0.0
-        return [d.time, *d.qpos, *qdr, *qddr, *(-force), *(-torque), magnitude]
+        return [d.time, *d.qpos, *qdr, *qdd_ff, *(-force), *(-torque), magnitude]
 
 
 def force_on(contact):

@@ -114,6 +114,18 @@ class MujocoRobot:
         """The force/torque sensor's reading (what the world exerts on the base, in {S})."""
         return self.data.sensordata[0:3].copy(), self.data.sensordata[3:6].copy()
 
+    def forward(self, q, qd, tau):
+        """Joint accelerations under the joint torques tau, nothing else acting."""
+        d = self.data
+        d.qpos[:] = q
+        d.qvel[:] = qd
+        d.qfrc_applied[:] = tau
+        d.xfrc_applied[:] = 0
+        mujoco.mj_forward(self.model, d)
+        qdd = d.qacc.copy()
+        d.qfrc_applied[:] = 0
+        return qdd
+
     def dynamics(self, q, qd, qdd):
         d = self.data
         d.qpos[:] = q
