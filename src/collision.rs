@@ -48,6 +48,23 @@ pub struct MonitorConfig {
     pub release_ratio: f64,
     /// Largest accepted time step between samples, s; a larger one is a stale sample.
     pub max_sample_gap: f64,
+    /// Time constant, s, with which the bias follows the compensated wrench while nothing
+    /// is touching the robot (no contact and no run above threshold), so that the sensor's
+    /// slow drift does not add up after the tare; 0 keeps the tare's bias. A push that
+    /// builds up over many time constants is taken for drift.
+    pub bias_time_constant: f64,
+    /// How long after its first sample a contact's impulse is integrated at most, s (see
+    /// [`ContactImpulse`]): long enough for the position loops to bring the robot back to
+    /// its commanded motion after an impact, about six of their time constants; longer adds
+    /// only sensor noise.
+    pub impulse_window: f64,
+    /// Also raise a contact when the six axes together are above threshold: when
+    /// sqrt(sum over the axes of (value / threshold)^2) exceeds this, although no axis alone
+    /// does. A contact shows on several axes at once and noise rarely does, so this catches
+    /// contacts earlier at the same false-alarm rate; 0 turns it off. With independent noise of
+    /// the same size on every axis, 1.2 to 1.3 times the per-axis ratio keeps the false alarms
+    /// of the two tests alike.
+    pub combined_threshold: f64,
 }
 
 impl Default for MonitorConfig {
@@ -61,6 +78,9 @@ impl Default for MonitorConfig {
             release_samples: 50,
             release_ratio: 0.5,
             max_sample_gap: 0.01,
+            bias_time_constant: 60.0,
+            impulse_window: 0.2,
+            combined_threshold: 0.0,
         }
     }
 }
@@ -118,10 +138,37 @@ pub struct CollisionEvent {
     pub onset: f64,
     /// The filtered compensated wrench at `time`, in {S}.
     pub wrench: Wrench,
-    /// The axis furthest above its threshold.
+    /// The axis furthest above its threshold (or nearest to it, when the axes together raised
+    /// the contact: see [`MonitorConfig::combined_threshold`]).
     pub axis: Axis,
     /// |value| / threshold on that axis.
     pub ratio: f64,
+}
+
+/// What a contact gave the base, from the first sample of its run above threshold to the
+/// last sample that was not quiet, at most [`MonitorConfig::impulse_window`] after the first.
+///
+/// Its wrench is the integral of the unfiltered compensated wrench (N*s and N*m*s, in {S}).
+/// The base does not see the contact wrench itself while the contact accelerates the robot:
+/// part of it goes into the robot's momentum, and reaches the base only as the servo brings
+/// the robot back to its commanded motion. Integrated until then, the robot's momentum is what
+/// it would have been without the contact, and the integral is the contact's impulse wrench,
+/// whose line of action is the contact force's. So for impacts, and for any contact once it
+/// has cleared, locate the contact with this rather than with a single sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactImpulse<const N: usize> {
+    /// Time of the first sample of the run, s.
+    pub start: f64,
+    /// Time of the last sample integrated that was not quiet, s.
+    pub end: f64,
+    /// The integral of the compensated wrench from `start` to `end`.
+    pub impulse: Wrench,
+    /// The joint positions averaged with the compensated force's magnitude as weight: the
+    /// pose at which to place the capsules.
+    pub pose: [f64; N],
+    /// Whether the contact has cleared (the integral is final; it also is once `end` is
+    /// `impulse_window` after `start`).
+    pub cleared: bool,
 }
 
 /// What one sample gave.
@@ -137,6 +184,11 @@ pub struct Status {
     pub event: Option<CollisionEvent>,
 }
 
+/// A contact's impulse starts this many samples before its run above threshold: the filter and
+/// the threshold let the first milliseconds of a contact pass, and the momentum the robot took
+/// then is handed to the base later like the rest.
+const LEAD_SAMPLES: usize = 5;
+
 /// Collision monitor for a generated robot type `R` with `N` joints.
 #[derive(Clone, Debug)]
 pub struct CollisionMonitor<R, const N: usize> {
@@ -148,6 +200,15 @@ pub struct CollisionMonitor<R, const N: usize> {
     below: u32,
     onset: f64,
     in_contact: bool,
+    impulse: [f64; 6],
+    impulse_until_loud: [f64; 6],
+    /// The last samples' compensated wrench times their time step, oldest first at `recent_next`.
+    recent: [[f64; 6]; LEAD_SAMPLES],
+    recent_next: usize,
+    pose_sum: [f64; N],
+    weight_sum: f64,
+    last_loud: f64,
+    has_contact: bool,
     robot: PhantomData<R>,
 }
 
@@ -186,6 +247,19 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         if !positive(config.max_sample_gap) {
             return Err(MonitorError::InvalidConfig("max_sample_gap must be > 0"));
         }
+        if !non_negative(config.combined_threshold) {
+            return Err(MonitorError::InvalidConfig(
+                "combined_threshold must be >= 0",
+            ));
+        }
+        if !positive(config.impulse_window) {
+            return Err(MonitorError::InvalidConfig("impulse_window must be > 0"));
+        }
+        if !non_negative(config.bias_time_constant) {
+            return Err(MonitorError::InvalidConfig(
+                "bias_time_constant must be >= 0",
+            ));
+        }
         Ok(CollisionMonitor {
             config,
             bias: Wrench::ZERO,
@@ -195,6 +269,14 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             below: 0,
             onset: 0.0,
             in_contact: false,
+            impulse: [0.0; 6],
+            impulse_until_loud: [0.0; 6],
+            recent: [[0.0; 6]; LEAD_SAMPLES],
+            recent_next: 0,
+            pose_sum: [0.0; N],
+            weight_sum: 0.0,
+            last_loud: 0.0,
+            has_contact: false,
             robot: PhantomData,
         })
     }
@@ -210,6 +292,21 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
 
     pub fn in_contact(&self) -> bool {
         self.in_contact
+    }
+
+    /// The impulse of the active contact so far, or of the last one if none is active; `None`
+    /// before the first contact and after a reset.
+    pub fn contact_impulse(&self) -> Option<ContactImpulse<N>> {
+        if !self.has_contact || self.weight_sum <= 0.0 {
+            return None;
+        }
+        Some(ContactImpulse {
+            start: self.onset,
+            end: self.last_loud,
+            impulse: Wrench::from_array(self.impulse_until_loud),
+            pose: self.pose_sum.map(|p| p / self.weight_sum),
+            cleared: !self.in_contact,
+        })
     }
 
     /// Takes the sensor's bias with the robot at rest and untouched: the mean of
@@ -241,6 +338,40 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         Ok(())
     }
 
+    fn start_run(&mut self) {
+        // The lead-in: the samples before this one (`accumulate` adds this one).
+        let mut lead = [0.0; 6];
+        for sample in &self.recent {
+            for (l, x) in lead.iter_mut().zip(sample) {
+                *l += x;
+            }
+        }
+        self.impulse = lead;
+        self.impulse_until_loud = [0.0; 6];
+        self.pose_sum = [0.0; N];
+        self.weight_sum = 0.0;
+        self.has_contact = false;
+    }
+
+    fn accumulate(&mut self, compensated: &[f64; 6], dt: f64, q: &[f64; N], t: f64, quiet: bool) {
+        if t - self.onset > self.config.impulse_window {
+            return;
+        }
+        for (i, c) in self.impulse.iter_mut().zip(compensated) {
+            *i += c * dt;
+        }
+        let weight =
+            (compensated[0].powi(2) + compensated[1].powi(2) + compensated[2].powi(2)).sqrt();
+        for (p, x) in self.pose_sum.iter_mut().zip(q) {
+            *p += weight * x;
+        }
+        self.weight_sum += weight;
+        if !quiet {
+            self.impulse_until_loud = self.impulse;
+            self.last_loud = t;
+        }
+    }
+
     /// Forgets the filter state, the debounce counters and any active contact.
     pub fn reset(&mut self) {
         self.filtered = Wrench::ZERO;
@@ -248,6 +379,8 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         self.above = 0;
         self.below = 0;
         self.in_contact = false;
+        self.has_contact = false;
+        self.recent = [[0.0; 6]; LEAD_SAMPLES];
     }
 
     /// One control cycle: time `t` (s), the raw sensor wrench in {S}, and the joint state.
@@ -287,11 +420,9 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         let dynamic = (predicted - R::gravity_wrench(q)).to_array();
         let compensated = (*raw - self.bias - predicted).to_array();
         let tau = self.config.filter_time_constant;
-        let gain = if self.last_time.is_none() || tau == 0.0 {
-            1.0
-        } else {
-            dt / (tau + dt)
-        };
+        // The filter starts from zero (what a tared sensor reads untouched), not from the first
+        // sample: that would carry the full sensor noise into the first time constant.
+        let gain = if tau == 0.0 { 1.0 } else { dt / (tau + dt) };
         let mut filtered = self.filtered.to_array();
         for (y, x) in filtered.iter_mut().zip(compensated) {
             *y += gain * (x - *y);
@@ -310,23 +441,32 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         let (axis, ratio) = (0..6)
             .map(|k| (k, filtered[k].abs() / threshold[k]))
             .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
+        let combined = (0..6)
+            .map(|k| (filtered[k] / threshold[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let limit = self.config.combined_threshold;
+        let above = ratio > 1.0 || (limit > 0.0 && combined > limit);
+        let quiet = (0..6).all(|k| filtered[k].abs() < self.config.release_ratio * threshold[k]);
         let mut event = None;
         if self.in_contact {
-            let quiet =
-                (0..6).all(|k| filtered[k].abs() < self.config.release_ratio * threshold[k]);
+            self.accumulate(&compensated, dt, q, t, quiet);
             self.below = if quiet { self.below + 1 } else { 0 };
             if self.below >= self.config.release_samples {
                 self.in_contact = false;
                 self.below = 0;
                 self.above = 0;
             }
-        } else if ratio > 1.0 {
+        } else if above {
             if self.above == 0 {
                 self.onset = t;
+                self.start_run();
             }
+            self.accumulate(&compensated, dt, q, t, quiet);
             self.above += 1;
             if self.above >= self.config.debounce_samples {
                 self.in_contact = true;
+                self.has_contact = true;
                 self.below = 0;
                 event = Some(CollisionEvent {
                     time: t,
@@ -338,7 +478,18 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             }
         } else {
             self.above = 0;
+            let tau_bias = self.config.bias_time_constant;
+            if tau_bias > 0.0 && dt > 0.0 {
+                let gain = dt / (tau_bias + dt);
+                let mut bias = self.bias.to_array();
+                for (b, x) in bias.iter_mut().zip(compensated) {
+                    *b += gain * x;
+                }
+                self.bias = Wrench::from_array(bias);
+            }
         }
+        self.recent[self.recent_next] = compensated.map(|c| c * dt);
+        self.recent_next = (self.recent_next + 1) % LEAD_SAMPLES;
         Ok(Status {
             compensated: self.filtered,
             threshold: Wrench::from_array(threshold),

@@ -20,8 +20,12 @@ pub mod collision;
 pub mod localisation;
 mod wrench;
 
-pub use collision::{Axis, CollisionEvent, CollisionMonitor, MonitorConfig, MonitorError, Status};
-pub use localisation::{locate_contact, Capsule, ContactEstimate, LineOfAction};
+pub use collision::{
+    Axis, CollisionEvent, CollisionMonitor, ContactImpulse, MonitorConfig, MonitorError, Status,
+};
+pub use localisation::{
+    fit_contact, locate_contact, Capsule, ContactEstimate, ContactFit, LineOfAction,
+};
 pub use wrench::Wrench;
 
 /// Generates a unit struct named after the robot file's `name` (UpperCamelCase) with `DOF`,

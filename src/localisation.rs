@@ -169,6 +169,204 @@ pub fn locate_contact(
         })
 }
 
+/// A single contact fitted to a wrench: the point of the robot's surface and the force there
+/// that explain the wrench best.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactFit {
+    /// Index into the capsules (joint i moves link i + 1).
+    pub link: usize,
+    /// The contact point on the capsule's surface, in {S}.
+    pub point: Vector3<f64>,
+    /// The surface's outward normal there.
+    pub normal: Vector3<f64>,
+    /// The force at `point` that fits best (in the wrench's units: N, or N*s for an impulse).
+    pub force: Vector3<f64>,
+    /// What that force leaves unexplained: |[F; p x F] - wrench|, force and moment alike.
+    pub misfit: f64,
+}
+
+/// A capsule's surface as one sheet: arc length `s` from the tip of the `from` cap, over the
+/// cylinder, to the tip of the `to` cap, and the angle `phi` about the axis.
+struct Sheet {
+    a: Vector3<f64>,
+    b: Vector3<f64>,
+    axis: Vector3<f64>,
+    e1: Vector3<f64>,
+    e2: Vector3<f64>,
+    radius: f64,
+    length: f64,
+}
+
+impl Sheet {
+    fn new(capsule: &Capsule) -> Option<Sheet> {
+        let (a, b, radius) = (v(capsule.from), v(capsule.to), capsule.radius);
+        if !(radius.is_finite() && radius > 0.0 && a.iter().chain(b.iter()).all(|x| x.is_finite()))
+        {
+            return None;
+        }
+        let length = (b - a).norm();
+        let axis = if length > 0.0 {
+            (b - a) / length
+        } else {
+            Vector3::z()
+        };
+        let helper = if axis.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let e1 = axis.cross(&helper).normalize();
+        let e2 = axis.cross(&e1);
+        Some(Sheet {
+            a,
+            b,
+            axis,
+            e1,
+            e2,
+            radius,
+            length,
+        })
+    }
+
+    fn span(&self) -> f64 {
+        std::f64::consts::PI * self.radius + self.length
+    }
+
+    /// The surface point and outward normal at (s, phi).
+    fn at(&self, s: f64, phi: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let quarter = std::f64::consts::FRAC_PI_2 * self.radius;
+        let around = self.e1 * phi.cos() + self.e2 * phi.sin();
+        let s = s.clamp(0.0, self.span());
+        let normal = if s < quarter {
+            let theta = s / self.radius;
+            -self.axis * theta.cos() + around * theta.sin()
+        } else if s <= quarter + self.length {
+            around
+        } else {
+            let theta = (s - quarter - self.length) / self.radius;
+            self.axis * theta.sin() + around * theta.cos()
+        };
+        let centre = if s < quarter {
+            self.a
+        } else if s <= quarter + self.length {
+            self.a + self.axis * (s - quarter)
+        } else {
+            self.b
+        };
+        (centre + normal * self.radius, normal)
+    }
+
+    fn contains(&self, x: &Vector3<f64>) -> bool {
+        let t = (x - self.a).dot(&self.axis).clamp(0.0, self.length);
+        (x - (self.a + self.axis * t)).norm() < self.radius * (1.0 - 1e-9)
+    }
+}
+
+/// The force F at p that best explains the wrench (f, m): least squares of
+/// |F - f|^2 + |p x F - m|^2, whose normal matrix (1 + |p|^2) I - p p^T has the inverse
+/// (I + p p^T) / (1 + |p|^2).
+fn best_force(p: &Vector3<f64>, f: &Vector3<f64>, m: &Vector3<f64>) -> (Vector3<f64>, f64) {
+    let rhs = f + m.cross(p);
+    let force = (rhs + p * p.dot(&rhs)) / (1.0 + p.norm_squared());
+    let misfit = ((force - f).norm_squared() + (p.cross(&force) - m).norm_squared()).sqrt();
+    (force, misfit)
+}
+
+/// The single contact that explains a wrench (or an impulse wrench) best: the point of the
+/// capsules' surface and the force there whose wrench about the origin of {S} is nearest to
+/// it, among the points that a pusher can reach (outside every other capsule) and forces that
+/// push into the surface. Unlike [`locate_contact`], which follows the line of action to the
+/// first surface it meets, this uses all six components (a single force has no moment along
+/// itself), so noise moves it less; force and moment weigh alike, as for a sensor with the
+/// same noise in N and N*m. `None` without capsules or below `min_force`.
+pub fn fit_contact<const L: usize>(
+    wrench: &Wrench,
+    capsules: &[Option<Capsule>; L],
+    min_force: f64,
+) -> Option<ContactFit> {
+    let (f, m) = (wrench.force, wrench.torque);
+    if !(wrench.is_finite() && f.norm() > min_force && f.norm() > 0.0) {
+        return None;
+    }
+    // No allocation: a fit may run in the control loop when a contact clears.
+    let sheets: [Option<Sheet>; L] = capsules.map(|c| c.as_ref().and_then(Sheet::new));
+    // A candidate that fits better than `to_beat`, pushes into the surface and can be reached.
+    let evaluate = |link: usize, sheet: &Sheet, s: f64, phi: f64, to_beat: f64| {
+        let (point, normal) = sheet.at(s, phi);
+        let (force, misfit) = best_force(&point, &f, &m);
+        if misfit >= to_beat || force.dot(&normal) >= 0.0 {
+            return None;
+        }
+        let reachable = sheets
+            .iter()
+            .enumerate()
+            .all(|(i, other)| i == link || other.as_ref().map_or(true, |o| !o.contains(&point)));
+        reachable.then_some(ContactFit {
+            link,
+            point,
+            normal,
+            force,
+            misfit,
+        })
+    };
+    let misfit_of =
+        |b: &Option<(ContactFit, f64, f64)>| b.as_ref().map_or(f64::INFINITY, |b| b.0.misfit);
+    let better =
+        |best: Option<(ContactFit, f64, f64)>, candidate: (ContactFit, f64, f64)| match best {
+            Some(b) if b.0.misfit <= candidate.0.misfit => Some(b),
+            _ => Some(candidate),
+        };
+    const ALONG: usize = 32;
+    const AROUND: usize = 32;
+    let mut best: Option<(ContactFit, f64, f64)> = None;
+    let mut best_per_link: [Option<(ContactFit, f64, f64)>; L] = [None; L];
+    for (link, sheet) in sheets.iter().enumerate() {
+        let Some(sheet) = sheet else { continue };
+        let mut link_best = None;
+        for i in 0..=ALONG {
+            let s = sheet.span() * i as f64 / ALONG as f64;
+            for j in 0..AROUND {
+                let phi = std::f64::consts::TAU * j as f64 / AROUND as f64;
+                if let Some(fit) = evaluate(link, sheet, s, phi, misfit_of(&link_best)) {
+                    link_best = better(link_best, (fit, s, phi));
+                }
+            }
+        }
+        best_per_link[link] = link_best;
+    }
+    // Refine each link's best cell by shrinking pattern search, then keep the best overall:
+    // the coarse grid may rank two links' minima wrongly.
+    for (link, (fit, mut s, mut phi)) in best_per_link
+        .into_iter()
+        .enumerate()
+        .filter_map(|(i, b)| b.map(|b| (i, b)))
+    {
+        let Some(sheet) = sheets[link].as_ref() else {
+            continue;
+        };
+        let mut current = fit;
+        let (mut ds, mut dphi) = (
+            sheet.span() / ALONG as f64,
+            std::f64::consts::TAU / AROUND as f64,
+        );
+        for _ in 0..60 {
+            let mut moved = false;
+            for (ks, kp) in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
+                let (s2, p2) = ((s + ks * ds).clamp(0.0, sheet.span()), phi + kp * dphi);
+                if let Some(fit) = evaluate(link, sheet, s2, p2, current.misfit) {
+                    (current, s, phi, moved) = (fit, s2, p2, true);
+                }
+            }
+            if !moved {
+                ds *= 0.5;
+                dphi *= 0.5;
+            }
+        }
+        best = better(best, (current, s, phi));
+    }
+    best.map(|b| b.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -265,5 +463,82 @@ mod tests {
         assert!(!est.on_surface);
         assert!((est.distance - 0.2).abs() < 1e-12);
         assert!((est.point.x - 0.1).abs() < 1e-12 && est.point.y.abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_fit_finds_an_exact_contact_and_resists_noise_better_than_the_line() {
+        let capsules = [
+            Some(Capsule {
+                from: [0.0, 0.0, 0.0],
+                to: [0.0, 0.0, 1.0],
+                radius: 0.1,
+            }),
+            Some(Capsule {
+                from: [0.0, 0.0, 1.0],
+                to: [1.0, 0.0, 1.5],
+                radius: 0.08,
+            }),
+        ];
+        // On the second capsule's cylinder, pushing in at 20 degrees from the normal.
+        let sheet = Sheet::new(capsules[1].as_ref().unwrap()).unwrap();
+        let (point, normal) = sheet.at(0.05 * std::f64::consts::PI + 0.6, 1.0);
+        let tangent = normal.cross(&sheet.axis);
+        let force =
+            (-normal * 20f64.to_radians().cos() + tangent * 20f64.to_radians().sin()) * 100.0;
+        let exact = wrench_of_force_at(force, point);
+        let fit = fit_contact(&exact, &capsules, 1.0).unwrap();
+        assert_eq!(fit.link, 1);
+        assert!(
+            (fit.point - point).norm() < 1e-6,
+            "{:?} vs {point:?}",
+            fit.point
+        );
+        assert!((fit.force - force).norm() < 1e-4 && fit.misfit < 1e-4);
+        // Deterministic "noise" of 3 N and 3 N*m on each axis, in every sign pattern: on
+        // average the fit lands nearer than the line's entry point.
+        let (mut fit_error, mut line_error) = (0.0, 0.0);
+        for pattern in 0..64u32 {
+            let noise: [f64; 6] =
+                core::array::from_fn(|k| if pattern >> k & 1 == 1 { 3.0 } else { -3.0 });
+            let noisy = exact + Wrench::from_array(noise);
+            fit_error += (fit_contact(&noisy, &capsules, 1.0).unwrap().point - point).norm();
+            line_error += (locate_contact(&noisy, &capsules, 1.0).unwrap().point - point).norm();
+        }
+        assert!(fit_error < line_error, "fit {fit_error} line {line_error}");
+        assert!(fit_contact(&Wrench::ZERO, &capsules, 1.0).is_none());
+        assert!(fit_contact(&exact, &[None, None], 1.0).is_none());
+    }
+
+    #[test]
+    fn fitted_points_are_reachable_and_pushed_into() {
+        // A point of the first capsule inside the second is no contact.
+        let capsules = [
+            Some(Capsule {
+                from: [0.0, 0.0, 0.0],
+                to: [0.0, 0.0, 1.0],
+                radius: 0.1,
+            }),
+            Some(Capsule {
+                from: [0.0, 0.0, 1.0],
+                to: [0.0, 0.0, 2.0],
+                radius: 0.2,
+            }),
+        ];
+        for (force, at) in [
+            (Vector3::new(-40.0, 0.0, 0.0), Vector3::new(0.1, 0.0, 0.5)),
+            (Vector3::new(0.0, 30.0, 0.0), Vector3::new(0.0, -0.2, 1.5)),
+            (Vector3::new(0.0, 0.0, -50.0), Vector3::new(0.0, 0.0, 2.2)),
+        ] {
+            let fit = fit_contact(&wrench_of_force_at(force, at), &capsules, 1.0).unwrap();
+            assert!((fit.point - at).norm() < 1e-6, "{:?} vs {at:?}", fit.point);
+            assert!(fit.force.dot(&fit.normal) < 0.0);
+            for (i, c) in capsules.iter().enumerate() {
+                if i != fit.link {
+                    assert!(!Sheet::new(c.as_ref().unwrap())
+                        .unwrap()
+                        .contains(&fit.point));
+                }
+            }
+        }
     }
 }

@@ -1,5 +1,5 @@
 use nalgebra::Vector3;
-use std::ops::{Add, Neg, Sub};
+use std::ops::{Add, Mul, Neg, Sub};
 
 /// A force (N) and a moment (N*m) in one frame, the moment about that frame's origin.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -65,5 +65,13 @@ impl Neg for Wrench {
     type Output = Wrench;
     fn neg(self) -> Wrench {
         Wrench::new(-self.force, -self.torque)
+    }
+}
+
+impl Mul<f64> for Wrench {
+    type Output = Wrench;
+    /// Scales force and moment alike (a time step turns a wrench into an impulse).
+    fn mul(self, factor: f64) -> Wrench {
+        Wrench::new(self.force * factor, self.torque * factor)
     }
 }

@@ -1,7 +1,8 @@
 //! The collision monitor and contact localisation on the KUKA, with hand-made sensor data.
 
 use dh_dynamics::{
-    locate_contact, Axis, CollisionMonitor, MonitorConfig, MonitorError, RobotDynamics, Wrench,
+    locate_contact, Axis, Capsule, CollisionMonitor, MonitorConfig, MonitorError, RobotDynamics,
+    Wrench,
 };
 use nalgebra::Vector3;
 
@@ -47,18 +48,15 @@ fn at_rest_and_moving_without_contact_it_stays_quiet() {
     }
 }
 
-#[test]
-fn a_push_raises_one_event_after_the_debounce_and_clears_with_hysteresis() {
-    let mut monitor = tared();
-    let capsules = Kuka::capsules(&Q);
+/// A point on the forearm's (link 4's) surface that a pusher can reach, and the outward normal
+/// there: the approach path (the line outside the contact, sampled) keeps clear of every other
+/// link's capsule.
+fn exposed_forearm_point(capsules: &[Option<Capsule>; 6]) -> (Vector3<f64>, Vector3<f64>) {
     let forearm = capsules[3].unwrap();
-    // A point on the forearm's surface and a push into it.
     let (a, b) = (Vector3::from(forearm.from), Vector3::from(forearm.to));
     let axis = (b - a).normalize();
     let side = axis.cross(&Vector3::z()).normalize();
     let up = axis.cross(&side);
-    // A side of the forearm that a pusher can reach: the approach path (the line outside the
-    // contact, sampled) keeps clear of every other link's capsule.
     let clear = |point: Vector3<f64>, normal: Vector3<f64>| {
         (1..400).all(|k| {
             let x = point + normal * (k as f64 * 0.01);
@@ -74,14 +72,21 @@ fn a_push_raises_one_event_after_the_debounce_and_clears_with_hysteresis() {
                 })
         })
     };
-    let (point, normal) = (0..24)
+    (0..24)
         .map(|k| {
             let phi = k as f64 * std::f64::consts::TAU / 24.0;
             let normal = side * phi.cos() + up * phi.sin();
             (a + (b - a) * 0.7 + normal * forearm.radius, normal)
         })
         .find(|(p, n)| clear(*p, *n))
-        .expect("some side of the forearm is exposed");
+        .expect("some side of the forearm is exposed")
+}
+
+#[test]
+fn a_push_raises_one_event_after_the_debounce_and_clears_with_hysteresis() {
+    let mut monitor = tared();
+    let capsules = Kuka::capsules(&Q);
+    let (point, normal) = exposed_forearm_point(&capsules);
     let push = -normal * 100.0;
     let config = *monitor.config();
     let mut events = Vec::new();
@@ -124,6 +129,109 @@ fn a_push_raises_one_event_after_the_debounce_and_clears_with_hysteresis() {
         "{:?} vs {point:?}",
         estimate.point
     );
+}
+
+#[test]
+fn the_contact_impulse_locates_an_impact_that_the_robot_absorbs_at_first() {
+    // An impact that accelerates the robot: while it lasts the base sees only part of it (the
+    // rest, `absorbed`, goes into the robot's momentum, and not along the contact's line); the
+    // servo hands that momentum to the base afterwards. No single sample puts the contact in
+    // the right place; the integral does.
+    let config = MonitorConfig {
+        filter_time_constant: 0.0,
+        ..MonitorConfig::default()
+    };
+    let mut monitor = CollisionMonitor::<Kuka, 6>::new(config).unwrap();
+    let rest = Kuka::gravity_wrench(&Q) + bias();
+    monitor.tare([(&rest, &Q)]).unwrap();
+    let capsules = Kuka::capsules(&Q);
+    let (point, normal) = exposed_forearm_point(&capsules);
+    let impact = contact(-normal * 100.0, point);
+    let absorbed = Wrench::from_arrays([0.0, 0.0, 100.0], [75.0, 0.0, 0.0]);
+    let mut during = None;
+    for k in 0..200 {
+        let t = 1.0 + k as f64 * 1e-3;
+        let mut raw = rest;
+        if (10..30).contains(&k) {
+            raw = raw + impact - absorbed;
+        } else if (30..70).contains(&k) {
+            raw = raw + absorbed * 0.5;
+        }
+        let status = monitor.update(t, &raw, &Q, &ZERO, &ZERO).unwrap();
+        if k == 20 {
+            assert!(status.in_contact);
+            during = Some(status.compensated);
+        }
+    }
+    assert!(!monitor.in_contact());
+    let c = monitor.contact_impulse().expect("a contact happened");
+    assert!(c.cleared);
+    assert!(
+        (c.start - 1.01).abs() < 1e-12,
+        "starts with the impact: {}",
+        c.start
+    );
+    assert!(
+        (c.end - 1.069).abs() < 1e-9,
+        "ends with the last loud sample: {}",
+        c.end
+    );
+    // 20 samples of 1 ms of the impact; what was absorbed came back.
+    let expected = impact * 0.02;
+    let error = (c.impulse - expected).to_array();
+    assert!(error.iter().all(|e| e.abs() < 1e-9), "{:?}", c.impulse);
+    assert!(c.pose.iter().zip(Q).all(|(a, b)| (a - b).abs() < 1e-12));
+    let estimate = locate_contact(&c.impulse, &capsules, 0.0).unwrap();
+    assert_eq!(estimate.link, 3);
+    assert!((estimate.point - point).norm() < 1e-9);
+    // A sample during the impact points elsewhere.
+    let from_one_sample = locate_contact(&during.unwrap(), &capsules, 0.0).unwrap();
+    assert!((from_one_sample.point - point).norm() > 0.05);
+}
+
+#[test]
+fn the_bias_follows_a_slow_drift_but_not_a_push() {
+    // 0.1 N/s of drift on Fx for 5 min: 30 N, past the 20 N threshold.
+    let drifting = |config: MonitorConfig| {
+        let mut monitor = CollisionMonitor::<Kuka, 6>::new(config).unwrap();
+        let rest = Kuka::gravity_wrench(&Q) + bias();
+        monitor.tare([(&rest, &Q)]).unwrap();
+        let mut events = 0;
+        for k in 0..300_000 {
+            let t = k as f64 * 1e-3;
+            let raw = rest + Wrench::from_arrays([0.1 * t, 0.0, 0.0], [0.0; 3]);
+            events += usize::from(
+                monitor
+                    .update(t, &raw, &Q, &ZERO, &ZERO)
+                    .unwrap()
+                    .event
+                    .is_some(),
+            );
+        }
+        (monitor, events)
+    };
+    let (_, events) = drifting(MonitorConfig {
+        bias_time_constant: 0.0,
+        ..MonitorConfig::default()
+    });
+    assert_eq!(events, 1, "a fixed bias takes the drift for a contact");
+    let (mut monitor, events) = drifting(MonitorConfig::default());
+    assert_eq!(events, 0);
+    // The bias lags the drift by its rate times the time constant: 6 N.
+    let lag = 0.1 * 300.0 + bias().force[0] - monitor.bias().force[0];
+    assert!((lag - 6.0).abs() < 0.1, "lag {lag}");
+    // A push is still a push.
+    let rest = Kuka::gravity_wrench(&Q) + bias() + Wrench::from_arrays([30.0, 0.0, 0.0], [0.0; 3]);
+    let push = Wrench::from_arrays([0.0, 60.0, 0.0], [0.0; 3]);
+    let raised = (0..20).any(|k| {
+        let t = 300.0 + k as f64 * 1e-3;
+        monitor
+            .update(t, &(rest + push), &Q, &ZERO, &ZERO)
+            .unwrap()
+            .event
+            .is_some()
+    });
+    assert!(raised);
 }
 
 #[test]
@@ -179,6 +287,11 @@ fn settings_are_checked() {
     assert!(CollisionMonitor::<Kuka, 6>::new(bad).is_err());
     let bad = MonitorConfig {
         debounce_samples: 0,
+        ..MonitorConfig::default()
+    };
+    assert!(CollisionMonitor::<Kuka, 6>::new(bad).is_err());
+    let bad = MonitorConfig {
+        bias_time_constant: -1.0,
         ..MonitorConfig::default()
     };
     assert!(CollisionMonitor::<Kuka, 6>::new(bad).is_err());
