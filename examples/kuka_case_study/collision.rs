@@ -14,7 +14,7 @@
 //! simulated hour has passed (the physics of a cycle repeats, the measurement does not).
 
 use dh_codegen::kinematics::link_frames;
-use dh_dynamics::{locate_contact, CollisionMonitor, MonitorConfig, Wrench};
+use dh_dynamics::{fit_contact, locate_contact, CollisionMonitor, MonitorConfig, Wrench};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -22,7 +22,8 @@ use rand_chacha::ChaCha8Rng;
 use super::Robot;
 
 const N: usize = 6;
-const NOISE_REPEATS: usize = 8;
+/// How often the example replays each contact trial with fresh noise.
+pub const NOISE_REPEATS: usize = 8;
 
 pub struct Row {
     pub t: f64,
@@ -134,6 +135,25 @@ pub fn load(dir: &str) -> Result<Dataset, String> {
     Ok(Dataset { free, trials })
 }
 
+/// The monitor's settings for the exact model, from the sensor's noise (sigma = 5 N and
+/// 5 N*m per sample; about 2.3 after the 2 ms filter): per-axis thresholds of 15 N and 18 N*m
+/// (6.5 and 8 sigma), the six axes together at 0.85 of that (the contact shows on several
+/// axes, noise does not), 0.1 % of the dynamic wrench for the model's rounding and the
+/// servo's small corrections, 2 samples of debounce. Set so that three simulated hours at
+/// four noise seeds raise no false alarm, and no lower.
+pub fn exact_model_config() -> MonitorConfig {
+    MonitorConfig {
+        force_threshold: 15.0,
+        moment_threshold: 18.0,
+        dynamic_fraction: 0.001,
+        filter_time_constant: 0.002,
+        debounce_samples: 2,
+        combined_threshold: 0.85,
+        impulse_window: 0.15,
+        ..MonitorConfig::default()
+    }
+}
+
 /// The sensor and encoders of one run.
 struct Measurement {
     rng: ChaCha8Rng,
@@ -172,7 +192,9 @@ impl Measurement {
             let v = clean[k]
                 + self.offset[k]
                 + self.drift_per_s[k] * since_tare
-                + Self::SIGMA[k] * self.gaussian();
+                + Self::SIGMA[k]
+                    * self.gaussian()
+                    * std::env::var("NOISE").map_or(1.0, |v| v.parse().unwrap());
             (v / Self::STEP[k]).round() * Self::STEP[k]
         }))
     }
@@ -209,12 +231,29 @@ fn percentile(values: &mut [f64], p: f64) -> Option<f64> {
 #[derive(Default)]
 pub struct ForceRow {
     pub force_n: f64,
+    /// Detected, of trials.
     pub ramp: (usize, usize),
     pub impact: (usize, usize),
+    /// Localisation errors, mm.
+    pub ramp_errors: Vec<f64>,
+    pub impact_errors: Vec<f64>,
+}
+
+impl ForceRow {
+    pub fn localisation_median(&self, impact: bool) -> Option<f64> {
+        let mut errors = if impact {
+            self.impact_errors.clone()
+        } else {
+            self.ramp_errors.clone()
+        };
+        percentile(&mut errors, 50.0)
+    }
 }
 
 pub struct Results {
     pub by_force: Vec<ForceRow>,
+    /// Every detected 100 N contact: delay (ms), whether an impact, the link.
+    pub delays_100n: Vec<(f64, bool, usize)>,
     pub delay_ms_p95_100n: Option<f64>,
     pub delay_ms_p95_impacts_100n: Option<f64>,
     pub delay_ms_median_100n: Option<f64>,
@@ -223,6 +262,9 @@ pub struct Results {
     pub trial_false_alarms: usize,
     pub localisation_error_mm_median: Option<f64>,
     pub localisation_error_mm_p90: Option<f64>,
+    /// The median with the line of action's first surface (`locate_contact`) instead of the
+    /// fit (`fit_contact`), for comparison.
+    pub localisation_error_mm_median_line: Option<f64>,
     /// The same for contacts of 100 N and more.
     pub localisation_error_mm_median_100n_up: Option<f64>,
     /// Medians for ramps (quasi-static pushes) and impacts of 100 N and more.
@@ -236,6 +278,17 @@ pub struct Results {
 }
 
 impl Results {
+    /// The 95th-percentile delay of the detected 100 N ramps (`false`) or impacts (`true`), ms.
+    pub fn delay_ms_p95_of(&self, impact: bool) -> Option<f64> {
+        let mut delays: Vec<f64> = self
+            .delays_100n
+            .iter()
+            .filter(|d| d.1 == impact)
+            .map(|d| d.0)
+            .collect();
+        percentile(&mut delays, 95.0)
+    }
+
     pub fn detection_rate(&self, force: f64) -> Option<f64> {
         self.by_force.iter().find(|r| r.force_n == force).map(|r| {
             let (d, n) = (r.ramp.0 + r.impact.0, r.ramp.1 + r.impact.1);
@@ -245,7 +298,7 @@ impl Results {
 }
 
 /// The true contact point and push direction in {S}.
-fn true_contact(
+pub fn true_contact(
     robot: &dh_codegen::Robot,
     q: &[f64; N],
     trial: &Trial,
@@ -278,12 +331,14 @@ fn reachable(q: &[f64; N], link: usize, point: &Vector3<f64>, push: &Vector3<f64
     })
 }
 
-/// Runs every trial `NOISE_REPEATS` times and the contact-free cycles for `free_seconds`.
+/// Runs every trial `repeats` times with fresh noise and the contact-free cycles for
+/// `free_seconds`.
 pub fn evaluate(
     data: &Dataset,
     robot: &dh_codegen::Robot,
     config: MonitorConfig,
     seed: u64,
+    repeats: usize,
     free_seconds: f64,
 ) -> Results {
     let rest = &data.free[0][..200.min(data.free[0].len())];
@@ -300,16 +355,18 @@ pub fn evaluate(
     let (mut delays_100, mut delays_impact_100, mut errors, mut errors_100) =
         (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     let (mut errors_ramps, mut errors_impacts) = (Vec::new(), Vec::new());
+    let mut delays_100n = Vec::new();
+    let mut errors_line = Vec::new();
     let (mut on_link, mut located, mut trial_false_alarms, mut unreachable) =
         (0usize, 0usize, 0usize, 0usize);
     for (k, trial) in data.trials.iter().enumerate() {
-        for repeat in 0..NOISE_REPEATS {
+        for repeat in 0..repeats {
             let mut sensor = Measurement::new(
-                seed ^ ((k * NOISE_REPEATS + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
+                seed ^ ((k * repeats + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
             );
             let mut m = monitor(config, rest, &mut sensor);
             let mut detected = None;
-            let mut in_contact: Vec<(Wrench, [f64; N], [f64; N])> = Vec::new();
+            let mut impulse = None;
             for row in &trial.rows {
                 let raw = sensor.sensor(&row.wrench, row.t);
                 let q = Measurement::encoder(&row.q);
@@ -323,8 +380,9 @@ pub fn evaluate(
                         detected = Some(event.time - trial.onset);
                     }
                 }
-                if detected.is_some() && status.in_contact {
-                    in_contact.push((status.compensated, q, row.q));
+                // The first contact's impulse, once it has cleared.
+                if detected.is_some() && impulse.is_none() && !status.in_contact {
+                    impulse = m.contact_impulse();
                 }
             }
             let row = by_force
@@ -337,53 +395,51 @@ pub fn evaluate(
                 &mut row.ramp
             };
             cell.1 += 1;
-            if let Some(delay) = detected {
-                cell.0 += 1;
-                if trial.peak_n == 100.0 {
-                    delays_100.push(delay * 1e3);
-                    if trial.impact {
-                        delays_impact_100.push(delay * 1e3);
-                    }
+            let Some(delay) = detected else {
+                continue;
+            };
+            cell.0 += 1;
+            if trial.peak_n == 100.0 {
+                delays_100n.push((delay * 1e3, trial.impact, trial.link));
+                delays_100.push(delay * 1e3);
+                if trial.impact {
+                    delays_impact_100.push(delay * 1e3);
                 }
-                // Localise with the mean compensated wrench of the samples carrying at least 70 %
-                // of the peak force: the quasi-static part of a push, where the base sees the
-                // contact wrench itself rather than the servo's transient, and noise averages out.
-                let peak = in_contact
-                    .iter()
-                    .map(|s| s.0.force.norm())
-                    .fold(0.0, f64::max);
-                let strong: Vec<_> = in_contact
-                    .iter()
-                    .filter(|s| s.0.force.norm() >= 0.7 * peak)
-                    .collect();
-                if let Some(&&(_, q_measured, q_true)) = strong.get(strong.len() / 2) {
-                    let sum = strong.iter().fold([0.0; 6], |mut acc, s| {
-                        for (a, v) in acc.iter_mut().zip(s.0.to_array()) {
-                            *a += v;
-                        }
-                        acc
-                    });
-                    let wrench = Wrench::from_array(sum.map(|v| v / strong.len() as f64));
-                    let (truth, push) = true_contact(robot, &q_true, trial);
-                    if !reachable(&q_true, trial.link, &truth, &push) {
-                        unreachable += 1;
-                    } else if let Some(estimate) =
-                        locate_contact(&wrench, &Robot::capsules(&q_measured), 10.0)
-                    {
-                        located += 1;
-                        on_link += usize::from(estimate.link + 1 == trial.link);
-                        let error = (estimate.point - truth).norm() * 1e3;
-                        errors.push(error);
-                        if trial.peak_n >= 100.0 {
-                            errors_100.push(error);
-                            if trial.impact {
-                                &mut errors_impacts
-                            } else {
-                                &mut errors_ramps
-                            }
-                            .push(error);
-                        }
+            }
+            // Localise with the contact's impulse wrench (see `ContactImpulse`): until the
+            // end of the trial if the contact has not cleared by then.
+            let Some(contact) = impulse.or_else(|| m.contact_impulse()) else {
+                continue;
+            };
+            let (truth, push) = true_contact(robot, &contact.pose, trial);
+            if !reachable(&contact.pose, trial.link, &truth, &push) {
+                unreachable += 1;
+            } else if let Some(estimate) =
+                fit_contact(&contact.impulse, &Robot::capsules(&contact.pose), 0.0)
+            {
+                located += 1;
+                on_link += usize::from(estimate.link + 1 == trial.link);
+                let error = (estimate.point - truth).norm() * 1e3;
+                if trial.impact {
+                    &mut row.impact_errors
+                } else {
+                    &mut row.ramp_errors
+                }
+                .push(error);
+                if let Some(line) =
+                    locate_contact(&contact.impulse, &Robot::capsules(&contact.pose), 0.0)
+                {
+                    errors_line.push((line.point - truth).norm() * 1e3);
+                }
+                errors.push(error);
+                if trial.peak_n >= 100.0 {
+                    errors_100.push(error);
+                    if trial.impact {
+                        &mut errors_impacts
+                    } else {
+                        &mut errors_ramps
                     }
+                    .push(error);
                 }
             }
         }
@@ -411,6 +467,7 @@ pub fn evaluate(
     let mut delays_all = delays_100.clone();
     Results {
         by_force,
+        delays_100n,
         delay_ms_p95_100n: percentile(&mut delays_100, 95.0),
         delay_ms_p95_impacts_100n: percentile(&mut delays_impact_100, 95.0),
         delay_ms_median_100n: percentile(&mut delays_all, 50.0),
@@ -419,6 +476,7 @@ pub fn evaluate(
         trial_false_alarms,
         localisation_error_mm_median: percentile(&mut errors.clone(), 50.0),
         localisation_error_mm_p90: percentile(&mut errors, 90.0),
+        localisation_error_mm_median_line: percentile(&mut errors_line, 50.0),
         localisation_error_mm_median_100n_up: percentile(&mut errors_100, 50.0),
         localisation_error_mm_median_ramps: percentile(&mut errors_ramps, 50.0),
         localisation_error_mm_median_impacts: percentile(&mut errors_impacts, 50.0),

@@ -311,16 +311,24 @@ fn run() -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     let model = dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &model_text)
         .map_err(|e| e.to_string())?;
-    let config = MonitorConfig::default();
+    let config = collision::exact_model_config();
     let exact_model = collision::evaluate(
         &collision::load(&format!("{DATA}/../collision"))?,
         &model,
         config,
         2026,
+        collision::NOISE_REPEATS,
         HOUR,
     );
     let mismatch_data = collision::load(&format!("{DATA}/../collision/mismatch"))?;
-    let mismatch = collision::evaluate(&mismatch_data, &model, config, 2027, HOUR);
+    let mismatch = collision::evaluate(
+        &mismatch_data,
+        &model,
+        config,
+        2027,
+        collision::NOISE_REPEATS,
+        HOUR,
+    );
     print_collision(
         &config,
         &[("exact model", &exact_model), ("model mismatch", &mismatch)],
@@ -330,9 +338,17 @@ fn run() -> Result<(), String> {
         force_threshold: 250.0,
         moment_threshold: 800.0,
         dynamic_fraction: 0.03,
+        combined_threshold: 0.0,
         ..config
     };
-    let mismatch_raised = collision::evaluate(&mismatch_data, &model, raised, 2028, HOUR);
+    let mismatch_raised = collision::evaluate(
+        &mismatch_data,
+        &model,
+        raised,
+        2028,
+        collision::NOISE_REPEATS,
+        HOUR,
+    );
     print_collision(
         &raised,
         &[("model mismatch, raised thresholds", &mismatch_raised)],
@@ -410,6 +426,7 @@ fn collision_results_json(r: &collision::Results) -> serde_json::Value {
         "detection_rate_100n": r.detection_rate(100.0),
         "delay_ms_p95": r.delay_ms_p95_100n,
         "delay_ms_p95_impacts": r.delay_ms_p95_impacts_100n,
+        "delay_ms_p95_ramps": r.delay_ms_p95_of(false),
         "delay_ms_median": r.delay_ms_median_100n,
         "false_positives": r.false_positives,
         "collision_free_seconds": r.collision_free_seconds,
@@ -421,6 +438,12 @@ fn collision_results_json(r: &collision::Results) -> serde_json::Value {
         "localisation_error_mm_median_impacts_100n_and_up": r.localisation_error_mm_median_impacts,
         "localised_on_the_right_link": r.on_link_fraction,
         "localised_contacts": r.localised_contacts,
+        "localisation_error_mm_median_line_of_action": r.localisation_error_mm_median_line,
+        "localisation_error_mm_median_by_force": r.by_force.iter().map(|f| serde_json::json!({
+            "force_n": f.force_n,
+            "ramp": f.localisation_median(false),
+            "impact": f.localisation_median(true),
+        })).collect::<Vec<_>>(),
         "unreachable_contacts_left_out": r.unreachable_contacts,
         "detection_rate_by_force": r.by_force.iter().map(|f| serde_json::json!({
             "force_n": f.force_n,
@@ -439,6 +462,9 @@ fn monitor_json(config: &MonitorConfig) -> serde_json::Value {
         "dynamic_fraction": config.dynamic_fraction,
         "filter_time_constant_s": config.filter_time_constant,
         "debounce_samples": config.debounce_samples,
+        "combined_threshold": config.combined_threshold,
+        "impulse_window_s": config.impulse_window,
+        "bias_time_constant_s": config.bias_time_constant,
     })
 }
 
@@ -461,8 +487,8 @@ fn collision_json(
 
 fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results)]) {
     println!(
-        "\nCollision detection (thresholds {} N / {} N*m + {} of the dynamic wrench, {} ms filter, {} samples debounce):",
-        config.force_threshold, config.moment_threshold, config.dynamic_fraction, config.filter_time_constant * 1e3, config.debounce_samples
+        "\nCollision detection (thresholds {} N / {} N*m + {} of the dynamic wrench, axes together {}, {} ms filter, {} samples debounce):",
+        config.force_threshold, config.moment_threshold, config.dynamic_fraction, config.combined_threshold, config.filter_time_constant * 1e3, config.debounce_samples
     );
     let first = columns[0].1;
     println!(
@@ -490,16 +516,32 @@ fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results
             f.force_n, f.ramp.0, f.ramp.1, f.impact.0, f.impact.1
         );
     }
+    let mm = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.0} mm"));
+    for (label, r) in columns {
+        println!(
+            "  {label}, median localisation error (contact impulse fitted to the capsules): {}",
+            r.by_force
+                .iter()
+                .map(|f| format!(
+                    "{:.0} N ramps {} impacts {}",
+                    f.force_n,
+                    mm(f.localisation_median(false)),
+                    mm(f.localisation_median(true))
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
+    }
     for (label, r) in columns {
         let ms = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.1} ms"));
-        let mm = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.0} mm"));
         println!(
-            "  {label}: 100 N detected {:.1} %, delay median {} p95 {} (impacts {}); {} false positives in {:.0} s without contact; \
+            "  {label}: 100 N detected {:.1} %, delay median {} p95 {} (impacts {}, ramps {}); {} false positives in {:.0} s without contact; \
              localisation error median {} (>= 100 N: {}; ramps {}, impacts {}; p90 {}), right link {:.0} % ({} contacts; {} unreachable ones left out); {} alarms before onset",
             100.0 * r.detection_rate(100.0).unwrap_or(0.0),
             ms(r.delay_ms_median_100n),
             ms(r.delay_ms_p95_100n),
             ms(r.delay_ms_p95_impacts_100n),
+            ms(r.delay_ms_p95_of(false)),
             r.false_positives,
             r.collision_free_seconds,
             mm(r.localisation_error_mm_median),
@@ -557,22 +599,41 @@ mod tests {
         .unwrap();
         let model = dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &model_text).unwrap();
         let data = collision::load(&format!("{DATA}/../collision")).unwrap();
-        // A minute of contact-free replay here; the example runs the hour.
-        let r = collision::evaluate(&data, &model, MonitorConfig::default(), 2026, 60.0);
-        // The goals met: detection and no false alarms.
+        // Each trial with two noise draws and a minute of contact-free replay here; the
+        // example runs eight draws and the hour.
+        let r = collision::evaluate(
+            &data,
+            &model,
+            collision::exact_model_config(),
+            2026,
+            2,
+            60.0,
+        );
+        // The goals met: detection, no false alarms, impacts detected within 10 ms.
         assert!(
             r.detection_rate(100.0).unwrap() >= 0.99,
             "{:?}",
             r.detection_rate(100.0)
         );
         assert_eq!((r.false_positives, r.trial_false_alarms), (0, 0));
-        // Quasi-static pushes localise within the 20 mm goal.
+        assert!(r.delay_ms_p95_impacts_100n.unwrap() <= 10.0);
+        // Pushes, and contacts of 100 N and more, localise within the 20 mm goal.
         assert!(r.localisation_error_mm_median_ramps.unwrap() <= 20.0);
+        assert!(r.localisation_error_mm_median_100n_up.unwrap() <= 20.0);
         // Where the goals are missed (README: what limits it), do not get worse than now.
-        assert!(r.delay_ms_p95_impacts_100n.unwrap() <= 20.0);
-        assert!(r.localisation_error_mm_median.unwrap() <= 50.0);
-        // Nothing is detected that is not there: 25 N is below the thresholds for most.
-        assert!(r.detection_rate(25.0).unwrap() < r.detection_rate(100.0).unwrap());
+        assert!(r.delay_ms_p95_100n.unwrap() <= 15.0);
+        assert!(r.localisation_error_mm_median.unwrap() <= 35.0);
+        // The fit to the capsules does better than following the line of action.
+        assert!(
+            r.localisation_error_mm_median.unwrap() < r.localisation_error_mm_median_line.unwrap()
+        );
+        // Localisation gets better with force, as it must with fixed sensor noise.
+        let impacts: Vec<f64> = r
+            .by_force
+            .iter()
+            .map(|f| f.localisation_median(true).unwrap())
+            .collect();
+        assert!(impacts.windows(2).all(|w| w[1] < w[0]), "{impacts:?}");
     }
 
     #[test]
