@@ -20,4 +20,6 @@ pub mod emit;
 
 pub use emit::{generate, op_counts, pretty, Function, OpCount, Source};
 pub mod expand;
+pub mod identification;
 pub mod kinematics;
+pub mod robot_file;

@@ -1,0 +1,145 @@
+//! Writes a robot model back as a robot file (the format of `../shared/spec`), for example
+//! after identification: metres, degrees (quarter turns written exactly) and kg*m^2, every
+//! number written so that reading it gives the same f64.
+
+use crate::angle::Angle;
+use crate::model::{JointKind, Link, Robot};
+use nalgebra::Vector3;
+use std::fmt::Write as _;
+
+/// f64 `Display` never uses an exponent and round-trips, so YAML reads back the same number.
+fn number(v: f64) -> String {
+    let text = format!("{v}");
+    if text.contains('.') || text.contains("inf") || text.contains("NaN") {
+        text
+    } else {
+        format!("{text}.0")
+    }
+}
+
+fn vector(v: &Vector3<f64>) -> String {
+    format!("[{}, {}, {}]", number(v.x), number(v.y), number(v.z))
+}
+
+fn degrees(angle: Angle) -> String {
+    match angle.quarter_turns() {
+        Some(k) => number(90.0 * f64::from(k)),
+        None => number(angle.radians().to_degrees()),
+    }
+}
+
+fn link(out: &mut String, indent: &str, link: &Link) {
+    let i = &link.inertia;
+    let _ = writeln!(out, "{indent}mass: {}", number(link.mass));
+    let _ = writeln!(out, "{indent}com: {}", vector(&link.com));
+    let _ = writeln!(
+        out,
+        "{indent}inertia: {{xx: {}, yy: {}, zz: {}, xy: {}, xz: {}, yz: {}}}",
+        number(i.xx),
+        number(i.yy),
+        number(i.zz),
+        number(i.xy),
+        number(i.xz),
+        number(i.yz)
+    );
+    if let Some(c) = &link.capsule {
+        let _ = writeln!(
+            out,
+            "{indent}capsule: {{from: {}, to: {}, radius: {}}}",
+            vector(&c.from),
+            vector(&c.to),
+            number(c.radius)
+        );
+    }
+}
+
+/// The robot file of `robot`, under a new `name` and `description`.
+pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(out, "# Written by dh-codegen (robot_file::to_yaml).");
+    let _ = writeln!(out, "name: {name}");
+    let _ = writeln!(out, "description: {:?}", description);
+    let _ = writeln!(out, "convention: {}", robot.convention.as_str());
+    let _ = writeln!(out, "units: {{length: m, angle: deg, inertia: kg*m^2}}");
+    let _ = writeln!(out, "gravity: {}", vector(&robot.gravity));
+    let rpy = robot.sensor.rpy;
+    let _ = writeln!(out, "sensor:");
+    let _ = writeln!(out, "  origin: {}", vector(&robot.sensor.origin));
+    let _ = writeln!(
+        out,
+        "  rpy: [{}, {}, {}]",
+        degrees(rpy[0]),
+        degrees(rpy[1]),
+        degrees(rpy[2])
+    );
+    if let Some(base) = &robot.base {
+        let _ = writeln!(out, "base:");
+        link(&mut out, "  ", base);
+    }
+    let _ = writeln!(out, "joints:");
+    for joint in &robot.joints {
+        let kind = match joint.kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        };
+        let _ = writeln!(out, "  - name: {:?}", joint.name);
+        let _ = writeln!(out, "    type: {kind}");
+        let _ = writeln!(out, "    alpha: {}", degrees(joint.alpha));
+        let _ = writeln!(out, "    a: {}", number(joint.a));
+        let _ = writeln!(out, "    d: {}", number(joint.d));
+        let _ = writeln!(out, "    theta: {}", degrees(joint.theta));
+        let _ = writeln!(out, "    link:");
+        link(&mut out, "      ", &joint.link);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description::parse_robot;
+
+    #[test]
+    fn reading_what_it_writes_gives_the_same_robot() {
+        let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots");
+        for file in ["kuka_kr1000.yaml", "franka_panda.yaml", "stanford_arm.yaml"] {
+            let text = std::fs::read_to_string(format!("{root}/{file}")).unwrap();
+            let robot = parse_robot(file, &text).unwrap();
+            let written = to_yaml(&robot, &robot.name, "round trip");
+            let back = parse_robot("written.yaml", &written)
+                .unwrap_or_else(|e| panic!("{file}: {e}\n{written}"));
+            assert_eq!(back.description.as_deref(), Some("round trip"));
+            let mut expected = robot.clone();
+            expected.description = back.description.clone();
+            // Degrees and back may move a non-quarter angle by an ulp; nothing else changes.
+            assert_eq!(back.joints.len(), expected.joints.len());
+            for (b, e) in back.joints.iter().zip(&expected.joints) {
+                assert_eq!(
+                    (b.kind, b.a, b.d, &b.link, &b.name),
+                    (e.kind, e.a, e.d, &e.link, &e.name),
+                    "{file}"
+                );
+                for (x, y) in [(b.alpha, e.alpha), (b.theta, e.theta)] {
+                    assert_eq!(x.quarter_turns(), y.quarter_turns());
+                    assert!((x.radians() - y.radians()).abs() < 1e-15);
+                }
+            }
+            assert_eq!(
+                (
+                    &back.name,
+                    back.convention,
+                    back.gravity,
+                    &back.base,
+                    back.sensor.origin
+                ),
+                (
+                    &expected.name,
+                    expected.convention,
+                    expected.gravity,
+                    &expected.base,
+                    expected.sensor.origin
+                )
+            );
+        }
+    }
+}
