@@ -27,7 +27,10 @@ that pose and a pusher can reach it) are applied as external forces on the link 
 Peaks: 25, 50, 100, 200, 500 N. Each trial is a window of 0.5 s at 1 kHz starting at a random
 time of a random trajectory, with the onset at 0.2 s; the robot runs contact-free from the
 trajectory's start to the window, so the state at onset is that of normal operation.
-Collision-free: each trajectory simulated once for its whole cycle without contact.
+Collision-free: each trajectory's second cycle without contact (the first holds the start's
+transient).
+Identification: 20 s of contact-free excitation of every joint (sums of sines), for
+identifying the inertial parameters; kept apart from the contact-free cycles above.
 
 Model mismatch (--mismatch): the simulated robot's link masses are off by up to 2 % and its
 centres of mass by up to 10 mm (uniform, seeded) from the file's, while the controller's
@@ -95,6 +98,18 @@ def seam(t):
     c = np.array([0, -15, 20, 0, 30, 0]) * DEG
     return c + a * np.sin(w * t), a * w * np.cos(w * t), -a * w * w * np.sin(w * t)
 
+
+def excitation(t):
+    """Every joint through much of its range at once, at the speeds and accelerations of the
+    production cycles (joint 1 up to 2 rad/s and 3.6 rad/s^2), for identifying the inertial
+    parameters (periods 1.9 to 3.4 s, none shared with the production cycles)."""
+    w = np.array([0.29, 0.37, 0.33, 0.45, 0.41, 0.53]) * 2 * math.pi
+    a = np.array([60, 20, 25, 60, 45, 90]) * DEG
+    c = np.array([0, -15, 20, 0, 30, 0]) * DEG
+    return c + a * np.sin(w * t), a * w * np.cos(w * t), -a * w * w * np.sin(w * t)
+
+
+IDENTIFICATION_SECONDS = 20.0
 
 TRAJECTORIES = {
     "pick_and_place": point_to_point([[0, -20, 30, 0, 30, 0], [45, -10, 10, 30, 60, 90], [80, -30, 40, -20, 20, 180],
@@ -260,9 +275,22 @@ def main():
 
     for name, (trajectory, period) in TRAJECTORIES.items():
         sim = Simulation(robot, trajectory, simulated)
+        # The second cycle: the first starts with the controller's transient (with mismatch,
+        # the start state is not the simulated robot's steady tracking state), and the
+        # evaluation replays cycles back to back.
+        for _ in range(int(round(period / DT))):
+            sim.step()
         rows = [sim.step() for _ in range(int(round(period / DT)))]
         np.asarray(rows, dtype="<f4").tofile(args.out / f"free_{name}.f32")
         index["free"].append({"trajectory": name, "file": f"free_{name}.f32", "rows": len(rows), "seconds": period})
+
+    # Contact-free, for identifying the model (not part of the evaluation's contact-free hour).
+    sim = Simulation(robot, excitation, simulated)
+    for _ in range(int(round(1.0 / DT))):
+        sim.step()
+    rows = [sim.step() for _ in range(int(round(IDENTIFICATION_SECONDS / DT)))]
+    np.asarray(rows, dtype="<f4").tofile(args.out / "identification.f32")
+    index["identification"] = {"file": "identification.f32", "rows": len(rows), "seconds": IDENTIFICATION_SECONDS}
 
     trials = []
     names = list(TRAJECTORIES)
