@@ -20,6 +20,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::Robot;
+use dh_dynamics::RobotDynamics;
 
 const N: usize = 6;
 /// How often the example replays each contact trial with fresh noise.
@@ -46,6 +47,8 @@ pub struct Trial {
 pub struct Dataset {
     pub free: Vec<Vec<Row>>,
     pub trials: Vec<Trial>,
+    /// Contact-free excitation for identifying the model, if the dataset has it.
+    pub identification: Option<Vec<Row>>,
 }
 
 fn rows_from(bytes: &[u8], columns: usize) -> Result<Vec<Row>, String> {
@@ -132,15 +135,23 @@ pub fn load(dir: &str) -> Result<Dataset, String> {
                 .collect(),
         });
     }
-    Ok(Dataset { free, trials })
+    let identification = match index["identification"]["file"].as_str() {
+        Some(file) => Some(rows_from(&read(file)?, columns)?),
+        None => None,
+    };
+    Ok(Dataset {
+        free,
+        trials,
+        identification,
+    })
 }
 
 /// The monitor's settings for the exact model, from the sensor's noise (sigma = 5 N and
 /// 5 N*m per sample; about 2.3 after the 2 ms filter): per-axis thresholds of 15 N and 18 N*m
 /// (6.5 and 8 sigma), the six axes together at 0.85 of that (the contact shows on several
 /// axes, noise does not), 0.1 % of the dynamic wrench for the model's rounding and the
-/// servo's small corrections, 2 samples of debounce. Set so that three simulated hours at
-/// four noise seeds raise no false alarm, and no lower.
+/// servo's small corrections, 2 samples of debounce: no false alarm in three simulated hours
+/// at four noise seeds, where every lower setting tried raised some.
 pub fn exact_model_config() -> MonitorConfig {
     MonitorConfig {
         force_threshold: 15.0,
@@ -151,6 +162,115 @@ pub fn exact_model_config() -> MonitorConfig {
         combined_threshold: 0.85,
         impulse_window: 0.15,
         ..MonitorConfig::default()
+    }
+}
+
+/// The KUKA with the inertial parameters identified by [`identify`], computed by the f64
+/// reference recursion (the same numbers `dh_robot!` would generate from the identified robot
+/// file, which `identify` writes).
+pub struct IdentifiedKuka;
+
+static IDENTIFIED: std::sync::OnceLock<dh_codegen::Chain> = std::sync::OnceLock::new();
+
+fn identified_chain() -> &'static dh_codegen::Chain {
+    IDENTIFIED
+        .get()
+        .expect("identify() runs before the identified model is used")
+}
+
+fn wrench_of(d: &dh_codegen::Dynamics<f64>) -> Wrench {
+    Wrench::new(d.force, d.torque)
+}
+
+impl RobotDynamics<N> for IdentifiedKuka {
+    const NAME: &'static str = "kuka_kr1000_titan_identified";
+    const JOINT_NAMES: [&'static str; N] = <Robot as RobotDynamics<N>>::JOINT_NAMES;
+    const TOTAL_MASS: f64 = <Robot as RobotDynamics<N>>::TOTAL_MASS;
+    fn base_wrench(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> Wrench {
+        wrench_of(&dh_codegen::newton_euler::reference(
+            identified_chain(),
+            q,
+            qd,
+            qdd,
+        ))
+    }
+    fn gravity_wrench(q: &[f64; N]) -> Wrench {
+        Self::base_wrench(q, &[0.0; N], &[0.0; N])
+    }
+    fn joint_torques(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
+        Self::base_wrench_and_joint_torques(q, qd, qdd).1
+    }
+    fn base_wrench_and_joint_torques(
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> (Wrench, [f64; N]) {
+        let d = dh_codegen::newton_euler::reference(identified_chain(), q, qd, qdd);
+        (wrench_of(&d), std::array::from_fn(|i| d.joint_torques[i]))
+    }
+    fn capsules(q: &[f64; N]) -> [Option<dh_dynamics::Capsule>; N] {
+        Robot::capsules(q)
+    }
+}
+
+/// Identifies the model from the dataset's contact-free excitation (every `every`-th sample),
+/// measured as every other run is (noise, offset, quantisation, encoders), and makes it
+/// [`IdentifiedKuka`]'s. The accelerations stay the controller's (its file model's forward
+/// dynamics of its feed-forward): recomputing them with the identified model made the
+/// residual far worse (up to 530 N*m), since the base wrench pins down what the base sees of each link,
+/// not the joint-space inertia that forward dynamics needs. Once per process: a second call
+/// keeps the first model.
+pub fn identify(
+    data: &Dataset,
+    model: &dh_codegen::Robot,
+    seed: u64,
+    every: usize,
+) -> Result<dh_codegen::identification::Identified, String> {
+    use dh_codegen::identification::{identify, Prior, Sample};
+    let rows = data
+        .identification
+        .as_ref()
+        .ok_or("the dataset has no identification run")?;
+    let mut sensor = Measurement::new(seed);
+    let measured: Vec<([f64; N], &Row, [f64; 6])> = rows
+        .iter()
+        .map(|r| {
+            (
+                Measurement::encoder(&r.q),
+                r,
+                sensor.sensor(&r.wrench, r.t).to_array(),
+            )
+        })
+        .collect();
+    let samples = measured
+        .iter()
+        .step_by(every.max(1))
+        .map(|(q, r, w)| Sample {
+            q,
+            qd: &r.qd,
+            qdd: &r.qdd,
+            wrench: *w,
+        });
+    let prior = Prior {
+        sensor_sigma: Measurement::SIGMA[0],
+        ..Prior::default()
+    };
+    let identified = identify(model, samples, &prior)?;
+    let _ = IDENTIFIED.set(dh_codegen::Chain::new(&identified.robot));
+    Ok(identified)
+}
+
+/// The settings for the mismatched robot's identified model: the residual left is the
+/// controller's own (its feed-forward still uses the file's model, and the servo's correction
+/// of that moves the robot off the acceleration it hands over: up to 12 N and 28 N*m on the
+/// production cycles), so thresholds of 32 N / 55 N*m and 0.5 % of the dynamic wrench; no
+/// false alarm in three simulated hours at three noise seeds.
+pub fn identified_model_config() -> MonitorConfig {
+    MonitorConfig {
+        force_threshold: 32.0,
+        moment_threshold: 55.0,
+        dynamic_fraction: 0.005,
+        ..exact_model_config()
     }
 }
 
@@ -204,12 +324,12 @@ impl Measurement {
     }
 }
 
-fn monitor(
+fn monitor<R: RobotDynamics<N>>(
     config: MonitorConfig,
     rest: &[Row],
     sensor: &mut Measurement,
-) -> CollisionMonitor<Robot, N> {
-    let mut m = CollisionMonitor::<Robot, N>::new(config).expect("valid settings");
+) -> CollisionMonitor<R, N> {
+    let mut m = CollisionMonitor::<R, N>::new(config).expect("valid settings");
     let samples: Vec<(Wrench, [f64; N])> = rest
         .iter()
         .map(|r| (sensor.sensor(&r.wrench, 0.0), Measurement::encoder(&r.q)))
@@ -252,6 +372,9 @@ impl ForceRow {
 
 pub struct Results {
     pub by_force: Vec<ForceRow>,
+    /// Of the 100 N contacts, the fraction that even an ideal detector could not catch within
+    /// 10 ms (see `oracle_snr_at_10ms`).
+    pub beyond_10ms_for_any_detector_100n: f64,
     /// Every detected 100 N contact: delay (ms), whether an impact, the link.
     pub delays_100n: Vec<(f64, bool, usize)>,
     pub delay_ms_p95_100n: Option<f64>,
@@ -276,6 +399,29 @@ pub struct Results {
     pub unreachable_contacts: usize,
     pub localised_contacts: usize,
 }
+
+/// The signal-to-noise ratio that an ideal detector would have 10 ms after a contact's onset:
+/// one that knows the contact's whole clean compensated wrench in advance (a matched filter)
+/// and only has to tell it from the sensor's white noise (sigma per sample and axis). Nothing
+/// detects a contact earlier than this allows: with a test at every sample of an hour, zero
+/// false alarms need about 5.9 (one-sided, 3.6e6 tests), and catching 95 % of contacts 1.64
+/// more, 7.5. A detector that does not know the contact's direction and shape needs more.
+pub fn oracle_snr_at_10ms(trial: &Trial, sigma: f64) -> Option<f64> {
+    let first = trial.rows.iter().position(|r| r.t >= trial.onset - 1e-9)?;
+    let energy: f64 = trial
+        .rows
+        .get(first..=first + 10)?
+        .iter()
+        .map(|r| {
+            let clean = r.wrench - Robot::base_wrench(&r.q, &r.qd, &r.qdd);
+            clean.force.norm_squared() + clean.torque.norm_squared()
+        })
+        .sum();
+    Some(energy.sqrt() / sigma)
+}
+
+/// The SNR an ideal detector needs to catch 95 % of contacts with no false alarm in an hour.
+pub const ORACLE_SNR_NEEDED: f64 = 7.5;
 
 impl Results {
     /// The 95th-percentile delay of the detected 100 N ramps (`false`) or impacts (`true`), ms.
@@ -333,7 +479,7 @@ fn reachable(q: &[f64; N], link: usize, point: &Vector3<f64>, push: &Vector3<f64
 
 /// Runs every trial `repeats` times with fresh noise and the contact-free cycles for
 /// `free_seconds`.
-pub fn evaluate(
+pub fn evaluate<R: RobotDynamics<N>>(
     data: &Dataset,
     robot: &dh_codegen::Robot,
     config: MonitorConfig,
@@ -364,7 +510,7 @@ pub fn evaluate(
             let mut sensor = Measurement::new(
                 seed ^ ((k * repeats + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
             );
-            let mut m = monitor(config, rest, &mut sensor);
+            let mut m = monitor::<R>(config, rest, &mut sensor);
             let mut detected = None;
             let mut impulse = None;
             for row in &trial.rows {
@@ -446,7 +592,7 @@ pub fn evaluate(
     }
     // A simulated hour and more without contact: the production cycles back to back.
     let mut sensor = Measurement::new(seed ^ 0xf00d);
-    let mut m = monitor(config, rest, &mut sensor);
+    let mut m = monitor::<R>(config, rest, &mut sensor);
     let (mut t, mut false_positives) = (0.0, 0usize);
     let dt = 1e-3;
     'hour: loop {
@@ -465,7 +611,18 @@ pub fn evaluate(
         }
     }
     let mut delays_all = delays_100.clone();
+    let hundred: Vec<f64> = data
+        .trials
+        .iter()
+        .filter(|t| t.peak_n == 100.0)
+        .filter_map(|t| oracle_snr_at_10ms(t, Measurement::SIGMA[0]))
+        .collect();
+    let weak = hundred
+        .iter()
+        .filter(|&&snr| snr < ORACLE_SNR_NEEDED)
+        .count();
     Results {
+        beyond_10ms_for_any_detector_100n: weak as f64 / hundred.len().max(1) as f64,
         by_force,
         delays_100n,
         delay_ms_p95_100n: percentile(&mut delays_100, 95.0),

@@ -312,7 +312,7 @@ fn run() -> Result<(), String> {
     let model = dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &model_text)
         .map_err(|e| e.to_string())?;
     let config = collision::exact_model_config();
-    let exact_model = collision::evaluate(
+    let exact_model = collision::evaluate::<Robot>(
         &collision::load(&format!("{DATA}/../collision"))?,
         &model,
         config,
@@ -321,7 +321,7 @@ fn run() -> Result<(), String> {
         HOUR,
     );
     let mismatch_data = collision::load(&format!("{DATA}/../collision/mismatch"))?;
-    let mismatch = collision::evaluate(
+    let mismatch = collision::evaluate::<Robot>(
         &mismatch_data,
         &model,
         config,
@@ -333,6 +333,12 @@ fn run() -> Result<(), String> {
         &config,
         &[("exact model", &exact_model), ("model mismatch", &mismatch)],
     );
+    println!(
+        "  exact model: {:.1} % of the 100 N contacts show too little at the base in their first 10 ms for any \
+         detector to catch them by then (an ideal matched filter's SNR below {})",
+        100.0 * exact_model.beyond_10ms_for_any_detector_100n,
+        collision::ORACLE_SNR_NEEDED
+    );
     // What mismatch costs: thresholds raised until it stops raising false alarms.
     let raised = MonitorConfig {
         force_threshold: 250.0,
@@ -341,7 +347,7 @@ fn run() -> Result<(), String> {
         combined_threshold: 0.0,
         ..config
     };
-    let mismatch_raised = collision::evaluate(
+    let mismatch_raised = collision::evaluate::<Robot>(
         &mismatch_data,
         &model,
         raised,
@@ -352,6 +358,36 @@ fn run() -> Result<(), String> {
     print_collision(
         &raised,
         &[("model mismatch, raised thresholds", &mismatch_raised)],
+    );
+    // What identification buys back: the model identified from 20 s of contact-free
+    // excitation of the mismatched robot, then the exact model's settings.
+    let identified = collision::identify(&mismatch_data, &model, 2029, 1)?;
+    println!(
+        "\nIdentified from {} contact-free samples of the mismatched robot: residual RMS per axis {} -> {} (N, N*m)",
+        identified.samples,
+        fmt_axes(&identified.rms_before),
+        fmt_axes(&identified.rms_after),
+    );
+    write(
+        "kuka_kr1000_identified.yaml",
+        dh_codegen::robot_file::to_yaml(
+            &identified.robot,
+            "kuka_kr1000_titan_identified",
+            "robots/kuka_kr1000.yaml with inertial parameters identified from the simulated mismatched robot's contact-free excitation",
+        ),
+    )?;
+    let identified_config = collision::identified_model_config();
+    let mismatch_identified = collision::evaluate::<collision::IdentifiedKuka>(
+        &mismatch_data,
+        &model,
+        identified_config,
+        2030,
+        collision::NOISE_REPEATS,
+        HOUR,
+    );
+    print_collision(
+        &identified_config,
+        &[("model mismatch, identified", &mismatch_identified)],
     );
     let rate_series = |name: &str, colour: &'static str, r: &collision::Results| svg::Series {
         name: name.into(),
@@ -384,6 +420,11 @@ fn run() -> Result<(), String> {
                         "#2e8b3c",
                         &mismatch_raised,
                     ),
+                    rate_series(
+                        "mismatch, identified model, 32 N / 55 N*m",
+                        "#8a4fb0",
+                        &mismatch_identified,
+                    ),
                 ],
             }],
             1,
@@ -391,6 +432,16 @@ fn run() -> Result<(), String> {
         ),
     )?;
 
+    let mut collision_summary =
+        collision_json(&config, &exact_model, &mismatch, &raised, &mismatch_raised);
+    let mut with_identified = collision_results_json(&mismatch_identified);
+    with_identified["monitor"] = monitor_json(&identified_config);
+    with_identified["identification"] = serde_json::json!({
+        "samples": identified.samples,
+        "residual_rms_before": json_array(&identified.rms_before),
+        "residual_rms_after": json_array(&identified.rms_after),
+    });
+    collision_summary["model_mismatch_identified"] = with_identified;
     let summary = serde_json::json!({
         "robot": Robot::NAME,
         "samples": samples.len(),
@@ -412,7 +463,7 @@ fn run() -> Result<(), String> {
             "moment_nm": json_array(&residual_estimated[3..]),
         },
         "article_table2_range_pct": [ARTICLE_RANGE_PCT.0, ARTICLE_RANGE_PCT.1],
-        "collision": collision_json(&config, &exact_model, &mismatch, &raised, &mismatch_raised),
+        "collision": collision_summary,
     });
     let mut text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
     let _ = writeln!(text);
@@ -482,6 +533,8 @@ fn collision_json(
     value["model_mismatch_raised_thresholds"] = with_raised;
     value["monitor"] = monitor_json(config);
     value["delays_are_for"] = "100 N contacts, ramps and impacts, from onset to the event".into();
+    value["fraction_100n_no_detector_catches_within_10ms"] =
+        exact.beyond_10ms_for_any_detector_100n.into();
     value
 }
 
@@ -557,6 +610,17 @@ fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results
     }
 }
 
+fn fmt_axes(values: &[f64; 6]) -> String {
+    format!(
+        "[{}]",
+        values
+            .iter()
+            .map(|v| format!("{v:.1}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
 fn main() {
     if let Err(error) = run() {
         eprintln!("error: {error}");
@@ -601,7 +665,7 @@ mod tests {
         let data = collision::load(&format!("{DATA}/../collision")).unwrap();
         // Each trial with two noise draws and a minute of contact-free replay here; the
         // example runs eight draws and the hour.
-        let r = collision::evaluate(
+        let r = collision::evaluate::<Robot>(
             &data,
             &model,
             collision::exact_model_config(),
@@ -627,6 +691,9 @@ mod tests {
         assert!(
             r.localisation_error_mm_median.unwrap() < r.localisation_error_mm_median_line.unwrap()
         );
+        // The README's claim: some 100 N contacts show too little in their first 10 ms for any
+        // detector, so the 10 ms goal for the 95th percentile is out of reach.
+        assert!(r.beyond_10ms_for_any_detector_100n > 0.05);
         // Localisation gets better with force, as it must with fixed sensor noise.
         let impacts: Vec<f64> = r
             .by_force
@@ -634,6 +701,44 @@ mod tests {
             .map(|f| f.localisation_median(true).unwrap())
             .collect();
         assert!(impacts.windows(2).all(|w| w[1] < w[0]), "{impacts:?}");
+    }
+
+    #[test]
+    fn identification_brings_the_mismatched_robot_back() {
+        let model_text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/robots/kuka_kr1000.yaml"
+        ))
+        .unwrap();
+        let model = dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &model_text).unwrap();
+        let data = collision::load(&format!("{DATA}/../collision/mismatch")).unwrap();
+        // Every 10th sample of the excitation here; the example takes all of them.
+        let identified = collision::identify(&data, &model, 2029, 10).unwrap();
+        // From hundreds of N*m down to the sensor's noise (5 N, 5 N*m) and a little.
+        assert!(
+            identified.rms_before[4] > 100.0,
+            "{:?}",
+            identified.rms_before
+        );
+        assert!(
+            identified.rms_after.iter().all(|&r| r < 7.0),
+            "{:?}",
+            identified.rms_after
+        );
+        // The identified robot is a valid robot file.
+        let text = dh_codegen::robot_file::to_yaml(&identified.robot, "identified", "test");
+        assert!(dh_codegen::parse_robot("identified.yaml", &text).is_ok());
+        let r = collision::evaluate::<collision::IdentifiedKuka>(
+            &data,
+            &model,
+            collision::identified_model_config(),
+            2030,
+            1,
+            60.0,
+        );
+        assert!(r.detection_rate(100.0).unwrap() >= 0.99);
+        assert_eq!((r.false_positives, r.trial_false_alarms), (0, 0));
+        assert!(r.localisation_error_mm_median_100n_up.unwrap() <= 30.0);
     }
 
     #[test]
