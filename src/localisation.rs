@@ -256,10 +256,54 @@ impl Sheet {
         (centre + normal * self.radius, normal)
     }
 
+    #[cfg(test)]
     fn contains(&self, x: &Vector3<f64>) -> bool {
         let t = (x - self.a).dot(&self.axis).clamp(0.0, self.length);
         (x - (self.a + self.axis * t)).norm() < self.radius * (1.0 - 1e-9)
     }
+}
+
+/// How far back along the force a pusher's path is checked for other links, m.
+const APPROACH_LENGTH: f64 = 3.0;
+
+/// The distance between the segments p1-q1 and p2-q2 (Ericson, Real-Time Collision Detection,
+/// 5.1.9).
+fn segment_distance(
+    p1: &Vector3<f64>,
+    q1: &Vector3<f64>,
+    p2: &Vector3<f64>,
+    q2: &Vector3<f64>,
+) -> f64 {
+    let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
+    let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
+    let (s, t) = if a <= f64::EPSILON && e <= f64::EPSILON {
+        (0.0, 0.0)
+    } else if a <= f64::EPSILON {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(&r);
+        if e <= f64::EPSILON {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(&d2);
+            let denominator = a * e - b * b;
+            let mut s = if denominator > 0.0 {
+                ((b * f - c * e) / denominator).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let mut t = (b * s + f) / e;
+            if t < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            (s, t)
+        }
+    };
+    ((p1 + d1 * s) - (p2 + d2 * t)).norm()
 }
 
 /// The force F at p that best explains the wrench (f, m): least squares of
@@ -274,8 +318,10 @@ fn best_force(p: &Vector3<f64>, f: &Vector3<f64>, m: &Vector3<f64>) -> (Vector3<
 
 /// The single contact that explains a wrench (or an impulse wrench) best: the point of the
 /// capsules' surface and the force there whose wrench about the origin of {S} is nearest to
-/// it, among the points that a pusher can reach (outside every other capsule) and forces that
-/// push into the surface. Unlike [`locate_contact`], which follows the line of action to the
+/// it, among the points that a pusher can reach (the point and 3 m of the path it comes in
+/// along, against the force, clear of every other capsule) and forces that push into the
+/// surface. Points along the line of action explain a wrench equally well; of those, this is
+/// the one the pusher meets first. Unlike [`locate_contact`], which follows the line of action to the
 /// first surface it meets, this uses all six components (a single force has no moment along
 /// itself), so noise moves it less; force and moment weigh alike, as for a sensor with the
 /// same noise in N and N*m. `None` without capsules or below `min_force`.
@@ -297,10 +343,15 @@ pub fn fit_contact<const L: usize>(
         if misfit >= to_beat || force.dot(&normal) >= 0.0 {
             return None;
         }
-        let reachable = sheets
-            .iter()
-            .enumerate()
-            .all(|(i, other)| i == link || other.as_ref().map_or(true, |o| !o.contains(&point)));
+        // The pusher comes in along the force: the point and the path before it keep clear
+        // of every other link (its own capsule is convex and pushed into, so the path leaves it).
+        let approach = point - force.normalize() * APPROACH_LENGTH;
+        let reachable = sheets.iter().enumerate().all(|(i, other)| {
+            i == link
+                || other.as_ref().map_or(true, |o| {
+                    segment_distance(&point, &approach, &o.a, &o.b) >= o.radius
+                })
+        });
         reachable.then_some(ContactFit {
             link,
             point,
@@ -540,5 +591,61 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_fit_also_takes_the_surface_the_pusher_meets_first() {
+        // As in the_first_surface_along_the_force_wins: both entry points explain the wrench
+        // exactly; the one behind the first capsule cannot be reached.
+        let capsules = [
+            Some(Capsule {
+                from: [1.0, 0.0, 0.0],
+                to: [1.0, 0.0, 1.0],
+                radius: 0.1,
+            }),
+            Some(Capsule {
+                from: [-1.0, 0.0, 0.0],
+                to: [-1.0, 0.0, 1.0],
+                radius: 0.1,
+            }),
+        ];
+        let at = Vector3::new(-1.1, 0.0, 0.4);
+        let fit = fit_contact(
+            &wrench_of_force_at(Vector3::new(30.0, 0.0, 0.0), at),
+            &capsules,
+            1.0,
+        )
+        .unwrap();
+        assert_eq!(fit.link, 1);
+        assert!((fit.point - at).norm() < 1e-6, "{:?}", fit.point);
+    }
+
+    #[test]
+    fn segment_distances() {
+        let v = |x: f64, y: f64, z: f64| Vector3::new(x, y, z);
+        // Crossing at right angles, 1 apart.
+        let d = segment_distance(
+            &v(-1.0, 0.0, 0.0),
+            &v(1.0, 0.0, 0.0),
+            &v(0.0, -1.0, 1.0),
+            &v(0.0, 1.0, 1.0),
+        );
+        assert!((d - 1.0).abs() < 1e-12);
+        // Parallel and offset: the nearest ends.
+        let d = segment_distance(
+            &v(0.0, 0.0, 0.0),
+            &v(1.0, 0.0, 0.0),
+            &v(2.0, 1.0, 0.0),
+            &v(3.0, 1.0, 0.0),
+        );
+        assert!((d - 2f64.sqrt()).abs() < 1e-12);
+        // A point and a segment.
+        let d = segment_distance(
+            &v(0.5, 2.0, 0.0),
+            &v(0.5, 2.0, 0.0),
+            &v(0.0, 0.0, 0.0),
+            &v(1.0, 0.0, 0.0),
+        );
+        assert!((d - 2.0).abs() < 1e-12);
     }
 }
