@@ -233,9 +233,19 @@ impl Sheet {
     }
 
     /// The surface point and outward normal at (s, phi).
+    /// The unit vector at angle `phi` about the axis.
+    fn around(&self, phi: f64) -> Vector3<f64> {
+        let (sin, cos) = phi.sin_cos();
+        self.e1 * cos + self.e2 * sin
+    }
+
+    #[cfg(test)]
     fn at(&self, s: f64, phi: f64) -> (Vector3<f64>, Vector3<f64>) {
+        self.at_around(s, self.around(phi))
+    }
+
+    fn at_around(&self, s: f64, around: Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
         let quarter = std::f64::consts::FRAC_PI_2 * self.radius;
-        let around = self.e1 * phi.cos() + self.e2 * phi.sin();
         let s = s.clamp(0.0, self.span());
         let normal = if s < quarter {
             let theta = s / self.radius;
@@ -334,11 +344,12 @@ pub fn fit_contact<const L: usize>(
     if !(wrench.is_finite() && f.norm() > min_force && f.norm() > 0.0) {
         return None;
     }
-    // No allocation: a fit may run in the control loop when a contact clears.
+    // No allocation. About 0.2 ms for the KUKA (benches/collision.rs): run it once, when a
+    // contact's impulse is complete, not every cycle.
     let sheets: [Option<Sheet>; L] = capsules.map(|c| c.as_ref().and_then(Sheet::new));
     // A candidate that fits better than `to_beat`, pushes into the surface and can be reached.
-    let evaluate = |link: usize, sheet: &Sheet, s: f64, phi: f64, to_beat: f64| {
-        let (point, normal) = sheet.at(s, phi);
+    let evaluate = |link: usize, sheet: &Sheet, s: f64, around: Vector3<f64>, to_beat: f64| {
+        let (point, normal) = sheet.at_around(s, around);
         let (force, misfit) = best_force(&point, &f, &m);
         if misfit >= to_beat || force.dot(&normal) >= 0.0 {
             return None;
@@ -367,30 +378,35 @@ pub fn fit_contact<const L: usize>(
             Some(b) if b.0.misfit <= candidate.0.misfit => Some(b),
             _ => Some(candidate),
         };
-    const ALONG: usize = 32;
-    const AROUND: usize = 32;
+    const ALONG: usize = 24;
+    const AROUND: usize = 24;
     let mut best: Option<(ContactFit, f64, f64)> = None;
     let mut best_per_link: [Option<(ContactFit, f64, f64)>; L] = [None; L];
     for (link, sheet) in sheets.iter().enumerate() {
         let Some(sheet) = sheet else { continue };
         let mut link_best = None;
+        let arounds: [Vector3<f64>; AROUND] = core::array::from_fn(|j| {
+            sheet.around(std::f64::consts::TAU * j as f64 / AROUND as f64)
+        });
         for i in 0..=ALONG {
             let s = sheet.span() * i as f64 / ALONG as f64;
-            for j in 0..AROUND {
-                let phi = std::f64::consts::TAU * j as f64 / AROUND as f64;
-                if let Some(fit) = evaluate(link, sheet, s, phi, misfit_of(&link_best)) {
+            for (j, around) in arounds.iter().enumerate() {
+                if let Some(fit) = evaluate(link, sheet, s, *around, misfit_of(&link_best)) {
+                    let phi = std::f64::consts::TAU * j as f64 / AROUND as f64;
                     link_best = better(link_best, (fit, s, phi));
                 }
             }
         }
         best_per_link[link] = link_best;
     }
-    // Refine each link's best cell by shrinking pattern search, then keep the best overall:
-    // the coarse grid may rank two links' minima wrongly.
-    for (link, (fit, mut s, mut phi)) in best_per_link
-        .into_iter()
-        .enumerate()
-        .filter_map(|(i, b)| b.map(|b| (i, b)))
+    // Refine the best cells of the two best links by shrinking pattern search, then keep the
+    // better: the coarse grid may rank two links' minima wrongly.
+    let mut ranked: [(f64, usize); L] = core::array::from_fn(|i| (misfit_of(&best_per_link[i]), i));
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (link, (fit, mut s, mut phi)) in ranked
+        .iter()
+        .take(2)
+        .filter_map(|&(_, i)| best_per_link[i].map(|b| (i, b)))
     {
         let Some(sheet) = sheets[link].as_ref() else {
             continue;
@@ -400,11 +416,12 @@ pub fn fit_contact<const L: usize>(
             sheet.span() / ALONG as f64,
             std::f64::consts::TAU / AROUND as f64,
         );
-        for _ in 0..60 {
+        // Down to steps of a micrometre and a microradian.
+        while ds > 1e-6 || dphi > 1e-6 {
             let mut moved = false;
             for (ks, kp) in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
                 let (s2, p2) = ((s + ks * ds).clamp(0.0, sheet.span()), phi + kp * dphi);
-                if let Some(fit) = evaluate(link, sheet, s2, p2, current.misfit) {
+                if let Some(fit) = evaluate(link, sheet, s2, sheet.around(p2), current.misfit) {
                     (current, s, phi, moved) = (fit, s2, p2, true);
                 }
             }

@@ -1,0 +1,55 @@
+//! The collision monitor's cost per control cycle, and one contact fit, on the KUKA: what a
+//! 1 kHz loop (1 ms per cycle) spends on them.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use dh_dynamics::{fit_contact, CollisionMonitor, MonitorConfig, Wrench};
+use std::hint::black_box;
+
+dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
+type Kuka = KukaKr1000Titan;
+
+fn monitor(c: &mut Criterion) {
+    let q = [0.3, -0.4, 0.6, 0.2, 0.5, -0.3];
+    let (qd, qdd) = (
+        [0.5, -0.3, 0.2, 0.8, -0.6, 1.0],
+        [1.0, 0.5, -1.5, 2.0, 0.3, -0.7],
+    );
+    let config = MonitorConfig {
+        combined_threshold: 0.85,
+        ..MonitorConfig::default()
+    };
+    let mut m = CollisionMonitor::<Kuka, 6>::new(config).unwrap();
+    let rest = Kuka::gravity_wrench(&q);
+    m.tare([(&rest, &q)]).unwrap();
+    let raw = Kuka::base_wrench(&q, &qd, &qdd);
+    let mut t = 0.0;
+    let mut group = c.benchmark_group("collision");
+    group.bench_function("monitor_update", |b| {
+        b.iter(|| {
+            t += 1e-3;
+            black_box(
+                m.update(t, black_box(&raw), black_box(&q), &qd, &qdd)
+                    .unwrap(),
+            )
+        })
+    });
+    // A 100 N push on the forearm's capsule, seen as an impulse over 0.1 s.
+    let capsules = Kuka::capsules(&q);
+    let forearm = capsules[3].unwrap();
+    let point = nalgebra::Vector3::from(forearm.to) * 0.7
+        + nalgebra::Vector3::from(forearm.from) * 0.3
+        + nalgebra::Vector3::new(0.0, 0.0, forearm.radius);
+    let force = nalgebra::Vector3::new(0.0, 0.0, -10.0);
+    let impulse = Wrench::new(force, point.cross(&force));
+    group.bench_function("fit_contact", |b| {
+        b.iter(|| black_box(fit_contact(black_box(&impulse), &capsules, 0.0)))
+    });
+    group.finish();
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
+    targets = monitor
+}
+criterion_main!(benches);
