@@ -86,6 +86,17 @@ for n in (2, 6, 12, 24, 48):
 out.append("\nOperation counts, expansion and compile time grow linearly with DOF. Time per call does too "
            "while the function's machine code fits the L1 instruction cache (64 KB here): the 24-DOF "
            "function is about 41 KB, the 48-DOF one about 90 KB, and runs at about twice the time per DOF.\n")
+def criterion_ns(group, name):
+    path = criterion / group / name / "new" / "estimates.json"
+    return json.loads(path.read_text())["mean"]["point_estimate"] if path.exists() else None
+
+
+update, fit = criterion_ns("collision", "monitor_update"), criterion_ns("collision", "fit_contact")
+out.append("## Collision monitor (KUKA, `benches/collision.rs`)\n")
+out.append("| | time | share of a 1 kHz cycle |")
+out.append("| --- | --- | --- |")
+out.append(f"| `CollisionMonitor::update` (compensation, filter, thresholds, impulse) | {fmt(update)} ns | {fmt(update / 1e4 if update else None, 3)} % |")
+out.append(f"| `fit_contact` (once per contact) | {fmt(fit / 1e3 if fit else None)} us | {fmt(fit / 1e4 if fit else None, 1)} % |\n")
 out.append("## Findings\n")
 out.append("- Every joint's sin and cos cost one glibc `sincos` call (LLVM fuses `f64::sin_cos`), about "
            "7 ns: 6 of them are some 45 ns of the KUKA's one pass. An own inlined `sin_cos` "
