@@ -378,7 +378,6 @@ pub struct Results {
     /// Every detected 100 N contact: delay (ms), whether an impact, the link.
     pub delays_100n: Vec<(f64, bool, usize)>,
     pub delay_ms_p95_100n: Option<f64>,
-    pub delay_ms_p95_impacts_100n: Option<f64>,
     pub delay_ms_median_100n: Option<f64>,
     pub false_positives: usize,
     pub collision_free_seconds: f64,
@@ -498,8 +497,7 @@ pub fn evaluate<R: RobotDynamics<N>>(
             ..Default::default()
         })
         .collect();
-    let (mut delays_100, mut delays_impact_100, mut errors, mut errors_100) =
-        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut delays_100, mut errors, mut errors_100) = (Vec::new(), Vec::new(), Vec::new());
     let (mut errors_ramps, mut errors_impacts) = (Vec::new(), Vec::new());
     let mut delays_100n = Vec::new();
     let mut errors_line = Vec::new();
@@ -548,9 +546,6 @@ pub fn evaluate<R: RobotDynamics<N>>(
             if trial.peak_n == 100.0 {
                 delays_100n.push((delay * 1e3, trial.impact, trial.link));
                 delays_100.push(delay * 1e3);
-                if trial.impact {
-                    delays_impact_100.push(delay * 1e3);
-                }
             }
             // Localise with the contact's impulse wrench (see `ContactImpulse`): until the
             // end of the trial if the contact has not cleared by then.
@@ -626,7 +621,6 @@ pub fn evaluate<R: RobotDynamics<N>>(
         by_force,
         delays_100n,
         delay_ms_p95_100n: percentile(&mut delays_100, 95.0),
-        delay_ms_p95_impacts_100n: percentile(&mut delays_impact_100, 95.0),
         delay_ms_median_100n: percentile(&mut delays_all, 50.0),
         false_positives,
         collision_free_seconds: t,

@@ -306,11 +306,7 @@ fn run() -> Result<(), String> {
     )?;
 
     // Collision detection on simulated contacts, with the exact model and with mismatch.
-    let root = env!("CARGO_MANIFEST_DIR");
-    let model_text = std::fs::read_to_string(format!("{root}/robots/kuka_kr1000.yaml"))
-        .map_err(|e| e.to_string())?;
-    let model = dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &model_text)
-        .map_err(|e| e.to_string())?;
+    let model = kuka_model()?;
     let config = collision::exact_model_config();
     let exact_model = collision::evaluate::<Robot>(
         &collision::load(&format!("{DATA}/../collision"))?,
@@ -476,7 +472,7 @@ fn collision_results_json(r: &collision::Results) -> serde_json::Value {
     serde_json::json!({
         "detection_rate_100n": r.detection_rate(100.0),
         "delay_ms_p95": r.delay_ms_p95_100n,
-        "delay_ms_p95_impacts": r.delay_ms_p95_impacts_100n,
+        "delay_ms_p95_impacts": r.delay_ms_p95_of(true),
         "delay_ms_p95_ramps": r.delay_ms_p95_of(false),
         "delay_ms_median": r.delay_ms_median_100n,
         "false_positives": r.false_positives,
@@ -593,7 +589,7 @@ fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results
             100.0 * r.detection_rate(100.0).unwrap_or(0.0),
             ms(r.delay_ms_median_100n),
             ms(r.delay_ms_p95_100n),
-            ms(r.delay_ms_p95_impacts_100n),
+            ms(r.delay_ms_p95_of(true)),
             ms(r.delay_ms_p95_of(false)),
             r.false_positives,
             r.collision_free_seconds,
@@ -608,6 +604,13 @@ fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results
             r.trial_false_alarms
         );
     }
+}
+
+/// The robot file's model, for the evaluation's ground truth and the identification's prior.
+fn kuka_model() -> Result<dh_codegen::Robot, String> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/kuka_kr1000.yaml");
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
+    dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &text).map_err(|e| e.to_string())
 }
 
 fn fmt_axes(values: &[f64; 6]) -> String {
@@ -656,12 +659,7 @@ mod tests {
 
     #[test]
     fn collision_detection_with_the_exact_model() {
-        let model_text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/robots/kuka_kr1000.yaml"
-        ))
-        .unwrap();
-        let model = dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &model_text).unwrap();
+        let model = kuka_model().unwrap();
         let data = collision::load(&format!("{DATA}/../collision")).unwrap();
         // Each trial with two noise draws and a minute of contact-free replay here; the
         // example runs eight draws and the hour.
@@ -680,7 +678,7 @@ mod tests {
             r.detection_rate(100.0)
         );
         assert_eq!((r.false_positives, r.trial_false_alarms), (0, 0));
-        assert!(r.delay_ms_p95_impacts_100n.unwrap() <= 10.0);
+        assert!(r.delay_ms_p95_of(true).unwrap() <= 10.0);
         // Pushes, and contacts of 100 N and more, localise within the 20 mm goal.
         assert!(r.localisation_error_mm_median_ramps.unwrap() <= 20.0);
         assert!(r.localisation_error_mm_median_100n_up.unwrap() <= 20.0);
@@ -705,12 +703,7 @@ mod tests {
 
     #[test]
     fn identification_brings_the_mismatched_robot_back() {
-        let model_text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/robots/kuka_kr1000.yaml"
-        ))
-        .unwrap();
-        let model = dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &model_text).unwrap();
+        let model = kuka_model().unwrap();
         let data = collision::load(&format!("{DATA}/../collision/mismatch")).unwrap();
         // Every 10th sample of the excitation here; the example takes all of them.
         let identified = collision::identify(&data, &model, 2029, 10).unwrap();
