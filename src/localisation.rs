@@ -489,21 +489,21 @@ mod tests {
         assert!((est.point - top).norm() < 1e-12, "{:?}", est.point);
     }
 
+    /// Upright capsules at x = 1 and x = -1, radius 0.1.
+    fn two_parallel_capsules() -> [Option<Capsule>; 2] {
+        [1.0, -1.0].map(|x| {
+            Some(Capsule {
+                from: [x, 0.0, 0.0],
+                to: [x, 0.0, 1.0],
+                radius: 0.1,
+            })
+        })
+    }
+
     #[test]
     fn the_first_surface_along_the_force_wins() {
         // Two parallel capsules; a push along +x meets the one at x = -1 first.
-        let capsules = [
-            Some(Capsule {
-                from: [1.0, 0.0, 0.0],
-                to: [1.0, 0.0, 1.0],
-                radius: 0.1,
-            }),
-            Some(Capsule {
-                from: [-1.0, 0.0, 0.0],
-                to: [-1.0, 0.0, 1.0],
-                radius: 0.1,
-            }),
-        ];
+        let capsules = two_parallel_capsules();
         let est = locate_contact(
             &wrench_of_force_at(Vector3::new(30.0, 0.0, 0.0), Vector3::new(-1.1, 0.0, 0.4)),
             &capsules,
@@ -614,18 +614,7 @@ mod tests {
     fn the_fit_also_takes_the_surface_the_pusher_meets_first() {
         // As in the_first_surface_along_the_force_wins: both entry points explain the wrench
         // exactly; the one behind the first capsule cannot be reached.
-        let capsules = [
-            Some(Capsule {
-                from: [1.0, 0.0, 0.0],
-                to: [1.0, 0.0, 1.0],
-                radius: 0.1,
-            }),
-            Some(Capsule {
-                from: [-1.0, 0.0, 0.0],
-                to: [-1.0, 0.0, 1.0],
-                radius: 0.1,
-            }),
-        ];
+        let capsules = two_parallel_capsules();
         let at = Vector3::new(-1.1, 0.0, 0.4);
         let fit = fit_contact(
             &wrench_of_force_at(Vector3::new(30.0, 0.0, 0.0), at),
