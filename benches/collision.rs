@@ -6,7 +6,7 @@ use dh_dynamics::{fit_contact, CollisionMonitor, MonitorConfig, Wrench};
 use std::hint::black_box;
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
-type Kuka = KukaKr1000Titan;
+use KukaKr1000Titan as Kuka;
 
 fn monitor(c: &mut Criterion) {
     let q = [0.3, -0.4, 0.6, 0.2, 0.5, -0.3];
@@ -18,7 +18,7 @@ fn monitor(c: &mut Criterion) {
         combined_threshold: 0.85,
         ..MonitorConfig::default()
     };
-    let mut m = CollisionMonitor::<Kuka, 6>::new(config).unwrap();
+    let mut m = CollisionMonitor::new(Kuka, config).unwrap();
     let rest = Kuka::gravity_wrench(&q);
     m.tare([(&rest, &q)]).unwrap();
     let raw = Kuka::base_wrench(&q, &qd, &qdd);

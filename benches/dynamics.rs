@@ -3,7 +3,7 @@
 //! DOF. `benches/run.sh` turns criterion's estimates into BENCHMARKS.md.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use dh_codegen::newton_euler::{reference, Chain};
+use dh_dynamics::model::{reference, Chain, Robot};
 use dh_dynamics::RobotDynamics;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -43,16 +43,17 @@ impl<const N: usize> States<N> {
 
 fn load_chain(file: &str) -> Chain {
     let path = format!("{}/{file}", env!("CARGO_MANIFEST_DIR"));
-    Chain::new(&dh_codegen::parse_robot(file, &std::fs::read_to_string(path).unwrap()).unwrap())
+    Chain::new(&Robot::from_path(path).unwrap())
 }
 
-fn bench_robot<R: RobotDynamics<N>, const N: usize>(
+fn bench_robot<R: RobotDynamics<N> + Default, const N: usize>(
     c: &mut Criterion,
     label: &str,
     file: &str,
     all: bool,
 ) {
     let states = States::<N>::new();
+    let robot = R::default();
     let chain = load_chain(file);
     let zeros = [0.0; N];
     let mut group = c.benchmark_group(label);
@@ -64,7 +65,7 @@ fn bench_robot<R: RobotDynamics<N>, const N: usize>(
     group.bench_function("base_wrench_and_joint_torques/generated", |b| {
         b.iter(|| {
             let i = next();
-            R::base_wrench_and_joint_torques(
+            robot.base_wrench_and_joint_torques(
                 black_box(&states.q[i]),
                 black_box(&states.qd[i]),
                 black_box(&states.qdd[i]),
@@ -86,7 +87,7 @@ fn bench_robot<R: RobotDynamics<N>, const N: usize>(
         group.bench_function("base_wrench/generated", |b| {
             b.iter(|| {
                 let i = next();
-                R::base_wrench(
+                robot.base_wrench(
                     black_box(&states.q[i]),
                     black_box(&states.qd[i]),
                     black_box(&states.qdd[i]),
@@ -96,7 +97,7 @@ fn bench_robot<R: RobotDynamics<N>, const N: usize>(
         group.bench_function("joint_torques/generated", |b| {
             b.iter(|| {
                 let i = next();
-                R::joint_torques(
+                robot.joint_torques(
                     black_box(&states.q[i]),
                     black_box(&states.qd[i]),
                     black_box(&states.qdd[i]),
@@ -106,7 +107,7 @@ fn bench_robot<R: RobotDynamics<N>, const N: usize>(
         group.bench_function("gravity_wrench/generated", |b| {
             b.iter(|| {
                 let i = next();
-                R::gravity_wrench(black_box(&states.q[i]))
+                robot.gravity_wrench(black_box(&states.q[i]))
             })
         });
         // The reference has one algorithm: each function is a full pass.

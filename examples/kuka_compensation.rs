@@ -45,7 +45,7 @@ fn main() {
         );
         println!(
             "  moment [N*m] {:>12.3} {:>12.3} {:>12.3}",
-            w.torque[0], w.torque[1], w.torque[2]
+            w.moment[0], w.moment[1], w.moment[2]
         );
         println!(
             "  joint torques [N*m] {}",

@@ -8,23 +8,8 @@
 //! and hysteresis keep single noisy samples from raising or clearing a contact. No allocation,
 //! no panics: bad data is an error value and changes nothing.
 
-use crate::{RobotDynamics, Wrench};
-use core::marker::PhantomData;
-
-/// An axis of the wrench in {S}.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Axis {
-    Fx,
-    Fy,
-    Fz,
-    Mx,
-    My,
-    Mz,
-}
-
-impl Axis {
-    pub const ALL: [Axis; 6] = [Axis::Fx, Axis::Fy, Axis::Fz, Axis::Mx, Axis::My, Axis::Mz];
-}
+use crate::{Axis, RobotDynamics, Wrench};
+use dh_core::math::sqrt;
 
 /// Settings of a [`CollisionMonitor`]. [`MonitorConfig::default`] suits a 1 kHz loop and a
 /// sensor with a few newtons of noise.
@@ -127,7 +112,7 @@ impl core::fmt::Display for MonitorError {
     }
 }
 
-impl std::error::Error for MonitorError {}
+impl core::error::Error for MonitorError {}
 
 /// A contact was raised.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -189,17 +174,29 @@ pub struct Status {
 /// then is handed to the base later like the rest.
 const LEAD_SAMPLES: usize = 5;
 
-/// Collision monitor for a generated robot type `R` with `N` joints.
+/// Where the monitor is between samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Nothing above threshold: the bias follows slow drift.
+    Quiet,
+    /// This many samples in a row above threshold, fewer than the debounce.
+    Rising { samples: u32 },
+    /// A contact is raised; this many samples in a row have been quiet.
+    Contact { quiet_samples: u32 },
+}
+
+/// Collision monitor for a robot model `R` (a generated type or a runtime model) with `N`
+/// joints.
 #[derive(Clone, Debug)]
 pub struct CollisionMonitor<R, const N: usize> {
+    robot: R,
     config: MonitorConfig,
     bias: Wrench,
     filtered: Wrench,
     last_time: Option<f64>,
-    above: u32,
-    below: u32,
+    phase: Phase,
+    /// First sample of the current (or last) run above threshold, s.
     onset: f64,
-    in_contact: bool,
     impulse: [f64; 6],
     impulse_until_loud: [f64; 6],
     /// The last samples' compensated wrench times their time step, oldest first at `recent_next`.
@@ -209,7 +206,6 @@ pub struct CollisionMonitor<R, const N: usize> {
     weight_sum: f64,
     last_loud: f64,
     has_contact: bool,
-    robot: PhantomData<R>,
 }
 
 fn all_finite(values: &[f64]) -> bool {
@@ -217,7 +213,8 @@ fn all_finite(values: &[f64]) -> bool {
 }
 
 impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
-    pub fn new(config: MonitorConfig) -> Result<Self, MonitorError> {
+    /// A monitor of `robot` (for a generated type, its unit value: `KukaKr1000Titan`).
+    pub fn new(robot: R, config: MonitorConfig) -> Result<Self, MonitorError> {
         let positive = |v: f64| v.is_finite() && v > 0.0;
         let non_negative = |v: f64| v.is_finite() && v >= 0.0;
         if !positive(config.force_threshold) {
@@ -261,14 +258,13 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             ));
         }
         Ok(CollisionMonitor {
+            robot,
             config,
             bias: Wrench::ZERO,
             filtered: Wrench::ZERO,
             last_time: None,
-            above: 0,
-            below: 0,
+            phase: Phase::Quiet,
             onset: 0.0,
-            in_contact: false,
             impulse: [0.0; 6],
             impulse_until_loud: [0.0; 6],
             recent: [[0.0; 6]; LEAD_SAMPLES],
@@ -277,8 +273,12 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             weight_sum: 0.0,
             last_loud: 0.0,
             has_contact: false,
-            robot: PhantomData,
         })
+    }
+
+    /// The model the monitor compensates with.
+    pub fn robot(&self) -> &R {
+        &self.robot
     }
 
     pub fn config(&self) -> &MonitorConfig {
@@ -291,7 +291,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
     }
 
     pub fn in_contact(&self) -> bool {
-        self.in_contact
+        matches!(self.phase, Phase::Contact { .. })
     }
 
     /// The impulse of the active contact so far, or of the last one if none is active; `None`
@@ -305,7 +305,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             end: self.last_loud,
             impulse: Wrench::from_array(self.impulse_until_loud),
             pose: self.pose_sum.map(|p| p / self.weight_sum),
-            cleared: !self.in_contact,
+            cleared: !self.in_contact(),
         })
     }
 
@@ -324,7 +324,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             if !all_finite(q) {
                 return Err(MonitorError::NonFinite(Input::Position));
             }
-            let offset = (*raw - R::gravity_wrench(q)).to_array();
+            let offset = (*raw - self.robot.gravity_wrench(q)).to_array();
             for (s, o) in sum.iter_mut().zip(offset) {
                 *s += o;
             }
@@ -360,8 +360,11 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         for (i, c) in self.impulse.iter_mut().zip(compensated) {
             *i += c * dt;
         }
-        let weight =
-            (compensated[0].powi(2) + compensated[1].powi(2) + compensated[2].powi(2)).sqrt();
+        let weight = sqrt(
+            compensated[0] * compensated[0]
+                + compensated[1] * compensated[1]
+                + compensated[2] * compensated[2],
+        );
         for (p, x) in self.pose_sum.iter_mut().zip(q) {
             *p += weight * x;
         }
@@ -376,9 +379,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
     pub fn reset(&mut self) {
         self.filtered = Wrench::ZERO;
         self.last_time = None;
-        self.above = 0;
-        self.below = 0;
-        self.in_contact = false;
+        self.phase = Phase::Quiet;
         self.has_contact = false;
         self.recent = [[0.0; 6]; LEAD_SAMPLES];
     }
@@ -416,8 +417,8 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             Some(last) => t - last,
             None => 0.0,
         };
-        let predicted = R::base_wrench(q, qd, qdd);
-        let dynamic = (predicted - R::gravity_wrench(q)).to_array();
+        let predicted = self.robot.base_wrench(q, qd, qdd);
+        let dynamic = (predicted - self.robot.gravity_wrench(q)).to_array();
         let compensated = (*raw - self.bias - predicted).to_array();
         let tau = self.config.filter_time_constant;
         // The filter starts from zero (what a tared sensor reads untouched), not from the first
@@ -441,59 +442,69 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         let (axis, ratio) = (0..6)
             .map(|k| (k, filtered[k].abs() / threshold[k]))
             .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
-        let combined = (0..6)
-            .map(|k| (filtered[k] / threshold[k]).powi(2))
-            .sum::<f64>()
-            .sqrt();
+        let combined = sqrt(
+            (0..6)
+                .map(|k| (filtered[k] / threshold[k]) * (filtered[k] / threshold[k]))
+                .sum::<f64>(),
+        );
         let limit = self.config.combined_threshold;
         let above = ratio > 1.0 || (limit > 0.0 && combined > limit);
         let quiet = (0..6).all(|k| filtered[k].abs() < self.config.release_ratio * threshold[k]);
         let mut event = None;
-        if self.in_contact {
-            self.accumulate(&compensated, dt, q, t, quiet);
-            self.below = if quiet { self.below + 1 } else { 0 };
-            if self.below >= self.config.release_samples {
-                self.in_contact = false;
-                self.below = 0;
-                self.above = 0;
-            }
-        } else if above {
-            if self.above == 0 {
-                self.onset = t;
-                self.start_run();
-            }
-            self.accumulate(&compensated, dt, q, t, quiet);
-            self.above += 1;
-            if self.above >= self.config.debounce_samples {
-                self.in_contact = true;
-                self.has_contact = true;
-                self.below = 0;
-                event = Some(CollisionEvent {
-                    time: t,
-                    onset: self.onset,
-                    wrench: self.filtered,
-                    axis: Axis::ALL[axis],
-                    ratio,
-                });
-            }
-        } else {
-            self.above = 0;
-            let tau_bias = self.config.bias_time_constant;
-            if tau_bias > 0.0 && dt > 0.0 {
-                let gain = dt / (tau_bias + dt);
-                let mut bias = self.bias.to_array();
-                for (b, x) in bias.iter_mut().zip(compensated) {
-                    *b += gain * x;
+        self.phase = match self.phase {
+            Phase::Contact { quiet_samples } => {
+                self.accumulate(&compensated, dt, q, t, quiet);
+                let quiet_samples = if quiet { quiet_samples + 1 } else { 0 };
+                if quiet_samples >= self.config.release_samples {
+                    Phase::Quiet
+                } else {
+                    Phase::Contact { quiet_samples }
                 }
-                self.bias = Wrench::from_array(bias);
             }
-        }
+            phase if above => {
+                let before = match phase {
+                    Phase::Rising { samples } => samples,
+                    _ => {
+                        self.onset = t;
+                        self.start_run();
+                        0
+                    }
+                };
+                self.accumulate(&compensated, dt, q, t, quiet);
+                let samples = before + 1;
+                if samples >= self.config.debounce_samples {
+                    self.has_contact = true;
+                    event = Some(CollisionEvent {
+                        time: t,
+                        onset: self.onset,
+                        wrench: self.filtered,
+                        axis: Axis::ALL[axis],
+                        ratio,
+                    });
+                    Phase::Contact { quiet_samples: 0 }
+                } else {
+                    Phase::Rising { samples }
+                }
+            }
+            _ => {
+                let tau_bias = self.config.bias_time_constant;
+                if tau_bias > 0.0 && dt > 0.0 {
+                    let gain = dt / (tau_bias + dt);
+                    let mut bias = self.bias.to_array();
+                    for (b, x) in bias.iter_mut().zip(compensated) {
+                        *b += gain * x;
+                    }
+                    self.bias = Wrench::from_array(bias);
+                }
+                Phase::Quiet
+            }
+        };
         self.recent[self.recent_next] = compensated.map(|c| c * dt);
         self.recent_next = (self.recent_next + 1) % LEAD_SAMPLES;
         Ok(Status {
             compensated: self.filtered,
             threshold: Wrench::from_array(threshold),
-            in_contact: self.in_contact,
+            in_contact: self.in_contact(),
             event,
         })
     }

@@ -2,6 +2,7 @@
 //! robot file, for base force/torque sensor compensation.
 //!
 //! ```
+//! use dh_dynamics::RobotDynamics;
 //! dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
 //!
 //! let (q, qd, qdd) = ([0.1; 6], [0.2; 6], [0.0; 6]);
@@ -10,27 +11,43 @@
 //! // At rest the robot weighs on the sensor with its whole mass.
 //! let w = KukaKr1000Titan::gravity_wrench(&q);
 //! assert!((w.force[2] + 9.80665 * KukaKr1000Titan::TOTAL_MASS).abs() < 1e-9);
+//! // Generic code sees the same robot through the trait.
+//! assert_eq!(KukaKr1000Titan.total_mass(), KukaKr1000Titan::TOTAL_MASS);
 //! # let _ = compensated;
 //! ```
 //!
-//! The file format is described in `shared/spec/robot-description.md` (robot description
-//! format, version 1); the path is relative to the calling crate's `Cargo.toml`.
+//! The robot-file format is described in `docs/robot-file.md` of the repository; the path is
+//! relative to the calling crate's `Cargo.toml`.
+//!
+//! With `default-features = false` the crate is `#![no_std]`: generated code, [`Wrench`],
+//! [`RobotDynamics`], the [`CollisionMonitor`] and localisation, with `libm` for trigonometry.
+//! The `std` feature (default) adds the runtime model of `dh-model` ([`Robot`],
+//! [`RuntimeRobot`], identification, the robot-file writer).
+
+#![no_std]
+
+#[cfg(feature = "std")]
+extern crate std;
 
 pub mod collision;
 pub mod localisation;
-mod wrench;
 
 pub use collision::{
-    Axis, CollisionEvent, CollisionMonitor, ContactImpulse, MonitorConfig, MonitorError, Status,
+    CollisionEvent, CollisionMonitor, ContactImpulse, MonitorConfig, MonitorError, Status,
 };
-pub use localisation::{
-    fit_contact, locate_contact, Capsule, ContactEstimate, ContactFit, LineOfAction,
-};
-pub use wrench::Wrench;
+pub use dh_core::{Axis, Capsule, RobotDynamics, Wrench};
+pub use localisation::{fit_contact, locate_contact, ContactEstimate, ContactFit, LineOfAction};
+
+/// The runtime model: robot files read at run time, the f64 recursion, kinematics,
+/// identification and the robot-file writer.
+#[cfg(feature = "std")]
+pub use dh_model as model;
+#[cfg(feature = "std")]
+pub use dh_model::{FileError, Robot, RuntimeRobot};
 
 /// Generates a unit struct named after the robot file's `name` (UpperCamelCase) with `DOF`,
 /// `base_wrench`, `gravity_wrench`, `joint_torques`, `base_wrench_and_joint_torques` and
-/// `capsules`.
+/// `capsules`, and implements [`RobotDynamics`] for it.
 /// Any problem in the file is a compile error that names the file, the key and the line.
 #[macro_export]
 macro_rules! dh_robot {
@@ -39,33 +56,14 @@ macro_rules! dh_robot {
     };
 }
 
-/// What every generated robot type implements, so code can be generic over robots.
-pub trait RobotDynamics<const N: usize> {
-    /// `name` in the robot file.
-    const NAME: &'static str;
-    /// Joint names from the base to the flange.
-    const JOINT_NAMES: [&'static str; N];
-    /// Mass of all links, the base link included, kg.
-    const TOTAL_MASS: f64;
-    /// Wrench that the robot exerts on the sensor, in {S}, moment about the origin of {S}.
-    fn base_wrench(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> Wrench;
-    /// The base wrench with `qd = qdd = 0`.
-    fn gravity_wrench(q: &[f64; N]) -> Wrench;
-    /// Joint torques (forces for prismatic joints) that produce this motion.
-    fn joint_torques(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N];
-    /// Both from one pass of the recursion.
-    fn base_wrench_and_joint_torques(
-        q: &[f64; N],
-        qd: &[f64; N],
-        qdd: &[f64; N],
-    ) -> (Wrench, [f64; N]);
-    /// Each link's capsule in {S} at `q` (`None` where the file gives none).
-    fn capsules(q: &[f64; N]) -> [Option<Capsule>; N];
-}
-
-/// Paths that generated code uses. Not part of the public API.
+/// Paths that generated code uses, so that nothing in the caller's scope changes their
+/// meaning. Not part of the public API.
 #[doc(hidden)]
 pub mod __private {
-    pub use crate::Wrench;
+    pub use core::include_bytes;
+    pub use core::option::Option::{self, None, Some};
+    pub use core::primitive::{f64, str, usize};
+    pub use dh_core::math::{cos, sin, sin_cos};
+    pub use dh_core::{Capsule, RobotDynamics, Wrench};
     pub use dh_macro::dh_robot_impl;
 }

@@ -2,16 +2,10 @@
 //! the links' capsules (from the robot file, placed by the generated `capsules(q)`) give the
 //! point of the robot's surface it passes through.
 
-use crate::Wrench;
+use crate::{Capsule, Wrench};
+use dh_core::math::{cos, sin, sin_cos, sqrt};
+use dh_core::segment_distance;
 use nalgebra::Vector3;
-
-/// A link's outer surface: the points within `radius` of the segment `from`-`to`, in {S}.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Capsule {
-    pub from: [f64; 3],
-    pub to: [f64; 3],
-    pub radius: f64,
-}
 
 /// The line a single force acts along.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -32,8 +26,8 @@ pub fn line_of_action(wrench: &Wrench, min_force: f64) -> Option<LineOfAction> {
         return None;
     }
     Some(LineOfAction {
-        point: f.cross(&wrench.torque) / norm2,
-        direction: f / norm2.sqrt(),
+        point: f.cross(&wrench.moment) / norm2,
+        direction: f / sqrt(norm2),
     })
 }
 
@@ -51,13 +45,9 @@ pub struct ContactEstimate {
     pub line: LineOfAction,
 }
 
-fn v(a: [f64; 3]) -> Vector3<f64> {
-    Vector3::new(a[0], a[1], a[2])
-}
-
 /// Smallest s at which p + s u enters the capsule (u a unit vector), if it does.
 fn entry(p: &Vector3<f64>, u: &Vector3<f64>, capsule: &Capsule) -> Option<f64> {
-    let (a, b, r) = (v(capsule.from), v(capsule.to), capsule.radius);
+    let (a, b, r) = (capsule.from, capsule.to, capsule.radius);
     let d = b - a;
     let length2 = d.norm_squared();
     let mut best: Option<f64> = None;
@@ -76,7 +66,7 @@ fn entry(p: &Vector3<f64>, u: &Vector3<f64>, capsule: &Capsule) -> Option<f64> {
         let qc = m_perp.norm_squared() - r * r;
         let disc = qb * qb - 4.0 * qa * qc;
         if qa > 1e-15 && disc >= 0.0 {
-            let s = (-qb - disc.sqrt()) / (2.0 * qa);
+            let s = (-qb - sqrt(disc)) / (2.0 * qa);
             let t = (m + u * s).dot(&d) / length2;
             if (0.0..=1.0).contains(&t) {
                 consider(s);
@@ -89,7 +79,7 @@ fn entry(p: &Vector3<f64>, u: &Vector3<f64>, capsule: &Capsule) -> Option<f64> {
         let half_b = m.dot(u);
         let disc = half_b * half_b - (m.norm_squared() - r * r);
         if disc >= 0.0 {
-            let s = -half_b - disc.sqrt();
+            let s = -half_b - sqrt(disc);
             let x = p + u * s;
             let t = if length2 > 0.0 {
                 (x - a).dot(&d) / length2
@@ -107,7 +97,7 @@ fn entry(p: &Vector3<f64>, u: &Vector3<f64>, capsule: &Capsule) -> Option<f64> {
 
 /// The capsule surface point nearest the line, and the line's distance from the surface.
 fn nearest(p: &Vector3<f64>, u: &Vector3<f64>, capsule: &Capsule) -> (Vector3<f64>, f64) {
-    let (a, b, r) = (v(capsule.from), v(capsule.to), capsule.radius);
+    let (a, b, r) = (capsule.from, capsule.to, capsule.radius);
     let d = b - a;
     // Distance^2 from the line to a + t d is quadratic in t: minimise over [0, 1].
     let w = a - p;
@@ -199,7 +189,7 @@ struct Sheet {
 
 impl Sheet {
     fn new(capsule: &Capsule) -> Option<Sheet> {
-        let (a, b, radius) = (v(capsule.from), v(capsule.to), capsule.radius);
+        let (a, b, radius) = (capsule.from, capsule.to, capsule.radius);
         if !(radius.is_finite() && radius > 0.0 && a.iter().chain(b.iter()).all(|x| x.is_finite()))
         {
             return None;
@@ -229,32 +219,32 @@ impl Sheet {
     }
 
     fn span(&self) -> f64 {
-        std::f64::consts::PI * self.radius + self.length
+        core::f64::consts::PI * self.radius + self.length
+    }
+
+    /// The unit vector at angle `phi` about the axis.
+    fn around(&self, phi: f64) -> Vector3<f64> {
+        let (sin_phi, cos_phi) = sin_cos(phi);
+        self.e1 * cos_phi + self.e2 * sin_phi
     }
 
     /// The surface point and outward normal at (s, phi).
-    /// The unit vector at angle `phi` about the axis.
-    fn around(&self, phi: f64) -> Vector3<f64> {
-        let (sin, cos) = phi.sin_cos();
-        self.e1 * cos + self.e2 * sin
-    }
-
     #[cfg(test)]
     fn at(&self, s: f64, phi: f64) -> (Vector3<f64>, Vector3<f64>) {
         self.at_around(s, self.around(phi))
     }
 
     fn at_around(&self, s: f64, around: Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
-        let quarter = std::f64::consts::FRAC_PI_2 * self.radius;
+        let quarter = core::f64::consts::FRAC_PI_2 * self.radius;
         let s = s.clamp(0.0, self.span());
         let normal = if s < quarter {
             let theta = s / self.radius;
-            -self.axis * theta.cos() + around * theta.sin()
+            -self.axis * cos(theta) + around * sin(theta)
         } else if s <= quarter + self.length {
             around
         } else {
             let theta = (s - quarter - self.length) / self.radius;
-            self.axis * theta.sin() + around * theta.cos()
+            self.axis * sin(theta) + around * cos(theta)
         };
         let centre = if s < quarter {
             self.a
@@ -268,53 +258,13 @@ impl Sheet {
 
     #[cfg(test)]
     fn contains(&self, x: &Vector3<f64>) -> bool {
-        let t = (x - self.a).dot(&self.axis).clamp(0.0, self.length);
-        (x - (self.a + self.axis * t)).norm() < self.radius * (1.0 - 1e-9)
+        let b = self.a + self.axis * self.length;
+        dh_core::point_segment_distance(x, &self.a, &b) < self.radius * (1.0 - 1e-9)
     }
 }
 
 /// How far back along the force a pusher's path is checked for other links, m.
 const APPROACH_LENGTH: f64 = 3.0;
-
-/// The distance between the segments p1-q1 and p2-q2 (Ericson, Real-Time Collision Detection,
-/// 5.1.9).
-fn segment_distance(
-    p1: &Vector3<f64>,
-    q1: &Vector3<f64>,
-    p2: &Vector3<f64>,
-    q2: &Vector3<f64>,
-) -> f64 {
-    let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
-    let (a, e, f) = (d1.norm_squared(), d2.norm_squared(), d2.dot(&r));
-    let (s, t) = if a <= f64::EPSILON && e <= f64::EPSILON {
-        (0.0, 0.0)
-    } else if a <= f64::EPSILON {
-        (0.0, (f / e).clamp(0.0, 1.0))
-    } else {
-        let c = d1.dot(&r);
-        if e <= f64::EPSILON {
-            ((-c / a).clamp(0.0, 1.0), 0.0)
-        } else {
-            let b = d1.dot(&d2);
-            let denominator = a * e - b * b;
-            let mut s = if denominator > 0.0 {
-                ((b * f - c * e) / denominator).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let mut t = (b * s + f) / e;
-            if t < 0.0 {
-                t = 0.0;
-                s = (-c / a).clamp(0.0, 1.0);
-            } else if t > 1.0 {
-                t = 1.0;
-                s = ((b - c) / a).clamp(0.0, 1.0);
-            }
-            (s, t)
-        }
-    };
-    ((p1 + d1 * s) - (p2 + d2 * t)).norm()
-}
 
 /// The force F at p that best explains the wrench (f, m): least squares of
 /// |F - f|^2 + |p x F - m|^2, whose normal matrix (1 + |p|^2) I - p p^T has the inverse
@@ -322,7 +272,7 @@ fn segment_distance(
 fn best_force(p: &Vector3<f64>, f: &Vector3<f64>, m: &Vector3<f64>) -> (Vector3<f64>, f64) {
     let rhs = f + m.cross(p);
     let force = (rhs + p * p.dot(&rhs)) / (1.0 + p.norm_squared());
-    let misfit = ((force - f).norm_squared() + (p.cross(&force) - m).norm_squared()).sqrt();
+    let misfit = sqrt((force - f).norm_squared() + (p.cross(&force) - m).norm_squared());
     (force, misfit)
 }
 
@@ -340,7 +290,7 @@ pub fn fit_contact<const L: usize>(
     capsules: &[Option<Capsule>; L],
     min_force: f64,
 ) -> Option<ContactFit> {
-    let (f, m) = (wrench.force, wrench.torque);
+    let (f, m) = (wrench.force, wrench.moment);
     if !(wrench.is_finite() && f.norm() > min_force && f.norm() > 0.0) {
         return None;
     }
@@ -386,13 +336,13 @@ pub fn fit_contact<const L: usize>(
         let Some(sheet) = sheet else { continue };
         let mut link_best = None;
         let arounds: [Vector3<f64>; AROUND] = core::array::from_fn(|j| {
-            sheet.around(std::f64::consts::TAU * j as f64 / AROUND as f64)
+            sheet.around(core::f64::consts::TAU * j as f64 / AROUND as f64)
         });
         for i in 0..=ALONG {
             let s = sheet.span() * i as f64 / ALONG as f64;
             for (j, around) in arounds.iter().enumerate() {
                 if let Some(fit) = evaluate(link, sheet, s, *around, misfit_of(&link_best)) {
-                    let phi = std::f64::consts::TAU * j as f64 / AROUND as f64;
+                    let phi = core::f64::consts::TAU * j as f64 / AROUND as f64;
                     link_best = better(link_best, (fit, s, phi));
                 }
             }
@@ -402,7 +352,8 @@ pub fn fit_contact<const L: usize>(
     // Refine the best cells of the two best links by shrinking pattern search, then keep the
     // better: the coarse grid may rank two links' minima wrongly.
     let mut ranked: [(f64, usize); L] = core::array::from_fn(|i| (misfit_of(&best_per_link[i]), i));
-    ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Ties keep link order, as a stable sort would (core has only the unstable one).
+    ranked.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     for (link, (fit, mut s, mut phi)) in ranked
         .iter()
         .take(2)
@@ -414,7 +365,7 @@ pub fn fit_contact<const L: usize>(
         let mut current = fit;
         let (mut ds, mut dphi) = (
             sheet.span() / ALONG as f64,
-            std::f64::consts::TAU / AROUND as f64,
+            core::f64::consts::TAU / AROUND as f64,
         );
         // Down to steps of a micrometre and a microradian.
         while ds > 1e-6 || dphi > 1e-6 {
@@ -462,11 +413,7 @@ mod tests {
         // A vertical capsule on the z axis, radius 0.1; pushed horizontally at height 0.5.
         let capsules = [
             None,
-            Some(Capsule {
-                from: [0.0, 0.0, 0.0],
-                to: [0.0, 0.0, 1.0],
-                radius: 0.1,
-            }),
+            Some(Capsule::new([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.1)),
         ];
         let contact = Vector3::new(0.1, 0.0, 0.5);
         let est = locate_contact(
@@ -491,13 +438,7 @@ mod tests {
 
     /// Upright capsules at x = 1 and x = -1, radius 0.1.
     fn two_parallel_capsules() -> [Option<Capsule>; 2] {
-        [1.0, -1.0].map(|x| {
-            Some(Capsule {
-                from: [x, 0.0, 0.0],
-                to: [x, 0.0, 1.0],
-                radius: 0.1,
-            })
-        })
+        [1.0, -1.0].map(|x| Some(Capsule::new([x, 0.0, 0.0], [x, 0.0, 1.0], 0.1)))
     }
 
     #[test]
@@ -516,11 +457,7 @@ mod tests {
 
     #[test]
     fn a_line_that_misses_gives_the_nearest_surface_point() {
-        let capsules = [Some(Capsule {
-            from: [0.0, 0.0, 0.0],
-            to: [0.0, 0.0, 1.0],
-            radius: 0.1,
-        })];
+        let capsules = [Some(Capsule::new([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.1))];
         // A vertical force along the line x = 0.3, y = 0.
         let est = locate_contact(
             &wrench_of_force_at(Vector3::new(0.0, 0.0, -20.0), Vector3::new(0.3, 0.0, 0.5)),
@@ -536,20 +473,12 @@ mod tests {
     #[test]
     fn the_fit_finds_an_exact_contact_and_resists_noise_better_than_the_line() {
         let capsules = [
-            Some(Capsule {
-                from: [0.0, 0.0, 0.0],
-                to: [0.0, 0.0, 1.0],
-                radius: 0.1,
-            }),
-            Some(Capsule {
-                from: [0.0, 0.0, 1.0],
-                to: [1.0, 0.0, 1.5],
-                radius: 0.08,
-            }),
+            Some(Capsule::new([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.1)),
+            Some(Capsule::new([0.0, 0.0, 1.0], [1.0, 0.0, 1.5], 0.08)),
         ];
         // On the second capsule's cylinder, pushing in at 20 degrees from the normal.
         let sheet = Sheet::new(capsules[1].as_ref().unwrap()).unwrap();
-        let (point, normal) = sheet.at(0.05 * std::f64::consts::PI + 0.6, 1.0);
+        let (point, normal) = sheet.at(0.05 * core::f64::consts::PI + 0.6, 1.0);
         let tangent = normal.cross(&sheet.axis);
         let force =
             (-normal * 20f64.to_radians().cos() + tangent * 20f64.to_radians().sin()) * 100.0;
@@ -581,16 +510,8 @@ mod tests {
     fn fitted_points_are_reachable_and_pushed_into() {
         // A point of the first capsule inside the second is no contact.
         let capsules = [
-            Some(Capsule {
-                from: [0.0, 0.0, 0.0],
-                to: [0.0, 0.0, 1.0],
-                radius: 0.1,
-            }),
-            Some(Capsule {
-                from: [0.0, 0.0, 1.0],
-                to: [0.0, 0.0, 2.0],
-                radius: 0.2,
-            }),
+            Some(Capsule::new([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.1)),
+            Some(Capsule::new([0.0, 0.0, 1.0], [0.0, 0.0, 2.0], 0.2)),
         ];
         for (force, at) in [
             (Vector3::new(-40.0, 0.0, 0.0), Vector3::new(0.1, 0.0, 0.5)),
@@ -624,34 +545,5 @@ mod tests {
         .unwrap();
         assert_eq!(fit.link, 1);
         assert!((fit.point - at).norm() < 1e-6, "{:?}", fit.point);
-    }
-
-    #[test]
-    fn segment_distances() {
-        let v = |x: f64, y: f64, z: f64| Vector3::new(x, y, z);
-        // Crossing at right angles, 1 apart.
-        let d = segment_distance(
-            &v(-1.0, 0.0, 0.0),
-            &v(1.0, 0.0, 0.0),
-            &v(0.0, -1.0, 1.0),
-            &v(0.0, 1.0, 1.0),
-        );
-        assert!((d - 1.0).abs() < 1e-12);
-        // Parallel and offset: the nearest ends.
-        let d = segment_distance(
-            &v(0.0, 0.0, 0.0),
-            &v(1.0, 0.0, 0.0),
-            &v(2.0, 1.0, 0.0),
-            &v(3.0, 1.0, 0.0),
-        );
-        assert!((d - 2f64.sqrt()).abs() < 1e-12);
-        // A point and a segment.
-        let d = segment_distance(
-            &v(0.5, 2.0, 0.0),
-            &v(0.5, 2.0, 0.0),
-            &v(0.0, 0.0, 0.0),
-            &v(1.0, 0.0, 0.0),
-        );
-        assert!((d - 2.0).abs() < 1e-12);
     }
 }

@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
 
-type Kuka = KukaKr1000Titan;
+use KukaKr1000Titan as Kuka;
 const Q: [f64; 6] = [0.3, -0.4, 0.6, 0.2, 0.5, -0.3];
 const ZERO: [f64; 6] = [0.0; 6];
 
@@ -17,7 +17,7 @@ fn bias() -> Wrench {
 }
 
 fn tared() -> CollisionMonitor<Kuka, 6> {
-    let mut monitor = CollisionMonitor::<Kuka, 6>::new(MonitorConfig::default()).unwrap();
+    let mut monitor = CollisionMonitor::new(Kuka, MonitorConfig::default()).unwrap();
     let raw = Kuka::gravity_wrench(&Q) + bias();
     monitor.tare([(&raw, &Q), (&raw, &Q)]).unwrap();
     monitor
@@ -53,7 +53,7 @@ fn at_rest_and_moving_without_contact_it_stays_quiet() {
 /// link's capsule.
 fn exposed_forearm_point(capsules: &[Option<Capsule>; 6]) -> (Vector3<f64>, Vector3<f64>) {
     let forearm = capsules[3].unwrap();
-    let (a, b) = (Vector3::from(forearm.from), Vector3::from(forearm.to));
+    let (a, b) = (forearm.from, forearm.to);
     let axis = (b - a).normalize();
     let side = axis.cross(&Vector3::z()).normalize();
     let up = axis.cross(&side);
@@ -64,12 +64,7 @@ fn exposed_forearm_point(capsules: &[Option<Capsule>; 6]) -> (Vector3<f64>, Vect
                 .iter()
                 .enumerate()
                 .filter(|(i, _)| *i != 3)
-                .all(|(_, c)| {
-                    let c = c.unwrap();
-                    let (p, q) = (Vector3::from(c.from), Vector3::from(c.to));
-                    let t = ((x - p).dot(&(q - p)) / (q - p).norm_squared()).clamp(0.0, 1.0);
-                    (x - (p + (q - p) * t)).norm() > c.radius
-                })
+                .all(|(_, c)| c.unwrap().signed_distance(&x) > 0.0)
         })
     };
     (0..24)
@@ -95,7 +90,7 @@ fn a_push_raises_one_event_after_the_debounce_and_clears_with_hysteresis() {
         let touching = (100..200).contains(&k);
         let mut raw = Kuka::gravity_wrench(&Q) + bias();
         if touching {
-            raw = raw + contact(push, point);
+            raw += contact(push, point);
         }
         let status = monitor.update(t, &raw, &Q, &ZERO, &ZERO).unwrap();
         if let Some(event) = status.event {
@@ -141,7 +136,7 @@ fn the_contact_impulse_locates_an_impact_that_the_robot_absorbs_at_first() {
         filter_time_constant: 0.0,
         ..MonitorConfig::default()
     };
-    let mut monitor = CollisionMonitor::<Kuka, 6>::new(config).unwrap();
+    let mut monitor = CollisionMonitor::new(Kuka, config).unwrap();
     let rest = Kuka::gravity_wrench(&Q) + bias();
     monitor.tare([(&rest, &Q)]).unwrap();
     let capsules = Kuka::capsules(&Q);
@@ -155,7 +150,7 @@ fn the_contact_impulse_locates_an_impact_that_the_robot_absorbs_at_first() {
         if (10..30).contains(&k) {
             raw = raw + impact - absorbed;
         } else if (30..70).contains(&k) {
-            raw = raw + absorbed * 0.5;
+            raw += absorbed * 0.5;
         }
         let status = monitor.update(t, &raw, &Q, &ZERO, &ZERO).unwrap();
         if k == 20 {
@@ -193,7 +188,7 @@ fn the_contact_impulse_locates_an_impact_that_the_robot_absorbs_at_first() {
 fn the_bias_follows_a_slow_drift_but_not_a_push() {
     // 0.1 N/s of drift on Fx for 5 min: 30 N, past the 20 N threshold.
     let drifting = |config: MonitorConfig| {
-        let mut monitor = CollisionMonitor::<Kuka, 6>::new(config).unwrap();
+        let mut monitor = CollisionMonitor::new(Kuka, config).unwrap();
         let rest = Kuka::gravity_wrench(&Q) + bias();
         monitor.tare([(&rest, &Q)]).unwrap();
         let mut events = 0;
@@ -277,23 +272,23 @@ fn settings_are_checked() {
         ..MonitorConfig::default()
     };
     assert!(matches!(
-        CollisionMonitor::<Kuka, 6>::new(bad),
+        CollisionMonitor::new(Kuka, bad),
         Err(MonitorError::InvalidConfig(_))
     ));
     let bad = MonitorConfig {
         release_ratio: 1.5,
         ..MonitorConfig::default()
     };
-    assert!(CollisionMonitor::<Kuka, 6>::new(bad).is_err());
+    assert!(CollisionMonitor::new(Kuka, bad).is_err());
     let bad = MonitorConfig {
         debounce_samples: 0,
         ..MonitorConfig::default()
     };
-    assert!(CollisionMonitor::<Kuka, 6>::new(bad).is_err());
+    assert!(CollisionMonitor::new(Kuka, bad).is_err());
     let bad = MonitorConfig {
         bias_time_constant: -1.0,
         ..MonitorConfig::default()
     };
-    assert!(CollisionMonitor::<Kuka, 6>::new(bad).is_err());
-    assert_eq!(<Kuka as RobotDynamics<6>>::NAME, "kuka_kr1000_titan");
+    assert!(CollisionMonitor::new(Kuka, bad).is_err());
+    assert_eq!(Kuka.name(), "kuka_kr1000_titan");
 }

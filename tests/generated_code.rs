@@ -4,9 +4,8 @@
 #[path = "../codegen/tests/support/physics.rs"]
 mod physics;
 
-use dh_codegen::newton_euler::{reference, Chain};
-use dh_codegen::{parse_robot, Robot};
 use dh_dynamics::{RobotDynamics, Wrench};
+use dh_model::{parse_robot, reference, Chain, Robot};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -54,7 +53,7 @@ fn assert_close(actual: &[f64], expected: &[f64], relative: f64, what: &str) {
 }
 
 fn wrench_parts(w: &Wrench) -> ([f64; 3], [f64; 3]) {
-    (w.force.into(), w.torque.into())
+    (w.force.into(), w.moment.into())
 }
 
 fn random_state<const N: usize>(rng: &mut ChaCha8Rng) -> ([f64; N], [f64; N], [f64; N]) {
@@ -65,10 +64,10 @@ fn random_state<const N: usize>(rng: &mut ChaCha8Rng) -> ([f64; N], [f64; N], [f
     )
 }
 
-fn check_against_reference<R: RobotDynamics<N>, const N: usize>(file: &str) {
+fn check_against_reference<R: RobotDynamics<N> + Default, const N: usize>(file: &str) {
     let robot = load(file);
-    assert_eq!(R::NAME, robot.name);
-    assert_eq!(R::TOTAL_MASS, robot.total_mass());
+    assert_eq!(R::default().name(), robot.name);
+    assert_eq!(R::default().total_mass(), robot.total_mass());
     let chain = Chain::new(&robot);
     let mut rng = ChaCha8Rng::seed_from_u64(0x5eed);
     for _ in 0..1000 {
@@ -76,7 +75,7 @@ fn check_against_reference<R: RobotDynamics<N>, const N: usize>(file: &str) {
         let expected = reference(&chain, &q, &qd, &qdd);
         let still = reference(&chain, &q, &[0.0; N], &[0.0; N]);
 
-        let (force, torque) = wrench_parts(&R::base_wrench(&q, &qd, &qdd));
+        let (force, torque) = wrench_parts(&R::default().base_wrench(&q, &qd, &qdd));
         assert_close(
             &force,
             expected.force.as_slice(),
@@ -85,17 +84,17 @@ fn check_against_reference<R: RobotDynamics<N>, const N: usize>(file: &str) {
         );
         assert_close(
             &torque,
-            expected.torque.as_slice(),
+            expected.moment.as_slice(),
             1e-12,
             "base_wrench torque",
         );
         assert_close(
-            &R::joint_torques(&q, &qd, &qdd),
+            &R::default().joint_torques(&q, &qd, &qdd),
             &expected.joint_torques,
             1e-12,
             "joint_torques",
         );
-        let (force, torque) = wrench_parts(&R::gravity_wrench(&q));
+        let (force, torque) = wrench_parts(&R::default().gravity_wrench(&q));
         assert_close(
             &force,
             still.force.as_slice(),
@@ -104,20 +103,20 @@ fn check_against_reference<R: RobotDynamics<N>, const N: usize>(file: &str) {
         );
         assert_close(
             &torque,
-            still.torque.as_slice(),
+            still.moment.as_slice(),
             1e-12,
             "gravity_wrench torque",
         );
 
-        let (wrench, torques) = R::base_wrench_and_joint_torques(&q, &qd, &qdd);
+        let (wrench, torques) = R::default().base_wrench_and_joint_torques(&q, &qd, &qdd);
         assert_eq!(
             wrench,
-            R::base_wrench(&q, &qd, &qdd),
+            R::default().base_wrench(&q, &qd, &qdd),
             "one pass gives the same wrench"
         );
         assert_eq!(
             torques,
-            R::joint_torques(&q, &qd, &qdd),
+            R::default().joint_torques(&q, &qd, &qdd),
             "one pass gives the same torques"
         );
     }
@@ -140,16 +139,16 @@ fn stanford_matches_reference() {
 
 /// Generated code checked directly against statics, the potential energy's gradient and the
 /// momentum balance (no recursion involved on the expected side).
-fn check_against_physics<R: RobotDynamics<N>, const N: usize>(file: &str) {
+fn check_against_physics<R: RobotDynamics<N> + Default, const N: usize>(file: &str) {
     let robot = load(file);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     for _ in 0..20 {
         let (q, _, _) = random_state::<N>(&mut rng);
-        let (force, torque) = wrench_parts(&R::gravity_wrench(&q));
+        let (force, torque) = wrench_parts(&R::default().gravity_wrench(&q));
         let (f, m) = physics::static_wrench(&robot, &q);
         assert_close(&force, f.as_slice(), 1e-11, "static force");
         assert_close(&torque, m.as_slice(), 1e-11, "static moment");
-        let still = R::joint_torques(&q, &[0.0; N], &[0.0; N]);
+        let still = R::default().joint_torques(&q, &[0.0; N], &[0.0; N]);
         assert_close(
             &still,
             &physics::gravity_torques(&robot, &q),
@@ -168,7 +167,7 @@ fn check_against_physics<R: RobotDynamics<N>, const N: usize>(file: &str) {
     for step in 0..10 {
         let t = 0.31 * step as f64;
         let (q, qd, qdd) = path(t);
-        let (force, torque) = wrench_parts(&R::base_wrench(&q, &qd, &qdd));
+        let (force, torque) = wrench_parts(&R::default().base_wrench(&q, &qd, &qdd));
         let (f, m) = physics::wrench_from_momentum(
             &robot,
             &|s| {
@@ -249,7 +248,7 @@ impl Fixture {
     }
 }
 
-fn check_against_engines<R: RobotDynamics<N>, const N: usize>(stem: &str) -> f64 {
+fn check_against_engines<R: RobotDynamics<N> + Default, const N: usize>(stem: &str) -> f64 {
     let fixture = Fixture::load(stem);
     assert!(
         fixture.rows.len() >= 1000,
@@ -266,8 +265,8 @@ fn check_against_engines<R: RobotDynamics<N>, const N: usize>(stem: &str) -> f64
         let q: [f64; N] = fixture.columns(row, names("q")).try_into().unwrap();
         let qd: [f64; N] = fixture.columns(row, names("qd")).try_into().unwrap();
         let qdd: [f64; N] = fixture.columns(row, names("qdd")).try_into().unwrap();
-        let (wrench, tau) = R::base_wrench_and_joint_torques(&q, &qd, &qdd);
-        let gravity = R::gravity_wrench(&q);
+        let (wrench, tau) = R::default().base_wrench_and_joint_torques(&q, &qd, &qdd);
+        let gravity = R::default().gravity_wrench(&q);
         for engine in ["pin", "mj"] {
             let col =
                 |keys: &[&str]| fixture.columns(row, keys.iter().map(|k| format!("{engine}_{k}")));
@@ -279,7 +278,7 @@ fn check_against_engines<R: RobotDynamics<N>, const N: usize>(stem: &str) -> f64
                 ),
                 (
                     "moment",
-                    wrench.torque.as_slice().to_vec(),
+                    wrench.moment.as_slice().to_vec(),
                     col(&["tx", "ty", "tz"]),
                 ),
                 (
@@ -289,7 +288,7 @@ fn check_against_engines<R: RobotDynamics<N>, const N: usize>(stem: &str) -> f64
                 ),
                 (
                     "gravity moment",
-                    gravity.torque.as_slice().to_vec(),
+                    gravity.moment.as_slice().to_vec(),
                     col(&["gtx", "gty", "gtz"]),
                 ),
                 (
@@ -378,12 +377,17 @@ fn capsules_follow_independent_forward_kinematics() {
             };
             let got = generated[i].expect("generated capsule");
             assert_close(
-                &got.from,
+                got.from.as_slice(),
                 place(capsule.from).as_slice(),
                 1e-12,
                 "capsule from",
             );
-            assert_close(&got.to, place(capsule.to).as_slice(), 1e-12, "capsule to");
+            assert_close(
+                got.to.as_slice(),
+                place(capsule.to).as_slice(),
+                1e-12,
+                "capsule to",
+            );
             assert_eq!(got.radius, capsule.radius);
         }
     }

@@ -1,8 +1,8 @@
 //! The macro's whole job, as a function: parse the call, find and read the robot file, report
 //! every problem as a compile error on the path literal, or generate the code.
 
-use crate::description::parse_robot;
-use crate::emit::{generate, Source};
+use crate::generate::{generate, Source};
+use dh_model::parse_robot;
 use proc_macro2::{Delimiter, TokenStream, TokenTree};
 use std::path::{Path, PathBuf};
 
@@ -61,7 +61,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
             // Still depend on the file, so editing it re-runs the macro.
             quote::quote! {
                 #compile_errors
-                const _: &[u8] = include_bytes!(#full_text);
+                const _: &[u8] = #krate::__private::include_bytes!(#full_text);
             }
         }
     }

@@ -1,25 +1,14 @@
-//! Everything behind `dh_robot!`: robot file -> validated model -> symbolic Newton-Euler ->
-//! simplified expression graph -> Rust tokens. Ordinary library code, testable without the
-//! macro.
+//! Everything behind `dh_robot!` that needs the symbolic scalar or tokens: the validated model
+//! from `dh-model` -> symbolic Newton-Euler (recorded) -> simplified expression graph ->
+//! straight-line statements (rendered) -> Rust tokens (generated). Ordinary library code,
+//! testable without the macro.
 
-pub mod angle;
-pub mod description;
-pub mod diagnostics;
-pub mod model;
-pub mod yaml;
-
-pub use description::parse_robot;
-pub use diagnostics::FileError;
-pub use model::Robot;
-pub mod newton_euler;
-pub mod scalar;
+pub mod expand;
+pub mod generate;
+pub mod record;
+pub mod render;
 pub mod symbolic;
 
-pub use newton_euler::{inverse_dynamics, Chain, Dynamics};
-pub mod emit;
-
-pub use emit::{generate, op_counts, pretty, Function, OpCount, Source};
-pub mod expand;
-pub mod identification;
-pub mod kinematics;
-pub mod robot_file;
+pub use dh_model::{parse_robot, Robot};
+pub use generate::{generate, pretty, Source};
+pub use record::{op_counts, record, Function, OpCount, Recorded};

@@ -2,7 +2,7 @@
 //! 0*x, 1*x, x+0, -(-x), sign normalisation) and hash-consed into one [`Graph`], so a
 //! subexpression that the recursion builds twice exists once.
 
-use crate::scalar::Scalar;
+use dh_model::Scalar;
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::fmt;

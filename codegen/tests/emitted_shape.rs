@@ -1,6 +1,8 @@
 //! What the generated code may contain: straight-line `let`s of f64, no loops, closures,
-//! macros, calls only to `f64::sin_cos` (at most once per joint and function) and
-//! the `Wrench` constructor and `Some`, and no constants the folding should have removed.
+//! macros or method calls; calls only to `__private::sin_cos` (at most once per joint and
+//! function), the `Wrench` and `Capsule` constructors, `Some`, and (from `base_wrench`, when it
+//! costs what the one pass costs) the one-pass function; every path through `__private`; and
+//! no constants the folding should have removed.
 
 use dh_codegen::{parse_robot, pretty};
 use syn::visit::Visit;
@@ -9,7 +11,8 @@ use syn::visit::Visit;
 struct Shape {
     problems: Vec<String>,
     sin_cos_calls: usize,
-    functions: Vec<(String, usize)>,
+    one_pass_calls: usize,
+    functions: Vec<(String, usize, usize)>,
 }
 
 fn literal_value(expr: &syn::Expr) -> Option<f64> {
@@ -35,10 +38,18 @@ impl<'ast> Visit<'ast> for Shape {
         }
     }
     fn visit_impl_item_fn(&mut self, f: &'ast syn::ImplItemFn) {
-        let before = self.sin_cos_calls;
+        let (before, reused) = (self.sin_cos_calls, self.one_pass_calls);
         syn::visit::visit_impl_item_fn(self, f);
-        self.functions
-            .push((f.sig.ident.to_string(), self.sin_cos_calls - before));
+        let name = f.sig.ident.to_string();
+        if self.one_pass_calls > reused && name != "base_wrench" {
+            self.problems
+                .push(format!("{name} calls the one-pass function"));
+        }
+        self.functions.push((
+            name,
+            self.sin_cos_calls - before,
+            self.one_pass_calls - reused,
+        ));
     }
     fn visit_expr_for_loop(&mut self, _: &'ast syn::ExprForLoop) {
         self.problems.push("a for loop".into());
@@ -59,10 +70,8 @@ impl<'ast> Visit<'ast> for Shape {
         ));
     }
     fn visit_expr_method_call(&mut self, m: &'ast syn::ExprMethodCall) {
-        match m.method.to_string().as_str() {
-            "sin_cos" | "sin" | "cos" => self.sin_cos_calls += 1,
-            other => self.problems.push(format!("a method call .{other}()")),
-        }
+        self.problems
+            .push(format!("a method call .{}() (not no_std)", m.method));
         syn::visit::visit_expr_method_call(self, m);
     }
     fn visit_expr_call(&mut self, call: &'ast syn::ExprCall) {
@@ -73,9 +82,12 @@ impl<'ast> Visit<'ast> for Shape {
                 .last()
                 .map(|s| s.ident.to_string())
                 .unwrap_or_default();
+            let through_private = p.path.segments.iter().any(|s| s.ident == "__private");
             match last.as_str() {
+                "sin_cos" | "sin" | "cos" if through_private => self.sin_cos_calls += 1,
                 // The return values: the wrench and `Some(capsule)`.
-                "from_arrays" | "Some" => {}
+                "from_arrays" | "Some" | "new" if through_private => {}
+                "base_wrench_and_joint_torques" => self.one_pass_calls += 1,
                 other => self.problems.push(format!("a call of {other}")),
             }
         }
@@ -126,7 +138,7 @@ fn generated_code_is_straight_line_and_folded() {
         let generated: Vec<_> = shape
             .functions
             .iter()
-            .filter(|(name, _)| {
+            .filter(|(name, ..)| {
                 [
                     "base_wrench",
                     "gravity_wrench",
@@ -136,13 +148,17 @@ fn generated_code_is_straight_line_and_folded() {
                 .contains(&name.as_str())
             })
             .collect();
-        // Each inherent function appears once; the trait impl only forwards.
+        // Each inherent function appears once (or reuses the one pass); the trait impl only
+        // forwards.
         assert_eq!(
-            generated.iter().filter(|(_, calls)| *calls > 0).count(),
+            generated
+                .iter()
+                .filter(|(_, calls, reuses)| *calls > 0 || *reuses == 1)
+                .count(),
             4,
             "{file}: {generated:?}"
         );
-        for (name, calls) in &shape.functions {
+        for (name, calls, _) in &shape.functions {
             assert!(
                 *calls <= robot.dof(),
                 "{file}: {name} calls sin_cos {calls} times for {} joints",

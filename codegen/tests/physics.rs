@@ -3,8 +3,8 @@
 
 mod support;
 
-use dh_codegen::newton_euler::{reference, Chain};
 use dh_codegen::{parse_robot, Robot};
+use dh_model::{reference, Chain};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 use support::physics::*;
@@ -82,7 +82,7 @@ fn check_against_physics(robot: &Robot, seed: f64) {
             "static force",
         );
         assert_close(
-            at_rest.torque.as_slice(),
+            at_rest.moment.as_slice(),
             moment.as_slice(),
             1e-11,
             "static moment",
@@ -109,7 +109,7 @@ fn check_against_physics(robot: &Robot, seed: f64) {
         let wrench: Vec<f64> = moving
             .force
             .iter()
-            .chain(moving.torque.iter())
+            .chain(moving.moment.iter())
             .copied()
             .collect();
         let expected: Vec<f64> = force.iter().chain(moment.iter()).copied().collect();
@@ -173,7 +173,7 @@ fn one_link_pendulum_closed_form() {
             let moment_z = -(i + m * lc * lc) * qdd - m * G * lc * c;
             assert_close(&out.joint_torques, &[tau], 1e-13, convention);
             assert_close(out.force.as_slice(), &force, 1e-13, convention);
-            assert_close(&[out.torque.z], &[moment_z], 1e-13, convention);
+            assert_close(&[out.moment.z], &[moment_z], 1e-13, convention);
         }
     }
 }
@@ -206,7 +206,7 @@ fn planar_two_link_closed_form() {
             let tau2 = m12 * qdd[0] + m22 * qdd[1] + h * qd[0] * qd[0] + m2 * lc2 * G * c12;
             assert_close(&out.joint_torques, &[tau1, tau2], 1e-13, convention);
             // The base carries the whole arm: its moment about z is minus joint 1's torque.
-            assert_close(&[out.torque.z], &[-tau1], 1e-13, convention);
+            assert_close(&[out.moment.z], &[-tau1], 1e-13, convention);
         }
     }
 }

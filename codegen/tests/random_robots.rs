@@ -2,9 +2,9 @@
 //! poses and random physically valid inertias with products of inertia): the simplified graph
 //! that becomes the generated code agrees with the f64 reference.
 
-use dh_codegen::emit::{record, Function};
-use dh_codegen::newton_euler::{reference, Chain};
 use dh_codegen::parse_robot;
+use dh_codegen::{record, Function};
+use dh_model::{reference, Chain};
 mod support;
 use proptest::prelude::*;
 use proptest::test_runner::Config;
@@ -56,7 +56,7 @@ proptest! {
             for (function, rec) in &recorded {
                 let out = rec.evaluate(&q, &qd, &qdd);
                 let source = if *function == Function::GravityWrench { &still } else { &full };
-                let wrench: Vec<f64> = source.force.iter().chain(source.torque.iter()).copied().collect();
+                let wrench: Vec<f64> = source.force.iter().chain(source.moment.iter()).copied().collect();
                 match function {
                     Function::JointTorques => close(&out, &source.joint_torques, "joint_torques")?,
                     _ => {
@@ -82,7 +82,7 @@ proptest! {
         for (q, qd, qdd) in random_states(seed, n) {
             let (a, b) = (reference(&regrouped, &q, &qd, &qdd), reference(&plain, &q, &qd, &qdd));
             close(a.force.as_slice(), b.force.as_slice(), "force")?;
-            close(a.torque.as_slice(), b.torque.as_slice(), "torque")?;
+            close(a.moment.as_slice(), b.moment.as_slice(), "torque")?;
             close(&a.joint_torques, &b.joint_torques, "joint torques")?;
         }
     }

@@ -13,7 +13,8 @@
 //! production cycles are replayed back to back with fresh noise and drift until more than a
 //! simulated hour has passed (the physics of a cycle repeats, the measurement does not).
 
-use dh_codegen::kinematics::link_frames;
+use dh_dynamics::model::identification::Identified;
+use dh_dynamics::model::kinematics::point_in_sensor_frame;
 use dh_dynamics::{fit_contact, locate_contact, CollisionMonitor, MonitorConfig, Wrench};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
@@ -165,82 +166,26 @@ pub fn exact_model_config() -> MonitorConfig {
     }
 }
 
-/// The KUKA with the inertial parameters identified by [`identify`], computed by the f64
-/// reference recursion (the same numbers `dh_robot!` would generate from the identified robot
-/// file, which `identify` writes).
-pub struct IdentifiedKuka;
-
-static IDENTIFIED: std::sync::OnceLock<dh_codegen::Chain> = std::sync::OnceLock::new();
-
-fn identified_chain() -> &'static dh_codegen::Chain {
-    IDENTIFIED
-        .get()
-        .expect("identify() runs before the identified model is used")
-}
-
-fn wrench_of(d: &dh_codegen::Dynamics<f64>) -> Wrench {
-    Wrench::new(d.force, d.torque)
-}
-
-impl RobotDynamics<N> for IdentifiedKuka {
-    const NAME: &'static str = "kuka_kr1000_titan_identified";
-    const JOINT_NAMES: [&'static str; N] = <Robot as RobotDynamics<N>>::JOINT_NAMES;
-    const TOTAL_MASS: f64 = <Robot as RobotDynamics<N>>::TOTAL_MASS;
-    fn base_wrench(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> Wrench {
-        wrench_of(&dh_codegen::newton_euler::reference(
-            identified_chain(),
-            q,
-            qd,
-            qdd,
-        ))
-    }
-    fn gravity_wrench(q: &[f64; N]) -> Wrench {
-        Self::base_wrench(q, &[0.0; N], &[0.0; N])
-    }
-    fn joint_torques(q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
-        Self::base_wrench_and_joint_torques(q, qd, qdd).1
-    }
-    fn base_wrench_and_joint_torques(
-        q: &[f64; N],
-        qd: &[f64; N],
-        qdd: &[f64; N],
-    ) -> (Wrench, [f64; N]) {
-        let d = dh_codegen::newton_euler::reference(identified_chain(), q, qd, qdd);
-        (wrench_of(&d), std::array::from_fn(|i| d.joint_torques[i]))
-    }
-    fn capsules(q: &[f64; N]) -> [Option<dh_dynamics::Capsule>; N] {
-        Robot::capsules(q)
-    }
-}
-
 /// Identifies the model from the dataset's contact-free excitation (every `every`-th sample),
-/// measured as every other run is (noise, offset, quantisation, encoders), and makes it
-/// [`IdentifiedKuka`]'s. The accelerations stay the controller's (its file model's forward
+/// measured as every other run is (noise, offset, quantisation, encoders). The accelerations stay the controller's (its file model's forward
 /// dynamics of its feed-forward): recomputing them with the identified model made the
 /// residual far worse (up to 530 N*m), since the base wrench pins down what the base sees of each link,
-/// not the joint-space inertia that forward dynamics needs. Once per process: a second call
-/// keeps the first model.
+/// not the joint-space inertia that forward dynamics needs.
 pub fn identify(
     data: &Dataset,
-    model: &dh_codegen::Robot,
+    model: &dh_dynamics::Robot,
     seed: u64,
     every: usize,
-) -> Result<dh_codegen::identification::Identified, String> {
-    use dh_codegen::identification::{identify, Prior, Sample};
+) -> Result<Identified, String> {
+    use dh_dynamics::model::identification::{identify, Prior, Sample};
     let rows = data
         .identification
         .as_ref()
         .ok_or("the dataset has no identification run")?;
     let mut sensor = Measurement::new(seed);
-    let measured: Vec<([f64; N], &Row, [f64; 6])> = rows
+    let measured: Vec<([f64; N], &Row, Wrench)> = rows
         .iter()
-        .map(|r| {
-            (
-                Measurement::encoder(&r.q),
-                r,
-                sensor.sensor(&r.wrench, r.t).to_array(),
-            )
-        })
+        .map(|r| (Measurement::encoder(&r.q), r, sensor.sensor(&r.wrench, r.t)))
         .collect();
     let samples = measured
         .iter()
@@ -255,9 +200,7 @@ pub fn identify(
         sensor_sigma: Measurement::SIGMA[0],
         ..Prior::default()
     };
-    let identified = identify(model, samples, &prior)?;
-    let _ = IDENTIFIED.set(dh_codegen::Chain::new(&identified.robot));
-    Ok(identified)
+    identify(model, samples, &prior)
 }
 
 /// The settings for the mismatched robot's identified model: the residual left is the
@@ -312,9 +255,7 @@ impl Measurement {
             let v = clean[k]
                 + self.offset[k]
                 + self.drift_per_s[k] * since_tare
-                + Self::SIGMA[k]
-                    * self.gaussian()
-                    * std::env::var("NOISE").map_or(1.0, |v| v.parse().unwrap());
+                + Self::SIGMA[k] * self.gaussian();
             (v / Self::STEP[k]).round() * Self::STEP[k]
         }))
     }
@@ -325,11 +266,12 @@ impl Measurement {
 }
 
 fn monitor<R: RobotDynamics<N>>(
+    robot: R,
     config: MonitorConfig,
     rest: &[Row],
     sensor: &mut Measurement,
 ) -> CollisionMonitor<R, N> {
-    let mut m = CollisionMonitor::<R, N>::new(config).expect("valid settings");
+    let mut m = CollisionMonitor::new(robot, config).expect("valid settings");
     let samples: Vec<(Wrench, [f64; N])> = rest
         .iter()
         .map(|r| (sensor.sensor(&r.wrench, 0.0), Measurement::encoder(&r.q)))
@@ -413,7 +355,7 @@ pub fn oracle_snr_at_10ms(trial: &Trial, sigma: f64) -> Option<f64> {
         .iter()
         .map(|r| {
             let clean = r.wrench - Robot::base_wrench(&r.q, &r.qd, &r.qdd);
-            clean.force.norm_squared() + clean.torque.norm_squared()
+            clean.force.norm_squared() + clean.moment.norm_squared()
         })
         .sum();
     Some(energy.sqrt() / sigma)
@@ -444,16 +386,13 @@ impl Results {
 
 /// The true contact point and push direction in {S}.
 pub fn true_contact(
-    robot: &dh_codegen::Robot,
+    robot: &dh_dynamics::Robot,
     q: &[f64; N],
     trial: &Trial,
 ) -> (Vector3<f64>, Vector3<f64>) {
-    let (r, o) = &link_frames::<f64>(robot, q)[trial.link - 1];
-    let rt = robot.sensor.rotation().transpose();
-    (
-        rt * (o + r * trial.point - robot.sensor.origin),
-        rt * (r * trial.direction),
-    )
+    let point = point_in_sensor_frame(robot, q, trial.link, &trial.point);
+    let ahead = point_in_sensor_frame(robot, q, trial.link, &(trial.point + trial.direction));
+    (point, ahead - point)
 }
 
 /// Whether a pusher can reach the contact: the point is not inside another link's capsule and
@@ -466,21 +405,16 @@ fn reachable(q: &[f64; N], link: usize, point: &Vector3<f64>, push: &Vector3<f64
             .iter()
             .enumerate()
             .filter(|(i, _)| i + 1 != link)
-            .all(|(_, c)| {
-                c.map_or(true, |c| {
-                    let (a, b) = (Vector3::from(c.from), Vector3::from(c.to));
-                    let t = ((x - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
-                    (x - (a + (b - a) * t)).norm() > c.radius
-                })
-            })
+            .all(|(_, c)| c.map_or(true, |c| c.signed_distance(&x) > 0.0))
     })
 }
 
 /// Runs every trial `repeats` times with fresh noise and the contact-free cycles for
 /// `free_seconds`.
-pub fn evaluate<R: RobotDynamics<N>>(
+pub fn evaluate<R: RobotDynamics<N> + Clone>(
+    model: &R,
     data: &Dataset,
-    robot: &dh_codegen::Robot,
+    robot: &dh_dynamics::Robot,
     config: MonitorConfig,
     seed: u64,
     repeats: usize,
@@ -508,7 +442,7 @@ pub fn evaluate<R: RobotDynamics<N>>(
             let mut sensor = Measurement::new(
                 seed ^ ((k * repeats + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
             );
-            let mut m = monitor::<R>(config, rest, &mut sensor);
+            let mut m = monitor(model.clone(), config, rest, &mut sensor);
             let mut detected = None;
             let mut impulse = None;
             for row in &trial.rows {
@@ -587,7 +521,7 @@ pub fn evaluate<R: RobotDynamics<N>>(
     }
     // A simulated hour and more without contact: the production cycles back to back.
     let mut sensor = Measurement::new(seed ^ 0xf00d);
-    let mut m = monitor::<R>(config, rest, &mut sensor);
+    let mut m = monitor(model.clone(), config, rest, &mut sensor);
     let (mut t, mut false_positives) = (0.0, 0usize);
     let dt = 1e-3;
     'hour: loop {

@@ -13,13 +13,13 @@
 mod collision;
 mod svg;
 
-use dh_dynamics::{MonitorConfig, Wrench};
+use dh_dynamics::{MonitorConfig, RuntimeRobot, Wrench};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
 
-type Robot = KukaKr1000Titan;
+use KukaKr1000Titan as Robot;
 const N: usize = Robot::DOF;
 const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/validation/case_study");
 const AXES: [&str; 6] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
@@ -308,7 +308,8 @@ fn run() -> Result<(), String> {
     // Collision detection on simulated contacts, with the exact model and with mismatch.
     let model = kuka_model()?;
     let config = collision::exact_model_config();
-    let exact_model = collision::evaluate::<Robot>(
+    let exact_model = collision::evaluate(
+        &Robot,
         &collision::load(&format!("{DATA}/../collision"))?,
         &model,
         config,
@@ -317,7 +318,8 @@ fn run() -> Result<(), String> {
         HOUR,
     );
     let mismatch_data = collision::load(&format!("{DATA}/../collision/mismatch"))?;
-    let mismatch = collision::evaluate::<Robot>(
+    let mismatch = collision::evaluate(
+        &Robot,
         &mismatch_data,
         &model,
         config,
@@ -343,7 +345,8 @@ fn run() -> Result<(), String> {
         combined_threshold: 0.0,
         ..config
     };
-    let mismatch_raised = collision::evaluate::<Robot>(
+    let mismatch_raised = collision::evaluate(
+        &Robot,
         &mismatch_data,
         &model,
         raised,
@@ -366,14 +369,17 @@ fn run() -> Result<(), String> {
     );
     write(
         "kuka_kr1000_identified.yaml",
-        dh_codegen::robot_file::to_yaml(
+        dh_dynamics::model::robot_file::to_yaml(
             &identified.robot,
             "kuka_kr1000_titan_identified",
             "robots/kuka_kr1000.yaml with inertial parameters identified from the simulated mismatched robot's contact-free excitation",
         ),
     )?;
     let identified_config = collision::identified_model_config();
-    let mismatch_identified = collision::evaluate::<collision::IdentifiedKuka>(
+    let identified_kuka =
+        RuntimeRobot::<N>::new(identified.robot.clone()).map_err(|e| e.to_string())?;
+    let mismatch_identified = collision::evaluate(
+        &identified_kuka,
         &mismatch_data,
         &model,
         identified_config,
@@ -607,10 +613,10 @@ fn print_collision(config: &MonitorConfig, columns: &[(&str, &collision::Results
 }
 
 /// The robot file's model, for the evaluation's ground truth and the identification's prior.
-fn kuka_model() -> Result<dh_codegen::Robot, String> {
+fn kuka_model() -> Result<dh_dynamics::Robot, String> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/robots/kuka_kr1000.yaml");
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    dh_codegen::parse_robot("robots/kuka_kr1000.yaml", &text).map_err(|e| e.to_string())
+    dh_dynamics::Robot::parse("robots/kuka_kr1000.yaml", &text).map_err(|e| e.to_string())
 }
 
 fn fmt_axes(values: &[f64; 6]) -> String {
@@ -663,7 +669,8 @@ mod tests {
         let data = collision::load(&format!("{DATA}/../collision")).unwrap();
         // Each trial with two noise draws and a minute of contact-free replay here; the
         // example runs eight draws and the hour.
-        let r = collision::evaluate::<Robot>(
+        let r = collision::evaluate(
+            &Robot,
             &data,
             &model,
             collision::exact_model_config(),
@@ -719,9 +726,11 @@ mod tests {
             identified.rms_after
         );
         // The identified robot is a valid robot file.
-        let text = dh_codegen::robot_file::to_yaml(&identified.robot, "identified", "test");
-        assert!(dh_codegen::parse_robot("identified.yaml", &text).is_ok());
-        let r = collision::evaluate::<collision::IdentifiedKuka>(
+        let text = dh_dynamics::model::robot_file::to_yaml(&identified.robot, "identified", "test");
+        assert!(dh_dynamics::Robot::parse("identified.yaml", &text).is_ok());
+        let identified_kuka = RuntimeRobot::<N>::new(identified.robot.clone()).unwrap();
+        let r = collision::evaluate(
+            &identified_kuka,
             &data,
             &model,
             collision::identified_model_config(),

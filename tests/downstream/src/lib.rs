@@ -5,12 +5,13 @@ robot_dynamics::dh_robot!("robots/slider.yaml");
 
 /// Generic code over any generated robot, through the trait the macro implements.
 pub fn compensate<R: robot_dynamics::RobotDynamics<N>, const N: usize>(
+    robot: &R,
     raw: robot_dynamics::Wrench,
     q: &[f64; N],
     qd: &[f64; N],
     qdd: &[f64; N],
 ) -> robot_dynamics::Wrench {
-    raw - R::base_wrench(q, qd, qdd)
+    raw - robot.base_wrench(q, qd, qdd)
 }
 
 #[cfg(test)]
@@ -26,7 +27,7 @@ mod tests {
         let w = Pendulum::gravity_wrench(&[0.0]);
         assert!((w.force[2] + m * G).abs() < 1e-12);
         // Moment about the sensor origin (0.1 m below {0}) of the weight at x = 0.25.
-        assert!((w.torque[1] - m * G * lc).abs() < 1e-12, "{:?}", w.torque);
+        assert!((w.moment[1] - m * G * lc).abs() < 1e-12, "{:?}", w.moment);
         // Accelerating about the vertical takes (I + m lc^2) qdd, where I is the rod's yy
         // (y1 is vertical); gravity needs no torque about a vertical axis.
         let tau = Pendulum::joint_torques(&[0.7], &[0.0], &[2.0]);
@@ -41,16 +42,16 @@ mod tests {
         let w = Slider::base_wrench(&[0.3], &[1.0], &[2.0]);
         assert!((w.force[2] + 10.0 * G + 5.0 * (G + 2.0)).abs() < 1e-12);
         assert!(
-            (w.torque[1] - 10.0 * G * 0.1).abs() < 1e-12,
+            (w.moment[1] - 10.0 * G * 0.1).abs() < 1e-12,
             "{:?}",
-            w.torque
+            w.moment
         );
     }
 
     #[test]
     fn generic_compensation_reads_zero_when_nothing_touches() {
         let raw = Slider::base_wrench(&[0.1], &[0.5], &[-1.0]);
-        let compensated = compensate::<Slider, 1>(raw, &[0.1], &[0.5], &[-1.0]);
+        let compensated = compensate(&Slider, raw, &[0.1], &[0.5], &[-1.0]);
         assert_eq!(compensated, robot_dynamics::Wrench::ZERO);
     }
 }

@@ -110,6 +110,22 @@ impl FileError {
         }
     }
 
+    /// A file that could not be read at all.
+    pub fn unreadable(file: &str, error: &std::io::Error) -> Self {
+        let why = match error.kind() {
+            std::io::ErrorKind::NotFound => "no such file".to_owned(),
+            std::io::ErrorKind::InvalidData => "the file is not UTF-8 text".to_owned(),
+            _ => error.to_string(),
+        };
+        FileError::single(
+            file,
+            Problem::at(
+                &KeyPath::root(),
+                format!("cannot read the robot file: {why}"),
+            ),
+        )
+    }
+
     /// One line per problem: `file:line:column: key.path: message`.
     pub fn lines(&self) -> Vec<String> {
         self.problems

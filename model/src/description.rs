@@ -1,4 +1,4 @@
-//! Reads a robot file (format version 1, `shared/spec/robot-description.md`) into a validated
+//! Reads a robot file (format version 1, `docs/robot-file.md`) into a validated
 //! [`Robot`]. Every problem is collected with its key path, so one compile shows them all.
 
 use crate::angle::Angle;
@@ -49,19 +49,22 @@ pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
 /// recursion forms finite.
 const MAX_MAGNITUDE: f64 = 1e12;
 
+/// The file's units, as how many of them make the SI unit. Values are divided by these, not
+/// multiplied by their inverses: `1400 / 1000` is 1.4 exactly as written, where
+/// `1400 * 0.001` is 1.4000000000000001, and generated code shows the file's values.
 #[derive(Clone, Copy)]
 struct Units {
-    length: f64,
+    per_metre: f64,
     degrees: bool,
-    inertia: f64,
+    per_kg_m2: f64,
 }
 
 impl Default for Units {
     fn default() -> Self {
         Units {
-            length: 1.0,
+            per_metre: 1.0,
             degrees: false,
-            inertia: 1.0,
+            per_kg_m2: 1.0,
         }
     }
 }
@@ -212,7 +215,7 @@ impl Reader {
 
     fn length_vector(&mut self, node: &Node, path: &KeyPath) -> Option<Vector3<f64>> {
         self.vector(node, path)
-            .map(|v| Vector3::from(v) * self.units.length)
+            .map(|v| Vector3::from(v) / self.units.per_metre)
     }
 
     /// A number from the file as an angle, in the file's angle unit.
@@ -298,7 +301,7 @@ impl Reader {
         };
         if let Some(n) = fields.get("length") {
             if let Some(i) = self.choice(n, &path.key("length"), &["m", "mm"]) {
-                self.units.length = [1.0, 1e-3][i];
+                self.units.per_metre = [1.0, 1e3][i];
             }
         }
         if let Some(n) = fields.get("angle") {
@@ -308,7 +311,7 @@ impl Reader {
         }
         if let Some(n) = fields.get("inertia") {
             if let Some(i) = self.choice(n, &path.key("inertia"), &["kg*m^2", "kg*mm^2"]) {
-                self.units.inertia = [1.0, 1e-6][i];
+                self.units.per_kg_m2 = [1.0, 1e6][i];
             }
         }
     }
@@ -396,8 +399,8 @@ impl Reader {
             name: name?,
             kind: kind?,
             alpha: alpha?,
-            a: a? * self.units.length,
-            d: d? * self.units.length,
+            a: a? / self.units.per_metre,
+            d: d? / self.units.per_metre,
             theta: theta?,
             link: link?,
         })
@@ -463,7 +466,7 @@ impl Reader {
                 }
             };
             match value {
-                Some(v) => values[i] = v * self.units.inertia,
+                Some(v) => values[i] = v / self.units.per_kg_m2,
                 None => complete = false,
             }
         }
@@ -498,7 +501,7 @@ impl Reader {
         Some(Capsule {
             from: from?,
             to: to?,
-            radius: radius.filter(|r| *r > 0.0)? * self.units.length,
+            radius: radius.filter(|r| *r > 0.0)? / self.units.per_metre,
         })
     }
 }

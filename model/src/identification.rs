@@ -8,8 +8,10 @@
 //! unless the data say otherwise (ridge regression towards the model), so what the data
 //! cannot see stays as the file has it.
 
-use crate::model::{Convention, Inertia, Link, Robot};
-use crate::newton_euler::{reference, BodyInertia, Chain};
+use crate::chain::{link_to_step_frame, BodyInertia, Chain};
+use crate::model::{Inertia, Link, Robot};
+use crate::newton_euler::reference;
+use dh_core::Wrench;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// Parameters per link: m, MSx, MSy, MSz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz.
@@ -24,8 +26,7 @@ pub struct Sample<'a> {
     pub q: &'a [f64],
     pub qd: &'a [f64],
     pub qdd: &'a [f64],
-    /// `[fx, fy, fz, tx, ty, tz]`.
-    pub wrench: [f64; 6],
+    pub wrench: Wrench,
 }
 
 /// How far the parameters may plausibly be from the file's (one standard deviation each).
@@ -56,9 +57,9 @@ impl Default for Prior {
 #[derive(Clone, Debug)]
 pub struct Identified {
     pub robot: Robot,
-    /// Constant offset of the sensor, `[fx, fy, fz, tx, ty, tz]`.
-    pub sensor_offset: [f64; 6],
-    /// RMS per axis of `raw - offset - base_wrench` over the samples, with the file's model
+    /// Constant offset of the sensor.
+    pub sensor_offset: Wrench,
+    /// RMS per axis (`[fx, fy, fz, mx, my, mz]`) of `raw - offset - base_wrench` over the samples, with the file's model
     /// (the offset fitted alone) and with the identified one.
     pub rms_before: [f64; 6],
     pub rms_after: [f64; 6],
@@ -91,37 +92,15 @@ fn body(p: &[f64]) -> BodyInertia {
     }
 }
 
-/// The rotation and offset that carry link i's frame into the frame the recursion keeps its
-/// body in (identity for modified D-H; see `Chain::without_regrouping`).
-fn link_to_body_frame(robot: &Robot, i: usize) -> (Matrix3<f64>, Vector3<f64>) {
-    match robot.convention {
-        Convention::Modified => (Matrix3::identity(), Vector3::zeros()),
-        Convention::Standard => {
-            let joint = &robot.joints[i];
-            let (s, c) = joint.alpha.sin_cos();
-            (
-                Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c),
-                Vector3::new(joint.a, 0.0, 0.0),
-            )
-        }
-    }
-}
-
 /// The link (in its own frame) whose body in the recursion's frame has parameters `p`, made
 /// physically possible, and whether that took a change; or why there is none.
 fn link_of(robot: &Robot, i: usize, p: &[f64]) -> Result<(Link, bool), String> {
     let b = body(p);
     let name = &robot.joints[i].name;
-    if b.mass.is_nan() || b.mass <= 0.0 {
-        return Err(format!(
-            "{name}: identified mass {} kg is not positive",
-            b.mass
-        ));
-    }
-    let c = b.first_moment / b.mass;
-    let about_com =
-        b.inertia_at_origin - (Matrix3::identity() * c.dot(&c) - c * c.transpose()) * b.mass;
-    let (rotation, offset) = link_to_body_frame(robot, i);
+    let (c, about_com) = b
+        .about_com()
+        .ok_or_else(|| format!("{name}: identified mass {} kg is not positive", b.mass))?;
+    let (rotation, offset) = link_to_step_frame(robot, i);
     let com = rotation.transpose() * (c - offset);
     let (inertia, projected) = physically_possible(rotation.transpose() * about_com * rotation);
     Ok((
@@ -187,7 +166,7 @@ fn regressor(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> 
             let w = reference(&unit, q, qd, qdd);
             for a in 0..3 {
                 y[(a, PER_LINK * i + k)] = w.force[a];
-                y[(3 + a, PER_LINK * i + k)] = w.torque[a];
+                y[(3 + a, PER_LINK * i + k)] = w.moment[a];
             }
         }
         unit.steps[i].body = body(&[0.0; PER_LINK]);
@@ -219,16 +198,15 @@ pub fn identify<'a>(
             return Err(format!("a sample has not {n} joint values"));
         }
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if !(finite(sample.q) && finite(sample.qd) && finite(sample.qdd) && finite(&sample.wrench))
+        if !(finite(sample.q)
+            && finite(sample.qd)
+            && finite(sample.qdd)
+            && sample.wrench.is_finite())
         {
             return Err("a sample holds a number that is not finite".into());
         }
         let predicted = reference(&chain, sample.q, sample.qd, sample.qdd);
-        let mut residual = sample.wrench;
-        for a in 0..3 {
-            residual[a] -= predicted.force[a];
-            residual[3 + a] -= predicted.torque[a];
-        }
+        let residual = (sample.wrench - Wrench::new(predicted.force, predicted.moment)).to_array();
         let mut row = DMatrix::<f64>::zeros(6, unknowns);
         row.view_mut((0, 0), (6, PER_LINK * n))
             .copy_from(&regressor(&chain, sample.q, sample.qd, sample.qdd));
@@ -306,7 +284,7 @@ pub fn identify<'a>(
     }
     Ok(Identified {
         robot: identified,
-        sensor_offset: core::array::from_fn(|a| solution[PER_LINK * n + a]),
+        sensor_offset: Wrench::from_array(core::array::from_fn(|a| solution[PER_LINK * n + a])),
         rms_before,
         rms_after,
         samples: kept.len(),
@@ -353,9 +331,7 @@ mod tests {
                     q,
                     qd,
                     qdd,
-                    wrench: core::array::from_fn(|a| {
-                        offset[a] + if a < 3 { w.force[a] } else { w.torque[a - 3] }
-                    }),
+                    wrench: Wrench::from_array(offset) + Wrench::new(w.force, w.moment),
                 }
             })
             .collect();
@@ -387,10 +363,10 @@ mod tests {
             let b = reference(&identified_chain, &q, &qd, &qdd);
             for k in 0..3 {
                 let force = a.force[k] + offset[k] - b.force[k] - found.sensor_offset[k];
-                let torque = a.torque[k] + offset[3 + k] - b.torque[k] - found.sensor_offset[3 + k];
+                let moment = a.moment[k] + offset[3 + k] - b.moment[k] - found.sensor_offset[3 + k];
                 assert!(
-                    force.abs() < 1e-2 && torque.abs() < 1e-2,
-                    "{force} {torque}"
+                    force.abs() < 1e-2 && moment.abs() < 1e-2,
+                    "{force} {moment}"
                 );
             }
         }
@@ -428,7 +404,7 @@ mod tests {
             q: &nan,
             qd: &ok,
             qdd: &ok,
-            wrench: [0.0; 6],
+            wrench: Wrench::ZERO,
         };
         assert!(identify(&model, [sample], &Prior::default()).is_err());
         assert!(identify(&model, std::iter::empty(), &Prior::default()).is_err());

@@ -1,6 +1,8 @@
 //! The validated robot model: everything in SI units and radians, checked for physical sense.
 
 use crate::angle::Angle;
+use crate::frames::{rot_x, rot_y, rot_z};
+pub use dh_core::Capsule;
 use nalgebra::{Matrix3, Vector3};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -49,19 +51,12 @@ impl Inertia {
     }
 }
 
-/// The link's outer surface as a capsule (segment plus radius), in the link's frame, metres.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Capsule {
-    pub from: Vector3<f64>,
-    pub to: Vector3<f64>,
-    pub radius: f64,
-}
-
 #[derive(Clone, Debug, PartialEq)]
 pub struct Link {
     pub mass: f64,
     pub com: Vector3<f64>,
     pub inertia: Inertia,
+    /// The link's outer surface, in the link's frame.
     pub capsule: Option<Capsule>,
 }
 
@@ -94,12 +89,8 @@ impl SensorPose {
 
     /// Rotation from {S} coordinates to {0} coordinates, with exact entries for quarter turns.
     pub fn rotation(&self) -> Matrix3<f64> {
-        let (sr, cr) = self.rpy[0].sin_cos();
-        let (sp, cp) = self.rpy[1].sin_cos();
-        let (sy, cy) = self.rpy[2].sin_cos();
-        let rz = Matrix3::new(cy, -sy, 0.0, sy, cy, 0.0, 0.0, 0.0, 1.0);
-        let ry = Matrix3::new(cp, 0.0, sp, 0.0, 1.0, 0.0, -sp, 0.0, cp);
-        let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, cr, -sr, 0.0, sr, cr);
+        let [(sr, cr), (sp, cp), (sy, cy)] = self.rpy.map(Angle::sin_cos);
+        let (rz, ry, rx) = (rot_z(sy, cy), rot_y(sp, cp), rot_x(sr, cr));
         rz * ry * rx
     }
 }

@@ -1,4 +1,4 @@
-//! Writes a robot model back as a robot file (the format of `../shared/spec`), for example
+//! Writes a robot model back as a robot file (the format of `docs/robot-file.md`), for example
 //! after identification: metres, degrees (quarter turns written exactly) and kg*m^2, every
 //! number written so that reading it gives the same f64.
 
@@ -56,7 +56,7 @@ fn link(out: &mut String, indent: &str, link: &Link) {
 /// The robot file of `robot`, under a new `name` and `description`.
 pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
     let mut out = String::new();
-    let _ = writeln!(out, "# Written by dh-codegen (robot_file::to_yaml).");
+    let _ = writeln!(out, "# Written by dh-model (robot_file::to_yaml).");
     let _ = writeln!(out, "name: {name}");
     let _ = writeln!(out, "description: {:?}", description);
     let _ = writeln!(out, "convention: {}", robot.convention.as_str());

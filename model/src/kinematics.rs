@@ -2,48 +2,10 @@
 //! the link frames {i} and, from them, each link's capsule in the sensor frame {S}, which the
 //! generated `capsules` function returns for contact localisation.
 
+use crate::frames::{angle_sin_cos, joint_sin_cos, rot_x, rot_z, SensorFrame};
 use crate::model::{Convention, JointKind, Robot};
-use crate::newton_euler::{
-    angle_sin_cos as constant_sin_cos, c, constant_matrix, constant_vector, mat_vec,
-};
-use crate::scalar::Scalar;
+use crate::scalar::{c, constant_vector, mat_mul, mat_vec, named, Scalar};
 use nalgebra::{Matrix3, Vector3};
-
-fn rot_x<S: Scalar>(s: S, co: S) -> Matrix3<S> {
-    Matrix3::new(
-        c(1.0),
-        c(0.0),
-        c(0.0),
-        c(0.0),
-        co.clone(),
-        -s.clone(),
-        c(0.0),
-        s,
-        co,
-    )
-}
-
-fn rot_z<S: Scalar>(s: S, co: S) -> Matrix3<S> {
-    Matrix3::new(
-        co.clone(),
-        -s.clone(),
-        c(0.0),
-        s,
-        co,
-        c(0.0),
-        c(0.0),
-        c(0.0),
-        c(1.0),
-    )
-}
-
-fn mat_mul<S: Scalar>(a: &Matrix3<S>, b: &Matrix3<S>) -> Matrix3<S> {
-    Matrix3::from_fn(|r, k| {
-        a[(r, 0)].clone() * b[(0, k)].clone()
-            + a[(r, 1)].clone() * b[(1, k)].clone()
-            + a[(r, 2)].clone() * b[(2, k)].clone()
-    })
-}
 
 /// Rotation and origin of every link frame {i} in {0} at joint positions `q`.
 pub fn link_frames<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<(Matrix3<S>, Vector3<S>)> {
@@ -51,26 +13,15 @@ pub fn link_frames<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<(Matrix3<S>, Vector
     let mut origin: Vector3<S> = Vector3::zeros();
     let mut frames = Vec::with_capacity(robot.dof());
     for (i, joint) in robot.joints.iter().enumerate() {
-        let (st, ct) = match joint.kind {
-            JointKind::Revolute => match joint.theta.quarter_turns() {
-                Some(_) => {
-                    let (s, co) = q[i].sin_cos();
-                    let (so, coo) = constant_sin_cos::<S>(joint.theta);
-                    // sin(q + k 90 deg), cos(q + k 90 deg) fold to signed sin q, cos q.
-                    (
-                        s.clone() * coo.clone() + co.clone() * so.clone(),
-                        co * coo - s * so,
-                    )
-                }
-                None => (q[i].clone() + c(joint.theta.radians())).sin_cos(),
-            },
-            JointKind::Prismatic => constant_sin_cos(joint.theta),
+        let link = i + 1;
+        let ((st, ct), d) = match joint.kind {
+            JointKind::Revolute => (joint_sin_cos(&q[i], joint.theta, link), c(joint.d)),
+            JointKind::Prismatic => (
+                angle_sin_cos(joint.theta),
+                (q[i].clone() + c(joint.d)).named(|| format!("d{link}")),
+            ),
         };
-        let d: S = match joint.kind {
-            JointKind::Revolute => c(joint.d),
-            JointKind::Prismatic => q[i].clone() + c(joint.d),
-        };
-        let (sa, ca) = constant_sin_cos::<S>(joint.alpha);
+        let (sa, ca) = angle_sin_cos::<S>(joint.alpha);
         let (rx, rz) = (rot_x(sa, ca), rot_z(st, ct));
         match robot.convention {
             Convention::Modified => {
@@ -88,6 +39,13 @@ pub fn link_frames<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<(Matrix3<S>, Vector
                 rotation = mat_mul(&turned, &rx);
             }
         }
+        // Named for the generated code: `r<i>_<row><column>` and `o<i>_<axis>`.
+        rotation = Matrix3::from_fn(|r, k| {
+            rotation[(r, k)]
+                .clone()
+                .named(|| format!("r{link}_{}{}", r + 1, k + 1))
+        });
+        origin = named(origin, &format!("o{link}"));
         frames.push((rotation.clone(), origin.clone()));
     }
     frames
@@ -97,13 +55,7 @@ pub fn link_frames<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<(Matrix3<S>, Vector
 /// [from x, y, z, to x, y, z].
 pub fn capsule_points<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<Option<[S; 6]>> {
     let frames = link_frames(robot, q);
-    let r_t = robot.sensor.rotation().transpose();
-    let to_sensor = |p: Vector3<S>| -> Vector3<S> {
-        mat_vec(
-            &constant_matrix(&r_t),
-            &(p - constant_vector(&robot.sensor.origin)),
-        )
-    };
+    let sensor = SensorFrame::of(&robot.sensor);
     robot
         .joints
         .iter()
@@ -111,7 +63,7 @@ pub fn capsule_points<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<Option<[S; 6]>> 
         .map(|(joint, (rotation, origin))| {
             joint.link.capsule.as_ref().map(|capsule| {
                 let point = |p: &Vector3<f64>| {
-                    to_sensor(origin.clone() + mat_vec(rotation, &constant_vector(p)))
+                    sensor.point(&(origin.clone() + mat_vec(rotation, &constant_vector(p))))
                 };
                 let (a, b) = (point(&capsule.from), point(&capsule.to));
                 [
@@ -125,4 +77,15 @@ pub fn capsule_points<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<Option<[S; 6]>> 
             })
         })
         .collect()
+}
+
+/// A point given in link i's frame (`link` counts from 1), in {S}, at joint positions `q`.
+pub fn point_in_sensor_frame(
+    robot: &Robot,
+    q: &[f64],
+    link: usize,
+    p: &Vector3<f64>,
+) -> Vector3<f64> {
+    let (rotation, origin) = &link_frames::<f64>(robot, q)[link - 1];
+    SensorFrame::of(&robot.sensor).point(&(origin + rotation * p))
 }

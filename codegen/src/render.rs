@@ -1,0 +1,280 @@
+//! Rendering: a recorded graph as the statements of a straight-line function body, each
+//! shared or named node bound once by `let`, trigonometry first.
+
+use crate::record::Recorded;
+use crate::symbolic::{Graph, Id, Input, Op};
+use std::collections::HashSet;
+
+/// Precedence of an emitted expression: what may stand where without parentheses.
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Precedence {
+    Sum,
+    Product,
+    Unary,
+    Atom,
+}
+
+/// One `let` of a function body; expressions as source text.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Statement {
+    /// `let name = value;`
+    Let { name: String, value: String },
+    /// `let (sin, cos) = sin_cos(argument);`
+    SinCos {
+        sin: String,
+        cos: String,
+        argument: String,
+    },
+    /// `let name = sin(argument);` (or `cos`): a lone sine or cosine.
+    Trig {
+        name: String,
+        cosine: bool,
+        argument: String,
+    },
+}
+
+/// A rendered function body: statements in order, then the outputs' expressions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body {
+    pub statements: Vec<Statement>,
+    pub outputs: Vec<String>,
+    /// Whether `q`, `qd`, `qdd` are read.
+    pub inputs_used: [bool; 3],
+}
+
+/// Renders a recorded graph.
+pub fn render(recorded: &Recorded) -> Body {
+    FunctionBody::build(recorded)
+}
+
+struct FunctionBody<'g> {
+    graph: &'g Graph,
+    names: Vec<Option<String>>,
+}
+
+impl FunctionBody<'_> {
+    fn build(recorded: &Recorded) -> Body {
+        let graph = recorded.graph.borrow();
+        let needed = graph.reachable(&recorded.outputs);
+        let mut uses = vec![0u32; graph.len()];
+        for id in (0..graph.len()).filter(|&i| needed[i]) {
+            match graph.op(id as Id) {
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
+                    uses[a as usize] += 1;
+                    uses[b as usize] += 1;
+                }
+                Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => uses[a as usize] += 1,
+                Op::Const(_) | Op::Input(_) => {}
+            }
+        }
+        for &o in &recorded.outputs {
+            uses[o as usize] += 1;
+        }
+        // A node that must be bound but has no name of its own is named after its first
+        // named user (ids are a topological order: every user has a larger id), as a part.
+        let mut owner: Vec<Option<String>> = vec![None; graph.len()];
+        for (&o, name) in recorded.outputs.iter().zip(&recorded.output_names) {
+            owner[o as usize].get_or_insert_with(|| name.clone());
+        }
+        for id in (0..graph.len()).rev().filter(|&i| needed[i]) {
+            let Some(name) = graph
+                .name(id as Id)
+                .map(str::to_owned)
+                .or_else(|| owner[id].clone())
+            else {
+                continue;
+            };
+            let children = match graph.op(id as Id) {
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => vec![a, b],
+                Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => vec![a],
+                Op::Const(_) | Op::Input(_) => vec![],
+            };
+            // Later (smaller-id) users overwrite: the first user in the body wins.
+            for child in children {
+                owner[child as usize] = Some(name.clone());
+            }
+        }
+        let mut taken = HashSet::new();
+        let mut parts = std::collections::HashMap::<String, usize>::new();
+        let mut names = vec![None; graph.len()];
+        for id in (0..graph.len()).filter(|&i| needed[i]) {
+            let op = graph.op(id as Id);
+            if matches!(op, Op::Const(_) | Op::Input(_)) {
+                continue;
+            }
+            let hint = graph.name(id as Id);
+            let trig = matches!(op, Op::Sin(_) | Op::Cos(_));
+            if hint.is_none() && uses[id] <= 1 && !trig {
+                continue;
+            }
+            let base = match hint {
+                Some(h) => h.to_owned(),
+                None => {
+                    let whole = owner[id].clone().unwrap_or_else(|| "v".to_owned());
+                    let k = parts.entry(whole.clone()).or_insert(0);
+                    *k += 1;
+                    format!("{whole}_p{k}")
+                }
+            };
+            let mut name = base.clone();
+            let mut k = 2;
+            while !taken.insert(name.clone()) {
+                name = format!("{base}_{k}");
+                k += 1;
+            }
+            names[id] = Some(name);
+        }
+        let body = FunctionBody {
+            graph: &graph,
+            names,
+        };
+        let mut statements = Vec::new();
+        let mut done = vec![false; graph.len()];
+        // Library calls clobber every float register: make them first, while nothing else is
+        // live, instead of spilling the whole working set around each one. A trig node whose
+        // argument needs other bound nodes (a joint offset that is no quarter turn needs only
+        // q and a constant) keeps its place.
+        let trig_first: Vec<usize> = (0..graph.len())
+            .filter(|&id| needed[id] && matches!(graph.op(id as Id), Op::Sin(x) | Op::Cos(x) if body.depends_only_on_inputs(x)))
+            .collect();
+        let mut inputs_used = [false; 3];
+        for id in trig_first.iter().copied().chain(0..graph.len()) {
+            if needed[id] {
+                if let Op::Input(input) = graph.op(id as Id) {
+                    inputs_used[match input {
+                        Input::Q(_) => 0,
+                        Input::Qd(_) => 1,
+                        Input::Qdd(_) => 2,
+                    }] = true;
+                }
+            }
+            if done[id] || body.names[id].is_none() {
+                continue;
+            }
+            done[id] = true;
+            let name = body.names[id].as_deref().unwrap_or_default();
+            match graph.op(id as Id) {
+                Op::Sin(x) | Op::Cos(x) => {
+                    let argument = body.render(x, Precedence::Sum);
+                    let partner = (0..graph.len()).find(|&j| {
+                        j != id
+                            && needed[j]
+                            && matches!((graph.op(id as Id), graph.op(j as Id)),
+                                (Op::Sin(a), Op::Cos(b)) | (Op::Cos(a), Op::Sin(b)) if a == b)
+                    });
+                    match partner {
+                        Some(j) => {
+                            done[j] = true;
+                            let other = body.names[j].as_deref().unwrap_or_default();
+                            let (s, c) = if matches!(graph.op(id as Id), Op::Sin(_)) {
+                                (name, other)
+                            } else {
+                                (other, name)
+                            };
+                            statements.push(Statement::SinCos {
+                                sin: s.to_owned(),
+                                cos: c.to_owned(),
+                                argument,
+                            });
+                        }
+                        None => statements.push(Statement::Trig {
+                            name: name.to_owned(),
+                            cosine: matches!(graph.op(id as Id), Op::Cos(_)),
+                            argument,
+                        }),
+                    }
+                }
+                _ => {
+                    statements.push(Statement::Let {
+                        name: name.to_owned(),
+                        value: body.render_op(id as Id).0,
+                    });
+                }
+            }
+        }
+        let outputs = recorded
+            .outputs
+            .iter()
+            .map(|&o| body.render(o, Precedence::Sum))
+            .collect();
+        Body {
+            statements,
+            outputs,
+            inputs_used,
+        }
+    }
+
+    /// Whether a node is computed from inputs and constants alone, with no bound name.
+    fn depends_only_on_inputs(&self, id: Id) -> bool {
+        match self.graph.op(id) {
+            Op::Const(_) | Op::Input(_) => true,
+            _ if self.names[id as usize].is_some() => false,
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
+                self.depends_only_on_inputs(a) && self.depends_only_on_inputs(b)
+            }
+            Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => self.depends_only_on_inputs(a),
+        }
+    }
+
+    /// A node as an operand that needs at least `min` precedence.
+    fn render(&self, id: Id, min: Precedence) -> String {
+        let (text, precedence) = match &self.names[id as usize] {
+            Some(name) => (name.clone(), Precedence::Atom),
+            None => self.render_op(id),
+        };
+        if precedence < min {
+            format!("({text})")
+        } else {
+            text
+        }
+    }
+
+    /// The magnitude of a negative constant operand, as text.
+    fn negative_constant(&self, id: Id) -> Option<String> {
+        match self.graph.op(id) {
+            Op::Const(bits) if f64::from_bits(bits) < 0.0 && f64::from_bits(bits).is_finite() => {
+                Some(format!("{:?}", -f64::from_bits(bits)))
+            }
+            _ => None,
+        }
+    }
+
+    fn render_op(&self, id: Id) -> (String, Precedence) {
+        use Precedence::*;
+        match self.graph.op(id) {
+            Op::Const(bits) => {
+                let v = f64::from_bits(bits);
+                if !v.is_finite() {
+                    // Validation keeps inputs small enough that this never happens; stay total.
+                    (format!("(f64::from_bits({bits:#x}))"), Atom)
+                } else if v < 0.0 {
+                    (format!("-{:?}", -v), Unary)
+                } else {
+                    (format!("{v:?}"), Atom)
+                }
+            }
+            Op::Input(Input::Q(i)) => (format!("q[{i}]"), Atom),
+            Op::Input(Input::Qd(i)) => (format!("qd[{i}]"), Atom),
+            Op::Input(Input::Qdd(i)) => (format!("qdd[{i}]"), Atom),
+            // Operands keep the graph's association: a right operand that is itself a sum
+            // (or a product, under *) is parenthesised.
+            // `x + -c` is written `x - c` and `x - -c` is `x + c`: the same IEEE result.
+            Op::Add(a, b) | Op::Sub(a, b) => {
+                let minus = matches!(self.graph.op(id), Op::Sub(..));
+                let (sign, right) = match self.negative_constant(b) {
+                    Some(magnitude) => (if minus { "+" } else { "-" }, magnitude),
+                    None => (if minus { "-" } else { "+" }, self.render(b, Product)),
+                };
+                (format!("{} {sign} {right}", self.render(a, Sum)), Sum)
+            }
+            Op::Mul(a, b) => (
+                format!("{} * {}", self.render(a, Product), self.render(b, Unary)),
+                Product,
+            ),
+            Op::Neg(a) => (format!("-{}", self.render(a, Unary)), Unary),
+            // Never inlined (always bound by `let`), but render something valid regardless.
+            Op::Sin(a) => (format!("{}.sin()", self.render(a, Atom)), Atom),
+            Op::Cos(a) => (format!("{}.cos()", self.render(a, Atom)), Atom),
+        }
+    }
+}

@@ -1,0 +1,20 @@
+//! The value types and the trait that generated robot types, runtime models, the collision
+//! monitor and identification share: [`Wrench`], [`Axis`], [`Capsule`], [`RobotDynamics`], and
+//! the few float functions that `no_std` code needs from `libm`.
+//!
+//! `no_std` unless the `std` feature (default) is on. Users reach all of it through the
+//! `dh-dynamics` facade.
+
+#![no_std]
+
+#[cfg(feature = "std")]
+extern crate std;
+
+mod capsule;
+mod dynamics;
+pub mod math;
+mod wrench;
+
+pub use capsule::{nearest_on_segment, point_segment_distance, segment_distance, Capsule};
+pub use dynamics::RobotDynamics;
+pub use wrench::{Axis, Wrench};

@@ -1,0 +1,60 @@
+//! Float functions that `core` lacks: std's where the `std` feature is on (glibc's fused
+//! `sincos` is the fastest available), `libm`'s otherwise. Generated code calls these through
+//! the facade's `__private` path, so one robot compiles for both.
+
+#[cfg(feature = "std")]
+mod imp {
+    #[inline(always)]
+    pub fn sin_cos(x: f64) -> (f64, f64) {
+        x.sin_cos()
+    }
+    #[inline(always)]
+    pub fn sqrt(x: f64) -> f64 {
+        x.sqrt()
+    }
+    #[inline(always)]
+    pub fn sin(x: f64) -> f64 {
+        x.sin()
+    }
+    #[inline(always)]
+    pub fn cos(x: f64) -> f64 {
+        x.cos()
+    }
+}
+
+#[cfg(not(feature = "std"))]
+mod imp {
+    #[inline(always)]
+    pub fn sin_cos(x: f64) -> (f64, f64) {
+        libm::sincos(x)
+    }
+    #[inline(always)]
+    pub fn sqrt(x: f64) -> f64 {
+        libm::sqrt(x)
+    }
+    #[inline(always)]
+    pub fn sin(x: f64) -> f64 {
+        libm::sin(x)
+    }
+    #[inline(always)]
+    pub fn cos(x: f64) -> f64 {
+        libm::cos(x)
+    }
+}
+
+pub use imp::{cos, sin, sin_cos, sqrt};
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn agrees_with_libm() {
+        for k in -200..200 {
+            let x = f64::from(k) * 0.173;
+            let (s, c) = super::sin_cos(x);
+            let (ls, lc) = libm::sincos(x);
+            assert!((s - ls).abs() <= 1e-15 && (c - lc).abs() <= 1e-15, "{x}");
+            assert!((super::sin(x) - s).abs() <= 1e-15 && (super::cos(x) - c).abs() <= 1e-15);
+        }
+        assert_eq!(super::sqrt(2.25), 1.5);
+    }
+}

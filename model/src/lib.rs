@@ -1,0 +1,30 @@
+//! The robot model at run time, shared by the compile-time generator (`dh-codegen`) and by
+//! tools that work with robots at run time (identification, conversion, the `dh` command):
+//! robot files in and out, the validated model in SI units, the Newton-Euler recursion written
+//! once over a scalar type (`f64` here; the generator's symbolic scalar records code from the
+//! same function), kinematics and identification. Its dependency tree holds no proc-macro
+//! machinery.
+//!
+//! The robot-file format is described in `docs/robot-file.md` of the repository.
+
+pub mod angle;
+pub mod chain;
+mod description;
+pub mod diagnostics;
+pub mod frames;
+pub mod identification;
+pub mod kinematics;
+pub mod model;
+pub mod newton_euler;
+pub mod robot_file;
+mod runtime;
+pub mod scalar;
+mod yaml;
+
+pub use chain::Chain;
+pub use description::parse_robot;
+pub use diagnostics::FileError;
+pub use model::Robot;
+pub use newton_euler::{inverse_dynamics, reference, Dynamics};
+pub use runtime::{DofMismatch, RuntimeRobot};
+pub use scalar::Scalar;

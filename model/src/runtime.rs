@@ -1,0 +1,145 @@
+//! A robot model that lives at run time: loaded from a file or identified, evaluated by the
+//! f64 recursion, and usable wherever a generated robot type is ([`RobotDynamics`]).
+
+use crate::chain::Chain;
+use crate::diagnostics::FileError;
+use crate::kinematics::capsule_points;
+use crate::model::Robot;
+use crate::newton_euler::{reference, Dynamics};
+use dh_core::{Capsule, RobotDynamics, Wrench};
+use std::fmt;
+use std::path::Path;
+use std::str::FromStr;
+
+impl Robot {
+    /// Reads and validates a robot file at run time, with the errors `dh_robot!` gives at
+    /// compile time (`file:line:col: key.path: what is wrong`).
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Robot, FileError> {
+        let path = path.as_ref();
+        let shown = path.to_string_lossy();
+        let text = std::fs::read_to_string(path).map_err(|e| FileError::unreadable(&shown, &e))?;
+        Robot::parse(&shown, &text)
+    }
+
+    /// Validates the text of a robot file; `file` names it in messages.
+    pub fn parse(file: &str, text: &str) -> Result<Robot, FileError> {
+        crate::description::parse_robot(file, text)
+    }
+}
+
+impl FromStr for Robot {
+    type Err = FileError;
+    /// The text of a robot file; messages name it `<string>`.
+    fn from_str(text: &str) -> Result<Robot, FileError> {
+        Robot::parse("<string>", text)
+    }
+}
+
+/// A robot's DOF is not the one asked for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DofMismatch {
+    pub robot: String,
+    pub dof: usize,
+    pub expected: usize,
+}
+
+impl fmt::Display for DofMismatch {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "robot `{}` has {} joints, not {}",
+            self.robot, self.dof, self.expected
+        )
+    }
+}
+
+impl std::error::Error for DofMismatch {}
+
+/// A [`Robot`] with `N` joints, evaluated by the f64 recursion: what a generated type computes,
+/// for a model known only at run time (an identified robot, a file chosen by the user).
+///
+/// Each call allocates a little (the recursion's per-link state); generated code does not.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RuntimeRobot<const N: usize> {
+    robot: Robot,
+    chain: Chain,
+}
+
+impl<const N: usize> RuntimeRobot<N> {
+    pub fn new(robot: Robot) -> Result<Self, DofMismatch> {
+        if robot.dof() != N {
+            return Err(DofMismatch {
+                robot: robot.name.clone(),
+                dof: robot.dof(),
+                expected: N,
+            });
+        }
+        let chain = Chain::new(&robot);
+        Ok(RuntimeRobot { robot, chain })
+    }
+
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    fn evaluate(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> Dynamics<f64> {
+        reference(&self.chain, q, qd, qdd)
+    }
+}
+
+impl<const N: usize> TryFrom<Robot> for RuntimeRobot<N> {
+    type Error = DofMismatch;
+    fn try_from(robot: Robot) -> Result<Self, DofMismatch> {
+        RuntimeRobot::new(robot)
+    }
+}
+
+fn wrench_of(d: &Dynamics<f64>) -> Wrench {
+    Wrench::new(d.force, d.moment)
+}
+
+impl<const N: usize> RobotDynamics<N> for RuntimeRobot<N> {
+    fn name(&self) -> &str {
+        &self.robot.name
+    }
+
+    fn joint_names(&self) -> [&str; N] {
+        core::array::from_fn(|i| self.robot.joints[i].name.as_str())
+    }
+
+    fn total_mass(&self) -> f64 {
+        self.robot.total_mass()
+    }
+
+    fn base_wrench(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> Wrench {
+        wrench_of(&self.evaluate(q, qd, qdd))
+    }
+
+    fn gravity_wrench(&self, q: &[f64; N]) -> Wrench {
+        wrench_of(&self.evaluate(q, &[0.0; N], &[0.0; N]))
+    }
+
+    fn joint_torques(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
+        let d = self.evaluate(q, qd, qdd);
+        core::array::from_fn(|i| d.joint_torques[i])
+    }
+
+    fn base_wrench_and_joint_torques(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> (Wrench, [f64; N]) {
+        let d = self.evaluate(q, qd, qdd);
+        (wrench_of(&d), core::array::from_fn(|i| d.joint_torques[i]))
+    }
+
+    fn capsules(&self, q: &[f64; N]) -> [Option<Capsule>; N] {
+        let points = capsule_points::<f64>(&self.robot, q);
+        core::array::from_fn(|i| {
+            let radius = self.robot.joints[i].link.capsule.as_ref()?.radius;
+            let p = points[i]?;
+            Some(Capsule::new([p[0], p[1], p[2]], [p[3], p[4], p[5]], radius))
+        })
+    }
+}

@@ -1,0 +1,44 @@
+//! Built by `.ci/run`: if any dependency linked std, this crate's `#[panic_handler]` would
+//! clash with std's (`duplicate lang item`), and the build would fail.
+
+#![no_std]
+
+use dh_dynamics::{
+    fit_contact, locate_contact, CollisionMonitor, MonitorConfig, MonitorError, RobotDynamics,
+    Status, Wrench,
+};
+
+dh_dynamics::dh_robot!("../../robots/kuka_kr1000.yaml");
+
+/// One control cycle of a controller that watches the KUKA: no allocation, no std.
+pub fn watch(
+    monitor: &mut CollisionMonitor<KukaKr1000Titan, 6>,
+    t: f64,
+    raw: &Wrench,
+    q: &[f64; 6],
+    qd: &[f64; 6],
+    qdd: &[f64; 6],
+) -> Result<Status, MonitorError> {
+    monitor.update(t, raw, q, qd, qdd)
+}
+
+/// A monitor tared at `q` with the robot at rest.
+pub fn tared_monitor(q: &[f64; 6]) -> Result<CollisionMonitor<KukaKr1000Titan, 6>, MonitorError> {
+    let mut monitor = CollisionMonitor::new(KukaKr1000Titan, MonitorConfig::default())?;
+    let rest = KukaKr1000Titan.gravity_wrench(q);
+    monitor.tare([(&rest, q)])?;
+    Ok(monitor)
+}
+
+/// Where a contact wrench acts on the robot at `q`, both ways.
+pub fn locate(wrench: &Wrench, q: &[f64; 6]) -> Option<(usize, usize)> {
+    let capsules = KukaKr1000Titan::capsules(q);
+    let line = locate_contact(wrench, &capsules, 10.0)?;
+    let fit = fit_contact(wrench, &capsules, 10.0)?;
+    Some((line.link, fit.link))
+}
+
+#[panic_handler]
+fn panic(_: &core::panic::PanicInfo) -> ! {
+    loop {}
+}
