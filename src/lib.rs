@@ -63,6 +63,7 @@ pub mod __private {
     pub use core::include_bytes;
     pub use core::option::Option::{self, None, Some};
     pub use core::primitive::{f64, str, usize};
+    pub use core::unreachable;
     pub use dh_core::math::{cos, sin, sin_cos};
     pub use dh_core::{Capsule, RobotDynamics, Wrench};
     pub use dh_macro::dh_robot_impl;

@@ -4,7 +4,10 @@
 #[test]
 fn bad_robot_files_are_compile_errors() {
     // trybuild builds the cases in its own folder; point the macro back at this crate.
-    std::env::set_var("CARGO_MANIFEST_DIR_OVERRIDE", env!("CARGO_MANIFEST_DIR"));
+    std::env::set_var(
+        dh_codegen::expand::MANIFEST_DIR_OVERRIDE,
+        env!("CARGO_MANIFEST_DIR"),
+    );
     let cases = trybuild::TestCases::new();
     cases.compile_fail("tests/ui/*.rs");
 }

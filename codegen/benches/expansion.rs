@@ -29,6 +29,7 @@ fn expansion(c: &mut Criterion) {
                     &robot,
                     &Source {
                         display_path: file,
+                        origin: file,
                         track: None,
                     },
                     &quote::quote!(::dh_dynamics),

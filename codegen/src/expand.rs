@@ -1,14 +1,101 @@
 //! The macro's whole job, as a function: parse the call, find and read the robot file, report
 //! every problem as a compile error on the path literal, or generate the code.
+//!
+//! Where the file is looked for, in order:
+//! 1. relative to the calling crate's manifest directory (`CARGO_MANIFEST_DIR`);
+//! 2. for a bare file name (no directory) found nowhere there, among the robot files bundled
+//!    with `dh-dynamics` (its `robots/` folder, shipped in the published package).
 
-use crate::generate::{generate, Source};
-use dh_model::parse_robot;
-use proc_macro2::{Delimiter, TokenStream, TokenTree};
+use crate::generate::{generate, stub, Source};
+use dh_model::{declared_type, parse_robot};
+use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
 use std::path::{Path, PathBuf};
 
-/// Checked first, then `CARGO_MANIFEST_DIR`: lets trybuild (which builds test cases in its
-/// own folder) point the macro at the real crate.
-pub const MANIFEST_DIR_OVERRIDE: &str = "CARGO_MANIFEST_DIR_OVERRIDE";
+/// Checked first, then `CARGO_MANIFEST_DIR`: lets this project's compile-error tests
+/// (trybuild builds them in its own folder) point the macro at the real crate. Named after the
+/// project so that no user build sets it by accident; documented in `docs/robot-file.md`.
+pub const MANIFEST_DIR_OVERRIDE: &str = "DH_DYNAMICS_TEST_MANIFEST_DIR";
+
+/// Where the robot files bundled with `dh-dynamics` can be, seen from this crate's own
+/// source: beside it in a checkout or a path dependency (the facade is the parent folder),
+/// in a registry (`dh-dynamics-<version>` is a sibling) or vendored (`dh-dynamics`).
+fn bundled_dirs() -> Vec<PathBuf> {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let Some(parent) = here.parent() else {
+        return Vec::new();
+    };
+    vec![
+        parent.join("robots"),
+        parent
+            .join(concat!("dh-dynamics-", env!("CARGO_PKG_VERSION")))
+            .join("robots"),
+        parent.join("dh-dynamics").join("robots"),
+    ]
+}
+
+/// The first bundled folder that exists, with its robot files' names.
+fn bundled() -> Option<(PathBuf, Vec<String>)> {
+    bundled_dirs().into_iter().find_map(|dir| {
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .ok()?
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.ends_with(".yaml"))
+            .collect();
+        names.sort();
+        Some((dir, names))
+    })
+}
+
+/// The file the macro reads, and how to describe it in the doc comment.
+struct Found {
+    path: PathBuf,
+    origin: String,
+}
+
+/// Looks the robot file up; the error lists every place looked at.
+fn resolve(relative: &str, manifest_dir: &Path) -> Result<Found, String> {
+    let local = manifest_dir.join(relative);
+    if local.is_file() {
+        return Ok(Found {
+            origin: format!("`{relative}` of the calling crate"),
+            path: local,
+        });
+    }
+    let bare = !relative.contains(['/', '\\']);
+    let mut looked = vec![local.display().to_string()];
+    if bare {
+        if let Some((dir, names)) = bundled() {
+            let path = dir.join(relative);
+            if path.is_file() {
+                return Ok(Found {
+                    origin: format!("`{relative}` bundled with dh-dynamics"),
+                    path,
+                });
+            }
+            looked.push(path.display().to_string());
+            return Err(format!(
+                "no robot file `{relative}`: looked at {}; the robot files bundled with dh-dynamics are {}",
+                looked.join(" and "),
+                names.join(", ")
+            ));
+        }
+        looked.extend(
+            bundled_dirs()
+                .iter()
+                .map(|d| d.join(relative).display().to_string()),
+        );
+    }
+    Err(format!(
+        "no robot file `{relative}`: looked at {} (paths are relative to the crate's Cargo.toml{})",
+        looked.join(", "),
+        if bare {
+            "; bare names are also looked up among the robot files bundled with dh-dynamics"
+        } else {
+            ""
+        }
+    ))
+}
 
 /// Expands `[krate] "path/to/robot.yaml"` (what the facade's `dh_robot!` forwards).
 pub fn expand(input: TokenStream) -> TokenStream {
@@ -28,22 +115,27 @@ pub fn expand(input: TokenStream) -> TokenStream {
     let Some(manifest_dir) = manifest_dir() else {
         return error("CARGO_MANIFEST_DIR is not set: dh_robot! must be expanded by cargo".into());
     };
-    let full = manifest_dir.join(&relative);
-    let text = match std::fs::read_to_string(&full) {
+    let found = match resolve(&relative, &manifest_dir) {
+        Ok(found) => found,
+        Err(message) => return error(message),
+    };
+    let text = match std::fs::read_to_string(&found.path) {
         Ok(text) => text,
         Err(e) => {
             return error(format!(
-                "cannot read robot file `{relative}` (paths are relative to the crate's Cargo.toml): {}",
+                "cannot read robot file `{relative}` ({}): {}",
+                found.path.display(),
                 describe_io_error(&e)
             ))
         }
     };
-    let full_text = full.to_string_lossy().into_owned();
+    let full_text = found.path.to_string_lossy().into_owned();
     match parse_robot(&relative, &text) {
         Ok(robot) => generate(
             &robot,
             &Source {
                 display_path: &relative,
+                origin: &found.origin,
                 track: Some(&full_text),
             },
             &krate,
@@ -53,14 +145,19 @@ pub fn expand(input: TokenStream) -> TokenStream {
                 .lines()
                 .into_iter()
                 .map(|line| syn::Error::new(span, line));
-            let mut combined = errors
-                .next()
-                .expect("a file error has at least one problem");
+            let Some(mut combined) = errors.next() else {
+                return error(format!("{relative}: the file does not describe a robot"));
+            };
             combined.extend(errors);
             let compile_errors = combined.to_compile_error();
+            // The type the file names, with bodies that never run, so that code using it
+            // reports nothing but the file's errors.
+            let stub = declared_type(&text)
+                .map(|(type_name, dof)| stub(&type_name, dof, &krate, Span::call_site()));
             // Still depend on the file, so editing it re-runs the macro.
             quote::quote! {
                 #compile_errors
+                #stub
                 const _: &[u8] = #krate::__private::include_bytes!(#full_text);
             }
         }
@@ -88,7 +185,7 @@ fn split_input(input: TokenStream) -> syn::Result<(TokenStream, syn::LitStr)> {
         Some(TokenTree::Group(g)) if g.delimiter() == Delimiter::Bracket => g.stream(),
         _ => {
             return Err(syn::Error::new(
-                proc_macro2::Span::call_site(),
+                Span::call_site(),
                 "call this macro as `dh_dynamics::dh_robot!(\"robots/my_robot.yaml\")`",
             ))
         }

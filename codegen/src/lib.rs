@@ -10,5 +10,5 @@ pub mod render;
 pub mod symbolic;
 
 pub use dh_model::{parse_robot, Robot};
-pub use generate::{generate, pretty, Source};
+pub use generate::{generate, pretty, stub, Source};
 pub use record::{op_counts, record, Function, OpCount, Recorded};

@@ -195,4 +195,25 @@ fn expansion_tracks_the_robot_file_for_rebuilds() {
         output.contains("compile_error") && output.contains("include_bytes"),
         "{output}"
     );
+    // A bare name resolves against the calling crate first: the facade's own folder has no
+    // `kuka_kr1000.yaml` at its root, so the bundled file is used, tracked, and named.
+    let input: proc_macro2::TokenStream = "[::dh_dynamics] \"kuka_kr1000.yaml\"".parse().unwrap();
+    let output = dh_codegen::expand::expand(input).to_string();
+    assert!(output.contains(&tracked), "no {tracked} in the expansion");
+    assert!(
+        output.contains("from `kuka_kr1000.yaml` bundled with dh-dynamics"),
+        "{output}"
+    );
+    // A file of that name beside the calling crate wins, and the doc comment says so.
+    std::env::set_var(
+        dh_codegen::expand::MANIFEST_DIR_OVERRIDE,
+        root.join("robots"),
+    );
+    let output =
+        dh_codegen::expand::expand("[::dh_dynamics] \"kuka_kr1000.yaml\"".parse().unwrap())
+            .to_string();
+    assert!(
+        output.contains("from `kuka_kr1000.yaml` of the calling crate"),
+        "{output}"
+    );
 }

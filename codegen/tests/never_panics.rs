@@ -110,6 +110,7 @@ fn mutated_robot_files_never_panic() {
                     &robot,
                     &Source {
                         display_path: "mutated.yaml",
+                        origin: "mutated.yaml",
                         track: None,
                     },
                     &quote::quote!(::dh_dynamics),

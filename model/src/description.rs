@@ -538,3 +538,38 @@ fn edit_distance(a: &str, b: &str) -> usize {
     }
     row[b.len()]
 }
+
+/// What a robot file that fails validation still says about the type it would make: the type
+/// name (if `name` is valid) and the number of joints (if `joints` is a list). The generator
+/// emits a stub of that type, so that the user sees the file's errors, not a cascade of
+/// "cannot find type" errors where the type is used.
+pub fn declared_type(text: &str) -> Option<(String, Option<usize>)> {
+    let Ok(Node::Map(entries)) = yaml::parse(text) else {
+        return None;
+    };
+    let field = |key: &str| entries.iter().find(|(k, _)| k == key).map(|(_, v)| v);
+    let Some(Node::String(name)) = field("name") else {
+        return None;
+    };
+    let type_name = type_name_of(name).ok()?;
+    let dof = match field("joints") {
+        Some(Node::Seq(joints)) if !joints.is_empty() => Some(joints.len()),
+        _ => None,
+    };
+    Some((type_name, dof))
+}
+
+#[cfg(test)]
+mod declared_type_tests {
+    use super::declared_type;
+
+    #[test]
+    fn name_and_joint_count_survive_other_errors() {
+        let text = "name: my_arm\nconvention: sideways\njoints:\n  - {type: revolute}\n  - {}\n";
+        assert_eq!(declared_type(text), Some(("MyArm".to_owned(), Some(2))));
+        assert_eq!(declared_type("name: arm\n"), Some(("Arm".to_owned(), None)));
+        assert_eq!(declared_type("name: 'bad name'\njoints: []\n"), None);
+        assert_eq!(declared_type("joints: [1, 2]\n"), None);
+        assert_eq!(declared_type(": : :"), None);
+    }
+}

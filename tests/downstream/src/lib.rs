@@ -2,6 +2,8 @@
 
 robot_dynamics::dh_robot!("robots/pendulum.yaml");
 robot_dynamics::dh_robot!("robots/slider.yaml");
+// No such file in this crate: the robot file bundled with dh-dynamics, by name.
+robot_dynamics::dh_robot!("kuka_kr1000.yaml");
 
 /// Generic code over any generated robot, through the trait the macro implements.
 pub fn compensate<R: robot_dynamics::RobotDynamics<N>, const N: usize>(
@@ -46,6 +48,20 @@ mod tests {
             "{:?}",
             w.moment
         );
+    }
+
+    #[test]
+    fn the_bundled_kuka_weighs_its_total_mass_on_the_sensor() {
+        use robot_dynamics::RobotDynamics;
+        // The KUKA file's gravity is standard gravity, along -z of {0} = {S}.
+        let g = 9.80665;
+        for q in [[0.0; 6], [0.3, -0.8, 1.1, 0.5, -1.2, 2.0]] {
+            let w = KukaKr1000Titan::gravity_wrench(&q);
+            let weight = KukaKr1000Titan.total_mass() * g;
+            assert!((w.force.z + weight).abs() < 1e-9 * weight, "{w:?}");
+            assert!(w.force.x.abs() < 1e-9 * weight && w.force.y.abs() < 1e-9 * weight);
+        }
+        assert_eq!(KukaKr1000Titan::TOTAL_MASS, 4690.0);
     }
 
     #[test]
