@@ -31,6 +31,7 @@ extern crate std;
 
 pub mod collision;
 pub mod localisation;
+mod surface;
 
 pub use collision::{
     CollisionEvent, CollisionMonitor, ContactImpulse, MonitorConfig, MonitorError, Status,
