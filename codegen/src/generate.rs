@@ -33,6 +33,13 @@ const LEGEND: &[&str] = &[
     "receives from its parent; `f01`: link 1's force in {0}; `r<i>_<rc>`, `o<i>`: the rotation",
     "and origin of link frame {i} in {0} (kinematics); `<name>_p<k>`: the k-th shared part of",
     "`<name>`; `_<k>` after a name tells apart two values of the same name.",
+    "Constants: `M<i>` is link i's mass, `MX<i>`, `MY<i>`, `MZ<i>` its first moment (mass times",
+    "centre of mass) and `XX<i>` ... `ZZ<i>` its inertia about the origin of frame {i} (Khalil's",
+    "notation; link 0 is the base), from the file's mass, centre of mass and inertia by the",
+    "parallel-axis theorem, after regrouping: the part of each revolute link that its own joint",
+    "does not turn (mass, MZ, and XX + YY shares) is moved to the link before it, exactly.",
+    "`ZZ_YY<i>` is ZZ<i> - YY<i>, and so on. The other numbers are the file's values (lengths in",
+    "m) and products of them with gravity.",
 ];
 
 /// The whole expansion of `dh_robot!` for one robot. `krate` is the path to the facade crate
@@ -167,36 +174,38 @@ fn parse(text: &str) -> TokenStream {
 /// The `let` statements of a body, as tokens.
 fn statements(body: &Body, krate: &TokenStream) -> TokenStream {
     let p = quote! { #krate::__private };
-    body.statements
-        .iter()
-        .map(|statement| match statement {
-            Statement::Let { name, value } => {
-                let (name, value) = (format_ident!("{name}"), parse(value));
-                quote! { let #name = #value; }
-            }
-            Statement::SinCos { sin, cos, argument } => {
-                let (s, c, x) = (
-                    format_ident!("{sin}"),
-                    format_ident!("{cos}"),
-                    parse(argument),
-                );
-                quote! { let (#s, #c) = #p::sin_cos(#x); }
-            }
-            Statement::Trig {
-                name,
-                cosine,
-                argument,
-            } => {
-                let (name, x) = (format_ident!("{name}"), parse(argument));
-                let f = if *cosine {
-                    format_ident!("cos")
-                } else {
-                    format_ident!("sin")
-                };
-                quote! { let #name = #p::#f(#x); }
-            }
-        })
-        .collect()
+    let constants = body.constants.iter().map(|(name, value)| {
+        let (name, value) = (format_ident!("{name}"), parse(&format!("{value:?}")));
+        quote! { const #name: #p::f64 = #value; }
+    });
+    let lets = body.statements.iter().map(|statement| match statement {
+        Statement::Let { name, value } => {
+            let (name, value) = (format_ident!("{name}"), parse(value));
+            quote! { let #name = #value; }
+        }
+        Statement::SinCos { sin, cos, argument } => {
+            let (s, c, x) = (
+                format_ident!("{sin}"),
+                format_ident!("{cos}"),
+                parse(argument),
+            );
+            quote! { let (#s, #c) = #p::sin_cos(#x); }
+        }
+        Statement::Trig {
+            name,
+            cosine,
+            argument,
+        } => {
+            let (name, x) = (format_ident!("{name}"), parse(argument));
+            let f = if *cosine {
+                format_ident!("cos")
+            } else {
+                format_ident!("sin")
+            };
+            quote! { let #name = #p::#f(#x); }
+        }
+    });
+    quote! { #(#constants)* #(#lets)* }
 }
 
 /// A parameter the function does not read is named `_x`, so no warning reaches users.

@@ -105,7 +105,7 @@ impl Recorded {
                 Op::Sin(x) | Op::Cos(x) => {
                     trig_arguments.insert(x);
                 }
-                Op::Const(_) | Op::Input(_) => {}
+                Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => {}
             }
         }
         count.sin_cos = trig_arguments.len();

@@ -33,9 +33,12 @@ pub enum Statement {
     },
 }
 
-/// A rendered function body: statements in order, then the outputs' expressions.
+/// A rendered function body: the named constants it uses, statements in order, then the
+/// outputs' expressions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Body {
+    /// `const NAME: f64 = value;`, in order of first use.
+    pub constants: Vec<(String, f64)>,
     pub statements: Vec<Statement>,
     pub outputs: Vec<String>,
     /// Whether `q`, `qd`, `qdd` are read.
@@ -64,7 +67,7 @@ impl FunctionBody<'_> {
                     uses[b as usize] += 1;
                 }
                 Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => uses[a as usize] += 1,
-                Op::Const(_) | Op::Input(_) => {}
+                Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => {}
             }
         }
         for &o in &recorded.outputs {
@@ -87,7 +90,7 @@ impl FunctionBody<'_> {
             let children = match graph.op(id as Id) {
                 Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => vec![a, b],
                 Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => vec![a],
-                Op::Const(_) | Op::Input(_) => vec![],
+                Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => vec![],
             };
             // Later (smaller-id) users overwrite: the first user in the body wins.
             for child in children {
@@ -99,7 +102,10 @@ impl FunctionBody<'_> {
         let mut names = vec![None; graph.len()];
         for id in (0..graph.len()).filter(|&i| needed[i]) {
             let op = graph.op(id as Id);
-            if matches!(op, Op::Const(_) | Op::Input(_)) {
+            if matches!(
+                op,
+                Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_)
+            ) {
                 continue;
             }
             let hint = graph.name(id as Id);
@@ -197,7 +203,17 @@ impl FunctionBody<'_> {
             .iter()
             .map(|&o| body.render(o, Precedence::Sum))
             .collect();
+        let mut constants: Vec<(String, f64)> = Vec::new();
+        for id in (0..graph.len()).filter(|&id| needed[id]) {
+            if let Op::Param(i) | Op::NegParam(i) = graph.op(id as Id) {
+                let (name, value) = graph.param(i);
+                if !constants.iter().any(|(n, _)| n == name) {
+                    constants.push((name.to_owned(), value));
+                }
+            }
+        }
         Body {
+            constants,
             statements,
             outputs,
             inputs_used,
@@ -207,7 +223,7 @@ impl FunctionBody<'_> {
     /// Whether a node is computed from inputs and constants alone, with no bound name.
     fn depends_only_on_inputs(&self, id: Id) -> bool {
         match self.graph.op(id) {
-            Op::Const(_) | Op::Input(_) => true,
+            Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => true,
             _ if self.names[id as usize].is_some() => false,
             Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
                 self.depends_only_on_inputs(a) && self.depends_only_on_inputs(b)
@@ -253,6 +269,8 @@ impl FunctionBody<'_> {
                     (format!("{v:?}"), Atom)
                 }
             }
+            Op::Param(i) => (self.graph.param(i).0.to_owned(), Atom),
+            Op::NegParam(i) => (format!("(-{})", self.graph.param(i).0), Atom),
             Op::Input(Input::Q(i)) => (format!("q[{i}]"), Atom),
             Op::Input(Input::Qd(i)) => (format!("qd[{i}]"), Atom),
             Op::Input(Input::Qdd(i)) => (format!("qdd[{i}]"), Atom),

@@ -24,6 +24,10 @@ pub enum Input {
 pub enum Op {
     /// The bits of a finite f64.
     Const(u64),
+    /// A named constant of the model (an inertial parameter): index into the parameters.
+    Param(u32),
+    /// The negated value of a negative named constant: what sign normalisation multiplies by.
+    NegParam(u32),
     Input(Input),
     Add(Id, Id),
     Sub(Id, Id),
@@ -38,6 +42,8 @@ pub struct Graph {
     ops: Vec<Op>,
     names: Vec<Option<String>>,
     index: HashMap<Op, Id>,
+    /// Named constants: name and value.
+    params: Vec<(String, f64)>,
 }
 
 impl Graph {
@@ -82,9 +88,52 @@ impl Graph {
         self.intern(Op::Input(input))
     }
 
+    /// A named constant. A name already taken by another value gets a suffix (`_2`), so a
+    /// name always stands for one value.
+    pub fn parameter(&mut self, value: f64, name: &str) -> Id {
+        let bits = value.to_bits();
+        let mut candidate = name.to_owned();
+        let mut k = 1;
+        let index = loop {
+            match self.params.iter().position(|(n, _)| *n == candidate) {
+                Some(i) if self.params[i].1.to_bits() == bits => break i,
+                Some(_) => {
+                    k += 1;
+                    candidate = format!("{name}_{k}");
+                }
+                None => {
+                    self.params.push((candidate, value));
+                    break self.params.len() - 1;
+                }
+            }
+        };
+        self.intern(Op::Param(index as u32))
+    }
+
+    /// Name and value of a named constant.
+    pub fn param(&self, index: u32) -> (&str, f64) {
+        let (name, value) = &self.params[index as usize];
+        (name, *value)
+    }
+
+    /// The value of a constant or a named constant: both fold with other known values.
     fn value(&self, id: Id) -> Option<f64> {
         match self.op(id) {
             Op::Const(bits) => Some(f64::from_bits(bits)),
+            Op::Param(i) => Some(self.params[i as usize].1),
+            Op::NegParam(i) => Some(-self.params[i as usize].1),
+            _ => None,
+        }
+    }
+
+    /// For a negative constant or named constant, its magnitude as a node: products are
+    /// normalised to `-(|c| x)`, so that `c x` and `-c x` share one product.
+    fn magnitude_of_negative(&mut self, id: Id) -> Option<Id> {
+        match self.op(id) {
+            Op::Const(bits) if f64::from_bits(bits) < 0.0 => {
+                Some(self.constant(-f64::from_bits(bits)))
+            }
+            Op::Param(i) if self.params[i as usize].1 < 0.0 => Some(self.intern(Op::NegParam(i))),
             _ => None,
         }
     }
@@ -139,17 +188,15 @@ impl Graph {
             (Some(x), _) | (_, Some(x)) if x == 0.0 => return self.constant(0.0),
             (Some(1.0), _) => return b,
             (_, Some(1.0)) => return a,
-            (Some(x), _) if x < 0.0 => {
-                let positive = self.constant(-x);
-                let product = self.mul(positive, b);
-                return self.neg(product);
-            }
-            (_, Some(y)) if y < 0.0 => {
-                let positive = self.constant(-y);
-                let product = self.mul(a, positive);
-                return self.neg(product);
-            }
             _ => {}
+        }
+        if let Some(positive) = self.magnitude_of_negative(a) {
+            let product = self.mul(positive, b);
+            return self.neg(product);
+        }
+        if let Some(positive) = self.magnitude_of_negative(b) {
+            let product = self.mul(a, positive);
+            return self.neg(product);
         }
         if let Some(x) = self.negated(a) {
             let product = self.mul(x, b);
@@ -165,6 +212,10 @@ impl Graph {
     pub fn neg(&mut self, a: Id) -> Id {
         match self.op(a) {
             Op::Const(bits) => self.constant(-f64::from_bits(bits)),
+            Op::Param(i) | Op::NegParam(i) => {
+                let v = self.value(a).unwrap_or(self.params[i as usize].1);
+                self.constant(-v)
+            }
             Op::Neg(x) => x,
             // -(x - y) = y - x exactly.
             Op::Sub(x, y) => self.sub(y, x),
@@ -188,7 +239,10 @@ impl Graph {
 
     /// Names a node for the generated code; the first name given wins.
     pub fn set_name(&mut self, id: Id, name: String) {
-        if matches!(self.op(id), Op::Const(_) | Op::Input(_)) {
+        if matches!(
+            self.op(id),
+            Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_)
+        ) {
             return;
         }
         let slot = &mut self.names[id as usize];
@@ -209,6 +263,8 @@ impl Graph {
             let v = |i: Id| values[i as usize];
             values[id] = match self.ops[id] {
                 Op::Const(bits) => f64::from_bits(bits),
+                Op::Param(i) => self.params[i as usize].1,
+                Op::NegParam(i) => -self.params[i as usize].1,
                 Op::Input(i) => input(i),
                 Op::Add(a, b) => v(a) + v(b),
                 Op::Sub(a, b) => v(a) - v(b),
@@ -237,17 +293,19 @@ impl Graph {
                     needed[b as usize] = true;
                 }
                 Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => needed[a as usize] = true,
-                Op::Const(_) | Op::Input(_) => {}
+                Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => {}
             }
         }
         needed
     }
 }
 
-/// A symbolic scalar: a constant, or a node of a shared graph.
+/// A symbolic scalar: a constant, a named constant (an inertial parameter, interned into a
+/// graph when it meets a node), or a node of a shared graph.
 #[derive(Clone)]
 pub enum Expr {
     Const(f64),
+    Param(f64, Rc<str>),
     Node(Rc<RefCell<Graph>>, Id),
 }
 
@@ -261,6 +319,7 @@ impl Expr {
     pub fn id_in(&self, graph: &Rc<RefCell<Graph>>) -> Id {
         match self {
             Expr::Const(v) => graph.borrow_mut().constant(*v),
+            Expr::Param(v, name) => graph.borrow_mut().parameter(*v, name),
             Expr::Node(g, id) => {
                 assert!(Rc::ptr_eq(g, graph), "expression from another graph");
                 *id
@@ -275,17 +334,25 @@ impl Expr {
         op: fn(&mut Graph, Id, Id) -> Id,
     ) -> Expr {
         let graph = match (&self, &other) {
-            (Expr::Const(a), Expr::Const(b)) => return Expr::Const(fold(*a, *b)),
             (Expr::Node(g, _), _) | (_, Expr::Node(g, _)) => g.clone(),
+            _ => return Expr::Const(fold(self.known(), other.known())),
         };
         let (a, b) = (self.id_in(&graph), other.id_in(&graph));
         let id = op(&mut graph.borrow_mut(), a, b);
         Expr::Node(graph, id).simplified()
     }
 
+    /// The value of a constant or a named constant (NaN for a node: never asked).
+    fn known(&self) -> f64 {
+        match self {
+            Expr::Const(v) | Expr::Param(v, _) => *v,
+            Expr::Node(..) => f64::NAN,
+        }
+    }
+
     fn unary(self, fold: fn(f64) -> f64, op: fn(&mut Graph, Id) -> Id) -> Expr {
         match self {
-            Expr::Const(v) => Expr::Const(fold(v)),
+            Expr::Const(v) | Expr::Param(v, _) => Expr::Const(fold(v)),
             Expr::Node(graph, id) => {
                 let result = op(&mut graph.borrow_mut(), id);
                 Expr::Node(graph, result).simplified()
@@ -300,7 +367,7 @@ impl Expr {
                 Op::Const(bits) => Expr::Const(f64::from_bits(bits)),
                 _ => self.clone(),
             },
-            Expr::Const(_) => self,
+            Expr::Const(_) | Expr::Param(..) => self,
         }
     }
 }
@@ -309,6 +376,7 @@ impl fmt::Debug for Expr {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Expr::Const(v) => write!(f, "{v}"),
+            Expr::Param(v, name) => write!(f, "{name}={v}"),
             Expr::Node(g, id) => write!(f, "#{id}:{:?}", g.borrow().op(*id)),
         }
     }
@@ -318,6 +386,7 @@ impl PartialEq for Expr {
     fn eq(&self, other: &Self) -> bool {
         match (self, other) {
             (Expr::Const(a), Expr::Const(b)) => a == b,
+            (Expr::Param(a, x), Expr::Param(b, y)) => a == b && x == y,
             (Expr::Node(g, a), Expr::Node(h, b)) => Rc::ptr_eq(g, h) && a == b,
             _ => false,
         }
@@ -388,6 +457,15 @@ impl num_traits::One for Expr {
 impl Scalar for Expr {
     fn constant(value: f64) -> Self {
         Expr::Const(value)
+    }
+
+    /// Zero and +-1 stay plain constants, so that they fold away as before.
+    fn parameter(value: f64, name: impl FnOnce() -> String) -> Self {
+        if value == 0.0 || value.abs() == 1.0 || !value.is_finite() {
+            Expr::Const(value)
+        } else {
+            Expr::Param(value, name().into())
+        }
     }
 
     fn sin_cos(&self) -> (Self, Self) {
@@ -466,5 +544,31 @@ mod tests {
             .evaluate(&[id], |i| if i == Input::Q(0) { 0.7 } else { -1.3 })[0];
         let expected = (0.7f64 * -1.3 - 2.0 * 0.7).sin() + -1.3;
         assert_eq!(value, expected);
+    }
+
+    #[test]
+    fn named_constants_fold_like_constants_and_keep_their_names() {
+        let (g, x, _) = vars();
+        let m = Expr::parameter(2.5, || "M1".into());
+        // With a constant they fold; zero and one never become names.
+        assert_eq!(m.clone() * Expr::Const(2.0), Expr::Const(5.0));
+        assert_eq!(Expr::parameter(1.0, || "ONE".into()), Expr::Const(1.0));
+        let product = (m.clone() * x.clone()).id_in(&g);
+        assert!(matches!(g.borrow().op(product), Op::Mul(..)));
+        // A negative one is normalised like a negative constant: -(|c| x), sharing |c| x.
+        let negative = Expr::parameter(-2.5, || "XY1".into()) * x.clone();
+        let id = negative.id_in(&g);
+        let Op::Neg(inner) = g.borrow().op(id) else {
+            panic!("not normalised: {:?}", g.borrow().op(id))
+        };
+        assert!(matches!(g.borrow().op(inner), Op::Mul(..)));
+        let value = g.borrow().evaluate(&[id, product], |_| 4.0);
+        assert_eq!(value, vec![-10.0, 10.0]);
+        // One name, one value: another value under a taken name gets a suffix.
+        let other = g.borrow_mut().parameter(3.0, "M1");
+        let Op::Param(i) = g.borrow().op(other) else {
+            panic!()
+        };
+        assert_eq!(g.borrow().param(i), ("M1_2", 3.0));
     }
 }

@@ -9,7 +9,7 @@
 use crate::chain::Chain;
 use crate::frames::{angle_sin_cos, joint_sin_cos, StepRotation};
 use crate::model::JointKind;
-use crate::scalar::{c, constant_matrix, constant_vector, cross, mat_vec, named, Scalar};
+use crate::scalar::{c, constant_vector, cross, mat_vec, named, Scalar};
 use nalgebra::{Matrix3, Vector3};
 
 /// What one pass of the recursion yields.
@@ -70,7 +70,7 @@ impl<S: Scalar> VelocityProducts<S> {
 
     /// w x (J w) for a constant symmetric J, as a combination of the products: it costs only
     /// multiplications by constants (three for a diagonal J) instead of fifteen.
-    fn gyroscopic(&self, j: &Matrix3<f64>) -> Vector3<S> {
+    fn gyroscopic(&self, j: &Matrix3<f64>, link: usize) -> Vector3<S> {
         let p = self;
         let (jxx, jyy, jzz, jxy, jxz, jyz) = (
             j[(0, 0)],
@@ -80,16 +80,54 @@ impl<S: Scalar> VelocityProducts<S> {
             j[(0, 2)],
             j[(1, 2)],
         );
-        let term = |k: f64, v: &S| c::<S>(k) * v.clone();
+        let term = |k: f64, name: &str, v: &S| parameter::<S>(k, name, link) * v.clone();
         Vector3::new(
-            term(jxz, &p.xy) + term(jyz, &(p.yy.clone() - p.zz.clone())) + term(jzz - jyy, &p.yz)
-                - term(jxy, &p.xz),
-            term(jxy, &p.yz) + term(jxz, &(p.zz.clone() - p.xx.clone())) + term(jxx - jzz, &p.xz)
-                - term(jyz, &p.xy),
-            term(jyz, &p.xz) + term(jxy, &(p.xx.clone() - p.yy.clone())) + term(jyy - jxx, &p.xy)
-                - term(jxz, &p.yz),
+            term(jxz, "XZ", &p.xy)
+                + term(jyz, "YZ", &(p.yy.clone() - p.zz.clone()))
+                + term(jzz - jyy, "ZZ_YY", &p.yz)
+                - term(jxy, "XY", &p.xz),
+            term(jxy, "XY", &p.yz)
+                + term(jxz, "XZ", &(p.zz.clone() - p.xx.clone()))
+                + term(jxx - jzz, "XX_ZZ", &p.xz)
+                - term(jyz, "YZ", &p.xy),
+            term(jyz, "YZ", &p.xz)
+                + term(jxy, "XY", &(p.xx.clone() - p.yy.clone()))
+                + term(jyy - jxx, "YY_XX", &p.xy)
+                - term(jxz, "XZ", &p.yz),
         )
     }
+}
+
+/// An inertial parameter of link `link` (0 for the base), named as in Khalil's notation:
+/// `M`, `MX`..`MZ` (first moment), `XX`..`ZZ` (inertia about the frame's origin), and
+/// differences such as `ZZ_YY` (ZZ - YY).
+fn parameter<S: Scalar>(value: f64, name: &str, link: usize) -> S {
+    S::parameter(value, || format!("{name}{link}"))
+}
+
+/// Mass, first moment and inertia of a body as named parameters.
+fn body_parameters<S: Scalar>(
+    body: &crate::chain::BodyInertia,
+    link: usize,
+) -> (S, Vector3<S>, Matrix3<S>) {
+    let h = &body.first_moment;
+    let j = &body.inertia_at_origin;
+    let p = |v: f64, name: &str| parameter::<S>(v, name, link);
+    let axes = ["X", "Y", "Z"];
+    (
+        p(body.mass, "M"),
+        Vector3::new(p(h.x, "MX"), p(h.y, "MY"), p(h.z, "MZ")),
+        Matrix3::from_fn(|r, k| {
+            // The tensor is symmetric up to rounding in regrouping: an entry below the
+            // diagonal that differs from its mirror by an ulp keeps a name of its own (`YX`).
+            let (a, b) = if r > k && j[(r, k)].to_bits() == j[(k, r)].to_bits() {
+                (k, r)
+            } else {
+                (r, k)
+            };
+            p(j[(r, k)], &format!("{}{}", axes[a], axes[b]))
+        }),
+    )
 }
 
 /// Runs the recursion for joint positions `q`, velocities `qd` and accelerations `qdd` (SI).
@@ -173,11 +211,10 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
         u = products.angular_operator(&wd, link);
 
         let body = &step.body;
-        let ms = constant_vector::<S>(&body.first_moment);
-        let j = constant_matrix::<S>(&body.inertia_at_origin);
-        let force = vd.clone() * c::<S>(body.mass) + mat_vec(&u, &ms);
+        let (mass, ms, j) = body_parameters::<S>(body, link);
+        let force = vd.clone() * mass + mat_vec(&u, &ms);
         let moment =
-            mat_vec(&j, &wd) + products.gyroscopic(&body.inertia_at_origin) + cross(&ms, &vd);
+            mat_vec(&j, &wd) + products.gyroscopic(&body.inertia_at_origin, link) + cross(&ms, &vd);
         forces.push(named(force, &format!("fi{link}")));
         moments.push(named(moment, &format!("ni{link}")));
         rotations.push(rotation);
@@ -212,8 +249,9 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
     let mut base_moment = rotations[0].to_parent(&m) + cross(&offsets[0], &f1);
     if let Some(base) = &chain.base {
         let vd0 = constant_vector::<S>(&-chain.gravity);
-        base_force += vd0.clone() * c::<S>(base.mass);
-        base_moment += cross(&constant_vector(&base.first_moment), &vd0);
+        let (mass, ms, _) = body_parameters::<S>(base, 0);
+        base_force += vd0.clone() * mass;
+        base_moment += cross(&ms, &vd0);
     }
     // What the robot exerts on the sensor is the opposite of what holds it up; then move the
     // moment to the origin of {S} and express both in {S}.

@@ -25,6 +25,13 @@ pub trait Scalar:
     /// (sin, cos) of this value.
     fn sin_cos(&self) -> (Self, Self);
 
+    /// A constant that is one of the model's inertial parameters, named in generated code
+    /// (`XZ2`: link 2's J_xz about its frame's origin). Numbers ignore the name.
+    #[inline]
+    fn parameter(value: f64, _name: impl FnOnce() -> String) -> Self {
+        Self::constant(value)
+    }
+
     /// Gives the value a name for the generated code. Numbers ignore it (the closure is never
     /// called, so the reference pays nothing).
     #[inline]
