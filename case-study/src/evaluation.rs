@@ -1,151 +1,28 @@
-//! Collision detection on simulated data (`validation/collision_data.py`: MuJoCo physics of
-//! the KUKA with known contacts), under a realistic measurement model applied here from a seed:
-//!
-//! - sensor: white noise sigma = 5 N and 5 N*m per axis, a 16-bit converter over +-65 kN and
-//!   +-100 kN*m (2 N and 3 N*m steps), an offset of up to 50 N / 20 N*m taken out by a tare at
-//!   rest, then a linear drift of up to 0.1 N/min and 0.1 N*m/min per axis;
-//! - encoders: positions quantised to 2^-20 turn;
-//! - velocities and accelerations: what the controller commands (its velocity now and the
-//!   acceleration of the torque it holds for the next step); estimating accelerations from
-//!   quantised positions at 1 kHz would be far noisier.
+//! The case study's evaluations: the compensation's errors against the simulated sensor (the
+//! article's Table 2), and collision detection on simulated contacts
+//! (`validation/collision_data.py`: MuJoCo physics of the KUKA with known contacts) under the
+//! seeded measurement model of [`crate::measurement`], with the exact model, with a mismatched
+//! one, and with the model identified from the mismatched robot.
 //!
 //! Each contact trial is replayed with independent noise several times; the contact-free
 //! production cycles are replayed back to back with fresh noise and drift until more than a
 //! simulated hour has passed (the physics of a cycle repeats, the measurement does not).
 
+use crate::data::{Dataset, Row, Sample, Trial};
+use crate::measurement::{estimate, Measurement};
+use crate::{Robot, N};
 use dh_dynamics::model::identification::Identified;
 use dh_dynamics::model::kinematics::point_in_sensor_frame;
-use dh_dynamics::{fit_contact, locate_contact, CollisionMonitor, MonitorConfig, Wrench};
+use dh_dynamics::{
+    fit_contact, locate_contact, CollisionMonitor, MonitorConfig, RobotDynamics, RuntimeRobot,
+    Wrench,
+};
 use nalgebra::Vector3;
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
-use super::Robot;
-use dh_dynamics::RobotDynamics;
-
-const N: usize = 6;
-/// How often the example replays each contact trial with fresh noise.
+/// How often the case study replays each contact trial with fresh noise.
 pub const NOISE_REPEATS: usize = 8;
-
-pub struct Row {
-    pub t: f64,
-    pub q: [f64; N],
-    pub qd: [f64; N],
-    pub qdd: [f64; N],
-    pub wrench: Wrench,
-}
-
-pub struct Trial {
-    pub peak_n: f64,
-    pub impact: bool,
-    pub onset: f64,
-    pub link: usize,
-    pub point: Vector3<f64>,
-    pub direction: Vector3<f64>,
-    pub rows: Vec<Row>,
-}
-
-pub struct Dataset {
-    pub free: Vec<Vec<Row>>,
-    pub trials: Vec<Trial>,
-    /// Contact-free excitation for identifying the model, if the dataset has it.
-    pub identification: Option<Vec<Row>>,
-}
-
-fn rows_from(bytes: &[u8], columns: usize) -> Result<Vec<Row>, String> {
-    if bytes.len() % (4 * columns) != 0 {
-        return Err(format!(
-            "{} bytes is not a whole number of {columns}-column rows",
-            bytes.len()
-        ));
-    }
-    let values: Vec<f64> = bytes
-        .chunks_exact(4)
-        .map(|c| f64::from(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
-        .collect();
-    Ok(values
-        .chunks_exact(columns)
-        .map(|r| Row {
-            t: r[0],
-            q: std::array::from_fn(|i| r[1 + i]),
-            qd: std::array::from_fn(|i| r[7 + i]),
-            qdd: std::array::from_fn(|i| r[13 + i]),
-            wrench: Wrench::from_array(std::array::from_fn(|i| r[19 + i])),
-        })
-        .collect())
-}
-
-pub fn load(dir: &str) -> Result<Dataset, String> {
-    let read = |name: &str| {
-        std::fs::read(format!("{dir}/{name}")).map_err(|e| format!("cannot read {dir}/{name}: {e}"))
-    };
-    let index: serde_json::Value = serde_json::from_slice(&read("index.json")?)
-        .map_err(|e| format!("{dir}/index.json: {e}"))?;
-    let columns = index["columns"].as_array().map_or(0, Vec::len);
-    if columns != 26 {
-        return Err(format!(
-            "{dir}/index.json: expected 26 columns, found {columns}"
-        ));
-    }
-    let mut free = Vec::new();
-    for cycle in index["free"]
-        .as_array()
-        .ok_or("index.json: no free cycles")?
-    {
-        free.push(rows_from(
-            &read(cycle["file"].as_str().ok_or("free cycle without file")?)?,
-            columns,
-        )?);
-    }
-    let all = rows_from(&read("trials.f32")?, columns)?;
-    let mut trials = Vec::new();
-    let mut at = 0;
-    for t in index["trials"].as_array().ok_or("index.json: no trials")? {
-        let count = t["rows"].as_u64().ok_or("trial without rows")? as usize;
-        let p = t["point_link_frame"]
-            .as_array()
-            .ok_or("trial without point")?;
-        let point: Vec<f64> = p.iter().filter_map(serde_json::Value::as_f64).collect();
-        let d = t["direction_link_frame"]
-            .as_array()
-            .ok_or("trial without direction")?;
-        let direction: Vec<f64> = d.iter().filter_map(serde_json::Value::as_f64).collect();
-        if point.len() != 3 || direction.len() != 3 {
-            return Err("trial point or direction is not 3 numbers".into());
-        }
-        let rows = all
-            .get(at..at + count)
-            .ok_or("trials.f32 shorter than its index")?;
-        at += count;
-        trials.push(Trial {
-            peak_n: t["peak_n"].as_f64().unwrap_or(0.0),
-            impact: t["profile"] == "impact",
-            onset: t["onset_s"].as_f64().unwrap_or(0.0),
-            link: t["link"].as_u64().unwrap_or(1) as usize,
-            point: Vector3::new(point[0], point[1], point[2]),
-            direction: Vector3::new(direction[0], direction[1], direction[2]),
-            rows: rows
-                .iter()
-                .map(|r| Row {
-                    t: r.t,
-                    q: r.q,
-                    qd: r.qd,
-                    qdd: r.qdd,
-                    wrench: r.wrench,
-                })
-                .collect(),
-        });
-    }
-    let identification = match index["identification"]["file"].as_str() {
-        Some(file) => Some(rows_from(&read(file)?, columns)?),
-        None => None,
-    };
-    Ok(Dataset {
-        free,
-        trials,
-        identification,
-    })
-}
+/// The collision-free run lasts a simulated hour.
+pub const HOUR: f64 = 3600.0;
 
 /// The monitor's settings for the exact model, from the sensor's noise (sigma = 5 N and
 /// 5 N*m per sample; about 2.3 after the 2 ms filter): per-axis thresholds of 15 N and 18 N*m
@@ -214,54 +91,6 @@ pub fn identified_model_config() -> MonitorConfig {
         moment_threshold: 55.0,
         dynamic_fraction: 0.005,
         ..exact_model_config()
-    }
-}
-
-/// The sensor and encoders of one run.
-struct Measurement {
-    rng: ChaCha8Rng,
-    offset: [f64; 6],
-    drift_per_s: [f64; 6],
-}
-
-impl Measurement {
-    const STEP: [f64; 6] = [2.0, 2.0, 2.0, 3.0, 3.0, 3.0];
-    const SIGMA: [f64; 6] = [5.0; 6];
-    const ENCODER_STEP: f64 = std::f64::consts::TAU / 1_048_576.0;
-
-    fn new(seed: u64) -> Self {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let offset =
-            std::array::from_fn(|k| rng.random_range(-1.0..1.0) * if k < 3 { 50.0 } else { 20.0 });
-        let drift_per_s = std::array::from_fn(|_| rng.random_range(-1.0..1.0) * 0.1 / 60.0);
-        Measurement {
-            rng,
-            offset,
-            drift_per_s,
-        }
-    }
-
-    fn gaussian(&mut self) -> f64 {
-        // Box-Muller.
-        let u1: f64 = self.rng.random_range(f64::MIN_POSITIVE..1.0);
-        let u2: f64 = self.rng.random();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-
-    /// What the sensor reads at `since_tare` seconds after the tare.
-    fn sensor(&mut self, clean: &Wrench, since_tare: f64) -> Wrench {
-        let clean = clean.to_array();
-        Wrench::from_array(std::array::from_fn(|k| {
-            let v = clean[k]
-                + self.offset[k]
-                + self.drift_per_s[k] * since_tare
-                + Self::SIGMA[k] * self.gaussian();
-            (v / Self::STEP[k]).round() * Self::STEP[k]
-        }))
-    }
-
-    fn encoder(q: &[f64; N]) -> [f64; N] {
-        q.map(|x| (x / Self::ENCODER_STEP).round() * Self::ENCODER_STEP)
     }
 }
 
@@ -568,5 +397,169 @@ pub fn evaluate<R: RobotDynamics<N> + Clone>(
         on_link_fraction: on_link as f64 / located.max(1) as f64,
         unreachable_contacts: unreachable,
         localised_contacts: located,
+    }
+}
+
+/// max_t |theory - simulation| / max_t |simulation| * 100, per axis.
+pub fn table2(theory: &[Wrench], simulation: &[Wrench]) -> [f64; 6] {
+    std::array::from_fn(|axis| {
+        let worst = theory
+            .iter()
+            .zip(simulation)
+            .map(|(a, b)| (a.to_array()[axis] - b.to_array()[axis]).abs())
+            .fold(0.0, f64::max);
+        let peak = simulation
+            .iter()
+            .map(|b| b.to_array()[axis].abs())
+            .fold(0.0, f64::max);
+        100.0 * worst / peak.max(f64::MIN_POSITIVE)
+    })
+}
+
+/// max_t |simulation - theory|, per axis: the compensated reading's largest excursion.
+pub fn residual_max(theory: &[Wrench], simulation: &[Wrench]) -> [f64; 6] {
+    std::array::from_fn(|axis| {
+        theory
+            .iter()
+            .zip(simulation)
+            .map(|(a, b)| (b.to_array()[axis] - a.to_array()[axis]).abs())
+            .fold(0.0, f64::max)
+    })
+}
+
+/// The compensation on the recorded trajectory: theory against the simulated sensor, for the
+/// simulator's exact joint state and for a state estimated from the encoder positions alone.
+pub struct Compensation {
+    pub samples: Vec<Sample>,
+    /// The simulated sensor at each logged step.
+    pub simulation: Vec<Wrench>,
+    /// The compensation from the simulator's exact joint state.
+    pub exact: Vec<Wrench>,
+    /// The compensation from 1 kHz encoder positions ([`estimate`]).
+    pub estimated: Vec<Wrench>,
+    /// [`table2`] for each.
+    pub exact_errors: [f64; 6],
+    pub estimated_errors: [f64; 6],
+    /// [`residual_max`] for each.
+    pub residual: [f64; 6],
+    pub residual_estimated: [f64; 6],
+}
+
+impl Compensation {
+    /// Compares the compensation with the simulation's `samples`, the estimated state from
+    /// the encoder `positions` sampled every `dt`.
+    pub fn new(samples: Vec<Sample>, dt: f64, positions: &[[f64; N]]) -> Result<Self, String> {
+        let simulation: Vec<Wrench> = samples.iter().map(|s| s.sensor).collect();
+        let exact: Vec<Wrench> = samples
+            .iter()
+            .map(|s| Robot::base_wrench(&s.q, &s.qd, &s.qdd))
+            .collect();
+        let estimated: Vec<Wrench> = samples
+            .iter()
+            .map(|s| {
+                let k = (s.t / dt).round() as usize;
+                let (qd, qdd) = estimate(positions, k, dt)
+                    .ok_or(format!("no encoder history at t = {}", s.t))?;
+                Ok(Robot::base_wrench(&positions[k], &qd, &qdd))
+            })
+            .collect::<Result<_, String>>()?;
+        Ok(Compensation {
+            exact_errors: table2(&exact, &simulation),
+            estimated_errors: table2(&estimated, &simulation),
+            residual: residual_max(&exact, &simulation),
+            residual_estimated: residual_max(&estimated, &simulation),
+            samples,
+            simulation,
+            exact,
+            estimated,
+        })
+    }
+}
+
+/// Collision detection on the simulated contacts: with the exact model, with a mismatched
+/// one (as it is, and with thresholds raised until it stops raising false alarms), and with
+/// the model identified from the mismatched robot.
+pub struct CollisionStudy {
+    /// The exact model's settings ([`exact_model_config`]), also used for the mismatch.
+    pub config: MonitorConfig,
+    pub exact_model: Results,
+    pub mismatch: Results,
+    /// The raised thresholds for the mismatch.
+    pub raised: MonitorConfig,
+    pub mismatch_raised: Results,
+    /// The model identified from the mismatched robot's contact-free excitation.
+    pub identified: Identified,
+    /// Its settings ([`identified_model_config`]).
+    pub identified_config: MonitorConfig,
+    pub mismatch_identified: Results,
+}
+
+impl CollisionStudy {
+    /// Runs every evaluation on the datasets in [`crate::data`], each trial replayed
+    /// [`NOISE_REPEATS`] times and the contact-free cycles for [`HOUR`].
+    pub fn run() -> Result<Self, String> {
+        let model = crate::data::kuka_model()?;
+        let config = exact_model_config();
+        let exact_model = evaluate(
+            &Robot,
+            &crate::data::load_collision(crate::data::COLLISION)?,
+            &model,
+            config,
+            2026,
+            NOISE_REPEATS,
+            HOUR,
+        );
+        let mismatch_data = crate::data::load_collision(crate::data::COLLISION_MISMATCH)?;
+        let mismatch = evaluate(
+            &Robot,
+            &mismatch_data,
+            &model,
+            config,
+            2027,
+            NOISE_REPEATS,
+            HOUR,
+        );
+        // What mismatch costs: thresholds raised until it stops raising false alarms.
+        let raised = MonitorConfig {
+            force_threshold: 250.0,
+            moment_threshold: 800.0,
+            dynamic_fraction: 0.03,
+            combined_threshold: 0.0,
+            ..config
+        };
+        let mismatch_raised = evaluate(
+            &Robot,
+            &mismatch_data,
+            &model,
+            raised,
+            2028,
+            NOISE_REPEATS,
+            HOUR,
+        );
+        // What identification buys back: the model identified from 20 s of contact-free
+        // excitation of the mismatched robot, then the exact model's settings.
+        let identified = identify(&mismatch_data, &model, 2029, 1)?;
+        let identified_config = identified_model_config();
+        let identified_kuka =
+            RuntimeRobot::<N>::new(identified.robot.clone()).map_err(|e| e.to_string())?;
+        let mismatch_identified = evaluate(
+            &identified_kuka,
+            &mismatch_data,
+            &model,
+            identified_config,
+            2030,
+            NOISE_REPEATS,
+            HOUR,
+        );
+        Ok(CollisionStudy {
+            config,
+            exact_model,
+            mismatch,
+            raised,
+            mismatch_raised,
+            identified,
+            identified_config,
+            mismatch_identified,
+        })
     }
 }

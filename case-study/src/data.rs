@@ -1,0 +1,231 @@
+//! The committed recordings the case study reads, and the robot file: all found from the
+//! workspace root, whatever the current directory.
+//!
+//! - `validation/case_study/`: the MuJoCo simulation of the article's trajectory
+//!   (`kuka_simulation.csv`, every logged step's joint state and sensor wrench) and its joint
+//!   positions at 1 kHz (`kuka_encoder_1khz.csv`);
+//! - `validation/collision/` and `validation/collision/mismatch/`: simulated contacts
+//!   (`validation/collision_data.py`), as `f32` rows indexed by `index.json`.
+
+use crate::N;
+use dh_dynamics::Wrench;
+use nalgebra::Vector3;
+
+/// The recorded simulation of the article's trajectory.
+pub const CASE_STUDY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../validation/case_study");
+/// The simulated contacts with the exact model.
+pub const COLLISION: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../validation/collision");
+/// The simulated contacts of a robot that differs from its file (2 % mass, 10 mm COM).
+pub const COLLISION_MISMATCH: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../validation/collision/mismatch"
+);
+/// The robot file the case study's robot is compiled from.
+pub const ROBOT_FILE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/kuka_kr1000.yaml");
+
+/// One logged instant of the simulation.
+pub struct Sample {
+    pub t: f64,
+    pub q: [f64; N],
+    pub qd: [f64; N],
+    pub qdd: [f64; N],
+    pub sensor: Wrench,
+}
+
+fn read_csv(name: &str) -> Result<(Vec<String>, Vec<Vec<f64>>), String> {
+    let path = format!("{CASE_STUDY}/{name}");
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read {path}: {e}"))?;
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .ok_or(format!("{path}: empty"))?
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate() {
+        let row: Result<Vec<f64>, _> = line.split(',').map(str::parse).collect();
+        let row = row.map_err(|e| format!("{path}:{}: {e}", i + 2))?;
+        if row.len() != header.len() {
+            return Err(format!(
+                "{path}:{}: {} values for {} columns",
+                i + 2,
+                row.len(),
+                header.len()
+            ));
+        }
+        rows.push(row);
+    }
+    Ok((header, rows))
+}
+
+/// The simulation's logged steps.
+pub fn load_simulation() -> Result<Vec<Sample>, String> {
+    let (header, rows) = read_csv("kuka_simulation.csv")?;
+    if header.len() != 1 + 3 * N + 6 {
+        return Err(format!(
+            "kuka_simulation.csv: expected {} columns, found {}",
+            1 + 3 * N + 6,
+            header.len()
+        ));
+    }
+    let take = |row: &[f64], at: usize| -> [f64; N] { std::array::from_fn(|i| row[at + i]) };
+    Ok(rows
+        .iter()
+        .map(|r| Sample {
+            t: r[0],
+            q: take(r, 1),
+            qd: take(r, 1 + N),
+            qdd: take(r, 1 + 2 * N),
+            sensor: Wrench::from_array(std::array::from_fn(|i| r[1 + 3 * N + i])),
+        })
+        .collect())
+}
+
+/// Joint positions sampled at 1 kHz, as encoders give them: the sampling interval and the
+/// positions.
+pub fn load_encoder() -> Result<(f64, Vec<[f64; N]>), String> {
+    let (_, rows) = read_csv("kuka_encoder_1khz.csv")?;
+    if rows.len() < 4 {
+        return Err("kuka_encoder_1khz.csv: too few samples".into());
+    }
+    let dt = rows[1][0] - rows[0][0];
+    Ok((
+        dt,
+        rows.iter()
+            .map(|r| std::array::from_fn(|i| r[1 + i]))
+            .collect(),
+    ))
+}
+
+/// The robot file's model, for the evaluation's ground truth and the identification's prior.
+pub fn kuka_model() -> Result<dh_dynamics::Robot, String> {
+    let text = std::fs::read_to_string(ROBOT_FILE).map_err(|e| format!("{ROBOT_FILE}: {e}"))?;
+    dh_dynamics::Robot::parse("robots/kuka_kr1000.yaml", &text).map_err(|e| e.to_string())
+}
+
+/// One simulated instant of a collision dataset: the clean (noise-free) joint state and base
+/// wrench.
+pub struct Row {
+    pub t: f64,
+    pub q: [f64; N],
+    pub qd: [f64; N],
+    pub qdd: [f64; N],
+    pub wrench: Wrench,
+}
+
+/// One simulated contact.
+pub struct Trial {
+    pub peak_n: f64,
+    pub impact: bool,
+    pub onset: f64,
+    pub link: usize,
+    pub point: Vector3<f64>,
+    pub direction: Vector3<f64>,
+    pub rows: Vec<Row>,
+}
+
+/// A collision dataset: contact-free production cycles, contact trials and, if recorded,
+/// an excitation for identification.
+pub struct Dataset {
+    pub free: Vec<Vec<Row>>,
+    pub trials: Vec<Trial>,
+    /// Contact-free excitation for identifying the model, if the dataset has it.
+    pub identification: Option<Vec<Row>>,
+}
+
+fn rows_from(bytes: &[u8], columns: usize) -> Result<Vec<Row>, String> {
+    if bytes.len() % (4 * columns) != 0 {
+        return Err(format!(
+            "{} bytes is not a whole number of {columns}-column rows",
+            bytes.len()
+        ));
+    }
+    let values: Vec<f64> = bytes
+        .chunks_exact(4)
+        .map(|c| f64::from(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
+        .collect();
+    Ok(values
+        .chunks_exact(columns)
+        .map(|r| Row {
+            t: r[0],
+            q: std::array::from_fn(|i| r[1 + i]),
+            qd: std::array::from_fn(|i| r[7 + i]),
+            qdd: std::array::from_fn(|i| r[13 + i]),
+            wrench: Wrench::from_array(std::array::from_fn(|i| r[19 + i])),
+        })
+        .collect())
+}
+
+/// Reads the collision dataset in `dir` ([`COLLISION`] or [`COLLISION_MISMATCH`]).
+pub fn load_collision(dir: &str) -> Result<Dataset, String> {
+    let read = |name: &str| {
+        std::fs::read(format!("{dir}/{name}")).map_err(|e| format!("cannot read {dir}/{name}: {e}"))
+    };
+    let index: serde_json::Value = serde_json::from_slice(&read("index.json")?)
+        .map_err(|e| format!("{dir}/index.json: {e}"))?;
+    let columns = index["columns"].as_array().map_or(0, Vec::len);
+    if columns != 26 {
+        return Err(format!(
+            "{dir}/index.json: expected 26 columns, found {columns}"
+        ));
+    }
+    let mut free = Vec::new();
+    for cycle in index["free"]
+        .as_array()
+        .ok_or("index.json: no free cycles")?
+    {
+        free.push(rows_from(
+            &read(cycle["file"].as_str().ok_or("free cycle without file")?)?,
+            columns,
+        )?);
+    }
+    let all = rows_from(&read("trials.f32")?, columns)?;
+    let mut trials = Vec::new();
+    let mut at = 0;
+    for t in index["trials"].as_array().ok_or("index.json: no trials")? {
+        let count = t["rows"].as_u64().ok_or("trial without rows")? as usize;
+        let p = t["point_link_frame"]
+            .as_array()
+            .ok_or("trial without point")?;
+        let point: Vec<f64> = p.iter().filter_map(serde_json::Value::as_f64).collect();
+        let d = t["direction_link_frame"]
+            .as_array()
+            .ok_or("trial without direction")?;
+        let direction: Vec<f64> = d.iter().filter_map(serde_json::Value::as_f64).collect();
+        if point.len() != 3 || direction.len() != 3 {
+            return Err("trial point or direction is not 3 numbers".into());
+        }
+        let rows = all
+            .get(at..at + count)
+            .ok_or("trials.f32 shorter than its index")?;
+        at += count;
+        trials.push(Trial {
+            peak_n: t["peak_n"].as_f64().unwrap_or(0.0),
+            impact: t["profile"] == "impact",
+            onset: t["onset_s"].as_f64().unwrap_or(0.0),
+            link: t["link"].as_u64().unwrap_or(1) as usize,
+            point: Vector3::new(point[0], point[1], point[2]),
+            direction: Vector3::new(direction[0], direction[1], direction[2]),
+            rows: rows
+                .iter()
+                .map(|r| Row {
+                    t: r.t,
+                    q: r.q,
+                    qd: r.qd,
+                    qdd: r.qdd,
+                    wrench: r.wrench,
+                })
+                .collect(),
+        });
+    }
+    let identification = match index["identification"]["file"].as_str() {
+        Some(file) => Some(rows_from(&read(file)?, columns)?),
+        None => None,
+    };
+    Ok(Dataset {
+        free,
+        trials,
+        identification,
+    })
+}
