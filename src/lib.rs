@@ -34,7 +34,8 @@ pub mod localisation;
 mod surface;
 
 pub use collision::{
-    CollisionEvent, CollisionMonitor, ContactImpulse, MonitorConfig, MonitorError, Status,
+    CollisionEvent, CollisionMonitor, ContactImpulse, Health, Limits, MonitorConfig, MonitorError,
+    Status,
 };
 pub use dh_core::{Axis, Capsule, RobotDynamics, Wrench};
 pub use localisation::{fit_contact, locate_contact, ContactEstimate, ContactFit, LineOfAction};

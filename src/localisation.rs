@@ -21,15 +21,43 @@ pub struct LineOfAction {
 /// A single force F at p gives the moment M = p x F about the origin; the line is
 /// {F x M / |F|^2 + s F}.
 pub fn line_of_action(wrench: &Wrench, min_force: f64) -> Option<LineOfAction> {
-    let f = wrench.force;
+    let (w, scale) = well_scaled(wrench)?;
+    let f = w.force;
     let norm2 = f.norm_squared();
-    if !(norm2.is_finite() && norm2 > min_force * min_force && norm2 > 0.0) {
+    if !(norm2 > 0.0 && sqrt(norm2) * scale > min_force) {
         return None;
     }
-    Some(LineOfAction {
-        point: f.cross(&wrench.moment) / norm2,
+    // The line does not depend on the wrench's scale.
+    let line = LineOfAction {
+        point: f.cross(&w.moment) / norm2,
         direction: f / sqrt(norm2),
-    })
+    };
+    (line
+        .point
+        .iter()
+        .chain(line.direction.iter())
+        .all(|v| v.is_finite()))
+    .then_some(line)
+}
+
+/// The wrench itself when its force's squares are finite and normal, else the wrench divided
+/// by its largest force component (so that a 1e200 N force or a 1e-200 N one has a line and a
+/// fit like any other), with the factor; `None` for a wrench that is not finite or has no
+/// force.
+fn well_scaled(wrench: &Wrench) -> Option<(Wrench, f64)> {
+    if !wrench.is_finite() {
+        return None;
+    }
+    let norm2 = wrench.force.norm_squared();
+    if norm2.is_normal() && norm2.is_finite() {
+        return Some((*wrench, 1.0));
+    }
+    let scale = wrench.force.amax();
+    if scale == 0.0 {
+        return None;
+    }
+    let scaled = *wrench / scale;
+    scaled.is_finite().then_some((scaled, scale))
 }
 
 /// Where the contact most likely is.
@@ -128,8 +156,16 @@ pub fn fit_contact<const L: usize>(
     capsules: &[Option<Capsule>; L],
     min_force: f64,
 ) -> Option<ContactFit> {
+    let (w, scale) = well_scaled(wrench)?;
+    if scale != 1.0 {
+        // Fitted at unit scale: the fit is linear in the wrench.
+        let mut fit = fit_contact(&w, capsules, min_force / scale)?;
+        fit.force *= scale;
+        fit.misfit *= scale;
+        return (fit.force.iter().all(|v| v.is_finite()) && fit.misfit.is_finite()).then_some(fit);
+    }
     let (f, m) = (wrench.force, wrench.moment);
-    if !(wrench.is_finite() && f.norm() > min_force && f.norm() > 0.0) {
+    if !(f.norm() > min_force && f.norm() > 0.0) {
         return None;
     }
     // No allocation. About 0.2 ms for the KUKA (benches/collision.rs): run it once, when a
@@ -291,6 +327,39 @@ mod tests {
         .unwrap();
         assert_eq!(est.link, 1);
         assert!((est.point - Vector3::new(-1.1, 0.0, 0.4)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn non_finite_wrenches_give_nothing_and_any_finite_scale_works() {
+        let capsules = two_parallel_capsules();
+        let at = Vector3::new(-1.1, 0.0, 0.4);
+        let mut nan = wrench_of_force_at(Vector3::new(30.0, 0.0, 0.0), at);
+        nan.moment.y = f64::NAN;
+        let mut infinite = nan;
+        infinite.moment.y = f64::INFINITY;
+        for bad in [nan, infinite] {
+            assert!(line_of_action(&bad, 1.0).is_none());
+            assert!(locate_contact(&bad, &capsules, 1.0).is_none());
+            assert!(fit_contact(&bad, &capsules, 1.0).is_none());
+        }
+        // 1e200 N overflows |F|^2, 1e-200 N underflows it: the same point either way.
+        for magnitude in [1e200, 1e-200] {
+            let w = wrench_of_force_at(Vector3::new(magnitude, 0.0, 0.0), at);
+            let located = locate_contact(&w, &capsules, 0.0).expect("a huge or tiny push");
+            assert_eq!(located.link, 1);
+            assert!((located.point - at).norm() < 1e-9, "{:?}", located.point);
+            let fit = fit_contact(&w, &capsules, 0.0).expect("a huge or tiny push");
+            assert_eq!(fit.link, 1);
+            assert!((fit.point - at).norm() < 1e-6, "{:?}", fit.point);
+            assert!(
+                (fit.force.x / magnitude - 1.0).abs() < 1e-6,
+                "{:?}",
+                fit.force
+            );
+        }
+        // The minimum force still applies to the real magnitude.
+        let big = wrench_of_force_at(Vector3::new(1e200, 0.0, 0.0), at);
+        assert!(locate_contact(&big, &capsules, 1e201).is_none());
     }
 
     #[test]

@@ -1,0 +1,556 @@
+//! Collision detection from a base force/torque sensor: the compensated reading
+//! `raw - bias - base_wrench(q, qd, qdd)` stays near zero unless something touches the robot.
+//!
+//! Per control cycle the monitor takes the raw wrench and the joint state, computes the
+//! compensation itself (any robot model, through [`RobotDynamics`]), low-pass filters the
+//! compensated wrench, and compares each axis with a threshold that grows with the predicted
+//! dynamic wrench (inertial terms are the least certain part of a model). Debounce and
+//! hysteresis keep single noisy samples from raising or clearing a contact.
+//!
+//! No allocation, no panics: bad data is an error value and changes nothing. A sample is
+//! refused when an input is not finite or beyond its plausibility limit, and when anything
+//! computed from it (compensation, thresholds, filter, bias, impulse) is not finite: the
+//! sample is evaluated on a copy of the monitor's state, which replaces the state only when
+//! every part of it is finite. So no sample can leave the monitor blind; [`CollisionMonitor::health`]
+//! tells a controller whether it can detect right now.
+
+mod config;
+mod error;
+
+pub use config::{Limits, MonitorConfig};
+pub use error::{Input, MonitorError, Stage};
+
+use crate::{Axis, RobotDynamics, Wrench};
+use dh_core::math::sqrt;
+
+/// A contact was raised.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollisionEvent {
+    /// When the debounce completed, s.
+    pub time: f64,
+    /// The first sample of the run above threshold, s.
+    pub onset: f64,
+    /// The filtered compensated wrench at `time`, in {S}.
+    pub wrench: Wrench,
+    /// The axis furthest above its threshold (or nearest to it, when the axes together raised
+    /// the contact: see [`MonitorConfig::combined_threshold`]).
+    pub axis: Axis,
+    /// |value| / threshold on that axis.
+    pub ratio: f64,
+}
+
+/// What a contact gave the base, from the first sample of its run above threshold to the
+/// last sample that was not quiet, at most [`MonitorConfig::impulse_window`] after the first.
+///
+/// Its wrench is the integral of the unfiltered compensated wrench (N*s and N*m*s, in {S}).
+/// The base does not see the contact wrench itself while the contact accelerates the robot:
+/// part of it goes into the robot's momentum, and reaches the base only as the servo brings
+/// the robot back to its commanded motion. Integrated until then, the robot's momentum is what
+/// it would have been without the contact, and the integral is the contact's impulse wrench,
+/// whose line of action is the contact force's. So for impacts, and for any contact once it
+/// has cleared, locate the contact with this rather than with a single sample.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactImpulse<const N: usize> {
+    /// Time of the first sample of the run, s.
+    pub start: f64,
+    /// Time of the last sample integrated that was not quiet, s.
+    pub end: f64,
+    /// The integral of the compensated wrench from `start` to `end`.
+    pub impulse: Wrench,
+    /// The joint positions averaged with the compensated force's magnitude as weight: the
+    /// pose at which to place the capsules.
+    pub pose: [f64; N],
+    /// Whether the contact has cleared (the integral is final; it also is once `end` is
+    /// `impulse_window` after `start`).
+    pub cleared: bool,
+}
+
+/// What one sample gave.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Status {
+    /// Filtered `raw - bias - base_wrench`, in {S}.
+    pub compensated: Wrench,
+    /// The thresholds in force for this sample, per axis.
+    pub threshold: Wrench,
+    /// Whether a contact is active (raised and not yet cleared).
+    pub in_contact: bool,
+    /// Set on the sample that raises a contact.
+    pub event: Option<CollisionEvent>,
+}
+
+/// A contact's impulse starts this many samples before its run above threshold: the filter and
+/// the threshold let the first milliseconds of a contact pass, and the momentum the robot took
+/// then is handed to the base later like the rest.
+const LEAD_SAMPLES: usize = 5;
+
+/// Where the monitor is between samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Phase {
+    /// Nothing above threshold: the bias follows slow drift.
+    Quiet,
+    /// This many samples in a row above threshold, fewer than the debounce.
+    Rising { samples: u32 },
+    /// A contact is raised; this many samples in a row have been quiet.
+    Contact { quiet_samples: u32 },
+}
+
+/// Whether the monitor can detect contacts right now, for a controller to poll.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Health {
+    /// No bias yet: call [`CollisionMonitor::tare`] with the robot at rest.
+    NotTared,
+    /// Tared, but no sample accepted since the tare, a reset or a gap.
+    WaitingForSamples,
+    /// The last sample was accepted: contacts are being detected.
+    Detecting,
+    /// The last `consecutive` samples were refused: nothing is being detected until one is
+    /// accepted again.
+    Refusing { consecutive: u32 },
+}
+
+/// Everything a sample changes, kept apart from the robot and the settings so that a sample
+/// is evaluated on a copy and accepted only whole.
+#[derive(Clone, Copy, Debug)]
+struct State<const N: usize> {
+    tared: bool,
+    bias: Wrench,
+    filtered: Wrench,
+    last_time: Option<f64>,
+    phase: Phase,
+    /// First sample of the current (or last) run above threshold, s.
+    onset: f64,
+    impulse: [f64; 6],
+    impulse_until_loud: [f64; 6],
+    /// The last samples' compensated wrench times their time step, oldest first at `recent_next`.
+    recent: [[f64; 6]; LEAD_SAMPLES],
+    recent_next: usize,
+    pose_sum: [f64; N],
+    weight_sum: f64,
+    last_loud: f64,
+    has_contact: bool,
+}
+
+fn all_finite(values: &[f64]) -> bool {
+    values.iter().all(|v| v.is_finite())
+}
+
+impl<const N: usize> State<N> {
+    fn new() -> Self {
+        State {
+            tared: false,
+            bias: Wrench::ZERO,
+            filtered: Wrench::ZERO,
+            last_time: None,
+            phase: Phase::Quiet,
+            onset: 0.0,
+            impulse: [0.0; 6],
+            impulse_until_loud: [0.0; 6],
+            recent: [[0.0; 6]; LEAD_SAMPLES],
+            recent_next: 0,
+            pose_sum: [0.0; N],
+            weight_sum: 0.0,
+            last_loud: 0.0,
+            has_contact: false,
+        }
+    }
+
+    /// The first part of the state that is not finite, if any.
+    fn non_finite(&self) -> Option<Stage> {
+        if !self.bias.is_finite() {
+            return Some(Stage::Bias);
+        }
+        if !self.filtered.is_finite() {
+            return Some(Stage::Filter);
+        }
+        let impulse_finite = all_finite(&self.impulse)
+            && all_finite(&self.impulse_until_loud)
+            && self.recent.iter().all(|r| all_finite(r))
+            && all_finite(&self.pose_sum)
+            && self.weight_sum.is_finite();
+        (!impulse_finite).then_some(Stage::Impulse)
+    }
+
+    fn reset(&mut self) {
+        self.filtered = Wrench::ZERO;
+        self.last_time = None;
+        self.phase = Phase::Quiet;
+        self.has_contact = false;
+        self.recent = [[0.0; 6]; LEAD_SAMPLES];
+    }
+
+    fn start_run(&mut self) {
+        // The lead-in: the samples before this one (`accumulate` adds this one).
+        let mut lead = [0.0; 6];
+        for sample in &self.recent {
+            for (l, x) in lead.iter_mut().zip(sample) {
+                *l += x;
+            }
+        }
+        self.impulse = lead;
+        self.impulse_until_loud = [0.0; 6];
+        self.pose_sum = [0.0; N];
+        self.weight_sum = 0.0;
+        self.has_contact = false;
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn accumulate(
+        &mut self,
+        window: f64,
+        compensated: &[f64; 6],
+        dt: f64,
+        q: &[f64; N],
+        t: f64,
+        quiet: bool,
+    ) {
+        if t - self.onset > window {
+            return;
+        }
+        for (i, c) in self.impulse.iter_mut().zip(compensated) {
+            *i += c * dt;
+        }
+        let weight = sqrt(
+            compensated[0] * compensated[0]
+                + compensated[1] * compensated[1]
+                + compensated[2] * compensated[2],
+        );
+        for (p, x) in self.pose_sum.iter_mut().zip(q) {
+            *p += weight * x;
+        }
+        self.weight_sum += weight;
+        if !quiet {
+            self.impulse_until_loud = self.impulse;
+            self.last_loud = t;
+        }
+    }
+
+    /// One sample, with `dt` since the last accepted one, on this state.
+    #[allow(clippy::too_many_arguments)]
+    fn step<R: RobotDynamics<N>>(
+        &mut self,
+        robot: &R,
+        config: &MonitorConfig,
+        t: f64,
+        dt: f64,
+        raw: &Wrench,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> Result<Status, MonitorError> {
+        let predicted = robot.base_wrench(q, qd, qdd);
+        let dynamic = (predicted - robot.gravity_wrench(q)).to_array();
+        let compensated = (*raw - self.bias - predicted).to_array();
+        if !all_finite(&compensated) || !all_finite(&dynamic) {
+            return Err(MonitorError::NonFiniteResult(Stage::Compensation));
+        }
+        let tau = config.filter_time_constant;
+        // The filter starts from zero (what a tared sensor reads untouched), not from the first
+        // sample: that would carry the full sensor noise into the first time constant.
+        let gain = if tau == 0.0 { 1.0 } else { dt / (tau + dt) };
+        let mut filtered = self.filtered.to_array();
+        for (y, x) in filtered.iter_mut().zip(compensated) {
+            *y += gain * (x - *y);
+        }
+        self.filtered = Wrench::from_array(filtered);
+        self.last_time = Some(t);
+
+        let threshold: [f64; 6] = core::array::from_fn(|k| {
+            let base = if k < 3 {
+                config.force_threshold
+            } else {
+                config.moment_threshold
+            };
+            base + config.dynamic_fraction * dynamic[k].abs()
+        });
+        if !all_finite(&threshold) {
+            return Err(MonitorError::NonFiniteResult(Stage::Threshold));
+        }
+        let (axis, ratio) = (0..6)
+            .map(|k| (k, filtered[k].abs() / threshold[k]))
+            .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
+        let combined = sqrt(
+            (0..6)
+                .map(|k| (filtered[k] / threshold[k]) * (filtered[k] / threshold[k]))
+                .sum::<f64>(),
+        );
+        let limit = config.combined_threshold;
+        let above = ratio > 1.0 || (limit > 0.0 && combined > limit);
+        let quiet = (0..6).all(|k| filtered[k].abs() < config.release_ratio * threshold[k]);
+        let window = config.impulse_window;
+        let mut event = None;
+        self.phase = match self.phase {
+            Phase::Contact { quiet_samples } => {
+                self.accumulate(window, &compensated, dt, q, t, quiet);
+                let quiet_samples = if quiet { quiet_samples + 1 } else { 0 };
+                if quiet_samples >= config.release_samples {
+                    Phase::Quiet
+                } else {
+                    Phase::Contact { quiet_samples }
+                }
+            }
+            phase if above => {
+                let before = match phase {
+                    Phase::Rising { samples } => samples,
+                    _ => {
+                        self.onset = t;
+                        self.start_run();
+                        0
+                    }
+                };
+                self.accumulate(window, &compensated, dt, q, t, quiet);
+                let samples = before + 1;
+                if samples >= config.debounce_samples {
+                    self.has_contact = true;
+                    event = Some(CollisionEvent {
+                        time: t,
+                        onset: self.onset,
+                        wrench: self.filtered,
+                        axis: Axis::ALL[axis],
+                        ratio,
+                    });
+                    Phase::Contact { quiet_samples: 0 }
+                } else {
+                    Phase::Rising { samples }
+                }
+            }
+            _ => {
+                let tau_bias = config.bias_time_constant;
+                if tau_bias > 0.0 && dt > 0.0 {
+                    let gain = dt / (tau_bias + dt);
+                    let mut bias = self.bias.to_array();
+                    for (b, x) in bias.iter_mut().zip(compensated) {
+                        *b += gain * x;
+                    }
+                    self.bias = Wrench::from_array(bias);
+                }
+                Phase::Quiet
+            }
+        };
+        self.recent[self.recent_next] = compensated.map(|c| c * dt);
+        self.recent_next = (self.recent_next + 1) % LEAD_SAMPLES;
+        Ok(Status {
+            compensated: self.filtered,
+            threshold: Wrench::from_array(threshold),
+            in_contact: matches!(self.phase, Phase::Contact { .. }),
+            event,
+        })
+    }
+}
+
+/// Collision monitor for a robot model `R` (a generated type or a runtime model) with `N`
+/// joints.
+#[derive(Clone, Debug)]
+pub struct CollisionMonitor<R, const N: usize> {
+    robot: R,
+    config: MonitorConfig,
+    state: State<N>,
+    /// Samples refused in a row since the last accepted one (diagnostics only: detection
+    /// never depends on it).
+    refused_in_a_row: u32,
+}
+
+impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
+    /// A monitor of `robot` (for a generated type, its unit value: `KukaKr1000Titan`).
+    pub fn new(robot: R, config: MonitorConfig) -> Result<Self, MonitorError> {
+        config.validate()?;
+        Ok(CollisionMonitor {
+            robot,
+            config,
+            state: State::new(),
+            refused_in_a_row: 0,
+        })
+    }
+
+    /// The model the monitor compensates with.
+    pub fn robot(&self) -> &R {
+        &self.robot
+    }
+
+    pub fn config(&self) -> &MonitorConfig {
+        &self.config
+    }
+
+    /// The sensor bias: taken by the last `tare`, then following slow drift.
+    pub fn bias(&self) -> Wrench {
+        self.state.bias
+    }
+
+    pub fn in_contact(&self) -> bool {
+        matches!(self.state.phase, Phase::Contact { .. })
+    }
+
+    /// Whether the monitor can detect contacts right now.
+    pub fn health(&self) -> Health {
+        if !self.state.tared {
+            Health::NotTared
+        } else if self.refused_in_a_row > 0 {
+            Health::Refusing {
+                consecutive: self.refused_in_a_row,
+            }
+        } else if self.state.last_time.is_none() {
+            Health::WaitingForSamples
+        } else {
+            Health::Detecting
+        }
+    }
+
+    /// The impulse of the active contact so far, or of the last one if none is active; `None`
+    /// before the first contact and after a reset.
+    pub fn contact_impulse(&self) -> Option<ContactImpulse<N>> {
+        let s = &self.state;
+        if !s.has_contact || s.weight_sum <= 0.0 {
+            return None;
+        }
+        Some(ContactImpulse {
+            start: s.onset,
+            end: s.last_loud,
+            impulse: Wrench::from_array(s.impulse_until_loud),
+            pose: s.pose_sum.map(|p| p / s.weight_sum),
+            cleared: !self.in_contact(),
+        })
+    }
+
+    /// The first input of a sample that is not finite or not plausible.
+    fn check(&self, raw: &Wrench, joints: &[(&[f64; N], Input, f64)]) -> Result<(), MonitorError> {
+        let limits = &self.config.limits;
+        let wrench = raw.to_array();
+        for (k, &v) in wrench.iter().enumerate() {
+            let limit = if k < 3 { limits.force } else { limits.moment };
+            if !v.is_finite() {
+                return Err(MonitorError::NonFinite(Input::Wrench));
+            }
+            if v.abs() > limit {
+                return Err(MonitorError::Implausible {
+                    input: Input::Wrench,
+                    value: v,
+                    limit,
+                });
+            }
+        }
+        for &(values, input, limit) in joints {
+            if !all_finite(values) {
+                return Err(MonitorError::NonFinite(input));
+            }
+            if let Some(&value) = values.iter().find(|v| v.abs() > limit) {
+                return Err(MonitorError::Implausible {
+                    input,
+                    value,
+                    limit,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Takes the sensor's bias with the robot at rest and untouched: the mean of
+    /// `raw - gravity_wrench(q)` over the samples. Resets the filter and any contact. Refused
+    /// whole (nothing changes) if any sample is not finite or not plausible, or the mean is
+    /// not finite.
+    pub fn tare<'a>(
+        &mut self,
+        samples: impl IntoIterator<Item = (&'a Wrench, &'a [f64; N])>,
+    ) -> Result<(), MonitorError> {
+        let limits = self.config.limits;
+        let mut sum = Wrench::ZERO;
+        let mut count = 0usize;
+        for (raw, q) in samples {
+            self.check(raw, &[(q, Input::Position, limits.position)])?;
+            sum += *raw - self.robot.gravity_wrench(q);
+            count += 1;
+        }
+        if count == 0 {
+            return Err(MonitorError::NoTareSamples);
+        }
+        let bias = sum / count as f64;
+        if !bias.is_finite() {
+            return Err(MonitorError::NonFiniteResult(Stage::Bias));
+        }
+        self.state.bias = bias;
+        self.state.tared = true;
+        self.reset();
+        Ok(())
+    }
+
+    /// Forgets the filter state, the debounce counters and any active contact.
+    pub fn reset(&mut self) {
+        self.state.reset();
+        self.refused_in_a_row = 0;
+    }
+
+    /// One control cycle: time `t` (s), the raw sensor wrench in {S}, and the joint state.
+    pub fn update(
+        &mut self,
+        t: f64,
+        raw: &Wrench,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> Result<Status, MonitorError> {
+        let result = self.evaluate(t, raw, q, qd, qdd);
+        match result {
+            Ok(_) => self.refused_in_a_row = 0,
+            Err(MonitorError::Gap { .. }) => {}
+            Err(_) => self.refused_in_a_row = self.refused_in_a_row.saturating_add(1),
+        }
+        result
+    }
+
+    fn evaluate(
+        &mut self,
+        t: f64,
+        raw: &Wrench,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> Result<Status, MonitorError> {
+        let l = self.config.limits;
+        if !t.is_finite() {
+            return Err(MonitorError::NonFinite(Input::Time));
+        }
+        if t.abs() > l.time {
+            return Err(MonitorError::Implausible {
+                input: Input::Time,
+                value: t,
+                limit: l.time,
+            });
+        }
+        self.check(
+            raw,
+            &[
+                (q, Input::Position, l.position),
+                (qd, Input::Velocity, l.velocity),
+                (qdd, Input::Acceleration, l.acceleration),
+            ],
+        )?;
+        let max = self.config.max_sample_gap;
+        let dt = match self.state.last_time {
+            // Far back in time: the clock restarted, or the last sample's time was wrong. Either
+            // way no later sample would be newer, so start over, as after a gap.
+            Some(last) if last - t > max => {
+                self.state.reset();
+                return Err(MonitorError::Gap {
+                    seconds: t - last,
+                    max,
+                });
+            }
+            Some(last) if t <= last => return Err(MonitorError::NotNewer { last, now: t }),
+            Some(last) if t - last > max => {
+                self.state.reset();
+                return Err(MonitorError::Gap {
+                    seconds: t - last,
+                    max,
+                });
+            }
+            Some(last) => t - last,
+            None => 0.0,
+        };
+        // On a copy: the sample is taken only if everything it produced is finite.
+        let mut next = self.state;
+        let status = next.step(&self.robot, &self.config, t, dt, raw, q, qd, qdd)?;
+        if let Some(stage) = next.non_finite() {
+            return Err(MonitorError::NonFiniteResult(stage));
+        }
+        self.state = next;
+        Ok(status)
+    }
+}
