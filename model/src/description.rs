@@ -12,6 +12,8 @@ use nalgebra::Vector3;
 
 /// Parses and validates a robot file. `file` is the path as the user wrote it, used in messages.
 pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
+    // A UTF-8 byte-order mark, as some editors write it, is not part of the document.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let node = yaml::parse(text).map_err(|problem| FileError::single(file, problem))?;
     let mut reader = Reader::default();
     let robot = reader.robot(&node);
@@ -429,15 +431,16 @@ impl Reader {
             .required(&fields, "inertia")
             .and_then(|n| self.inertia(n, &path.key("inertia")));
         if let (Some(m), Some(i)) = (mass, inertia) {
-            if m == 0.0 && !i.is_zero() {
+            if m == 0.0 && !i.0.is_zero() {
                 self.problem(
                     &path.key("inertia"),
                     "a massless link (mass 0) must have zero inertia",
                 );
-            } else if let Some(message) = inertia_problem(&i) {
+            } else if let Some(message) = inertia_problem(&i.0, i.1) {
                 self.problem(&path.key("inertia"), message);
             }
         }
+        let inertia = inertia.map(|(i, _)| i);
         let capsule = match fields.get("capsule") {
             Some(c) => self.capsule(c, &path.key("capsule")).map(Some),
             None => Some(None),
@@ -450,10 +453,13 @@ impl Reader {
         })
     }
 
-    fn inertia(&mut self, node: &Node, path: &KeyPath) -> Option<Inertia> {
+    /// The tensor, and how far rounding at the digits written can move its principal moments
+    /// (SI units).
+    fn inertia(&mut self, node: &Node, path: &KeyPath) -> Option<(Inertia, f64)> {
         const KEYS: [&str; 6] = ["xx", "yy", "zz", "xy", "xz", "yz"];
         let fields = self.mapping(node, path, &KEYS)?;
         let mut values = [0.0; 6];
+        let mut rounding = 0.0;
         let mut complete = true;
         for (i, key) in KEYS.iter().enumerate() {
             let value = if i < 3 {
@@ -466,19 +472,27 @@ impl Reader {
                 }
             };
             match value {
-                Some(v) => values[i] = v / self.units.per_kg_m2,
+                Some(v) => {
+                    values[i] = v / self.units.per_kg_m2;
+                    // A product of inertia stands twice in the tensor.
+                    let weight = if i < 3 { 1.0 } else { 2.0 };
+                    rounding += weight * half_unit_of_last_digit(v) / self.units.per_kg_m2;
+                }
                 None => complete = false,
             }
         }
         let [xx, yy, zz, xy, xz, yz] = values;
-        complete.then_some(Inertia {
-            xx,
-            yy,
-            zz,
-            xy,
-            xz,
-            yz,
-        })
+        complete.then_some((
+            Inertia {
+                xx,
+                yy,
+                zz,
+                xy,
+                xz,
+                yz,
+            },
+            rounding,
+        ))
     }
 
     fn capsule(&mut self, node: &Node, path: &KeyPath) -> Option<Capsule> {
@@ -504,6 +518,23 @@ impl Reader {
             radius: radius.filter(|r| *r > 0.0)? / self.units.per_metre,
         })
     }
+}
+
+/// Half a unit in the last significant digit of `v` as written, taken from its shortest
+/// decimal form (what a file that wrote it would hold; trailing zeros are not seen, so
+/// `0.500` counts as `0.5`): 0.00167 -> 5e-6.
+fn half_unit_of_last_digit(v: f64) -> f64 {
+    if v == 0.0 || !v.is_finite() {
+        return 0.0;
+    }
+    // `{:e}` is the shortest round-trip form: `1.67e-3`.
+    let text = format!("{:e}", v.abs());
+    let Some((mantissa, exponent)) = text.split_once('e') else {
+        return 0.0;
+    };
+    let digits = mantissa.chars().filter(char::is_ascii_digit).count() as i32;
+    let exponent: i32 = exponent.parse().unwrap_or(0);
+    0.5 * 10f64.powi(exponent - (digits - 1))
 }
 
 fn list(words: &[&str]) -> String {

@@ -158,26 +158,35 @@ pub fn type_name_of(name: &str) -> Result<String, String> {
     }
 }
 
+/// Principal moments that break a limit by less than this fraction of the largest are taken
+/// as rounding wherever the digits written allow that much (3 significant digits or more).
+pub const ROUNDING_CAP: f64 = 1e-2;
+
 /// Why an inertia tensor about the COM is physically impossible, if it is. Point masses (all
 /// zero) and thin rods (one principal moment zero, the other two equal) are allowed.
-pub fn inertia_problem(inertia: &Inertia) -> Option<String> {
+///
+/// `rounding` is how far the principal moments may be off because the file rounded the
+/// entries (half a unit in each one's last digit, summed): a violation smaller than that, up to
+/// [`ROUNDING_CAP`] of the largest moment, is accepted (a thin plate written
+/// `xx: 0.000833, yy: 0.000833, zz: 0.00167`), a larger one refused.
+pub fn inertia_problem(inertia: &Inertia, rounding: f64) -> Option<String> {
     let m = inertia.matrix();
     let eigen = m.symmetric_eigen();
     let mut p: Vec<f64> = eigen.eigenvalues.iter().copied().collect();
     p.sort_by(f64::total_cmp);
     let scale = p.iter().map(|v| v.abs()).fold(0.0, f64::max);
-    // Values in files carry a few significant digits; allow for rounding of that order.
-    let tolerance = 1e-9 * scale;
+    let tolerance = (1e-9 * scale).max(rounding.min(ROUNDING_CAP * scale));
     if p[0] < -tolerance {
         return Some(format!(
-            "not physically possible: principal moment {:.6e} is negative (principal moments {:.6e}, {:.6e}, {:.6e})",
-            p[0], p[0], p[1], p[2]
+            "not physically possible: principal moment {} is negative (principal moments {}, {}, {}; rounding of the digits written explains up to {:e})",
+            p[0], p[0], p[1], p[2], tolerance
         ));
     }
-    if p[2] > p[0] + p[1] + tolerance {
+    let excess = p[2] - (p[0] + p[1]);
+    if excess > tolerance {
         return Some(format!(
-            "not physically possible: principal moments {:.6e}, {:.6e}, {:.6e} break the triangle inequality ({:.6e} > {:.6e} + {:.6e})",
-            p[0], p[1], p[2], p[2], p[0], p[1]
+            "not physically possible: principal moments {}, {}, {} break the triangle inequality ({} > {} + {}, by {:e}; rounding of the digits written explains up to {:e})",
+            p[0], p[1], p[2], p[2], p[0], p[1], excess, tolerance
         ));
     }
     None
@@ -210,29 +219,33 @@ mod tests {
             zz: 4.0,
             ..Default::default()
         };
-        assert!(inertia_problem(&ok).is_none());
+        assert!(inertia_problem(&ok, 0.0).is_none());
         let rod = Inertia {
             xx: 0.0,
             yy: 1.0,
             zz: 1.0,
             ..Default::default()
         };
-        assert!(inertia_problem(&rod).is_none());
-        assert!(inertia_problem(&Inertia::default()).is_none());
+        assert!(inertia_problem(&rod, 0.0).is_none());
+        assert!(inertia_problem(&Inertia::default(), 0.0).is_none());
         let negative = Inertia {
             xx: -1.0,
             yy: 3.0,
             zz: 4.0,
             ..Default::default()
         };
-        assert!(inertia_problem(&negative).unwrap().contains("negative"));
+        assert!(inertia_problem(&negative, 0.0)
+            .unwrap()
+            .contains("negative"));
         let triangle = Inertia {
             xx: 1.0,
             yy: 1.0,
             zz: 3.0,
             ..Default::default()
         };
-        assert!(inertia_problem(&triangle).unwrap().contains("triangle"));
+        assert!(inertia_problem(&triangle, 0.0)
+            .unwrap()
+            .contains("triangle"));
         // Products of inertia can make a diagonal-looking tensor impossible.
         let product = Inertia {
             xx: 1.0,
@@ -241,7 +254,7 @@ mod tests {
             xy: 1.5,
             ..Default::default()
         };
-        assert!(inertia_problem(&product).unwrap().contains("negative"));
+        assert!(inertia_problem(&product, 0.0).unwrap().contains("negative"));
     }
 
     #[test]

@@ -1,0 +1,47 @@
+//! Files that are valid as people write them: rounded inertias, a byte-order mark.
+
+use dh_model::Robot;
+
+fn plate(xx: &str, zz: &str) -> String {
+    format!(
+        "name: plate\nconvention: modified\njoints:\n  - {{type: revolute, alpha: 0, a: 0, d: 0, theta: 0, \
+         link: {{mass: 1, com: [0, 0, 0], inertia: {{xx: {xx}, yy: {xx}, zz: {zz}}}}}}}\n"
+    )
+}
+
+#[test]
+fn a_thin_plate_rounded_at_any_precision_is_accepted() {
+    // 1 kg, 0.1 m x 0.1 m: xx = yy = 1/1200, zz = 1/600, at the limit zz = xx + yy; rounding
+    // puts zz just above it.
+    for (xx, zz) in [
+        ("0.00083333333", "0.0016666667"),
+        ("0.000833333", "0.00166667"),
+        ("0.0008333", "0.001667"),
+        ("0.000833", "0.00167"),
+    ] {
+        let text = plate(xx, zz);
+        Robot::parse("plate.yaml", &text).unwrap_or_else(|e| panic!("{xx}, {zz}: {e}"));
+    }
+}
+
+#[test]
+fn real_violations_are_still_refused_with_the_digits_that_show_them() {
+    // 2 % over the limit: more than rounding at three digits explains.
+    let error = Robot::parse("plate.yaml", &plate("0.000833", "0.0017")).unwrap_err();
+    let message = error.to_string();
+    assert!(message.contains("triangle inequality"), "{message}");
+    assert!(
+        message.contains("0.0017 > 0.000833 + 0.000833"),
+        "{message}"
+    );
+    // Rounding never excuses more than 1 % of the largest moment, even at one digit.
+    assert!(Robot::parse("plate.yaml", &plate("0.1", "0.3")).is_err());
+    assert!(Robot::parse("plate.yaml", &plate("1", "2.05")).is_err());
+}
+
+#[test]
+fn a_byte_order_mark_is_accepted() {
+    let text = format!("\u{feff}{}", plate("0.000833", "0.00166"));
+    let robot = Robot::parse("bom.yaml", &text).unwrap();
+    assert_eq!(robot.name, "plate");
+}
