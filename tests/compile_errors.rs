@@ -10,4 +10,6 @@ fn bad_robot_files_are_compile_errors() {
     );
     let cases = trybuild::TestCases::new();
     cases.compile_fail("tests/ui/*.rs");
+    // And code that must compile whatever the caller's scope holds.
+    cases.pass("tests/ui_pass/*.rs");
 }

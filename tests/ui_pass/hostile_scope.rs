@@ -1,0 +1,24 @@
+// Ordinary user code next to the call must not change what the generated code means.
+#![allow(non_camel_case_types, dead_code)]
+
+enum Choice {
+    Some,
+    None,
+}
+use Choice::*;
+type Option<T> = Result<T, ()>;
+type f64 = f32;
+type usize = u8;
+type str = [u8];
+fn sin_cos(_: f32) {}
+mod core {}
+
+dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
+
+fn main() {
+    let w = KukaKr1000Titan::base_wrench(&[0.1; 6], &[0.2; 6], &[0.3; 6]);
+    let caps = KukaKr1000Titan::capsules(&[0.0; 6]);
+    assert!(w.force.z < 0.0 && caps[0].is_some());
+    let _: Option<u8> = Ok(1);
+    let _ = (Some, None, sin_cos(1.0));
+}
