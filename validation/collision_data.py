@@ -36,8 +36,8 @@ Model mismatch (--mismatch): the simulated robot's link masses are off by up to 
 centres of mass by up to 10 mm (uniform, seeded) from the file's, while the controller's
 feed-forward and the monitor keep the file's model.
 
-Output (validation/collision/): *.f32 (little-endian float32 rows) and index.json describing
-columns, trials and contacts.
+Output (validation/collision/): *.f32z (float32 rows, compressed losslessly: `f32z.py`) and
+index.json describing columns, trials and contacts.
 
     python collision_data.py [--trials-per-case N] [--seed S] [--out DIR]
 """
@@ -51,6 +51,7 @@ import pathlib
 import mujoco
 import numpy as np
 
+import f32z
 import robot_file
 from engines import MujocoRobot
 
@@ -281,16 +282,16 @@ def main():
         for _ in range(int(round(period / DT))):
             sim.step()
         rows = [sim.step() for _ in range(int(round(period / DT)))]
-        np.asarray(rows, dtype="<f4").tofile(args.out / f"free_{name}.f32")
-        index["free"].append({"trajectory": name, "file": f"free_{name}.f32", "rows": len(rows), "seconds": period})
+        f32z.write(args.out / f"free_{name}.f32z", rows)
+        index["free"].append({"trajectory": name, "file": f"free_{name}.f32z", "rows": len(rows), "seconds": period})
 
     # Contact-free, for identifying the model (not part of the evaluation's contact-free hour).
     sim = Simulation(robot, excitation, simulated)
     for _ in range(int(round(1.0 / DT))):
         sim.step()
     rows = [sim.step() for _ in range(int(round(IDENTIFICATION_SECONDS / DT)))]
-    np.asarray(rows, dtype="<f4").tofile(args.out / "identification.f32")
-    index["identification"] = {"file": "identification.f32", "rows": len(rows), "seconds": IDENTIFICATION_SECONDS}
+    f32z.write(args.out / "identification.f32z", rows)
+    index["identification"] = {"file": "identification.f32z", "rows": len(rows), "seconds": IDENTIFICATION_SECONDS}
 
     trials = []
     names = list(TRAJECTORIES)
@@ -298,28 +299,30 @@ def main():
         for kind in PROFILES:
             for _ in range(args.trials_per_case):
                 trials.append((peak, kind, names[int(rng.integers(len(names)))], float(rng.uniform(2.0, 12.0))))
-    with open(args.out / "trials.f32", "wb") as out:
-        for k, (peak, kind, name, start) in enumerate(trials):
-            trajectory, _ = TRAJECTORIES[name]
-            sim = Simulation(robot, trajectory, simulated)
-            for _ in range(int(round(start / DT))):
-                sim.step()
-            # Run to the onset, then draw a contact a pusher can reach at that pose.
-            lead = [sim.step() for _ in range(int(round(ONSET / DT)))]
-            for _ in range(200):
-                link, point, direction = random_contact(robot, rng)
-                if reachable(sim, robot, link, point, direction):
-                    break
-            t0 = sim.sim.data.time
-            rows = lead
-            for _ in range(int(round((WINDOW - ONSET) / DT))):
-                now = sim.sim.data.time
-                magnitude = profile(kind, peak, now - t0)
-                rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))
-            np.asarray(rows, dtype="<f4").tofile(out)
-            index["trials"].append({"peak_n": peak, "profile": kind, "trajectory": name, "start_s": start,
-                                    "onset_s": t0, "link": link + 1, "point_link_frame": point.tolist(),
-                                    "direction_link_frame": direction.tolist(), "rows": len(rows)})
+    all_rows = []
+    for k, (peak, kind, name, start) in enumerate(trials):
+        trajectory, _ = TRAJECTORIES[name]
+        sim = Simulation(robot, trajectory, simulated)
+        for _ in range(int(round(start / DT))):
+            sim.step()
+        # Run to the onset, then draw a contact a pusher can reach at that pose.
+        lead = [sim.step() for _ in range(int(round(ONSET / DT)))]
+        for _ in range(200):
+            link, point, direction = random_contact(robot, rng)
+            if reachable(sim, robot, link, point, direction):
+                break
+        t0 = sim.sim.data.time
+        rows = lead
+        for _ in range(int(round((WINDOW - ONSET) / DT))):
+            now = sim.sim.data.time
+            magnitude = profile(kind, peak, now - t0)
+            rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))
+        all_rows.extend(rows)
+        index["trials"].append({"peak_n": peak, "profile": kind, "trajectory": name, "start_s": start,
+                                "onset_s": t0, "link": link + 1, "point_link_frame": point.tolist(),
+                                "direction_link_frame": direction.tolist(), "rows": len(rows)})
+    f32z.write(args.out / "trials.f32z", all_rows)
+    index["trials_file"] = "trials.f32z"
     (args.out / "index.json").write_text(json.dumps(index, indent=1) + "\n")
     print(f"{len(trials)} contact trials, {len(index['free'])} contact-free cycles -> {args.out}")
 

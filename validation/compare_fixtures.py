@@ -3,7 +3,7 @@ never go stale: same columns, same inputs, and outputs equal to 1e-12 of their s
 
     python compare_fixtures.py COMMITTED_DIR FRESH_DIR
     python compare_fixtures.py --plain COMMITTED.csv FRESH.csv   (every column, 1e-9 of its scale)
-    python compare_fixtures.py --f32 COMMITTED_DIR FRESH_DIR      (collision data: identical files)
+    python compare_fixtures.py --f32 COMMITTED_DIR FRESH_DIR      (collision data, .f32z tables)
 """
 
 import csv
@@ -11,6 +11,8 @@ import pathlib
 import sys
 
 import numpy as np
+
+import f32z
 
 TOLERANCE = 1e-12
 
@@ -38,9 +40,9 @@ def compare_f32(committed, fresh):
     """The collision datasets are float32: regenerated with the pinned engines they must match
     to the last bit, or to 1e-6 of each column's scale where a library rounds differently."""
     committed, fresh = pathlib.Path(committed), pathlib.Path(fresh)
-    for path in sorted(committed.glob("*.f32")):
-        a = np.fromfile(path, dtype="<f4").reshape(-1, 26).astype(float)
-        b = np.fromfile(fresh / path.name, dtype="<f4").reshape(-1, 26).astype(float)
+    for path in sorted(committed.glob("*.f32z")):
+        a = f32z.read(path).astype(float)
+        b = f32z.read(fresh / path.name).astype(float)
         if a.shape != b.shape:
             sys.exit(f"{path}: {a.shape[0]} rows, regenerated {b.shape[0]}; rerun validation/collision_data.py")
         err = float(np.max(np.abs(a - b) / np.maximum(np.max(np.abs(a), axis=0), 1e-9)))

@@ -5,7 +5,7 @@
 //!   (`kuka_simulation.csv`, every logged step's joint state and sensor wrench) and its joint
 //!   positions at 1 kHz (`kuka_encoder_1khz.csv`);
 //! - `validation/collision/` and `validation/collision/mismatch/`: simulated contacts
-//!   (`validation/collision_data.py`), as `f32` rows indexed by `index.json`.
+//!   (`validation/collision_data.py`), as `.f32z` tables (compressed float32 rows, `f32z.rs`) indexed by `index.json`.
 
 use crate::N;
 use dh_dynamics::Wrench;
@@ -134,17 +134,15 @@ pub struct Dataset {
     pub identification: Option<Vec<Row>>,
 }
 
-fn rows_from(bytes: &[u8], columns: usize) -> Result<Vec<Row>, String> {
-    if bytes.len() % (4 * columns) != 0 {
+fn rows_from(bytes: &[u8], name: &str, columns: usize) -> Result<Vec<Row>, String> {
+    let table = crate::f32z::decode(bytes, name)?;
+    if table.columns != columns {
         return Err(format!(
-            "{} bytes is not a whole number of {columns}-column rows",
-            bytes.len()
+            "{name}: {} columns, index.json says {columns}",
+            table.columns
         ));
     }
-    let values: Vec<f64> = bytes
-        .chunks_exact(4)
-        .map(|c| f64::from(f32::from_le_bytes([c[0], c[1], c[2], c[3]])))
-        .collect();
+    let values: Vec<f64> = table.values.iter().map(|&v| f64::from(v)).collect();
     Ok(values
         .chunks_exact(columns)
         .map(|r| Row {
@@ -175,12 +173,13 @@ pub fn load_collision(dir: &str) -> Result<Dataset, String> {
         .as_array()
         .ok_or("index.json: no free cycles")?
     {
-        free.push(rows_from(
-            &read(cycle["file"].as_str().ok_or("free cycle without file")?)?,
-            columns,
-        )?);
+        let file = cycle["file"].as_str().ok_or("free cycle without file")?;
+        free.push(rows_from(&read(file)?, file, columns)?);
     }
-    let all = rows_from(&read("trials.f32")?, columns)?;
+    let trials_file = index["trials_file"]
+        .as_str()
+        .ok_or("index.json: no trials_file")?;
+    let all = rows_from(&read(trials_file)?, trials_file, columns)?;
     let mut trials = Vec::new();
     let mut at = 0;
     for t in index["trials"].as_array().ok_or("index.json: no trials")? {
@@ -198,7 +197,7 @@ pub fn load_collision(dir: &str) -> Result<Dataset, String> {
         }
         let rows = all
             .get(at..at + count)
-            .ok_or("trials.f32 shorter than its index")?;
+            .ok_or("the trials table is shorter than its index")?;
         at += count;
         trials.push(Trial {
             peak_n: t["peak_n"].as_f64().unwrap_or(0.0),
@@ -220,7 +219,7 @@ pub fn load_collision(dir: &str) -> Result<Dataset, String> {
         });
     }
     let identification = match index["identification"]["file"].as_str() {
-        Some(file) => Some(rows_from(&read(file)?, columns)?),
+        Some(file) => Some(rows_from(&read(file)?, file, columns)?),
         None => None,
     };
     Ok(Dataset {

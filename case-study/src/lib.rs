@@ -13,6 +13,7 @@
 
 pub mod data;
 pub mod evaluation;
+pub mod f32z;
 pub mod measurement;
 pub mod plots;
 pub mod report;
