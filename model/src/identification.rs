@@ -42,6 +42,30 @@ pub struct Prior {
     pub sensor_sigma: f64,
 }
 
+/// Beyond these magnitudes a sample is no robot's: |q| rad (m), |qd| rad/s, |qdd| rad/s^2,
+/// each wrench component N (N*m). Refused before solving, so that an absurd sample cannot
+/// turn the solution into NaN.
+const SAMPLE_LIMITS: [f64; 4] = [1e4, 1e4, 1e6, 1e10];
+
+impl Prior {
+    /// Every setting finite and positive, or which one is not.
+    pub fn validate(&self) -> Result<(), String> {
+        for (name, value) in [
+            ("mass_fraction", self.mass_fraction),
+            ("com_offset", self.com_offset),
+            ("inertia_fraction", self.inertia_fraction),
+            ("sensor_sigma", self.sensor_sigma),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(format!(
+                    "prior setting `{name}` must be finite and > 0, found {value}"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
 impl Default for Prior {
     fn default() -> Self {
         Prior {
@@ -66,6 +90,9 @@ pub struct Identified {
     pub samples: usize,
     /// Joints whose link's identified inertia was moved to the nearest physically possible one.
     pub projected: Vec<String>,
+    /// Joints whose link is massless in the file and stays so (the prior keeps its mass at
+    /// zero; the base cannot weigh what is not there).
+    pub massless: Vec<String>,
 }
 
 fn parameters(body: &BodyInertia) -> [f64; PER_LINK] {
@@ -192,18 +219,25 @@ pub fn identify<'a>(
     // Normal equations of the weighted problem, accumulated sample by sample.
     let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
     let mut rhs = DVector::<f64>::zeros(unknowns);
+    prior.validate()?;
     let mut kept: Vec<(DMatrix<f64>, [f64; 6])> = Vec::new();
-    for sample in samples {
+    for (index, sample) in samples.into_iter().enumerate() {
         if sample.q.len() != n || sample.qd.len() != n || sample.qdd.len() != n {
-            return Err(format!("a sample has not {n} joint values"));
+            return Err(format!("sample {index} has not {n} joint values"));
         }
-        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
-        if !(finite(sample.q)
-            && finite(sample.qd)
-            && finite(sample.qdd)
-            && sample.wrench.is_finite())
-        {
-            return Err("a sample holds a number that is not finite".into());
+        let wrench = sample.wrench.to_array();
+        let parts: [(&str, &[f64], f64); 4] = [
+            ("q", sample.q, SAMPLE_LIMITS[0]),
+            ("qd", sample.qd, SAMPLE_LIMITS[1]),
+            ("qdd", sample.qdd, SAMPLE_LIMITS[2]),
+            ("wrench", &wrench, SAMPLE_LIMITS[3]),
+        ];
+        for (what, values, limit) in parts {
+            if let Some(v) = values.iter().find(|v| !(v.abs() <= limit)) {
+                return Err(format!(
+                    "sample {index}: {what} holds {v:e}, which is not finite or beyond {limit:e}"
+                ));
+            }
         }
         let predicted = reference(&chain, sample.q, sample.qd, sample.qdd);
         let residual = (sample.wrench - Wrench::new(predicted.force, predicted.moment)).to_array();
@@ -272,7 +306,13 @@ pub fn identify<'a>(
     });
     let mut identified = robot.clone();
     let mut projected = Vec::new();
+    let mut massless = Vec::new();
     for i in 0..n {
+        if robot.joints[i].link.mass == 0.0 {
+            // Its prior holds the mass at zero to within rounding: it stays massless.
+            massless.push(robot.joints[i].name.clone());
+            continue;
+        }
         let p: Vec<f64> = (0..PER_LINK)
             .map(|k| nominal[PER_LINK * i + k] + solution[PER_LINK * i + k])
             .collect();
@@ -289,6 +329,7 @@ pub fn identify<'a>(
         rms_after,
         samples: kept.len(),
         projected,
+        massless,
     })
 }
 
@@ -393,6 +434,59 @@ mod tests {
         }
         let fine = Matrix3::from_diagonal(&Vector3::new(0.3, 0.4, 0.5));
         assert_eq!(physically_possible(fine), (fine, false));
+    }
+
+    #[test]
+    fn a_massless_link_stays_massless_and_bad_settings_are_named() {
+        // A two-link arm whose second link is massless (allowed by the format).
+        let text = "name: arm\nconvention: modified\njoints:\n  - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, \
+             link: {mass: 12, com: [0.3, 0.02, 0.1], inertia: {xx: 0.5, yy: 0.6, zz: 0.4}}}\n  \
+             - {type: revolute, alpha: 90, a: 0.6, d: 0.1, theta: 0, \
+             link: {mass: 0, com: [0, 0, 0], inertia: {xx: 0, yy: 0, zz: 0}}}\n";
+        let robot = parse_robot("arm.yaml", text).unwrap();
+        let chain = Chain::without_regrouping(&robot);
+        let states: Vec<[Vec<f64>; 3]> = (0..200)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                [
+                    vec![t.sin(), t.cos()],
+                    vec![t.cos(), -t.sin()],
+                    vec![-t.sin(), -t.cos()],
+                ]
+            })
+            .collect();
+        let samples: Vec<Sample> = states
+            .iter()
+            .map(|[q, qd, qdd]| {
+                let w = reference(&chain, q, qd, qdd);
+                Sample {
+                    q,
+                    qd,
+                    qdd,
+                    wrench: Wrench::new(w.force, w.moment),
+                }
+            })
+            .collect();
+        let found = identify(&robot, samples.iter().copied(), &Prior::default()).unwrap();
+        assert_eq!(found.massless, vec!["joint2".to_owned()]);
+        assert_eq!(found.robot.joints[1].link, robot.joints[1].link);
+        assert!(
+            found.rms_after.iter().all(|&r| r < 1e-6),
+            "{:?}",
+            found.rms_after
+        );
+        // A setting out of range is named.
+        let zero_sigma = Prior {
+            sensor_sigma: 0.0,
+            ..Prior::default()
+        };
+        let error = identify(&robot, samples.iter().copied(), &zero_sigma).unwrap_err();
+        assert!(error.contains("`sensor_sigma`"), "{error}");
+        // An absurd reading is refused before solving, with its sample's index.
+        let mut absurd = samples.clone();
+        absurd[7].wrench.force.x = 1e308;
+        let error = identify(&robot, absurd.iter().copied(), &Prior::default()).unwrap_err();
+        assert!(error.starts_with("sample 7: wrench holds 1e308"), "{error}");
     }
 
     #[test]

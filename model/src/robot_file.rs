@@ -17,6 +17,39 @@ fn number(v: f64) -> String {
     }
 }
 
+/// A YAML double-quoted scalar that reads back as exactly `text`: YAML's escapes for the
+/// quote, the backslash and every character YAML does not allow as is or would fold (control
+/// and format characters, line and paragraph separators, the byte-order mark).
+fn quoted(text: &str) -> String {
+    let mut out = String::with_capacity(text.len() + 2);
+    out.push('"');
+    for c in text.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            ' '..='~' => out.push(c),
+            c if printable(c) => out.push(c),
+            c if (c as u32) <= 0xff => out.push_str(&format!("\\x{:02X}", c as u32)),
+            c if (c as u32) <= 0xffff => out.push_str(&format!("\\u{:04X}", c as u32)),
+            c => out.push_str(&format!("\\U{:08X}", c as u32)),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// Characters YAML 1.1 allows unescaped in a double-quoted scalar, less those a reader
+/// folds or drops (NEL, the line and paragraph separators, the byte-order mark) and the
+/// invisible format characters, which are escaped so that a written file shows them.
+fn printable(c: char) -> bool {
+    let u = c as u32;
+    matches!(u, 0xa0..=0xd7ff | 0xe000..=0xfffd | 0x10000..=0x10ffff)
+        && !matches!(u, 0x2028 | 0x2029 | 0xfeff | 0x200b..=0x200f | 0x202a..=0x202e | 0x2060..=0x2064 | 0x00ad)
+}
+
 fn vector(v: &Vector3<f64>) -> String {
     format!("[{}, {}, {}]", number(v.x), number(v.y), number(v.z))
 }
@@ -57,8 +90,8 @@ fn link(out: &mut String, indent: &str, link: &Link) {
 pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "# Written by dh-model (robot_file::to_yaml).");
-    let _ = writeln!(out, "name: {name}");
-    let _ = writeln!(out, "description: {:?}", description);
+    let _ = writeln!(out, "name: {}", quoted(name));
+    let _ = writeln!(out, "description: {}", quoted(description));
     let _ = writeln!(out, "convention: {}", robot.convention.as_str());
     let _ = writeln!(out, "units: {{length: m, angle: deg, inertia: kg*m^2}}");
     let _ = writeln!(out, "gravity: {}", vector(&robot.gravity));
@@ -82,7 +115,7 @@ pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
             JointKind::Revolute => "revolute",
             JointKind::Prismatic => "prismatic",
         };
-        let _ = writeln!(out, "  - name: {:?}", joint.name);
+        let _ = writeln!(out, "  - name: {}", quoted(&joint.name));
         let _ = writeln!(out, "    type: {kind}");
         let _ = writeln!(out, "    alpha: {}", degrees(joint.alpha));
         let _ = writeln!(out, "    a: {}", number(joint.a));
@@ -98,6 +131,38 @@ pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
 mod tests {
     use super::*;
     use crate::description::parse_robot;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Whatever the names and the description hold, the file written reads back as them.
+        #[test]
+        fn names_and_descriptions_round_trip(
+            name in "(null|true|false|yes|no|[a-z][a-z0-9_-]{0,12})",
+            joint in any::<String>(),
+            description in any::<String>(),
+        ) {
+            let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/stanford_arm.yaml")).unwrap();
+            let mut robot = parse_robot("stanford_arm.yaml", &text).unwrap();
+            robot.joints[0].name = joint.clone();
+            let written = to_yaml(&robot, &name, &description);
+            let back = parse_robot("written.yaml", &written)
+                .map_err(|e| TestCaseError::fail(format!("{e}\n{written}")))?;
+            prop_assert_eq!(&back.name, &name);
+            prop_assert_eq!(back.description.as_deref(), Some(description.as_str()));
+            prop_assert_eq!(&back.joints[0].name, &joint);
+        }
+    }
+
+    #[test]
+    fn quoting_escapes_what_yaml_does_not_take_as_is() {
+        assert_eq!(quoted("null"), "\"null\"");
+        assert_eq!(quoted("a\"b\\c"), "\"a\\\"b\\\\c\"");
+        assert_eq!(
+            quoted("\u{1}\u{7f}\u{85}\u{2028}\u{feff}"),
+            "\"\\x01\\x7F\\x85\\u2028\\uFEFF\""
+        );
+        assert_eq!(quoted("é ✓ 𝄞"), "\"é ✓ 𝄞\"");
+    }
 
     #[test]
     fn reading_what_it_writes_gives_the_same_robot() {

@@ -2,7 +2,7 @@
 
 use super::MonitorError;
 
-/// Settings of a [`CollisionMonitor`]. [`MonitorConfig::default`] suits a 1 kHz loop and a
+/// Settings of a [`CollisionMonitor`](super::CollisionMonitor). [`MonitorConfig::default`] suits a 1 kHz loop and a
 /// sensor with a few newtons of noise.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MonitorConfig {
@@ -30,7 +30,7 @@ pub struct MonitorConfig {
     /// builds up over many time constants is taken for drift.
     pub bias_time_constant: f64,
     /// How long after its first sample a contact's impulse is integrated at most, s (see
-    /// [`ContactImpulse`]): long enough for the position loops to bring the robot back to
+    /// [`ContactImpulse`](super::ContactImpulse)): long enough for the position loops to bring the robot back to
     /// its commanded motion after an impact, about six of their time constants; longer adds
     /// only sensor noise.
     pub impulse_window: f64,
