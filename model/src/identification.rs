@@ -233,7 +233,7 @@ pub fn identify<'a>(
             ("wrench", &wrench, SAMPLE_LIMITS[3]),
         ];
         for (what, values, limit) in parts {
-            if let Some(v) = values.iter().find(|v| !(v.abs() <= limit)) {
+            if let Some(v) = values.iter().find(|v| !v.is_finite() || v.abs() > limit) {
                 return Err(format!(
                     "sample {index}: {what} holds {v:e}, which is not finite or beyond {limit:e}"
                 ));
