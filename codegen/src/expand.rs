@@ -119,6 +119,9 @@ pub fn expand(input: TokenStream) -> TokenStream {
         Ok(found) => found,
         Err(message) => return error(message),
     };
+    if let Err(file_error) = dh_model::check_size(&relative, &found.path) {
+        return error(file_error.to_string());
+    }
     let text = match std::fs::read_to_string(&found.path) {
         Ok(text) => text,
         Err(e) => {

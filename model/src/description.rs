@@ -30,22 +30,47 @@ pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
             "the file does not describe a robot",
         ));
     }
+    // Each location costs a pass of the parser over the file: report the first problems only,
+    // and look up lines while the passes stay within a budget of bytes parsed, so that a
+    // large file with many problems costs a few passes; the rest keep their key path.
+    let more = problems.len().saturating_sub(MAX_REPORTED);
+    problems.truncate(MAX_REPORTED);
+    let mut passes = (LOCATE_BYTES / text.len().max(1)).max(2);
+    let mut locate = |path: &KeyPath, target| {
+        if passes == 0 {
+            return None;
+        }
+        passes -= 1;
+        yaml::locate(text, path, target)
+    };
     for problem in &mut problems {
-        problem.location = yaml::locate(text, &problem.path, problem.target);
-    }
-    // Problems of a missing key point at their parent mapping: locate the nearest ancestor.
-    for problem in problems.iter_mut().filter(|p| p.location.is_none()) {
+        problem.location = locate(&problem.path, problem.target);
+        // A missing key's problem points at its parent mapping: the nearest ancestor found.
         let mut path = problem.path.clone();
         while problem.location.is_none() && path.0.pop().is_some() {
-            problem.location = yaml::locate(text, &path, crate::diagnostics::Target::Value);
+            problem.location = locate(&path, crate::diagnostics::Target::Value);
         }
     }
-    problems.sort_by_key(|p| p.location);
+    // In document order; any whose line was not looked up after them, in the order found.
+    problems.sort_by_key(|p| (p.location.is_none(), p.location));
+    if more > 0 {
+        problems.push(Problem::at(
+            &KeyPath::root(),
+            format!("and {more} more problems (the first {MAX_REPORTED} are listed)"),
+        ));
+    }
     Err(FileError {
         file: file.to_owned(),
         problems,
     })
 }
+
+/// At most this many problems of one file are reported (with a count of the rest).
+pub const MAX_REPORTED: usize = 20;
+
+/// Looking up the lines of a file's problems may parse at most this many bytes in all (and
+/// at least the file twice): 2 MiB, two passes over the largest file allowed.
+const LOCATE_BYTES: usize = 2 << 20;
 
 /// Larger numbers are no physical robot's; keeping them out keeps every product the
 /// recursion forms finite.
@@ -568,6 +593,24 @@ fn edit_distance(a: &str, b: &str) -> usize {
         }
     }
     row[b.len()]
+}
+
+/// Refuses a file larger than the parser takes before it is read into memory.
+pub fn check_size(file: &str, path: &std::path::Path) -> Result<(), FileError> {
+    match std::fs::metadata(path) {
+        Ok(m) if m.len() > yaml::MAX_FILE_BYTES as u64 => Err(FileError::single(
+            file,
+            Problem::at(
+                &KeyPath::root(),
+                format!(
+                    "the file is {} bytes; robot files may be at most {} bytes (1 MiB)",
+                    m.len(),
+                    yaml::MAX_FILE_BYTES
+                ),
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// What a robot file that fails validation still says about the type it would make: the type

@@ -22,7 +22,7 @@ pub mod scalar;
 mod yaml;
 
 pub use chain::Chain;
-pub use description::{declared_type, parse_robot};
+pub use description::{check_size, declared_type, parse_robot, MAX_REPORTED};
 pub use diagnostics::FileError;
 pub use model::Robot;
 pub use newton_euler::{inverse_dynamics, reference, Dynamics};

@@ -17,6 +17,7 @@ impl Robot {
     pub fn from_path(path: impl AsRef<Path>) -> Result<Robot, FileError> {
         let path = path.as_ref();
         let shown = path.to_string_lossy();
+        crate::description::check_size(&shown, path)?;
         let text = std::fs::read_to_string(path).map_err(|e| FileError::unreadable(&shown, &e))?;
         Robot::parse(&shown, &text)
     }

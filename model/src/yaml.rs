@@ -4,6 +4,7 @@
 
 use crate::diagnostics::{KeyPath, Location, Problem, Segment, Target};
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
+use std::cell::Cell;
 use std::fmt;
 
 /// A parsed YAML value, free of the parser's types.
@@ -32,22 +33,223 @@ impl Node {
     }
 }
 
-/// Parses one YAML document. Syntax errors come back with their location.
+/// A robot file larger than this is refused before it is parsed.
+pub const MAX_FILE_BYTES: usize = 1 << 20;
+/// At most this many values, counting every alias expansion: a robot of 128 joints has about
+/// 5 000, so the limit refuses only files that fan out by aliases.
+pub const MAX_NODES: usize = 200_000;
+/// At most this many levels of nested mappings and lists (a robot file needs 5).
+pub const MAX_DEPTH: usize = 32;
+
+/// Parses one YAML document. Syntax errors come back with their location. The cost is
+/// bounded whatever the file holds: by its size, its nesting (checked on the text, before the
+/// parser sees it) and the number of values it expands to.
 pub fn parse(text: &str) -> Result<Node, Problem> {
-    let value: serde_yaml::Value = serde_yaml::from_str(text).map_err(|error| {
-        let location = error.location().map(|l| Location {
-            line: l.line(),
-            column: l.column(),
-        });
-        Problem {
-            location,
+    let root = KeyPath::root();
+    if text.len() > MAX_FILE_BYTES {
+        return Err(Problem::at(
+            &root,
+            format!(
+                "the file is {} bytes; robot files may be at most {MAX_FILE_BYTES} bytes (1 MiB)",
+                text.len()
+            ),
+        ));
+    }
+    if let Some(location) = too_deep(text) {
+        return Err(Problem {
+            location: Some(location),
             ..Problem::at(
-                &KeyPath::root(),
-                format!("malformed YAML: {}", strip_location(&error)),
+                &root,
+                format!("lists and mappings are nested more than {MAX_DEPTH} levels deep"),
             )
+        });
+    }
+    let nodes = Cell::new(0);
+    let seed = NodeSeed {
+        nodes: &nodes,
+        depth: 0,
+    };
+    seed.deserialize(serde_yaml::Deserializer::from_str(text))
+        .map_err(|error| {
+            let location = error.location().map(|l| Location {
+                line: l.line(),
+                column: l.column(),
+            });
+            let message = strip_location(&error);
+            // serde_yaml puts the key path before a visitor's message; ours carry their own.
+            let message = match message.split_once(SCHEMA) {
+                Some((_, ours)) => ours.to_owned(),
+                None => format!("malformed YAML: {message}"),
+            };
+            Problem {
+                location,
+                ..Problem::at(&root, message)
+            }
+        })
+}
+
+/// Where flow collections (`[...]`, `{...}`) first nest deeper than [`MAX_DEPTH`], found by
+/// a scan of the text that skips quoted scalars and comments: the parser's cost grows with
+/// the square of the nesting, so it must not see such a file.
+fn too_deep(text: &str) -> Option<Location> {
+    let (mut depth, mut quote, mut comment) = (0usize, None, false);
+    let (mut line, mut column) = (1, 0);
+    let mut previous = '\n';
+    for c in text.chars() {
+        column += 1;
+        if c == '\n' {
+            (line, column, comment) = (line + 1, 0, false);
+            previous = c;
+            continue;
         }
-    })?;
-    convert(value, &KeyPath::root())
+        match (quote, c) {
+            _ if comment => {}
+            (Some(q), _) if c == q => quote = None,
+            (Some(_), _) => {}
+            (None, '"' | '\'') => quote = Some(c),
+            (None, '#') if previous.is_whitespace() => comment = true,
+            (None, '[' | '{') => {
+                depth += 1;
+                if depth > MAX_DEPTH {
+                    return Some(Location { line, column });
+                }
+            }
+            (None, ']' | '}') => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+        previous = c;
+    }
+    None
+}
+
+/// Messages of ours, told apart from the parser's own on the way out.
+const SCHEMA: &str = "\u{0}dh-schema\u{0}";
+
+fn ours<E: de::Error>(message: String) -> E {
+    E::custom(format!("{SCHEMA}{message}"))
+}
+
+/// Builds a [`Node`] straight from the parser's events, counting values and depth.
+struct NodeSeed<'a> {
+    nodes: &'a Cell<usize>,
+    depth: usize,
+}
+
+impl NodeSeed<'_> {
+    fn count<E: de::Error>(&self) -> Result<(), E> {
+        self.nodes.set(self.nodes.get() + 1);
+        if self.nodes.get() > MAX_NODES {
+            return Err(ours(format!(
+                "the file expands to more than {MAX_NODES} values (aliases repeat what they name)"
+            )));
+        }
+        if self.depth > MAX_DEPTH {
+            return Err(ours(format!(
+                "lists and mappings are nested more than {MAX_DEPTH} levels deep"
+            )));
+        }
+        Ok(())
+    }
+
+    fn child(&self) -> Self {
+        NodeSeed {
+            nodes: self.nodes,
+            depth: self.depth + 1,
+        }
+    }
+}
+
+impl<'de> DeserializeSeed<'de> for NodeSeed<'_> {
+    type Value = Node;
+    fn deserialize<D: Deserializer<'de>>(self, deserializer: D) -> Result<Node, D::Error> {
+        deserializer.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for NodeSeed<'_> {
+    type Value = Node;
+
+    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("any YAML value")
+    }
+
+    fn visit_bool<E: de::Error>(self, v: bool) -> Result<Node, E> {
+        self.count()?;
+        Ok(Node::Bool(v))
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> Result<Node, E> {
+        self.count()?;
+        Ok(Node::Number(v as f64))
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> Result<Node, E> {
+        self.count()?;
+        Ok(Node::Number(v as f64))
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> Result<Node, E> {
+        self.count()?;
+        Ok(Node::Number(v))
+    }
+
+    fn visit_str<E: de::Error>(self, v: &str) -> Result<Node, E> {
+        self.count()?;
+        Ok(Node::String(v.to_owned()))
+    }
+
+    fn visit_unit<E: de::Error>(self) -> Result<Node, E> {
+        self.count()?;
+        Ok(Node::Null)
+    }
+
+    fn visit_none<E: de::Error>(self) -> Result<Node, E> {
+        self.visit_unit()
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Node, A::Error> {
+        self.count()?;
+        let mut items = Vec::new();
+        while let Some(item) = seq.next_element_seed(self.child())? {
+            items.push(item);
+        }
+        Ok(Node::Seq(items))
+    }
+
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Node, A::Error> {
+        self.count()?;
+        let mut entries: Vec<(String, Node)> = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        while let Some(key) = map.next_key_seed(self.child())? {
+            let key = match key {
+                Node::String(s) => s,
+                Node::Number(n) => n.to_string(),
+                Node::Bool(b) => b.to_string(),
+                other => {
+                    return Err(ours(format!(
+                        "mapping keys must be plain names, found {}",
+                        other.kind()
+                    )))
+                }
+            };
+            if !seen.insert(key.clone()) {
+                return Err(ours(format!(
+                    "the key `{key}` appears twice in one mapping"
+                )));
+            }
+            let value = map.next_value_seed(self.child())?;
+            entries.push((key, value));
+        }
+        Ok(Node::Map(entries))
+    }
+
+    fn visit_enum<A: de::EnumAccess<'de>>(self, data: A) -> Result<Node, A::Error> {
+        // serde_yaml presents a tagged value (`!tag value`) as an enum.
+        let (tag, _) = data.variant::<String>()?;
+        Err(ours(format!(
+            "YAML tags are not supported here (found `!{tag}`)"
+        )))
+    }
 }
 
 /// serde_yaml appends " at line L column C"; we print the location ourselves.
@@ -57,48 +259,6 @@ fn strip_location(error: &serde_yaml::Error) -> String {
         Some(cut) => text[..cut].to_owned(),
         None => text,
     }
-}
-
-fn convert(value: serde_yaml::Value, path: &KeyPath) -> Result<Node, Problem> {
-    use serde_yaml::Value;
-    Ok(match value {
-        Value::Null => Node::Null,
-        Value::Bool(b) => Node::Bool(b),
-        Value::Number(n) => Node::Number(n.as_f64().unwrap_or(f64::NAN)),
-        Value::String(s) => Node::String(s),
-        Value::Sequence(items) => Node::Seq(
-            items
-                .into_iter()
-                .enumerate()
-                .map(|(i, item)| convert(item, &path.index(i)))
-                .collect::<Result<_, _>>()?,
-        ),
-        Value::Mapping(map) => {
-            let mut entries = Vec::with_capacity(map.len());
-            for (key, item) in map {
-                let key = match key {
-                    Value::String(s) => s,
-                    Value::Number(n) => n.to_string(),
-                    Value::Bool(b) => b.to_string(),
-                    other => {
-                        return Err(Problem::at(
-                            path,
-                            format!("mapping keys must be plain names, found {other:?}"),
-                        ))
-                    }
-                };
-                let child = convert(item, &path.key(&key))?;
-                entries.push((key, child));
-            }
-            Node::Map(entries)
-        }
-        Value::Tagged(tagged) => {
-            return Err(Problem::at(
-                path,
-                format!("YAML tags are not supported here (found `{}`)", tagged.tag),
-            ))
-        }
-    })
 }
 
 /// Line and column of the node a problem points at, by replaying the document with serde_yaml

@@ -1,0 +1,105 @@
+//! Hostile robot files are refused with a clear error before they cost much: size, nesting
+//! and alias fan-out are bounded, and a file with thousands of problems reports the first few.
+//! (Times are measured in BENCHMARKS.md, not asserted here.)
+
+use dh_model::Robot;
+
+const PENDULUM: &str = include_str!("../../tests/downstream/robots/pendulum.yaml");
+
+fn problems(text: &str) -> Vec<String> {
+    Robot::parse("hostile.yaml", text).unwrap_err().lines()
+}
+
+#[test]
+fn an_alias_fan_out_is_refused_at_the_value_budget() {
+    // 10 000 numbers, named once and repeated 10 000 times: 1e8 values from 50 KB.
+    let numbers: Vec<String> = (0..10_000).map(|i| i.to_string()).collect();
+    let text = PENDULUM.replace(
+        "name: pendulum",
+        &format!(
+            "name: pendulum\ndescription: [&a [{}], {}]",
+            numbers.join(", "),
+            vec!["*a"; 9_999].join(", ")
+        ),
+    );
+    let lines = problems(&text);
+    assert_eq!(lines.len(), 1, "{lines:?}");
+    assert!(
+        lines[0].contains("expands to more than 200000 values"),
+        "{}",
+        lines[0]
+    );
+    assert!(lines[0].starts_with("hostile.yaml:3:"), "{}", lines[0]);
+}
+
+#[test]
+fn deep_nesting_is_refused_before_parsing() {
+    let text = format!(
+        "{PENDULUM}\nextra: {}{}\n",
+        "[".repeat(100_000),
+        "]".repeat(100_000)
+    );
+    let lines = problems(&text);
+    assert_eq!(lines.len(), 1);
+    assert!(
+        lines[0].contains("nested more than 32 levels deep"),
+        "{}",
+        lines[0]
+    );
+    // Brackets inside quotes and comments are not nesting.
+    let quoted = PENDULUM.replace(
+        "name: pendulum",
+        &format!(
+            "name: pendulum\ndescription: \"{}\" # {}",
+            "[".repeat(100),
+            "{".repeat(100)
+        ),
+    );
+    Robot::parse("quoted.yaml", &quoted).unwrap();
+}
+
+#[test]
+fn a_file_over_a_mebibyte_is_refused_unread() {
+    let text = format!("{PENDULUM}#{}\n", "x".repeat(1 << 20));
+    let lines = problems(&text);
+    assert!(
+        lines[0].contains("may be at most 1048576 bytes"),
+        "{}",
+        lines[0]
+    );
+}
+
+#[test]
+fn thousands_of_problems_report_the_first_twenty_and_a_count() {
+    let joint =
+        "  - type: revolute\n    alpha: 0\n    a: 0\n    d: 0.3\n    theta: 0\n    link:\n      \
+                 mass: -2.0\n      com: [0, 0, 0.1]\n      inertia: {xx: 0.1, yy: 0.1, zz: 0.05}\n";
+    let text = format!(
+        "name: many\nconvention: modified\njoints:\n{}",
+        joint.repeat(3000)
+    );
+    let lines = problems(&text);
+    assert_eq!(lines.len(), 21);
+    assert_eq!(
+        lines[0],
+        "hostile.yaml:10:13: joints[0].link.mass: mass must be >= 0 kg, found -2"
+    );
+    assert_eq!(
+        lines[20],
+        "hostile.yaml: and 2980 more problems (the first 20 are listed)"
+    );
+    // Lines are looked up within a budget of parser passes; those beyond keep their key path.
+    assert!(lines[19].contains("joints[19].link.mass"), "{}", lines[19]);
+}
+
+#[test]
+fn duplicate_keys_and_tags_are_still_refused() {
+    let twice = PENDULUM.replace("name: pendulum", "name: pendulum\nname: again");
+    assert!(
+        problems(&twice)[0].contains("the key `name` appears twice"),
+        "{:?}",
+        problems(&twice)
+    );
+    let tagged = PENDULUM.replace("name: pendulum", "name: !custom pendulum");
+    assert!(problems(&tagged)[0].contains("YAML tags are not supported"));
+}
