@@ -171,14 +171,31 @@ fn parse(text: &str) -> TokenStream {
     text.parse().expect("emitted expressions are valid Rust")
 }
 
-/// The `let` statements of a body, as tokens.
-fn statements(body: &Body, krate: &TokenStream) -> TokenStream {
-    let p = quote! { #krate::__private };
-    let constants = body.constants.iter().map(|(name, value)| {
-        let (name, value) = (format_ident!("{name}"), parse(&format!("{value:?}")));
-        quote! { const #name: #p::f64 = #value; }
-    });
-    let lets = body.statements.iter().map(|statement| match statement {
+/// At most this many `let`s in one block. Each `let` opens a scope nested in the previous one,
+/// and rustc's debug-info builder recurses once per level: tens of thousands of them overflow
+/// its stack in a debug build. Longer bodies are cut into blocks that hand on, as a tuple, the
+/// values later code uses, so the nesting stays near this depth plus the number of blocks.
+/// (Larger than any body of the robots in robots/, whose code keeps its plain shape.)
+const STATEMENTS_PER_BLOCK: usize = 512;
+
+/// The names a statement binds and the text of what it reads.
+fn binds_and_reads(statement: &Statement) -> (Vec<&str>, &str) {
+    match statement {
+        Statement::Let { name, value } => (vec![name.as_str()], value.as_str()),
+        Statement::SinCos { sin, cos, argument } => (vec![sin.as_str(), cos.as_str()], argument),
+        Statement::Trig { name, argument, .. } => (vec![name.as_str()], argument),
+    }
+}
+
+/// The identifiers in a piece of emitted source text.
+fn identifiers(text: &str) -> impl Iterator<Item = &str> {
+    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .filter(|word| word.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_'))
+}
+
+/// One statement as tokens.
+fn statement_tokens(statement: &Statement, p: &TokenStream) -> TokenStream {
+    match statement {
         Statement::Let { name, value } => {
             let (name, value) = (format_ident!("{name}"), parse(value));
             quote! { let #name = #value; }
@@ -204,8 +221,42 @@ fn statements(body: &Body, krate: &TokenStream) -> TokenStream {
             };
             quote! { let #name = #p::#f(#x); }
         }
+    }
+}
+
+/// The named constants and `let` statements of a body, as tokens, in blocks of at most
+/// [`STATEMENTS_PER_BLOCK`].
+fn statements(body: &Body, krate: &TokenStream) -> TokenStream {
+    let p = quote! { #krate::__private };
+    let constants = body.constants.iter().map(|(name, value)| {
+        let (name, value) = (format_ident!("{name}"), parse(&format!("{value:?}")));
+        quote! { const #name: #p::f64 = #value; }
     });
-    quote! { #(#constants)* #(#lets)* }
+    let chunks: Vec<&[Statement]> = body.statements.chunks(STATEMENTS_PER_BLOCK).collect();
+    // Backwards: which names the code after each block reads.
+    let mut read_later: std::collections::HashSet<&str> =
+        body.outputs.iter().flat_map(|o| identifiers(o)).collect();
+    let mut blocks = Vec::with_capacity(chunks.len());
+    for (k, chunk) in chunks.iter().enumerate().rev() {
+        let lets: Vec<TokenStream> = chunk.iter().map(|s| statement_tokens(s, &p)).collect();
+        let block = if k + 1 == chunks.len() {
+            quote! { #(#lets)* }
+        } else {
+            let handed_on: Vec<proc_macro2::Ident> = chunk
+                .iter()
+                .flat_map(|s| binds_and_reads(s).0)
+                .filter(|name| read_later.contains(name))
+                .map(|name| format_ident!("{name}"))
+                .collect();
+            quote! { let (#(#handed_on,)*) = { #(#lets)* (#(#handed_on,)*) }; }
+        };
+        for statement in chunk.iter() {
+            read_later.extend(identifiers(binds_and_reads(statement).1));
+        }
+        blocks.push(block);
+    }
+    blocks.reverse();
+    quote! { #(#constants)* #(#blocks)* }
 }
 
 /// A parameter the function does not read is named `_x`, so no warning reaches users.

@@ -65,6 +65,9 @@ pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
     })
 }
 
+/// The largest robot supported, in joints: `tests/large_robot.rs` builds one in debug.
+pub const MAX_JOINTS: usize = 256;
+
 /// At most this many problems of one file are reported (with a count of the rest).
 pub const MAX_REPORTED: usize = 20;
 
@@ -371,6 +374,16 @@ impl Reader {
         };
         if items.is_empty() {
             self.problem(path, "a robot needs at least one joint, found none");
+            return None;
+        }
+        if items.len() > MAX_JOINTS {
+            self.problem(
+                path,
+                format!(
+                    "{} joints: the largest robot supported has {MAX_JOINTS} (its generated code is tested to build, debug builds included)",
+                    items.len()
+                ),
+            );
             return None;
         }
         let joints: Vec<Option<Joint>> = items

@@ -1,5 +1,5 @@
 //! Hostile robot files are refused with a clear error before they cost much: size, nesting
-//! and alias fan-out are bounded, and a file with thousands of problems reports the first few.
+//! and alias fan-out are bounded, and a file with hundreds of problems reports the first few.
 //! (Times are measured in BENCHMARKS.md, not asserted here.)
 
 use dh_model::Robot;
@@ -70,13 +70,13 @@ fn a_file_over_a_mebibyte_is_refused_unread() {
 }
 
 #[test]
-fn thousands_of_problems_report_the_first_twenty_and_a_count() {
+fn hundreds_of_problems_report_the_first_twenty_and_a_count() {
     let joint =
         "  - type: revolute\n    alpha: 0\n    a: 0\n    d: 0.3\n    theta: 0\n    link:\n      \
                  mass: -2.0\n      com: [0, 0, 0.1]\n      inertia: {xx: 0.1, yy: 0.1, zz: 0.05}\n";
     let text = format!(
         "name: many\nconvention: modified\njoints:\n{}",
-        joint.repeat(3000)
+        joint.repeat(250)
     );
     let lines = problems(&text);
     assert_eq!(lines.len(), 21);
@@ -86,7 +86,7 @@ fn thousands_of_problems_report_the_first_twenty_and_a_count() {
     );
     assert_eq!(
         lines[20],
-        "hostile.yaml: and 2980 more problems (the first 20 are listed)"
+        "hostile.yaml: and 230 more problems (the first 20 are listed)"
     );
     // Lines are looked up within a budget of parser passes; those beyond keep their key path.
     assert!(lines[19].contains("joints[19].link.mass"), "{}", lines[19]);
@@ -102,4 +102,23 @@ fn duplicate_keys_and_tags_are_still_refused() {
     );
     let tagged = PENDULUM.replace("name: pendulum", "name: !custom pendulum");
     assert!(problems(&tagged)[0].contains("YAML tags are not supported"));
+}
+
+#[test]
+fn more_joints_than_supported_is_a_clear_error() {
+    let joint = "  - {type: revolute, alpha: 0, a: 0.1, d: 0, theta: 0, link: {mass: 1, com: [0, 0, 0], inertia: {xx: 0.1, yy: 0.1, zz: 0.1}}}\n";
+    let text = format!(
+        "name: snake\nconvention: modified\njoints:\n{}",
+        joint.repeat(257)
+    );
+    let lines = problems(&text);
+    assert_eq!(
+        lines,
+        ["hostile.yaml:4:3: joints: 257 joints: the largest robot supported has 256 (its generated code is tested to build, debug builds included)"]
+    );
+    let text = format!(
+        "name: snake\nconvention: modified\njoints:\n{}",
+        joint.repeat(256)
+    );
+    assert_eq!(Robot::parse("snake.yaml", &text).unwrap().dof(), 256);
 }
