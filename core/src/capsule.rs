@@ -14,6 +14,7 @@ pub struct Capsule {
 }
 
 impl Capsule {
+    #[inline]
     pub const fn new(from: [f64; 3], to: [f64; 3], radius: f64) -> Capsule {
         Capsule {
             from: Vector3::new(from[0], from[1], from[2]),
@@ -23,11 +24,13 @@ impl Capsule {
     }
 
     /// Distance from `p` to the capsule's axis segment (the surface is at `radius`).
+    #[inline]
     pub fn axis_distance(&self, p: &Vector3<f64>) -> f64 {
         point_segment_distance(p, &self.from, &self.to)
     }
 
     /// Distance from `p` to the surface, negative inside.
+    #[inline]
     pub fn signed_distance(&self, p: &Vector3<f64>) -> f64 {
         self.axis_distance(p) - self.radius
     }

@@ -19,11 +19,13 @@ impl Axis {
     pub const ALL: [Axis; 6] = [Axis::Fx, Axis::Fy, Axis::Fz, Axis::Mx, Axis::My, Axis::Mz];
 
     /// Position in `[fx, fy, fz, mx, my, mz]`.
+    #[inline]
     pub const fn index(self) -> usize {
         self as usize
     }
 
     /// `fx` ... `mz`, as in log headers.
+    #[inline]
     pub const fn name(self) -> &'static str {
         match self {
             Axis::Fx => "fx",
@@ -35,6 +37,7 @@ impl Axis {
         }
     }
 
+    #[inline]
     pub const fn is_force(self) -> bool {
         self.index() < 3
     }
@@ -52,10 +55,12 @@ pub struct Wrench {
 impl Wrench {
     pub const ZERO: Wrench = Wrench::from_arrays([0.0; 3], [0.0; 3]);
 
+    #[inline]
     pub const fn new(force: Vector3<f64>, moment: Vector3<f64>) -> Wrench {
         Wrench { force, moment }
     }
 
+    #[inline]
     pub const fn from_arrays(force: [f64; 3], moment: [f64; 3]) -> Wrench {
         Wrench {
             force: Vector3::new(force[0], force[1], force[2]),
@@ -64,37 +69,44 @@ impl Wrench {
     }
 
     /// `[fx, fy, fz, mx, my, mz]`.
+    #[inline]
     pub fn to_array(&self) -> [f64; 6] {
         (*self).into()
     }
 
+    #[inline]
     pub fn from_array(values: [f64; 6]) -> Wrench {
         values.into()
     }
 
     /// Each component through `f`.
+    #[inline]
     pub fn map(&self, f: impl FnMut(f64) -> f64) -> Wrench {
         Wrench::from_array(self.to_array().map(f))
     }
 
+    #[inline]
     pub fn is_finite(&self) -> bool {
         self.to_array().iter().all(|v| v.is_finite())
     }
 
     /// The same wrench with its moment taken about a point `p` instead of the origin
     /// (coordinates in the same frame): `m_p = m - p x f`.
+    #[inline]
     pub fn moment_about(&self, p: &Vector3<f64>) -> Wrench {
         Wrench::new(self.force, self.moment - p.cross(&self.force))
     }
 }
 
 impl From<[f64; 6]> for Wrench {
+    #[inline]
     fn from(v: [f64; 6]) -> Wrench {
         Wrench::from_arrays([v[0], v[1], v[2]], [v[3], v[4], v[5]])
     }
 }
 
 impl From<Wrench> for [f64; 6] {
+    #[inline]
     fn from(w: Wrench) -> [f64; 6] {
         [
             w.force.x, w.force.y, w.force.z, w.moment.x, w.moment.y, w.moment.z,
@@ -103,12 +115,14 @@ impl From<Wrench> for [f64; 6] {
 }
 
 impl From<Vector6<f64>> for Wrench {
+    #[inline]
     fn from(v: Vector6<f64>) -> Wrench {
         Wrench::from_arrays([v[0], v[1], v[2]], [v[3], v[4], v[5]])
     }
 }
 
 impl From<Wrench> for Vector6<f64> {
+    #[inline]
     fn from(w: Wrench) -> Vector6<f64> {
         Vector6::from(w.to_array())
     }
@@ -117,6 +131,7 @@ impl From<Wrench> for Vector6<f64> {
 impl Index<usize> for Wrench {
     type Output = f64;
     /// `w[0..3]` is the force, `w[3..6]` the moment. Panics past 5, as arrays do.
+    #[inline]
     fn index(&self, k: usize) -> &f64 {
         match k {
             0..=2 => &self.force[k],
@@ -126,6 +141,7 @@ impl Index<usize> for Wrench {
 }
 
 impl IndexMut<usize> for Wrench {
+    #[inline]
     fn index_mut(&mut self, k: usize) -> &mut f64 {
         match k {
             0..=2 => &mut self.force[k],
@@ -136,12 +152,14 @@ impl IndexMut<usize> for Wrench {
 
 impl Index<Axis> for Wrench {
     type Output = f64;
+    #[inline]
     fn index(&self, axis: Axis) -> &f64 {
         &self[axis.index()]
     }
 }
 
 impl IndexMut<Axis> for Wrench {
+    #[inline]
     fn index_mut(&mut self, axis: Axis) -> &mut f64 {
         &mut self[axis.index()]
     }
@@ -149,6 +167,7 @@ impl IndexMut<Axis> for Wrench {
 
 impl Add for Wrench {
     type Output = Wrench;
+    #[inline]
     fn add(self, other: Wrench) -> Wrench {
         Wrench::new(self.force + other.force, self.moment + other.moment)
     }
@@ -157,18 +176,21 @@ impl Add for Wrench {
 impl Sub for Wrench {
     type Output = Wrench;
     /// `raw - base_wrench(..)` is the compensated reading.
+    #[inline]
     fn sub(self, other: Wrench) -> Wrench {
         Wrench::new(self.force - other.force, self.moment - other.moment)
     }
 }
 
 impl AddAssign for Wrench {
+    #[inline]
     fn add_assign(&mut self, other: Wrench) {
         *self = *self + other;
     }
 }
 
 impl SubAssign for Wrench {
+    #[inline]
     fn sub_assign(&mut self, other: Wrench) {
         *self = *self - other;
     }
@@ -176,6 +198,7 @@ impl SubAssign for Wrench {
 
 impl Neg for Wrench {
     type Output = Wrench;
+    #[inline]
     fn neg(self) -> Wrench {
         Wrench::new(-self.force, -self.moment)
     }
@@ -184,6 +207,7 @@ impl Neg for Wrench {
 impl Mul<f64> for Wrench {
     type Output = Wrench;
     /// Scales force and moment alike (a time step turns a wrench into an impulse).
+    #[inline]
     fn mul(self, factor: f64) -> Wrench {
         Wrench::new(self.force * factor, self.moment * factor)
     }
@@ -191,6 +215,7 @@ impl Mul<f64> for Wrench {
 
 impl Mul<Wrench> for f64 {
     type Output = Wrench;
+    #[inline]
     fn mul(self, w: Wrench) -> Wrench {
         w * self
     }
@@ -198,18 +223,21 @@ impl Mul<Wrench> for f64 {
 
 impl Div<f64> for Wrench {
     type Output = Wrench;
+    #[inline]
     fn div(self, divisor: f64) -> Wrench {
         Wrench::new(self.force / divisor, self.moment / divisor)
     }
 }
 
 impl Sum for Wrench {
+    #[inline]
     fn sum<I: Iterator<Item = Wrench>>(iter: I) -> Wrench {
         iter.fold(Wrench::ZERO, Add::add)
     }
 }
 
 impl<'a> Sum<&'a Wrench> for Wrench {
+    #[inline]
     fn sum<I: Iterator<Item = &'a Wrench>>(iter: I) -> Wrench {
         iter.copied().sum()
     }

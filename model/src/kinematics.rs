@@ -45,7 +45,7 @@ pub fn link_frames<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<(Matrix3<S>, Vector
                 .clone()
                 .named(|| format!("r{link}_{}{}", r + 1, k + 1))
         });
-        origin = named(origin, &format!("o{link}"));
+        origin = named(origin, || format!("o{link}"));
         frames.push((rotation.clone(), origin.clone()));
     }
     frames

@@ -102,6 +102,7 @@ impl<S: Scalar> VelocityProducts<S> {
 /// `M`, `MX`..`MZ` (first moment), `XX`..`ZZ` (inertia about the frame's origin), and
 /// differences such as `ZZ_YY` (ZZ - YY).
 fn parameter<S: Scalar>(value: f64, name: &str, link: usize) -> S {
+    // The name is only built for the symbolic scalar: numbers never call the closure.
     S::parameter(value, || format!("{name}{link}"))
 }
 
@@ -113,7 +114,7 @@ fn body_parameters<S: Scalar>(
     let h = &body.first_moment;
     let j = &body.inertia_at_origin;
     let p = |v: f64, name: &str| parameter::<S>(v, name, link);
-    let axes = ["X", "Y", "Z"];
+    const NAMES: [[&str; 3]; 3] = [["XX", "XY", "XZ"], ["YX", "YY", "YZ"], ["ZX", "ZY", "ZZ"]];
     (
         p(body.mass, "M"),
         Vector3::new(p(h.x, "MX"), p(h.y, "MY"), p(h.z, "MZ")),
@@ -125,7 +126,7 @@ fn body_parameters<S: Scalar>(
             } else {
                 (r, k)
             };
-            p(j[(r, k)], &format!("{}{}", axes[a], axes[b]))
+            p(j[(r, k)], NAMES[a][b])
         }),
     )
 }
@@ -173,7 +174,7 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
         };
         // Origin of this frame in the parent frame.
         let p = rotation.child_origin(step.a, d);
-        let w_parent = named(rotation.to_child(&w), &format!("wp{link}"));
+        let w_parent = named(rotation.to_child(&w), || format!("wp{link}"));
         let wd_parent = rotation.to_child(&wd);
         let vd_parent = rotation.to_child(&(vd.clone() + mat_vec(&u, &p)));
         let qd_i = qd[i].clone();
@@ -204,9 +205,9 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
                 );
             }
         }
-        w = named(w, &format!("w{link}"));
-        wd = named(wd, &format!("wd{link}"));
-        vd = named(vd, &format!("vd{link}"));
+        w = named(w, || format!("w{link}"));
+        wd = named(wd, || format!("wd{link}"));
+        vd = named(vd, || format!("vd{link}"));
         let products = VelocityProducts::of(&w, link);
         u = products.angular_operator(&wd, link);
 
@@ -215,8 +216,8 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
         let force = vd.clone() * mass + mat_vec(&u, &ms);
         let moment =
             mat_vec(&j, &wd) + products.gyroscopic(&body.inertia_at_origin, link) + cross(&ms, &vd);
-        forces.push(named(force, &format!("fi{link}")));
-        moments.push(named(moment, &format!("ni{link}")));
+        forces.push(named(force, || format!("fi{link}")));
+        moments.push(named(moment, || format!("ni{link}")));
         rotations.push(rotation);
         offsets.push(p);
     }
@@ -229,14 +230,14 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
         let link = i + 1;
         let (f_child, m_child) = match rotations.get(i + 1) {
             Some(r) => {
-                let f_child = named(r.to_parent(&f), &format!("fc{link}"));
+                let f_child = named(r.to_parent(&f), || format!("fc{link}"));
                 let m_child = r.to_parent(&m) + cross(&offsets[i + 1], &f_child);
                 (f_child, m_child)
             }
             None => (Vector3::zeros(), Vector3::zeros()),
         };
-        f = named(forces[i].clone() + f_child, &format!("f{link}"));
-        m = named(moments[i].clone() + m_child, &format!("n{link}"));
+        f = named(forces[i].clone() + f_child, || format!("f{link}"));
+        m = named(moments[i].clone() + m_child, || format!("n{link}"));
         joint_torques[i] = match chain.steps[i].kind {
             JointKind::Revolute => m.z.clone(),
             JointKind::Prismatic => f.z.clone(),
@@ -244,7 +245,7 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
     }
 
     // The base link and the first joint's link, in {0}.
-    let f1 = named(rotations[0].to_parent(&f), "f01");
+    let f1 = named(rotations[0].to_parent(&f), || "f01".to_owned());
     let mut base_force = f1.clone();
     let mut base_moment = rotations[0].to_parent(&m) + cross(&offsets[0], &f1);
     if let Some(base) = &chain.base {

@@ -66,13 +66,14 @@ pub fn constant_matrix<S: Scalar>(m: &Matrix3<f64>) -> Matrix3<S> {
     Matrix3::from_fn(|r, k| c(m[(r, k)]))
 }
 
-/// Names each component `{name}_x`, `{name}_y`, `{name}_z` in the generated code.
-pub fn named<S: Scalar>(v: Vector3<S>, name: &str) -> Vector3<S> {
+/// Names each component `{name}_x`, `{name}_y`, `{name}_z` in the generated code. The name
+/// is made only for the symbolic scalar: numbers never call `name`.
+pub fn named<S: Scalar>(v: Vector3<S>, name: impl Fn() -> String) -> Vector3<S> {
     let [x, y, z] = [v.x.clone(), v.y.clone(), v.z.clone()];
     Vector3::new(
-        x.named(|| format!("{name}_x")),
-        y.named(|| format!("{name}_y")),
-        z.named(|| format!("{name}_z")),
+        x.named(|| format!("{}_x", name())),
+        y.named(|| format!("{}_y", name())),
+        z.named(|| format!("{}_z", name())),
     )
 }
 
