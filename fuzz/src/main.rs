@@ -1,0 +1,61 @@
+//! Fuzzing for a bounded time: `cargo run --release -p dh-fuzz -- --seconds 60`.
+//!
+//! - Robot files: structure-aware mutations of the robot files in `robots/` (values replaced by
+//!   hostile ones, joints duplicated past the limit, anchors and aliases that fan out, deep
+//!   nesting, duplicate keys, byte-order marks, odd text), written back as YAML. Each must be
+//!   refused with located problems or accepted; an accepted one is generated, and its recorded
+//!   graph must agree with the f64 reference recursion at a random state. No panics; the
+//!   slowest input is reported.
+//! - Monitor streams: random sequences of sane, huge, tiny, non-finite, stale and late samples;
+//!   afterwards the bias is finite and a 200 N push on sane samples is raised.
+//!
+//! What it finds becomes a regression test (`tests/monitor_robustness.rs`,
+//! `model/tests/bounded_cost.rs`, `model/src/robot_file.rs`); the run fails on any finding.
+
+mod monitor_streams;
+mod robot_files;
+
+use clap::Parser;
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(about = "Bounded-time fuzzing of robot files and monitor sample streams")]
+struct Args {
+    /// Seconds for each of the two fuzzers.
+    #[arg(long, default_value_t = 30.0)]
+    seconds: f64,
+    /// Seed of the random mutations (the run is reproducible for a seed and a count).
+    #[arg(long, default_value_t = 2026)]
+    seed: u64,
+}
+
+fn main() {
+    let args = Args::parse();
+    let budget = Duration::from_secs_f64(args.seconds.max(0.0));
+    let files = robot_files::run(budget, args.seed);
+    println!(
+        "robot files: {} inputs in {:.1} s ({} accepted, {} refused), slowest {:.0} ms, {} findings",
+        files.inputs,
+        files.elapsed.as_secs_f64(),
+        files.accepted,
+        files.refused,
+        files.slowest.as_secs_f64() * 1e3,
+        files.findings.len()
+    );
+    let started = Instant::now();
+    let streams = monitor_streams::run(budget, args.seed);
+    println!(
+        "monitor streams: {} sequences ({} samples) in {:.1} s, {} findings",
+        streams.sequences,
+        streams.samples,
+        started.elapsed().as_secs_f64(),
+        streams.findings.len()
+    );
+    let findings: Vec<String> = files.findings.into_iter().chain(streams.findings).collect();
+    for finding in findings.iter().take(10) {
+        eprintln!("finding:\n{finding}\n");
+    }
+    if !findings.is_empty() {
+        std::process::exit(1);
+    }
+}
