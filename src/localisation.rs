@@ -78,9 +78,9 @@ pub struct ContactEstimate {
 /// first enters a link's capsule (the force comes from outside the robot). If the line meets
 /// none, the capsule surface point nearest the line. `None` without capsules or without a
 /// force of at least `min_force` newtons.
-pub fn locate_contact(
+pub fn locate_contact<const L: usize>(
     wrench: &Wrench,
-    capsules: &[Option<Capsule>],
+    capsules: &[Option<Capsule>; L],
     min_force: f64,
 ) -> Option<ContactEstimate> {
     let line = line_of_action(wrench, min_force)?;

@@ -26,13 +26,19 @@ impl Robot {
     pub fn parse(file: &str, text: &str) -> Result<Robot, FileError> {
         crate::description::parse_robot(file, text)
     }
+
+    /// Validates the text of a robot file; messages name it `<string>`. (Also `str::parse`,
+    /// through `FromStr`.)
+    #[allow(clippy::should_implement_trait)]
+    pub fn from_str(text: &str) -> Result<Robot, FileError> {
+        Robot::parse("<string>", text)
+    }
 }
 
 impl FromStr for Robot {
     type Err = FileError;
-    /// The text of a robot file; messages name it `<string>`.
     fn from_str(text: &str) -> Result<Robot, FileError> {
-        Robot::parse("<string>", text)
+        Robot::from_str(text)
     }
 }
 

@@ -45,3 +45,22 @@ fn a_byte_order_mark_is_accepted() {
     let robot = Robot::parse("bom.yaml", &text).unwrap();
     assert_eq!(robot.name, "plate");
 }
+
+#[test]
+fn a_robot_from_a_path_or_a_string_with_the_macros_errors() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../robots/kuka_kr1000.yaml");
+    let robot = Robot::from_path(path).unwrap();
+    let text = std::fs::read_to_string(path).unwrap();
+    assert_eq!(Robot::from_str(&text).unwrap(), robot);
+    assert_eq!(text.parse::<Robot>().unwrap(), robot);
+    let error = Robot::from_str("name: arm\nconvention: sideways\njoints: []\n").unwrap_err();
+    assert_eq!(
+        error.lines()[0],
+        "<string>:2:13: convention: unknown value `sideways`; expected one of `modified`, `standard`"
+    );
+    let missing = Robot::from_path("/no/such/robot.yaml").unwrap_err();
+    assert_eq!(
+        missing.to_string(),
+        "/no/such/robot.yaml: cannot read the robot file: no such file"
+    );
+}
