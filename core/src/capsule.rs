@@ -118,15 +118,7 @@ mod tests {
     #[test]
     fn segment_to_segment() {
         let o = v(0.0, 0.0, 0.0);
-        // Crossing at a right angle, 1 apart.
-        let d = segment_distance(
-            &v(-1.0, 0.0, 0.0),
-            &v(1.0, 0.0, 0.0),
-            &v(0.0, -1.0, 1.0),
-            &v(0.0, 1.0, 1.0),
-        );
-        assert!((d - 1.0).abs() < 1e-15);
-        // Parallel and overlapping.
+        // (Crossing segments: `segment_distances` below.) Parallel and overlapping.
         let d = segment_distance(&o, &v(2.0, 0.0, 0.0), &v(1.0, 3.0, 0.0), &v(4.0, 3.0, 0.0));
         assert!((d - 3.0).abs() < 1e-15);
         // Nearest points at ends, and degenerate segments.
