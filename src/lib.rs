@@ -37,7 +37,7 @@ pub use collision::{
     CollisionEvent, CollisionMonitor, ContactImpulse, Health, Limits, MonitorConfig, MonitorError,
     Status,
 };
-pub use dh_core::{Axis, Capsule, RobotDynamics, Wrench};
+pub use dh_core::{Axis, Capsule, Payload, PayloadError, RobotDynamics, Wrench};
 pub use localisation::{fit_contact, locate_contact, ContactEstimate, ContactFit, LineOfAction};
 
 /// The runtime model: robot files read at run time, the f64 recursion, kinematics,

@@ -1,5 +1,6 @@
 //! The value types and the trait that generated robot types, runtime models, the collision
-//! monitor and identification share: [`Wrench`], [`Axis`], [`Capsule`], [`RobotDynamics`], and
+//! monitor and identification share: [`Wrench`], [`Axis`], [`Capsule`], [`Payload`],
+//! [`RobotDynamics`], the physical-possibility rule for inertia, and
 //! the few float functions that `no_std` code needs from `libm`.
 //!
 //! `no_std` unless the `std` feature (default) is on. Users reach all of it through the
@@ -12,9 +13,13 @@ extern crate std;
 
 mod capsule;
 mod dynamics;
+pub mod inertia;
 pub mod math;
+mod payload;
 mod wrench;
 
 pub use capsule::{nearest_on_segment, point_segment_distance, segment_distance, Capsule};
 pub use dynamics::RobotDynamics;
+pub use inertia::{check_inertia, InertiaProblem};
+pub use payload::{Payload, PayloadError};
 pub use wrench::{Axis, Wrench};

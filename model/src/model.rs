@@ -158,38 +158,20 @@ pub fn type_name_of(name: &str) -> Result<String, String> {
     }
 }
 
-/// Principal moments that break a limit by less than this fraction of the largest are taken
-/// as rounding wherever the digits written allow that much (3 significant digits or more).
-pub const ROUNDING_CAP: f64 = 1e-2;
+pub use dh_core::inertia::ROUNDING_CAP;
 
-/// Why an inertia tensor about the COM is physically impossible, if it is. Point masses (all
-/// zero) and thin rods (one principal moment zero, the other two equal) are allowed.
+/// Why an inertia tensor about the COM is physically impossible, if it is (the rule of
+/// `dh_core::check_inertia`, which payloads share). Point masses (all zero) and thin rods (one
+/// principal moment zero, the other two equal) are allowed.
 ///
 /// `rounding` is how far the principal moments may be off because the file rounded the
 /// entries (half a unit in each one's last digit, summed): a violation smaller than that, up to
 /// [`ROUNDING_CAP`] of the largest moment, is accepted (a thin plate written
 /// `xx: 0.000833, yy: 0.000833, zz: 0.00167`), a larger one refused.
 pub fn inertia_problem(inertia: &Inertia, rounding: f64) -> Option<String> {
-    let m = inertia.matrix();
-    let eigen = m.symmetric_eigen();
-    let mut p: Vec<f64> = eigen.eigenvalues.iter().copied().collect();
-    p.sort_by(f64::total_cmp);
-    let scale = p.iter().map(|v| v.abs()).fold(0.0, f64::max);
-    let tolerance = (1e-9 * scale).max(rounding.min(ROUNDING_CAP * scale));
-    if p[0] < -tolerance {
-        return Some(format!(
-            "not physically possible: principal moment {} is negative (principal moments {}, {}, {}; rounding of the digits written explains up to {:e})",
-            p[0], p[0], p[1], p[2], tolerance
-        ));
-    }
-    let excess = p[2] - (p[0] + p[1]);
-    if excess > tolerance {
-        return Some(format!(
-            "not physically possible: principal moments {}, {}, {} break the triangle inequality ({} > {} + {}, by {:e}; rounding of the digits written explains up to {:e})",
-            p[0], p[1], p[2], p[2], p[0], p[1], excess, tolerance
-        ));
-    }
-    None
+    dh_core::check_inertia(&inertia.matrix(), rounding)
+        .err()
+        .map(|problem| problem.to_string())
 }
 
 #[cfg(test)]

@@ -1,4 +1,9 @@
-//! Built by `.ci/run`: if any dependency linked std, this crate's `#[panic_handler]` would
+//! Built by `.ci/run`: if any dependency linked std, this crate's `/// What the robot carries, validated without std.
+pub fn payload() -> Result<dh_dynamics::Payload, dh_dynamics::PayloadError> {
+    dh_dynamics::Payload::new(1000.0, [0.0, 0.0, 0.3], [130.0, 130.0, 160.0, 0.0, 0.0, 0.0])
+}
+
+#[panic_handler]` would
 //! clash with std's (`duplicate lang item`), and the build would fail.
 
 #![no_std]
@@ -36,6 +41,11 @@ pub fn locate(wrench: &Wrench, q: &[f64; 6]) -> Option<(usize, usize)> {
     let line = locate_contact(wrench, &capsules, 10.0)?;
     let fit = fit_contact(wrench, &capsules, 10.0)?;
     Some((line.link, fit.link))
+}
+
+/// What the robot carries, validated without std.
+pub fn payload() -> Result<dh_dynamics::Payload, dh_dynamics::PayloadError> {
+    dh_dynamics::Payload::new(1000.0, [0.0, 0.0, 0.3], [130.0, 130.0, 160.0, 0.0, 0.0, 0.0])
 }
 
 #[panic_handler]

@@ -1,0 +1,178 @@
+//! What the robot carries: a rigid body fixed to the last link, given as the robot file gives
+//! a link (mass, centre of mass in {N}, inertia about the centre of mass with the axes of {N}).
+
+use crate::inertia::{check_inertia, InertiaProblem};
+use core::fmt;
+use nalgebra::{Matrix3, Vector3};
+
+/// A payload on the last link.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Payload {
+    mass: f64,
+    com: Vector3<f64>,
+    /// `[xx, yy, zz, xy, xz, yz]` about the centre of mass, axes of {N}, kg*m^2.
+    inertia: [f64; 6],
+}
+
+/// Why a payload was refused.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PayloadError {
+    /// A value is NaN or infinite: which (`mass`, `com`, `inertia`).
+    NonFinite(&'static str),
+    NegativeMass(f64),
+    /// Mass zero with an inertia that is not.
+    MasslessWithInertia,
+    Inertia(InertiaProblem),
+}
+
+impl fmt::Display for PayloadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PayloadError::NonFinite(what) => write!(f, "payload {what} is not finite"),
+            PayloadError::NegativeMass(m) => write!(f, "payload mass must be >= 0 kg, found {m}"),
+            PayloadError::MasslessWithInertia => {
+                f.write_str("a massless payload (mass 0) must have zero inertia")
+            }
+            PayloadError::Inertia(problem) => write!(f, "payload inertia: {problem}"),
+        }
+    }
+}
+
+impl core::error::Error for PayloadError {}
+
+impl Payload {
+    /// Nothing carried.
+    pub const NONE: Payload = Payload {
+        mass: 0.0,
+        com: Vector3::new(0.0, 0.0, 0.0),
+        inertia: [0.0; 6],
+    };
+
+    /// `mass` in kg; `com` in m in the frame of the last joint {N} (the frame link N's `com`
+    /// uses in the robot file); `inertia` = `[xx, yy, zz, xy, xz, yz]` in kg*m^2, the tensor's
+    /// entries as in the robot file, about the payload's centre of mass, axes of {N}. Refuses
+    /// non-finite values, a negative mass and an inertia that is not physically possible (the
+    /// robot file's rule, without rounding allowance).
+    pub fn new(mass: f64, com: [f64; 3], inertia: [f64; 6]) -> Result<Payload, PayloadError> {
+        if !mass.is_finite() {
+            return Err(PayloadError::NonFinite("mass"));
+        }
+        if !com.iter().all(|v| v.is_finite()) {
+            return Err(PayloadError::NonFinite("com"));
+        }
+        if !inertia.iter().all(|v| v.is_finite()) {
+            return Err(PayloadError::NonFinite("inertia"));
+        }
+        if mass < 0.0 {
+            return Err(PayloadError::NegativeMass(mass));
+        }
+        if mass == 0.0 && inertia.iter().any(|&v| v != 0.0) {
+            return Err(PayloadError::MasslessWithInertia);
+        }
+        let payload = Payload {
+            mass,
+            com: Vector3::new(com[0], com[1], com[2]),
+            inertia,
+        };
+        check_inertia(&payload.inertia_about_com(), 0.0).map_err(PayloadError::Inertia)?;
+        Ok(payload)
+    }
+
+    pub fn mass(&self) -> f64 {
+        self.mass
+    }
+
+    /// Centre of mass in {N}, m.
+    pub fn com(&self) -> Vector3<f64> {
+        self.com
+    }
+
+    /// The tensor about the centre of mass, axes of {N}.
+    pub fn inertia_about_com(&self) -> Matrix3<f64> {
+        let [xx, yy, zz, xy, xz, yz] = self.inertia;
+        Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+    }
+
+    /// The ten inertial parameters about the origin of {N}, in which the base wrench is linear:
+    /// `[m, m cx, m cy, m cz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz]` with
+    /// J = I_c + m (|c|^2 E - c c^T) (parallel-axis theorem).
+    pub fn parameters(&self) -> [f64; 10] {
+        let (m, c) = (self.mass, self.com);
+        let j =
+            self.inertia_about_com() + (Matrix3::identity() * c.dot(&c) - c * c.transpose()) * m;
+        [
+            m,
+            m * c.x,
+            m * c.y,
+            m * c.z,
+            j[(0, 0)],
+            j[(0, 1)],
+            j[(0, 2)],
+            j[(1, 1)],
+            j[(1, 2)],
+            j[(2, 2)],
+        ]
+    }
+}
+
+impl Default for Payload {
+    fn default() -> Self {
+        Payload::NONE
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_box_on_the_flange() {
+        // 1000 kg, 300 mm off the flange along z, a 1 m x 1 m x 0.6 m box.
+        let (m, a, b, h) = (1000.0, 1.0, 1.0, 0.6);
+        let (ixx, izz) = (m * (b * b + h * h) / 12.0, m * (a * a + b * b) / 12.0);
+        let p = Payload::new(m, [0.0, 0.0, 0.3], [ixx, ixx, izz, 0.0, 0.0, 0.0]).unwrap();
+        let k = p.parameters();
+        assert_eq!(&k[..4], &[1000.0, 0.0, 0.0, 300.0]);
+        // About the flange: Jxx = Ixx + m z^2, Jzz = Izz, no products.
+        assert!((k[4] - (ixx + m * 0.09)).abs() < 1e-9);
+        assert!((k[7] - (ixx + m * 0.09)).abs() < 1e-9);
+        assert!((k[9] - izz).abs() < 1e-12);
+        assert_eq!([k[5], k[6], k[8]], [0.0; 3]);
+        assert_eq!(Payload::NONE.parameters(), [0.0; 10]);
+        assert_eq!(Payload::default(), Payload::NONE);
+    }
+
+    #[test]
+    fn impossible_payloads_are_refused() {
+        assert_eq!(
+            Payload::new(f64::NAN, [0.0; 3], [0.0; 6]),
+            Err(PayloadError::NonFinite("mass"))
+        );
+        assert_eq!(
+            Payload::new(1.0, [0.0, f64::INFINITY, 0.0], [0.0; 6]),
+            Err(PayloadError::NonFinite("com"))
+        );
+        assert_eq!(
+            Payload::new(-1.0, [0.0; 3], [0.0; 6]),
+            Err(PayloadError::NegativeMass(-1.0))
+        );
+        assert_eq!(
+            Payload::new(0.0, [0.0; 3], [1.0, 1.0, 1.0, 0.0, 0.0, 0.0]),
+            Err(PayloadError::MasslessWithInertia)
+        );
+        let triangle = Payload::new(1.0, [0.0; 3], [0.1, 0.1, 0.5, 0.0, 0.0, 0.0]);
+        assert!(matches!(
+            triangle,
+            Err(PayloadError::Inertia(InertiaProblem::Triangle { .. }))
+        ));
+        // Products can make a diagonal-looking tensor impossible.
+        let products = Payload::new(1.0, [0.0; 3], [1.0, 1.0, 1.0, 1.5, 0.0, 0.0]);
+        assert!(matches!(
+            products,
+            Err(PayloadError::Inertia(InertiaProblem::NegativeMoment { .. }))
+        ));
+        // A point mass and a thin rod are possible.
+        assert!(Payload::new(5.0, [0.1, 0.0, 0.0], [0.0; 6]).is_ok());
+        assert!(Payload::new(5.0, [0.0; 3], [0.0, 1.0, 1.0, 0.0, 0.0, 0.0]).is_ok());
+    }
+}
