@@ -1,9 +1,4 @@
-//! Built by `.ci/run`: if any dependency linked std, this crate's `/// What the robot carries, validated without std.
-pub fn payload() -> Result<dh_dynamics::Payload, dh_dynamics::PayloadError> {
-    dh_dynamics::Payload::new(1000.0, [0.0, 0.0, 0.3], [130.0, 130.0, 160.0, 0.0, 0.0, 0.0])
-}
-
-#[panic_handler]` would
+//! Built by `.ci/run`: if any dependency linked std, this crate's `#[panic_handler]` would
 //! clash with std's (`duplicate lang item`), and the build would fail.
 
 #![no_std]
@@ -45,7 +40,11 @@ pub fn locate(wrench: &Wrench, q: &[f64; 6]) -> Option<(usize, usize)> {
 
 /// What the robot carries, validated without std.
 pub fn payload() -> Result<dh_dynamics::Payload, dh_dynamics::PayloadError> {
-    dh_dynamics::Payload::new(1000.0, [0.0, 0.0, 0.3], [130.0, 130.0, 160.0, 0.0, 0.0, 0.0])
+    dh_dynamics::Payload::new(
+        1000.0,
+        [0.0, 0.0, 0.3],
+        [130.0, 130.0, 160.0, 0.0, 0.0, 0.0],
+    )
 }
 
 #[panic_handler]
