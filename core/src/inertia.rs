@@ -1,11 +1,53 @@
 //! Whether an inertia tensor is physically possible: the rule robot files and payloads share.
 
 use core::fmt;
-use nalgebra::Matrix3;
+use nalgebra::{Matrix3, Vector3};
 
 /// A violation smaller than the rounding of the digits written is accepted up to this fraction
 /// of the largest principal moment (3 significant digits or more are trusted).
 pub const ROUNDING_CAP: f64 = 1e-2;
+
+/// `m (|c|^2 E - c c^T)`: what a point mass m at c adds to an inertia about the origin
+/// (parallel-axis theorem).
+pub fn parallel_axis(c: &Vector3<f64>, m: f64) -> Matrix3<f64> {
+    (Matrix3::identity() * c.dot(c) - c * c.transpose()) * m
+}
+
+/// How many inertial parameters a rigid body has.
+pub const PARAMETERS: usize = 10;
+
+/// A body's ten inertial parameters, in which the dynamics are linear:
+/// `[m, MSx, MSy, MSz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz]`, the first moment MS = m c and the
+/// inertia J about the frame's origin.
+pub fn inertial_parameters(
+    mass: f64,
+    first_moment: &Vector3<f64>,
+    inertia_at_origin: &Matrix3<f64>,
+) -> [f64; PARAMETERS] {
+    let (h, j) = (first_moment, inertia_at_origin);
+    [
+        mass,
+        h.x,
+        h.y,
+        h.z,
+        j[(0, 0)],
+        j[(0, 1)],
+        j[(0, 2)],
+        j[(1, 1)],
+        j[(1, 2)],
+        j[(2, 2)],
+    ]
+}
+
+/// Mass, first moment and inertia about the origin from the ten parameters (the inverse of
+/// [`inertial_parameters`]).
+pub fn from_inertial_parameters(p: &[f64; PARAMETERS]) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    (
+        p[0],
+        Vector3::new(p[1], p[2], p[3]),
+        Matrix3::new(p[4], p[5], p[6], p[5], p[7], p[8], p[6], p[8], p[9]),
+    )
+}
 
 /// Why an inertia tensor about a centre of mass is not physically possible.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,4 +113,23 @@ pub fn check_inertia(tensor: &Matrix3<f64>, rounding: f64) -> Result<(), Inertia
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parameters_round_trip_and_point_masses_obey_the_parallel_axis_rule() {
+        let c = Vector3::new(0.0, 3.0, 4.0);
+        // A point mass of 2 kg at (0, 3, 4): J = 2 (25 E - c c^T).
+        let j = parallel_axis(&c, 2.0);
+        assert_eq!(
+            j,
+            Matrix3::new(50.0, 0.0, 0.0, 0.0, 32.0, -24.0, 0.0, -24.0, 18.0)
+        );
+        let p = inertial_parameters(2.0, &(c * 2.0), &j);
+        assert_eq!(p, [2.0, 0.0, 6.0, 8.0, 50.0, 0.0, 0.0, 32.0, -24.0, 18.0]);
+        assert_eq!(from_inertial_parameters(&p), (2.0, c * 2.0, j));
+    }
 }

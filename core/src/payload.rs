@@ -1,7 +1,9 @@
 //! What the robot carries: a rigid body fixed to the last link, given as the robot file gives
 //! a link (mass, centre of mass in {N}, inertia about the centre of mass with the axes of {N}).
 
-use crate::inertia::{check_inertia, InertiaProblem};
+use crate::inertia::{
+    check_inertia, inertial_parameters, parallel_axis, InertiaProblem, PARAMETERS,
+};
 use core::fmt;
 use nalgebra::{Matrix3, Vector3};
 
@@ -94,24 +96,12 @@ impl Payload {
     }
 
     /// The ten inertial parameters about the origin of {N}, in which the base wrench is linear:
-    /// `[m, m cx, m cy, m cz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz]` with
-    /// J = I_c + m (|c|^2 E - c c^T) (parallel-axis theorem).
-    pub fn parameters(&self) -> [f64; 10] {
+    /// `[m, m cx, m cy, m cz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz]` (see
+    /// [`inertial_parameters`]) with J = I_c + m (|c|^2 E - c c^T).
+    pub fn parameters(&self) -> [f64; PARAMETERS] {
         let (m, c) = (self.mass, self.com);
-        let j =
-            self.inertia_about_com() + (Matrix3::identity() * c.dot(&c) - c * c.transpose()) * m;
-        [
-            m,
-            m * c.x,
-            m * c.y,
-            m * c.z,
-            j[(0, 0)],
-            j[(0, 1)],
-            j[(0, 2)],
-            j[(1, 1)],
-            j[(1, 2)],
-            j[(2, 2)],
-        ]
+        let j = self.inertia_about_com() + parallel_axis(&c, m);
+        inertial_parameters(m, &(c * m), &j)
     }
 }
 

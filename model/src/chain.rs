@@ -65,10 +65,7 @@ impl BodyInertia {
     }
 }
 
-/// `m (|c|^2 E - c c^T)`: what a point mass m at c adds to an inertia about the origin.
-pub fn parallel_axis(c: &Vector3<f64>, m: f64) -> Matrix3<f64> {
-    (Matrix3::identity() * c.dot(c) - c * c.transpose()) * m
-}
+pub use dh_core::inertia::parallel_axis;
 
 /// One joint of the chain in modified form: `RotX(alpha) TransX(a) RotZ(theta) TransZ(d)` from
 /// the previous joint frame, with the joint moving about (or along) the new z axis.

@@ -11,11 +11,12 @@
 use crate::chain::{link_to_step_frame, BodyInertia, Chain};
 use crate::model::{Inertia, Link, Robot};
 use crate::newton_euler::reference;
+use dh_core::inertia::{from_inertial_parameters, inertial_parameters, PARAMETERS};
 use dh_core::Wrench;
-use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3};
 
 /// Parameters per link: m, MSx, MSy, MSz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz.
-const PER_LINK: usize = 10;
+const PER_LINK: usize = PARAMETERS;
 
 /// What a model leaves of one sample's residual, given its regressor row.
 type Fit<'a> = dyn Fn(&DMatrix<f64>, &[f64; 6]) -> [f64; 6] + 'a;
@@ -96,26 +97,17 @@ pub struct Identified {
 }
 
 fn parameters(body: &BodyInertia) -> [f64; PER_LINK] {
-    let (h, j) = (body.first_moment, body.inertia_at_origin);
-    [
-        body.mass,
-        h.x,
-        h.y,
-        h.z,
-        j[(0, 0)],
-        j[(0, 1)],
-        j[(0, 2)],
-        j[(1, 1)],
-        j[(1, 2)],
-        j[(2, 2)],
-    ]
+    inertial_parameters(body.mass, &body.first_moment, &body.inertia_at_origin)
 }
 
 fn body(p: &[f64]) -> BodyInertia {
+    let mut ten = [0.0; PER_LINK];
+    ten.copy_from_slice(&p[..PER_LINK]);
+    let (mass, first_moment, inertia_at_origin) = from_inertial_parameters(&ten);
     BodyInertia {
-        mass: p[0],
-        first_moment: Vector3::new(p[1], p[2], p[3]),
-        inertia_at_origin: Matrix3::new(p[4], p[5], p[6], p[5], p[7], p[8], p[6], p[8], p[9]),
+        mass,
+        first_moment,
+        inertia_at_origin,
     }
 }
 
@@ -337,6 +329,7 @@ pub fn identify<'a>(
 mod tests {
     use super::*;
     use crate::description::parse_robot;
+    use nalgebra::Vector3;
 
     fn two_link(text_mass: f64, com_x: f64) -> Robot {
         let text = format!(
