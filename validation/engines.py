@@ -2,6 +2,11 @@
 
 Sign convention of the results (the spec's): the wrench the robot exerts ON the sensor, in
 the sensor frame {S}, moment about the origin of {S}.
+
+Both engines take an optional payload: a `robot_file.Body` fixed to the last link, its centre
+of mass and inertia given in the frame in which the robot file gives link N's `com` (the link's
+D-H frame {N}). Each engine places it itself (Pinocchio: an inertia appended to the last joint
+at the pose of {N}; MuJoCo: a jointless child body of the last link at that pose).
 """
 
 import mujoco
@@ -26,7 +31,7 @@ def base_link_weight(robot):
 
 
 class PinocchioRobot:
-    def __init__(self, robot):
+    def __init__(self, robot, payload=None):
         self.robot = robot
         model = pin.Model()
         model.gravity = pin.Motion(robot.gravity, np.zeros(3))
@@ -37,6 +42,10 @@ class PinocchioRobot:
             com, inertia = body_in_joint_frame(joint.link, link_pose)
             model.appendBodyToJoint(jid, pin.Inertia(joint.link.mass, com, inertia), pin.SE3.Identity())
             parent = jid
+        if payload is not None:
+            # Given in {N}; Pinocchio moves it into the last joint's frame itself.
+            r, p = link_pose
+            model.appendBodyToJoint(parent, pin.Inertia(payload.mass, payload.com, payload.inertia), pin.SE3(r, p))
         self.model = model
         self.data = model.createData()
 
@@ -71,10 +80,23 @@ def inertial(mass, com, inertia):
     return f'<inertial pos="{fmt(com)}" mass="{mass!r}" fullinertia="{fmt(full)}"/>'
 
 
-def mjcf(robot):
+def payload_body(payload, link_pose):
+    """The payload as a jointless child body of the last link, at the pose of {N} in the last
+    joint's frame. MuJoCo refuses a zero `fullinertia`: a point mass (or nothing) is written
+    with `diaginertia="0 0 0"`."""
+    r, p = link_pose
+    if np.any(payload.inertia != 0):
+        inner = inertial(payload.mass, payload.com, payload.inertia)
+    else:
+        inner = f'<inertial pos="{fmt(payload.com)}" mass="{payload.mass!r}" diaginertia="0 0 0"/>'
+    return f'<body name="payload" pos="{fmt(p)}" quat="{fmt(quaternion(r))}">{inner}</body>'
+
+
+def mjcf(robot, payload=None):
     """MJCF text: the base body welded to the world carrying the sensor site, one body per link
-    with a hinge or slide joint along its joint frame's z. Inertias explicit; no geoms, no
-    damping, armature, friction, contacts or limits."""
+    with a hinge or slide joint along its joint frame's z, and the payload (if any) a jointless
+    body inside the last. Inertias explicit; no geoms, no damping, armature, friction, contacts
+    or limits."""
     base = robot.base
     parts = [
         f'<mujoco model="{robot.name}">',
@@ -94,6 +116,8 @@ def mjcf(robot):
             f'<joint name="{joint.name}" type="{kind}" axis="0 0 1" pos="0 0 0" damping="0" armature="0" frictionloss="0" limited="false"/>',
             inertial(joint.link.mass, com, inertia),
         ]
+    if payload is not None:
+        parts.append(payload_body(payload, link_pose))
     parts += ["</body>"] * robot.dof
     parts += [
         "</body>",
@@ -105,9 +129,9 @@ def mjcf(robot):
 
 
 class MujocoRobot:
-    def __init__(self, robot):
+    def __init__(self, robot, payload=None):
         self.robot = robot
-        self.model = mujoco.MjModel.from_xml_string(mjcf(robot))
+        self.model = mujoco.MjModel.from_xml_string(mjcf(robot, payload))
         self.data = mujoco.MjData(self.model)
 
     def sensor_reading(self):

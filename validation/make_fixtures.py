@@ -1,10 +1,17 @@
 """Writes reference data for every robot file: base wrench, gravity wrench and joint torques by
 Pinocchio and by MuJoCo at 1000 random joint states, as CSV (validation/fixtures/<stem>.csv).
 
-Before writing, the harness checks itself: at rest both engines read the total weight and
-sum r x m g about the sensor, and the two engines agree with each other.
+With --payload: 200 random states, each with its own random payload fixed to the last link
+(columns pl_m, pl_cx..pl_cz in {N}, pl_ixx..pl_iyz about its centre of mass, axes of {N}),
+the engines carrying it (validation/fixtures/payload/<stem>.csv). A few rows carry nothing
+(all zero) and a few a point mass.
 
-    python make_fixtures.py [--out DIR] [--states N] [robot.yaml ...]
+Before writing, the harness checks itself: at rest both engines read the total weight (the
+payload's included) and sum r x m g about the sensor, the payload's centre of mass placed by a
+forward kinematics of our own, and the two engines agree with each other; an empty payload
+changes nothing.
+
+    python make_fixtures.py [--payload] [--out DIR] [--states N] [robot.yaml ...]
 """
 
 import argparse
@@ -16,6 +23,7 @@ import numpy as np
 
 import robot_file
 from engines import MujocoRobot, PinocchioRobot
+from robot_file import Body, joint_frames, rot_z
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 ENGINES_AGREE = 1e-12  # relative to the quantity's scale; they agree to about 1e-15
@@ -55,23 +63,122 @@ def states(robot, count, seed):
     return q, rng.uniform(-2.0, 2.0, (count, n)), rng.uniform(-5.0, 5.0, (count, n))
 
 
-def fixture(path, count):
+PAYLOAD_COLUMNS = ["pl_m", "pl_cx", "pl_cy", "pl_cz", "pl_ixx", "pl_iyy", "pl_izz", "pl_ixy", "pl_ixz", "pl_iyz"]
+
+# Payloads per robot file: lightest and heaviest (kg), largest distance of the centre of mass
+# from the origin of {N} (m). The KUKA carries up to its rated 1000 kg, the Panda its 3 kg.
+PAYLOAD_RANGES = {
+    "kuka_kr1000": (100.0, 1000.0, 0.3),
+    "franka_panda": (0.1, 3.0, 0.1),
+    "stanford_arm": (0.1, 4.0, 0.1),
+}
+
+
+def payload_range(stem, robot):
+    """Other files: up to a fifth of the robot's mass, 0.1 m off."""
+    return PAYLOAD_RANGES.get(stem, (0.02 * robot.total_mass(), 0.2 * robot.total_mass(), 0.1))
+
+
+def random_rotation(rng):
+    v = rng.normal(size=4)  # a uniformly random unit quaternion
+    w, x, y, z = v / np.linalg.norm(v)
+    return np.array([
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+
+
+def payload_values(body):
+    """The ten pl_ columns of a payload."""
+    i = body.inertia
+    return [body.mass, *body.com, i[0, 0], i[1, 1], i[2, 2], i[0, 1], i[0, 2], i[1, 2]]
+
+
+def payload_from_values(v):
+    m, cx, cy, cz, xx, yy, zz, xy, xz, yz = (float(x) for x in v)
+    return Body(m, np.array([cx, cy, cz]), np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]]))
+
+
+def payloads(stem, robot, count, seed):
+    """Random solid boxes of random size, mass and orientation (so products of inertia are not
+    zero), centre of mass anywhere within the robot's offset of the origin of {N}; every 40th
+    row from the first nothing at all, every 40th from the 20th a point mass."""
+    rng = np.random.default_rng(seed)
+    lightest, heaviest, reach = payload_range(stem, robot)
+    out = []
+    for k in range(count):
+        direction = rng.normal(size=3)
+        com = direction / np.linalg.norm(direction) * reach * rng.uniform(0.0, 1.0)
+        mass = rng.uniform(lightest, heaviest)
+        a, b, c = rng.uniform(0.2, 1.0, 3) * 3 * reach
+        rotation = random_rotation(rng)
+        box = mass / 12 * np.diag([b * b + c * c, a * a + c * c, a * a + b * b])
+        inertia = rotation @ box @ rotation.T
+        if k % 40 == 0:
+            mass, com, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
+        elif k % 40 == 20:
+            inertia = np.zeros((3, 3))
+        # What the CSV holds is what the engines carry: rebuilt from the ten written numbers.
+        body = payload_from_values(payload_values(Body(mass, com, (inertia + inertia.T) / 2)))
+        moments = np.linalg.eigvalsh(body.inertia)
+        assert moments[0] >= 0 and moments[2] <= moments[0] + moments[1], "payload not physically possible"
+        out.append(body)
+    return out
+
+
+def last_link_frame(robot, q):
+    """Pose (R, p) of the last link's frame {N} in {0} at q, by a forward kinematics of our own
+    (not the engines')."""
+    rot, pos = np.eye(3), np.zeros(3)
+    for joint, qi, ((r, p), link_pose) in zip(robot.joints, q, joint_frames(robot)):
+        pos = pos + rot @ p
+        rot = rot @ r
+        if joint.prismatic:
+            pos = pos + rot @ np.array([0.0, 0.0, qi])
+        else:
+            rot = rot @ rot_z(qi)
+    r, p = link_pose
+    return rot @ r, pos + rot @ p
+
+
+def payload_static_load(robot, payload, q):
+    """The payload's weight and r x m g about the origin of {S}, in {S}."""
+    rot, pos = last_link_frame(robot, q)
+    w = payload.mass * robot.gravity
+    rt = robot.sensor_rotation.T
+    return rt @ w, rt @ np.cross(pos + rot @ payload.com - robot.sensor_origin, w)
+
+
+def fixture(path, count, payload=False):
     robot = robot_file.load(path)
     pin_robot, mj_robot = PinocchioRobot(robot), MujocoRobot(robot)
     n = robot.dof
     zeros = np.zeros(n)
     header = [f"q{i + 1}" for i in range(n)] + [f"qd{i + 1}" for i in range(n)] + [f"qdd{i + 1}" for i in range(n)]
+    if payload:
+        header += PAYLOAD_COLUMNS
     for engine in ("pin", "mj"):
         header += [f"{engine}_{k}" for k in ("fx", "fy", "fz", "tx", "ty", "tz")]
         header += [f"{engine}_g{k}" for k in ("fx", "fy", "fz", "tx", "ty", "tz")]
         header += [f"{engine}_tau{i + 1}" for i in range(n)]
     rows = []
     worst = {"engines": 0.0, "statics": 0.0}
-    qs, qds, qdds = states(robot, count, seed=20261214 + n)
-    for q, qd, qdd in zip(qs, qds, qdds):
+    if payload:
+        qs, qds, qdds = states(robot, count, seed=20270110 + n)
+        loads = payloads(path.stem, robot, count, seed=20270111 + n)
+    else:
+        qs, qds, qdds = states(robot, count, seed=20261214 + n)
+        loads = [None] * count
+    rt = robot.sensor_rotation.T
+    for q, qd, qdd, load in zip(qs, qds, qdds, loads):
         row = [repr(float(x)) for x in np.concatenate([q, qd, qdd])]
+        engines = (("pin", pin_robot), ("mj", mj_robot))
+        if load is not None:
+            row += [repr(float(x)) for x in payload_values(load)]
+            engines = (("pin", PinocchioRobot(robot, payload=load)), ("mj", MujocoRobot(robot, payload=load)))
         results = {}
-        for engine, model in (("pin", pin_robot), ("mj", mj_robot)):
+        for engine, model in engines:
             f, m, tau = model.dynamics(q, qd, qdd)
             gf, gm, _ = model.dynamics(q, zeros, zeros)
             results[engine] = (f, m, gf, gm, tau)
@@ -82,22 +189,36 @@ def fixture(path, count):
                             ("gravity moment", p[3], j[3]), ("joint torques", p[4], j[4])):
             worst["engines"] = max(worst["engines"], check(robot.name, f"Pinocchio and MuJoCo {label}", a, b, ENGINES_AGREE))
         sf, sm = static_load(robot, pin_robot, q)
+        weight = rt @ (robot.total_mass() * robot.gravity)
+        if load is not None:
+            pf, pm = payload_static_load(robot, load, q)
+            sf, sm, weight = sf + pf, sm + pm, weight + pf
         worst["statics"] = max(worst["statics"], check(robot.name, "gravity force and total weight", p[2], sf, STATICS_AGREE))
+        worst["statics"] = max(worst["statics"], check(robot.name, "gravity force and (robot + payload mass) g", p[2], weight, STATICS_AGREE))
         worst["statics"] = max(worst["statics"], check(robot.name, "gravity moment and sum r x m g", p[3], sm, STATICS_AGREE))
+        if load is not None and load.mass == 0:
+            f, m, tau = pin_robot.dynamics(q, qd, qdd)
+            gf, gm, _ = pin_robot.dynamics(q, zeros, zeros)
+            for label, a, b in (("force", p[0], f), ("moment", p[1], m), ("gravity force", p[2], gf),
+                                ("gravity moment", p[3], gm), ("joint torques", p[4], tau)):
+                check(robot.name, f"no payload and an empty one: {label}", a, b, ENGINES_AGREE)
     return robot, header, rows, worst
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--out", type=pathlib.Path, default=ROOT / "validation" / "fixtures")
-    parser.add_argument("--states", type=int, default=1000)
+    parser.add_argument("--payload", action="store_true", help="a random payload on the last link in every row")
+    parser.add_argument("--out", type=pathlib.Path, help="default validation/fixtures (--payload: validation/fixtures/payload)")
+    parser.add_argument("--states", type=int, help="default 1000 (--payload: 200)")
     parser.add_argument("robots", nargs="*", type=pathlib.Path)
     args = parser.parse_args()
+    out_dir = args.out or ROOT / "validation" / "fixtures" / ("payload" if args.payload else "")
+    count = args.states or (200 if args.payload else 1000)
     robots = args.robots or sorted((ROOT / "robots").glob("*.yaml"))
-    args.out.mkdir(parents=True, exist_ok=True)
+    out_dir.mkdir(parents=True, exist_ok=True)
     for path in robots:
-        robot, header, rows, worst = fixture(path, args.states)
-        target = args.out / f"{path.stem}.csv"
+        robot, header, rows, worst = fixture(path, count, payload=args.payload)
+        target = out_dir / f"{path.stem}.csv"
         with open(target, "w", newline="") as f:
             out = csv.writer(f, lineterminator="\n")
             out.writerow(header)
