@@ -37,7 +37,10 @@ pub use collision::{
     CollisionEvent, CollisionMonitor, ContactImpulse, Health, Limits, MonitorConfig, MonitorError,
     Status,
 };
-pub use dh_core::{Axis, Capsule, Payload, PayloadError, RobotDynamics, Wrench};
+/// The linear-algebra crate of the value types (`Vector3`, `SMatrix`), re-exported so that
+/// users' code names the same versions.
+pub use dh_core::nalgebra;
+pub use dh_core::{Axis, Capsule, Payload, PayloadError, PayloadRegressor, RobotDynamics, Wrench};
 pub use localisation::{fit_contact, locate_contact, ContactEstimate, ContactFit, LineOfAction};
 
 /// The runtime model: robot files read at run time, the f64 recursion, kinematics,
@@ -48,8 +51,9 @@ pub use dh_model as model;
 pub use dh_model::{FileError, Robot, RuntimeRobot};
 
 /// Generates a unit struct named after the robot file's `name` (UpperCamelCase) with `DOF`,
-/// `base_wrench`, `gravity_wrench`, `joint_torques`, `base_wrench_and_joint_torques` and
-/// `capsules`, and implements [`RobotDynamics`] for it.
+/// `base_wrench`, `gravity_wrench`, `joint_torques`, `base_wrench_and_joint_torques`, each
+/// also `_with_payload` (a [`Payload`] on the last link), `payload_regressor` and `capsules`,
+/// and implements [`RobotDynamics`] for it.
 /// Any problem in the file is a compile error that names the file, the key and the line.
 #[macro_export]
 macro_rules! dh_robot {
@@ -67,6 +71,7 @@ pub mod __private {
     pub use core::primitive::{f64, str, usize};
     pub use core::unreachable;
     pub use dh_core::math::{cos, sin, sin_cos};
-    pub use dh_core::{Capsule, RobotDynamics, Wrench};
+    pub use dh_core::nalgebra::ArrayStorage;
+    pub use dh_core::{Capsule, Payload, PayloadRegressor, RobotDynamics, Wrench};
     pub use dh_macro::dh_robot_impl;
 }

@@ -32,7 +32,9 @@ const LEGEND: &[&str] = &[
     "`fc<i>`: the force of link i+1 in frame {i}; `f<i>`, `n<i>`: the force and moment link i",
     "receives from its parent; `f01`: link 1's force in {0}; `r<i>_<rc>`, `o<i>`: the rotation",
     "and origin of link frame {i} in {0} (kinematics); `<name>_p<k>`: the k-th shared part of",
-    "`<name>`; `_<k>` after a name tells apart two values of the same name.",
+    "`<name>`; `_<k>` after a name tells apart two values of the same name; `pl[k]`: the",
+    "payload's ten parameters about {N} (`Payload::parameters`); `y<r>_<k>`: the payload",
+    "regressor's entries.",
     "Constants: `M<i>` is link i's mass, `MX<i>`, `MY<i>`, `MZ<i>` its first moment (mass times",
     "centre of mass) and `XX<i>` ... `ZZ<i>` its inertia about the origin of frame {i} (Khalil's",
     "notation; link 0 is the base), from the file's mass, centre of mass and inertia by the",
@@ -75,17 +77,36 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
             (function, recorded, counts)
         })
         .collect();
-    let one_pass = recorded
-        .iter()
-        .find(|(f, ..)| *f == Function::BaseWrenchAndJointTorques)
-        .map(|(.., counts)| *counts);
+    let counts_of = |wanted: Function| {
+        recorded
+            .iter()
+            .find(|(f, ..)| *f == wanted)
+            .map(|(.., counts)| *counts)
+    };
     let mut functions = Vec::new();
     for (function, recorded, counts) in &recorded {
-        docs.push(format!("- `{}`: {counts}", function.name()));
+        let extra = match function.with_payload() {
+            true => counts_of(function.without_payload())
+                .filter(|plain| plain.multiplications > 0)
+                .map(|plain| {
+                    let more = counts.multiplications as f64 / plain.multiplications as f64 - 1.0;
+                    format!(" ({:+.1} % multiplications)", 100.0 * more)
+                })
+                .unwrap_or_default(),
+            false => String::new(),
+        };
+        docs.push(format!("- `{}`: {counts}{extra}", function.name()));
         // The wrench alone costs what the one pass costs when the joint torques come for free
         // (the wrench needs every link's force and moment anyway): call it, instead of
         // emitting the same body twice. The compiler drops the unused torques.
-        let reuse = *function == Function::BaseWrench && one_pass == Some(*counts);
+        let one_pass = match function {
+            Function::BaseWrench => counts_of(Function::BaseWrenchAndJointTorques),
+            Function::BaseWrenchWithPayload => {
+                counts_of(Function::BaseWrenchAndJointTorquesWithPayload)
+            }
+            _ => None,
+        };
+        let reuse = one_pass == Some(*counts);
         functions.push(emit_function(*function, recorded, counts, n, krate, reuse));
     }
     functions.push(emit_capsules(robot, krate));
@@ -158,8 +179,47 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
                 Self::base_wrench_and_joint_torques(q, qd, qdd)
             }
             #[inline]
+            #[inline]
             fn capsules(&self, q: #state) -> [#p::Option<#p::Capsule>; #n] {
                 Self::capsules(q)
+            }
+            #[inline]
+            fn base_wrench_with_payload(
+                &self,
+                q: #state,
+                qd: #state,
+                qdd: #state,
+                payload: &#p::Payload,
+            ) -> #p::Wrench {
+                Self::base_wrench_with_payload(q, qd, qdd, payload)
+            }
+            #[inline]
+            fn gravity_wrench_with_payload(&self, q: #state, payload: &#p::Payload) -> #p::Wrench {
+                Self::gravity_wrench_with_payload(q, payload)
+            }
+            #[inline]
+            fn joint_torques_with_payload(
+                &self,
+                q: #state,
+                qd: #state,
+                qdd: #state,
+                payload: &#p::Payload,
+            ) -> [#p::f64; #n] {
+                Self::joint_torques_with_payload(q, qd, qdd, payload)
+            }
+            #[inline]
+            fn base_wrench_and_joint_torques_with_payload(
+                &self,
+                q: #state,
+                qd: #state,
+                qdd: #state,
+                payload: &#p::Payload,
+            ) -> (#p::Wrench, [#p::f64; #n]) {
+                Self::base_wrench_and_joint_torques_with_payload(q, qd, qdd, payload)
+            }
+            #[inline]
+            fn payload_regressor(&self, q: #state, qd: #state, qdd: #state) -> #p::PayloadRegressor {
+                Self::payload_regressor(q, qd, qdd)
             }
         }
 
@@ -280,7 +340,7 @@ fn emit_function(
     let n = Literal::usize_unsuffixed(n);
     let body = render(recorded);
     let used = if reuse_one_pass {
-        [true; 3]
+        [true; 4]
     } else {
         body.inputs_used
     };
@@ -291,75 +351,102 @@ fn emit_function(
         parameter("qd", used[1]),
         parameter("qdd", used[2]),
     );
+    let payload = parameter("payload", used[3]);
+    // The payload's ten parameters, made once when the payload was: `pl[k]` in the body.
+    let read_payload = used[3].then(|| quote! { let pl = #p::Payload::parameters(#payload); });
     let wrench = |o: &[TokenStream]| {
         let (f, m) = o.split_at(3);
         quote! { #p::Wrench::from_arrays([#(#f),*], [#(#m),*]) }
     };
     let cost = format!(" Cost: {counts}.");
     let state = quote! { &[#p::f64; #n] };
-    match function {
+    let name = format_ident!("{}", function.name());
+    // Arguments, return type, value and documentation of each function.
+    let motion = quote! { #q: #state, #qd: #state, #qdd: #state };
+    let carried = quote! { #payload: &#p::Payload };
+    let with = " with `payload` fixed to the last link (its ten parameters are inputs of the \
+                same recursion, not a second pass)";
+    let (arguments, returns, value, doc) = match function.without_payload() {
         Function::BaseWrench => {
-            let body = if reuse_one_pass {
-                quote! { Self::base_wrench_and_joint_torques(#q, #qd, #qdd).0 }
-            } else {
-                let w = wrench(&outputs);
-                quote! { #lets #w }
+            let value = match (reuse_one_pass, function.with_payload()) {
+                (true, false) => quote! { Self::base_wrench_and_joint_torques(#q, #qd, #qdd).0 },
+                (true, true) => quote! {
+                    Self::base_wrench_and_joint_torques_with_payload(#q, #qd, #qdd, #payload).0
+                },
+                (false, _) => wrench(&outputs),
             };
-            quote! {
-                /// Wrench that the robot exerts on the sensor, in {S}, moment about the origin of
-                /// {S}, for joint positions `q`, velocities `qd` and accelerations `qdd` (SI).
-                ///
-                /// The compensated sensor reading is `raw - base_wrench(q, qd, qdd)`.
-                #[doc = #cost]
-                #[inline]
-                #[must_use]
-                pub fn base_wrench(#q: #state, #qd: #state, #qdd: #state) -> #p::Wrench {
-                    #body
-                }
-            }
+            (
+                motion,
+                quote! { #p::Wrench },
+                value,
+                "Wrench that the robot exerts on the sensor, in {S}, moment about the origin of \
+                 {S}, for joint positions `q`, velocities `qd` and accelerations `qdd` (SI). \
+                 The compensated sensor reading is `raw - base_wrench(q, qd, qdd)`",
+            )
         }
-        Function::GravityWrench => {
-            let w = wrench(&outputs);
-            quote! {
-                /// The base wrench with `qd = qdd = 0`: the static (gravity) load on the sensor.
-                #[doc = #cost]
-                #[inline]
-                #[must_use]
-                pub fn gravity_wrench(#q: #state) -> #p::Wrench {
-                    #lets
-                    #w
-                }
-            }
-        }
-        Function::JointTorques => quote! {
-            /// Joint torques (N*m; forces in N for prismatic joints) that produce this motion,
-            /// without friction.
-            #[doc = #cost]
-            #[inline]
-            #[must_use]
-            pub fn joint_torques(#q: #state, #qd: #state, #qdd: #state) -> [#p::f64; #n] {
-                #lets
-                [#(#outputs),*]
-            }
-        },
+        Function::GravityWrench => (
+            quote! { #q: #state },
+            quote! { #p::Wrench },
+            wrench(&outputs),
+            "The base wrench with `qd = qdd = 0`: the static (gravity) load on the sensor",
+        ),
+        Function::JointTorques => (
+            motion,
+            quote! { [#p::f64; #n] },
+            quote! { [#(#outputs),*] },
+            "Joint torques (N*m; forces in N for prismatic joints) that produce this motion, \
+             without friction",
+        ),
         Function::BaseWrenchAndJointTorques => {
-            let w = wrench(&outputs[..6]);
-            let torques = &outputs[6..];
-            quote! {
-                /// `base_wrench` and `joint_torques` from one pass of the recursion, for callers
-                /// that need both.
-                #[doc = #cost]
-                #[inline]
-                #[must_use]
-                pub fn base_wrench_and_joint_torques(
-                    #q: #state,
-                    #qd: #state,
-                    #qdd: #state,
-                ) -> (#p::Wrench, [#p::f64; #n]) {
-                    #lets
-                    (#w, [#(#torques),*])
-                }
-            }
+            let (w, torques) = (wrench(&outputs[..6]), &outputs[6..]);
+            (
+                motion,
+                quote! { (#p::Wrench, [#p::f64; #n]) },
+                quote! { (#w, [#(#torques),*]) },
+                "`base_wrench` and `joint_torques` from one pass of the recursion, for callers \
+                 that need both",
+            )
+        }
+        _ => {
+            // Column-major storage: ten columns of six rows.
+            let columns = (0..10).map(|k| {
+                let column = (0..6).map(|r| &outputs[r * 10 + k]);
+                quote! { [#(#column),*] }
+            });
+            (
+                motion,
+                quote! { #p::PayloadRegressor },
+                quote! { #p::PayloadRegressor::from_array_storage(#p::ArrayStorage([#(#columns),*])) },
+                "What a payload adds to `base_wrench` per unit of each of its ten parameters: \
+                 `base_wrench_with_payload(q, qd, qdd, &p)` is `base_wrench(q, qd, qdd)` plus \
+                 this matrix times `p.parameters()` (rows fx, fy, fz, mx, my, mz in {S})",
+            )
+        }
+    };
+    let arguments = if function.with_payload() {
+        quote! { #arguments, #carried }
+    } else {
+        arguments
+    };
+    let doc = if function.with_payload() {
+        let plain = doc.split_once(". ").map_or(doc, |(first, _)| first);
+        format!(" `{}`{with}: {plain}.", function.without_payload().name())
+    } else {
+        format!(" {doc}.")
+    };
+    let body = if reuse_one_pass {
+        value
+    } else {
+        quote! { #read_payload #lets #value }
+    };
+    quote! {
+        #[doc = #doc]
+        ///
+        #[doc = #cost]
+        #[inline]
+        #[must_use]
+        pub fn #name(#arguments) -> #returns {
+            #body
         }
     }
 }
@@ -463,6 +550,16 @@ pub fn stub(
             _qdd: #state,
         ) -> (#p::Wrench, [#p::f64; #n]) { #never }
         pub fn capsules #generics(_q: #state) -> [#p::Option<#p::Capsule>; #n] { #never }
+        pub fn base_wrench_with_payload #generics(_q: #state, _qd: #state, _qdd: #state, _payload: &#p::Payload) -> #p::Wrench { #never }
+        pub fn gravity_wrench_with_payload #generics(_q: #state, _payload: &#p::Payload) -> #p::Wrench { #never }
+        pub fn joint_torques_with_payload #generics(_q: #state, _qd: #state, _qdd: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
+        pub fn base_wrench_and_joint_torques_with_payload #generics(
+            _q: #state,
+            _qd: #state,
+            _qdd: #state,
+            _payload: &#p::Payload,
+        ) -> (#p::Wrench, [#p::f64; #n]) { #never }
+        pub fn payload_regressor #generics(_q: #state, _qd: #state, _qdd: #state) -> #p::PayloadRegressor { #never }
     };
     let constants = dof.map(|_| {
         quote! {
@@ -488,6 +585,17 @@ pub fn stub(
                     _qdd: #state,
                 ) -> (#p::Wrench, [#p::f64; #n]) { #never }
                 fn capsules(&self, _q: #state) -> [#p::Option<#p::Capsule>; #n] { #never }
+                fn base_wrench_with_payload(&self, _q: #state, _qd: #state, _qdd: #state, _payload: &#p::Payload) -> #p::Wrench { #never }
+                fn gravity_wrench_with_payload(&self, _q: #state, _payload: &#p::Payload) -> #p::Wrench { #never }
+                fn joint_torques_with_payload(&self, _q: #state, _qd: #state, _qdd: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
+                fn base_wrench_and_joint_torques_with_payload(
+                    &self,
+                    _q: #state,
+                    _qd: #state,
+                    _qdd: #state,
+                    _payload: &#p::Payload,
+                ) -> (#p::Wrench, [#p::f64; #n]) { #never }
+                fn payload_regressor(&self, _q: #state, _qd: #state, _qdd: #state) -> #p::PayloadRegressor { #never }
             }
         }
     });

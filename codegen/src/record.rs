@@ -2,7 +2,10 @@
 //! hash-consed graph with its outputs; operation counts read off that graph.
 
 use crate::symbolic::{Expr, Graph, Id, Input, Op};
-use dh_model::{inverse_dynamics, Chain, Dynamics, Robot};
+use dh_core::inertia::PARAMETERS;
+use dh_model::{
+    inverse_dynamics, inverse_dynamics_with_payload, payload_regressor, Chain, Dynamics, Robot,
+};
 use std::cell::RefCell;
 use std::collections::HashSet;
 use std::fmt;
@@ -36,14 +39,25 @@ pub enum Function {
     GravityWrench,
     JointTorques,
     BaseWrenchAndJointTorques,
+    BaseWrenchWithPayload,
+    GravityWrenchWithPayload,
+    JointTorquesWithPayload,
+    BaseWrenchAndJointTorquesWithPayload,
+    /// 6 x 10: the base wrench per unit of each payload parameter.
+    PayloadRegressor,
 }
 
 impl Function {
-    pub const ALL: [Function; 4] = [
+    pub const ALL: [Function; 9] = [
         Function::BaseWrench,
         Function::GravityWrench,
         Function::JointTorques,
         Function::BaseWrenchAndJointTorques,
+        Function::BaseWrenchWithPayload,
+        Function::GravityWrenchWithPayload,
+        Function::JointTorquesWithPayload,
+        Function::BaseWrenchAndJointTorquesWithPayload,
+        Function::PayloadRegressor,
     ];
 
     pub fn name(self) -> &'static str {
@@ -52,20 +66,50 @@ impl Function {
             Function::GravityWrench => "gravity_wrench",
             Function::JointTorques => "joint_torques",
             Function::BaseWrenchAndJointTorques => "base_wrench_and_joint_torques",
+            Function::BaseWrenchWithPayload => "base_wrench_with_payload",
+            Function::GravityWrenchWithPayload => "gravity_wrench_with_payload",
+            Function::JointTorquesWithPayload => "joint_torques_with_payload",
+            Function::BaseWrenchAndJointTorquesWithPayload => {
+                "base_wrench_and_joint_torques_with_payload"
+            }
+            Function::PayloadRegressor => "payload_regressor",
         }
     }
 
     pub fn static_only(self) -> bool {
-        self == Function::GravityWrench
+        matches!(
+            self,
+            Function::GravityWrench | Function::GravityWrenchWithPayload
+        )
+    }
+
+    /// Whether the payload's ten parameters are inputs.
+    pub fn with_payload(self) -> bool {
+        self.without_payload() != self
+    }
+
+    /// The same function without the payload (itself for those without one, and for the
+    /// regressor).
+    pub fn without_payload(self) -> Function {
+        match self {
+            Function::BaseWrenchWithPayload => Function::BaseWrench,
+            Function::GravityWrenchWithPayload => Function::GravityWrench,
+            Function::JointTorquesWithPayload => Function::JointTorques,
+            Function::BaseWrenchAndJointTorquesWithPayload => Function::BaseWrenchAndJointTorques,
+            other => other,
+        }
     }
 
     fn wants_wrench(self) -> bool {
-        self != Function::JointTorques
+        !matches!(
+            self.without_payload(),
+            Function::JointTorques | Function::PayloadRegressor
+        )
     }
 
     fn wants_torques(self) -> bool {
         matches!(
-            self,
+            self.without_payload(),
             Function::JointTorques | Function::BaseWrenchAndJointTorques
         )
     }
@@ -81,14 +125,26 @@ pub struct Recorded {
 }
 
 impl Recorded {
-    /// Evaluates the graph numerically, exactly as the emitted code computes.
+    /// Evaluates the graph numerically, exactly as the emitted code computes (no payload).
     pub fn evaluate(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Vec<f64> {
+        self.evaluate_with_payload(q, qd, qdd, &[0.0; PARAMETERS])
+    }
+
+    /// Evaluates the graph with a payload's ten parameters.
+    pub fn evaluate_with_payload(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        payload: &[f64; PARAMETERS],
+    ) -> Vec<f64> {
         self.graph
             .borrow()
             .evaluate(&self.outputs, |input| match input {
                 Input::Q(i) => q[i],
                 Input::Qd(i) => qd[i],
                 Input::Qdd(i) => qdd[i],
+                Input::Payload(k) => payload[k],
             })
     }
 
@@ -113,8 +169,32 @@ impl Recorded {
     }
 }
 
-/// Runs the recursion symbolically for one function.
+/// How many joints down from the flange a payload may be regrouped, at most: each depth is
+/// recorded and the cheapest kept.
+pub const PAYLOAD_DEPTHS: usize = 8;
+
+/// Runs the recursion symbolically for one function; for a payload function at every regroup
+/// depth up to [`PAYLOAD_DEPTHS`], keeping the one with the fewest multiplications.
 pub fn record(chain: &Chain, function: Function) -> Recorded {
+    if !function.with_payload() {
+        return record_depth(chain, function, 0);
+    }
+    let deepest = PAYLOAD_DEPTHS.min(chain.dof());
+    let mut best = record_depth(chain, function, 0);
+    let mut best_count = best.count();
+    for depth in 1..=deepest {
+        let candidate = record_depth(chain, function, depth);
+        let count = candidate.count();
+        if (count.multiplications, count.additions)
+            < (best_count.multiplications, best_count.additions)
+        {
+            (best, best_count) = (candidate, count);
+        }
+    }
+    best
+}
+
+pub fn record_depth(chain: &Chain, function: Function, depth: usize) -> Recorded {
     let graph = Graph::new();
     let n = chain.dof();
     let inputs = |make: fn(usize) -> Input| -> Vec<Expr> {
@@ -126,13 +206,33 @@ pub fn record(chain: &Chain, function: Function) -> Recorded {
     } else {
         (inputs(Input::Qd), inputs(Input::Qdd))
     };
+    let mut outputs = Vec::new();
+    let mut output_names = Vec::new();
+    if function == Function::PayloadRegressor {
+        let rows = payload_regressor(chain, &q, &qd, &qdd);
+        for (r, row) in rows.iter().enumerate() {
+            for (k, e) in row.iter().enumerate() {
+                outputs.push(e.id_in(&graph));
+                output_names.push(format!("y{}_{}", r + 1, k + 1));
+            }
+        }
+        return Recorded {
+            graph,
+            outputs,
+            output_names,
+        };
+    }
     let Dynamics {
         force,
         moment,
         joint_torques,
-    } = inverse_dynamics(chain, &q, &qd, &qdd);
-    let mut outputs = Vec::new();
-    let mut output_names = Vec::new();
+    } = if function.with_payload() {
+        let payload: [Expr; PARAMETERS] =
+            std::array::from_fn(|k| Expr::input(&graph, Input::Payload(k)));
+        inverse_dynamics_with_payload(chain, &q, &qd, &qdd, &payload, depth)
+    } else {
+        inverse_dynamics(chain, &q, &qd, &qdd)
+    };
     if function.wants_wrench() {
         outputs.extend(force.iter().chain(moment.iter()).map(|e| e.id_in(&graph)));
         for part in ["force", "moment"] {

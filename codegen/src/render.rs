@@ -41,8 +41,8 @@ pub struct Body {
     pub constants: Vec<(String, f64)>,
     pub statements: Vec<Statement>,
     pub outputs: Vec<String>,
-    /// Whether `q`, `qd`, `qdd` are read.
-    pub inputs_used: [bool; 3],
+    /// Whether `q`, `qd`, `qdd` and the payload's parameters are read.
+    pub inputs_used: [bool; 4],
 }
 
 /// Renders a recorded graph.
@@ -143,7 +143,7 @@ impl FunctionBody<'_> {
         let trig_first: Vec<usize> = (0..graph.len())
             .filter(|&id| needed[id] && matches!(graph.op(id as Id), Op::Sin(x) | Op::Cos(x) if body.depends_only_on_inputs(x)))
             .collect();
-        let mut inputs_used = [false; 3];
+        let mut inputs_used = [false; 4];
         for id in trig_first.iter().copied().chain(0..graph.len()) {
             if needed[id] {
                 if let Op::Input(input) = graph.op(id as Id) {
@@ -151,6 +151,7 @@ impl FunctionBody<'_> {
                         Input::Q(_) => 0,
                         Input::Qd(_) => 1,
                         Input::Qdd(_) => 2,
+                        Input::Payload(_) => 3,
                     }] = true;
                 }
             }
@@ -274,6 +275,7 @@ impl FunctionBody<'_> {
             Op::Input(Input::Q(i)) => (format!("q[{i}]"), Atom),
             Op::Input(Input::Qd(i)) => (format!("qd[{i}]"), Atom),
             Op::Input(Input::Qdd(i)) => (format!("qdd[{i}]"), Atom),
+            Op::Input(Input::Payload(k)) => (format!("pl[{k}]"), Atom),
             // Operands keep the graph's association: a right operand that is itself a sum
             // (or a product, under *) is parenthesised.
             // `x + -c` is written `x - c` and `x - -c` is `x + c`: the same IEEE result.

@@ -17,6 +17,8 @@ pub enum Input {
     Q(usize),
     Qd(usize),
     Qdd(usize),
+    /// One of the payload's ten inertial parameters about {N} (`Payload::parameters`).
+    Payload(usize),
 }
 
 /// One node; children always have smaller ids, so id order is a topological order.

@@ -41,7 +41,10 @@ impl<'ast> Visit<'ast> for Shape {
         let (before, reused) = (self.sin_cos_calls, self.one_pass_calls);
         syn::visit::visit_impl_item_fn(self, f);
         let name = f.sig.ident.to_string();
-        if self.one_pass_calls > reused && name != "base_wrench" {
+        if self.one_pass_calls > reused
+            && !name.starts_with("base_wrench_with")
+            && name != "base_wrench"
+        {
             self.problems
                 .push(format!("{name} calls the one-pass function"));
         }
@@ -87,7 +90,11 @@ impl<'ast> Visit<'ast> for Shape {
                 "sin_cos" | "sin" | "cos" if through_private => self.sin_cos_calls += 1,
                 // The return values: the wrench and `Some(capsule)`.
                 "from_arrays" | "Some" | "new" if through_private => {}
-                "base_wrench_and_joint_torques" => self.one_pass_calls += 1,
+                // The regressor's value and the payload's parameters (a field read).
+                "from_array_storage" | "ArrayStorage" | "parameters" if through_private => {}
+                "base_wrench_and_joint_torques" | "base_wrench_and_joint_torques_with_payload" => {
+                    self.one_pass_calls += 1
+                }
                 other => self.problems.push(format!("a call of {other}")),
             }
         }
@@ -144,6 +151,11 @@ fn generated_code_is_straight_line_and_folded() {
                     "gravity_wrench",
                     "joint_torques",
                     "base_wrench_and_joint_torques",
+                    "base_wrench_with_payload",
+                    "gravity_wrench_with_payload",
+                    "joint_torques_with_payload",
+                    "base_wrench_and_joint_torques_with_payload",
+                    "payload_regressor",
                 ]
                 .contains(&name.as_str())
             })
@@ -155,7 +167,7 @@ fn generated_code_is_straight_line_and_folded() {
                 .iter()
                 .filter(|(_, calls, reuses)| *calls > 0 || *reuses == 1)
                 .count(),
-            4,
+            9,
             "{file}: {generated:?}"
         );
         for (name, calls, _) in &shape.functions {

@@ -4,7 +4,8 @@
 
 use dh_codegen::parse_robot;
 use dh_codegen::{record, Function};
-use dh_model::{reference, Chain};
+use dh_core::Payload;
+use dh_model::{reference, reference_with_payload, Chain};
 mod support;
 use proptest::prelude::*;
 use proptest::test_runner::Config;
@@ -49,20 +50,45 @@ proptest! {
         let chain = Chain::new(&robot);
         let n = robot.dof();
         let recorded: Vec<_> = Function::ALL.iter().map(|&f| (f, record(&chain, f))).collect();
+        // A payload of up to 5 kg, 0.3 m off {N}, with products of inertia.
+        let [a, b, c, d, e, f] = std::array::from_fn(|k| random_states(seed ^ (k as u64 + 1), 1)[0].0[0] / 3.0);
+        let payload = Payload::new(
+            5.0 * a.abs(),
+            [0.3 * b, 0.3 * c, 0.3 * d],
+            [0.3 + 0.05 * e, 0.3 + 0.05 * f, 0.3, 0.01 * a, -0.01 * b, 0.01 * c],
+        ).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let pl = payload.parameters();
         for (q, qd, qdd) in random_states(seed, n) {
-            let full = reference(&chain, &q, &qd, &qdd);
             let zeros = vec![0.0; n];
-            let still = reference(&chain, &q, &zeros, &zeros);
             for (function, rec) in &recorded {
-                let out = rec.evaluate(&q, &qd, &qdd);
-                let source = if *function == Function::GravityWrench { &still } else { &full };
+                let (qd, qdd) = if function.static_only() { (&zeros, &zeros) } else { (&qd, &qdd) };
+                let out = rec.evaluate_with_payload(&q, qd, qdd, &pl);
+                // The reference regroups nothing of the payload: any depth the generator chose
+                // must agree with it.
+                let source = match function.with_payload() {
+                    true => reference_with_payload(&chain, &q, qd, qdd, &pl),
+                    false => reference(&chain, &q, qd, qdd),
+                };
                 let wrench: Vec<f64> = source.force.iter().chain(source.moment.iter()).copied().collect();
-                match function {
+                match function.without_payload() {
                     Function::JointTorques => close(&out, &source.joint_torques, "joint_torques")?,
+                    Function::PayloadRegressor => {
+                        // base_wrench + Y p is the wrench with the payload.
+                        let with = reference_with_payload(&chain, &q, qd, qdd, &pl);
+                        let predicted: Vec<f64> = (0..6)
+                            .map(|r| wrench[r] + (0..10).map(|k| out[r * 10 + k] * pl[k]).sum::<f64>())
+                            .collect();
+                        let expected: Vec<f64> = with.force.iter().chain(with.moment.iter()).copied().collect();
+                        close(&predicted, &expected, "regressor")?;
+                    }
                     _ => {
                         close(&out[..3], &wrench[..3], "force")?;
                         close(&out[3..6], &wrench[3..], "torque")?;
-                        close(&out[6..], if *function == Function::BaseWrenchAndJointTorques { &source.joint_torques } else { &[] }, "joint_torques")?;
+                        let torques = match function.without_payload() {
+                            Function::BaseWrenchAndJointTorques => &source.joint_torques[..],
+                            _ => &[],
+                        };
+                        close(&out[6..], torques, "joint_torques")?;
                     }
                 }
             }

@@ -18,8 +18,10 @@ pub mod math;
 mod payload;
 mod wrench;
 
+pub use nalgebra;
+
 pub use capsule::{nearest_on_segment, point_segment_distance, segment_distance, Capsule};
-pub use dynamics::RobotDynamics;
+pub use dynamics::{PayloadRegressor, RobotDynamics};
 pub use inertia::{check_inertia, InertiaProblem};
 pub use payload::{Payload, PayloadError};
 pub use wrench::{Axis, Wrench};

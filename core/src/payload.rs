@@ -2,7 +2,8 @@
 //! a link (mass, centre of mass in {N}, inertia about the centre of mass with the axes of {N}).
 
 use crate::inertia::{
-    check_inertia, inertial_parameters, parallel_axis, InertiaProblem, PARAMETERS,
+    check_inertia, from_inertial_parameters, inertial_parameters, parallel_axis, InertiaProblem,
+    PARAMETERS,
 };
 use core::fmt;
 use nalgebra::{Matrix3, Vector3};
@@ -14,6 +15,8 @@ pub struct Payload {
     com: Vector3<f64>,
     /// `[xx, yy, zz, xy, xz, yz]` about the centre of mass, axes of {N}, kg*m^2.
     inertia: [f64; 6],
+    /// The ten parameters about {N}, made once: generated code reads them on every call.
+    parameters: [f64; PARAMETERS],
 }
 
 /// Why a payload was refused.
@@ -48,6 +51,7 @@ impl Payload {
         mass: 0.0,
         com: Vector3::new(0.0, 0.0, 0.0),
         inertia: [0.0; 6],
+        parameters: [0.0; PARAMETERS],
     };
 
     /// `mass` in kg; `com` in m in the frame of the last joint {N} (the frame link N's `com`
@@ -71,13 +75,46 @@ impl Payload {
         if mass == 0.0 && inertia.iter().any(|&v| v != 0.0) {
             return Err(PayloadError::MasslessWithInertia);
         }
-        let payload = Payload {
+        let mut payload = Payload {
             mass,
             com: Vector3::new(com[0], com[1], com[2]),
             inertia,
+            parameters: [0.0; PARAMETERS],
         };
         check_inertia(&payload.inertia_about_com(), 0.0).map_err(PayloadError::Inertia)?;
+        let c = payload.com;
+        let j = payload.inertia_about_com() + parallel_axis(&c, mass);
+        payload.parameters = inertial_parameters(mass, &(c * mass), &j);
         Ok(payload)
+    }
+
+    /// The payload whose ten parameters about {N} are `p` (the layout of [`Payload::parameters`]),
+    /// with the same checks as [`Payload::new`]: what an estimate becomes when it is used.
+    pub fn from_parameters(p: &[f64; PARAMETERS]) -> Result<Payload, PayloadError> {
+        if !p.iter().all(|v| v.is_finite()) {
+            return Err(PayloadError::NonFinite("parameters"));
+        }
+        let (m, h, j) = from_inertial_parameters(p);
+        if m < 0.0 {
+            return Err(PayloadError::NegativeMass(m));
+        }
+        if m == 0.0 {
+            return match h.iter().chain(j.iter()).all(|&v| v == 0.0) {
+                true => Ok(Payload::NONE),
+                false => Err(PayloadError::MasslessWithInertia),
+            };
+        }
+        let c = h / m;
+        let i = j - parallel_axis(&c, m);
+        let inertia = [
+            i[(0, 0)],
+            i[(1, 1)],
+            i[(2, 2)],
+            i[(0, 1)],
+            i[(0, 2)],
+            i[(1, 2)],
+        ];
+        Payload::new(m, [c.x, c.y, c.z], inertia)
     }
 
     pub fn mass(&self) -> f64 {
@@ -98,10 +135,9 @@ impl Payload {
     /// The ten inertial parameters about the origin of {N}, in which the base wrench is linear:
     /// `[m, m cx, m cy, m cz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz]` (see
     /// [`inertial_parameters`]) with J = I_c + m (|c|^2 E - c c^T).
+    #[inline]
     pub fn parameters(&self) -> [f64; PARAMETERS] {
-        let (m, c) = (self.mass, self.com);
-        let j = self.inertia_about_com() + parallel_axis(&c, m);
-        inertial_parameters(m, &(c * m), &j)
+        self.parameters
     }
 }
 
@@ -129,6 +165,17 @@ mod tests {
         assert!((k[9] - izz).abs() < 1e-12);
         assert_eq!([k[5], k[6], k[8]], [0.0; 3]);
         assert_eq!(Payload::NONE.parameters(), [0.0; 10]);
+        // Back from the parameters: the same payload, to rounding.
+        let back = Payload::from_parameters(&k).unwrap();
+        assert!((back.com() - p.com()).norm() < 1e-15);
+        assert!((back.inertia_about_com() - p.inertia_about_com()).norm() < 1e-9);
+        assert_eq!(Payload::from_parameters(&[0.0; 10]), Ok(Payload::NONE));
+        let mut massless = [0.0; 10];
+        massless[4] = 1.0;
+        assert_eq!(
+            Payload::from_parameters(&massless),
+            Err(PayloadError::MasslessWithInertia)
+        );
         assert_eq!(Payload::default(), Payload::NONE);
     }
 

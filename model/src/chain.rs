@@ -5,6 +5,7 @@
 use crate::angle::Angle;
 use crate::frames::{rot_x_of, rot_z_of, SensorFrame};
 use crate::model::{Convention, JointKind, Link, Robot};
+use crate::scalar::{c, constant_matrix, constant_vector, mat_mul, mat_vec, Scalar};
 use nalgebra::{Matrix3, Vector3};
 
 /// Inertia of a body about the origin of the frame it is expressed in.
@@ -42,16 +43,15 @@ impl BodyInertia {
     /// Adds `other`, given in a frame whose origin is at `offset` and whose axes are
     /// `rotation` in this body's frame (the parameters are linear, so bodies just add).
     pub fn absorb(&mut self, other: &BodyInertia, rotation: &Matrix3<f64>, offset: &Vector3<f64>) {
-        let m = other.mass;
-        let h = rotation * other.first_moment;
-        let p = offset;
-        let identity = Matrix3::identity();
-        self.inertia_at_origin += rotation * other.inertia_at_origin * rotation.transpose()
-            + parallel_axis(p, m)
-            + identity * (2.0 * p.dot(&h))
-            - p * h.transpose()
-            - h * p.transpose();
-        self.first_moment += p * m + h;
+        let (m, h, j) = moved_parameters(
+            &other.mass,
+            &other.first_moment,
+            &other.inertia_at_origin,
+            rotation,
+            offset,
+        );
+        self.inertia_at_origin += j;
+        self.first_moment += h;
         self.mass += m;
     }
 
@@ -66,6 +66,48 @@ impl BodyInertia {
 }
 
 pub use dh_core::inertia::parallel_axis;
+
+/// A body's mass, first moment and inertia about the origin, given in a frame whose origin is
+/// at `offset` and whose axes are `rotation` in another frame: the same body's parameters in
+/// that other frame, over any [`Scalar`] (the payload's are run-time inputs). With h = R h':
+/// J = R J' R^T + m (|p|^2 E - p p^T) + 2 (p . h) E - p h^T - h p^T, built symmetric.
+pub fn moved_parameters<S: Scalar>(
+    mass: &S,
+    first_moment: &Vector3<S>,
+    inertia: &Matrix3<S>,
+    rotation: &Matrix3<f64>,
+    offset: &Vector3<f64>,
+) -> (S, Vector3<S>, Matrix3<S>) {
+    let r = constant_matrix::<S>(rotation);
+    let r_t = constant_matrix::<S>(&rotation.transpose());
+    let p = constant_vector::<S>(offset);
+    let m = mass.clone();
+    let h = mat_vec(&r, first_moment);
+    let turned = mat_mul(&mat_mul(&r, inertia), &r_t);
+    // m (|p|^2 E - p p^T) + 2 (p . h) E - p h^T - h p^T, entry by entry, so that the terms
+    // of a zero offset component vanish instead of cancelling: on the diagonal
+    // sum over k != r of (p_k^2 m + 2 p_k h_k), off it -(p_r p_k m + p_r h_k + h_r p_k).
+    let entry = |r: usize, k: usize| {
+        let moved = if r == k {
+            (0..3).filter(|&i| i != r).fold(S::zero(), |sum, i| {
+                sum + c::<S>(offset[i] * offset[i]) * m.clone()
+                    + c::<S>(2.0 * offset[i]) * h[i].clone()
+            })
+        } else {
+            -(c::<S>(offset[r] * offset[k]) * m.clone()
+                + c::<S>(offset[r]) * h[k].clone()
+                + h[r].clone() * c::<S>(offset[k]))
+        };
+        turned[(r, k)].clone() + moved
+    };
+    let upper = [
+        [entry(0, 0), entry(0, 1), entry(0, 2)],
+        [S::zero(), entry(1, 1), entry(1, 2)],
+        [S::zero(), S::zero(), entry(2, 2)],
+    ];
+    let j = Matrix3::from_fn(|r, k| upper[r.min(k)][r.max(k)].clone());
+    (m.clone(), p * m + h, j)
+}
 
 /// One joint of the chain in modified form: `RotX(alpha) TransX(a) RotZ(theta) TransZ(d)` from
 /// the previous joint frame, with the joint moving about (or along) the new z axis.
@@ -88,6 +130,9 @@ pub struct Chain {
     pub base: Option<BodyInertia>,
     pub gravity: Vector3<f64>,
     pub sensor: SensorFrame,
+    /// Carries coordinates of the file's last link frame {N}, where a payload is given, into
+    /// the chain's last joint frame: rotation and offset (identity for modified D-H).
+    pub flange: (Matrix3<f64>, Vector3<f64>),
 }
 
 /// The rotation and offset that carry link i's frame (the file's) into the joint frame the
@@ -103,6 +148,40 @@ pub fn link_to_step_frame(robot: &Robot, i: usize) -> (Matrix3<f64>, Vector3<f64
     }
 }
 
+/// A body's mass, first moment and inertia about its frame's origin, over any [`Scalar`].
+pub type Parameters<S> = (S, Vector3<S>, Matrix3<S>);
+
+/// Splits a revolute link's parameters into what its own rotation sees (kept: MX, MY,
+/// XX - YY, the products and ZZ) and what is invariant under rotation about its axis (moved:
+/// m, MZ and diag(YY, YY, 0)), for regrouping.
+pub fn split_invariant<S: Scalar>(body: &Parameters<S>) -> (Parameters<S>, Parameters<S>) {
+    let (m, h, j) = body;
+    let a = j[(1, 1)].clone();
+    let moved = (
+        m.clone(),
+        Vector3::new(S::zero(), S::zero(), h.z.clone()),
+        Matrix3::from_diagonal(&Vector3::new(a.clone(), a.clone(), S::zero())),
+    );
+    let mut kept_j = j.clone();
+    kept_j[(0, 0)] = j[(0, 0)].clone() - a;
+    kept_j[(1, 1)] = S::zero();
+    let kept = (
+        S::zero(),
+        Vector3::new(h.x.clone(), h.y.clone(), S::zero()),
+        kept_j,
+    );
+    (kept, moved)
+}
+
+/// Frame j in frame j-1 at q_j = 0 (rotation, origin). A part symmetric about z_j moves as if
+/// fixed to link j-1 whatever the joint angle.
+pub fn step_placement(step: &Step) -> (Matrix3<f64>, Vector3<f64>) {
+    let rotation = rot_x_of(step.alpha) * rot_z_of(step.theta);
+    let offset = rot_x_of(step.alpha) * Vector3::new(step.a, 0.0, 0.0)
+        + rotation * Vector3::new(0.0, 0.0, step.d);
+    (rotation, offset)
+}
+
 /// Regroups inertial parameters (as in Khalil and Bennis' base parameters) without changing
 /// any output: the part of a revolute link's parameters that is invariant under rotation about
 /// its joint axis (mass m, first moment MZ along z, inertia diag(J_yy, J_yy, 0)) moves exactly
@@ -114,23 +193,21 @@ fn regroup(steps: &mut [Step], base: &mut BodyInertia) {
         if steps[j].kind != JointKind::Revolute {
             continue;
         }
-        let body = &mut steps[j].body;
-        let a = body.inertia_at_origin[(1, 1)];
-        let moved = BodyInertia {
-            mass: body.mass,
-            first_moment: Vector3::new(0.0, 0.0, body.first_moment.z),
-            inertia_at_origin: Matrix3::from_diagonal(&Vector3::new(a, a, 0.0)),
+        let body = &steps[j].body;
+        let (kept, moved) =
+            split_invariant(&(body.mass, body.first_moment, body.inertia_at_origin));
+        let (mass, first_moment, inertia_at_origin) = kept;
+        steps[j].body = BodyInertia {
+            mass,
+            first_moment,
+            inertia_at_origin,
         };
-        body.mass = 0.0;
-        body.first_moment.z = 0.0;
-        body.inertia_at_origin[(0, 0)] -= a;
-        body.inertia_at_origin[(1, 1)] = 0.0;
-        // Frame j in frame j-1 at q_j = 0; the moved part is symmetric about z_j, so the
-        // joint angle does not matter.
-        let step = &steps[j];
-        let rotation = rot_x_of(step.alpha) * rot_z_of(step.theta);
-        let offset = rot_x_of(step.alpha) * Vector3::new(step.a, 0.0, 0.0)
-            + rotation * Vector3::new(0.0, 0.0, step.d);
+        let moved = BodyInertia {
+            mass: moved.0,
+            first_moment: moved.1,
+            inertia_at_origin: moved.2,
+        };
+        let (rotation, offset) = step_placement(&steps[j]);
         match j {
             0 => base.absorb(&moved, &rotation, &offset),
             _ => steps[j - 1].body.absorb(&moved, &rotation, &offset),
@@ -181,6 +258,7 @@ impl Chain {
                 .map(|b| BodyInertia::of_link(b, &Matrix3::identity(), &Vector3::zeros())),
             gravity: robot.gravity,
             sensor: SensorFrame::of(&robot.sensor),
+            flange: link_to_step_frame(robot, joints.len().saturating_sub(1)),
         }
     }
 

@@ -25,6 +25,9 @@ pub use chain::Chain;
 pub use description::{check_size, declared_type, parse_robot, MAX_REPORTED};
 pub use diagnostics::FileError;
 pub use model::Robot;
-pub use newton_euler::{inverse_dynamics, reference, Dynamics};
+pub use newton_euler::{
+    inverse_dynamics, inverse_dynamics_with_payload, payload_regressor, reference,
+    reference_with_payload, Dynamics,
+};
 pub use runtime::{DofMismatch, RuntimeRobot};
 pub use scalar::Scalar;

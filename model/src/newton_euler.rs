@@ -6,10 +6,11 @@
 //! U = skew(wd) + skew(w)^2. This needs fewer multiplications than the COM form.
 //! Gravity enters as a base acceleration of -g.
 
-use crate::chain::Chain;
+use crate::chain::{moved_parameters, split_invariant, step_placement, Chain, Parameters};
 use crate::frames::{angle_sin_cos, joint_sin_cos, StepRotation};
 use crate::model::JointKind;
-use crate::scalar::{c, constant_vector, cross, mat_vec, named, Scalar};
+use crate::scalar::{c, constant_matrix, constant_vector, cross, mat_vec, named, Scalar};
+use dh_core::inertia::{from_inertial_parameters, inertial_parameters, PARAMETERS};
 use nalgebra::{Matrix3, Vector3};
 
 /// What one pass of the recursion yields.
@@ -68,32 +69,53 @@ impl<S: Scalar> VelocityProducts<S> {
         })
     }
 
-    /// w x (J w) for a constant symmetric J, as a combination of the products: it costs only
-    /// multiplications by constants (three for a diagonal J) instead of fifteen.
-    fn gyroscopic(&self, j: &Matrix3<f64>, link: usize) -> Vector3<S> {
+    /// J wd + w x (J w) for a symmetric J, grouped by J's entries so that each costs the
+    /// fewest products: a diagonal entry enters J wd once and w x (J w) only through the
+    /// differences ZZ - YY, XX - ZZ, YY - XX (one product each for two entries); an
+    /// off-diagonal entry e multiplies its own vector e wd + w x (e w), three products instead
+    /// of five. `extra` is an inertia known only at run time (a payload's) added to the
+    /// constant J of the link.
+    fn inertial_moment(
+        &self,
+        j: &Matrix3<f64>,
+        extra: Option<&Matrix3<S>>,
+        wd: &Vector3<S>,
+        link: usize,
+    ) -> Vector3<S> {
         let p = self;
-        let (jxx, jyy, jzz, jxy, jxz, jyz) = (
-            j[(0, 0)],
-            j[(1, 1)],
-            j[(2, 2)],
-            j[(0, 1)],
-            j[(0, 2)],
-            j[(1, 2)],
-        );
-        let term = |k: f64, name: &str, v: &S| parameter::<S>(k, name, link) * v.clone();
+        // The run-time part of each coefficient: an entry of `extra` or a difference of two.
+        let e = |r: usize, k: usize| extra.map(|x| x[(r, k)].clone());
+        let d = |a: usize, b: usize| extra.map(|x| x[(a, a)].clone() - x[(b, b)].clone());
+        let term = |k: f64, name: &str, more: Option<S>, v: S| {
+            let coefficient = parameter::<S>(k, name, link);
+            let coefficient = match more {
+                Some(more) => coefficient + more,
+                None => coefficient,
+            };
+            coefficient * v
+        };
+        let (xx, yy, zz, xy, xz, yz) = (&p.xx, &p.yy, &p.zz, &p.xy, &p.xz, &p.yz);
+        let (wx, wy, wz) = (wd.x.clone(), wd.y.clone(), wd.z.clone());
+        // Off-diagonal entries: e wd + w x (e w) for e = E_ab + E_ba.
+        let jxy = j[(0, 1)];
+        let jxz = j[(0, 2)];
+        let jyz = j[(1, 2)];
         Vector3::new(
-            term(jxz, "XZ", &p.xy)
-                + term(jyz, "YZ", &(p.yy.clone() - p.zz.clone()))
-                + term(jzz - jyy, "ZZ_YY", &p.yz)
-                - term(jxy, "XY", &p.xz),
-            term(jxy, "XY", &p.yz)
-                + term(jxz, "XZ", &(p.zz.clone() - p.xx.clone()))
-                + term(jxx - jzz, "XX_ZZ", &p.xz)
-                - term(jyz, "YZ", &p.xy),
-            term(jyz, "YZ", &p.xz)
-                + term(jxy, "XY", &(p.xx.clone() - p.yy.clone()))
-                + term(jyy - jxx, "YY_XX", &p.xy)
-                - term(jxz, "XZ", &p.yz),
+            term(j[(0, 0)], "XX", e(0, 0), wx.clone())
+                + term(j[(2, 2)] - j[(1, 1)], "ZZ_YY", d(2, 1), yz.clone())
+                + term(jxy, "XY", e(0, 1), wy.clone() - xz.clone())
+                + term(jxz, "XZ", e(0, 2), wz.clone() + xy.clone())
+                + term(jyz, "YZ", e(1, 2), yy.clone() - zz.clone()),
+            term(j[(1, 1)], "YY", e(1, 1), wy.clone())
+                + term(j[(0, 0)] - j[(2, 2)], "XX_ZZ", d(0, 2), xz.clone())
+                + term(jxy, "XY", e(0, 1), wx.clone() + yz.clone())
+                + term(jxz, "XZ", e(0, 2), zz.clone() - xx.clone())
+                + term(jyz, "YZ", e(1, 2), wz.clone() - xy.clone()),
+            term(j[(2, 2)], "ZZ", e(2, 2), wz)
+                + term(j[(1, 1)] - j[(0, 0)], "YY_XX", d(1, 0), xy.clone())
+                + term(jxy, "XY", e(0, 1), xx.clone() - yy.clone())
+                + term(jxz, "XZ", e(0, 2), wx - yz.clone())
+                + term(jyz, "YZ", e(1, 2), wy + xz.clone()),
         )
     }
 }
@@ -131,26 +153,47 @@ fn body_parameters<S: Scalar>(
     )
 }
 
-/// Runs the recursion for joint positions `q`, velocities `qd` and accelerations `qdd` (SI).
-/// All three slices must have `chain.dof()` entries.
-pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) -> Dynamics<S> {
+/// The motion of one joint frame {i}, in {i}, and the step into it from its parent.
+struct FrameMotion<S> {
+    /// Parent frame -> this frame.
+    rotation: StepRotation<S>,
+    /// Origin of this frame in the parent frame.
+    offset: Vector3<S>,
+    w: Vector3<S>,
+    wd: Vector3<S>,
+    /// Acceleration of the origin, gravity included (the base accelerates at -g).
+    vd: Vector3<S>,
+    products: VelocityProducts<S>,
+    /// skew(wd) + skew(w)^2.
+    u: Matrix3<S>,
+}
+
+/// The forward pass: every joint frame's motion, from the base out, handed to `visit` as it is
+/// made (so that each link's terms follow its kinematics in the recorded code).
+fn forward_pass<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    mut visit: impl FnMut(usize, &FrameMotion<S>),
+) -> Vec<FrameMotion<S>> {
     let n = chain.dof();
     assert!(
         q.len() == n && qd.len() == n && qdd.len() == n,
         "joint state of the wrong length"
     );
-
-    // Forward: velocities and accelerations of every joint frame, in that frame.
-    let mut rotations = Vec::with_capacity(n);
-    let mut offsets = Vec::with_capacity(n);
-    let mut forces = Vec::with_capacity(n);
-    let mut moments = Vec::with_capacity(n);
-    let mut w: Vector3<S> = Vector3::zeros();
-    let mut wd: Vector3<S> = Vector3::zeros();
-    let mut vd: Vector3<S> = constant_vector(&-chain.gravity);
-    let mut u: Matrix3<S> = Matrix3::zeros();
+    let mut frames: Vec<FrameMotion<S>> = Vec::with_capacity(n);
     for (i, step) in chain.steps.iter().enumerate() {
         let link = i + 1;
+        let (w, wd, vd, u) = match frames.last() {
+            Some(f) => (f.w.clone(), f.wd.clone(), f.vd.clone(), f.u.clone()),
+            None => (
+                Vector3::zeros(),
+                Vector3::zeros(),
+                constant_vector(&-chain.gravity),
+                Matrix3::zeros(),
+            ),
+        };
         let (sin_alpha, cos_alpha) = angle_sin_cos::<S>(step.alpha);
         let (sin_theta, cos_theta, d) = match step.kind {
             JointKind::Revolute => {
@@ -172,55 +215,170 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
             sin_theta,
             cos_theta,
         };
-        // Origin of this frame in the parent frame.
         let p = rotation.child_origin(step.a, d);
         let w_parent = named(rotation.to_child(&w), || format!("wp{link}"));
         let wd_parent = rotation.to_child(&wd);
-        let vd_parent = rotation.to_child(&(vd.clone() + mat_vec(&u, &p)));
+        let vd_parent = rotation.to_child(&(vd + mat_vec(&u, &p)));
         let qd_i = qd[i].clone();
         let qdd_i = qdd[i].clone();
-        match step.kind {
-            JointKind::Revolute => {
+        let (w, wd, vd) = match step.kind {
+            JointKind::Revolute => (
                 // w_parent x (qd z) = (w_y qd, -w_x qd, 0)
-                w = Vector3::new(
+                Vector3::new(
                     w_parent.x.clone(),
                     w_parent.y.clone(),
                     w_parent.z.clone() + qd_i.clone(),
-                );
-                wd = Vector3::new(
+                ),
+                Vector3::new(
                     wd_parent.x.clone() + w_parent.y.clone() * qd_i.clone(),
                     wd_parent.y.clone() - w_parent.x.clone() * qd_i,
                     wd_parent.z.clone() + qdd_i,
-                );
-                vd = vd_parent;
-            }
+                ),
+                vd_parent,
+            ),
             JointKind::Prismatic => {
                 let two_qd = c::<S>(2.0) * qd_i;
-                w = w_parent.clone();
-                wd = wd_parent;
-                vd = Vector3::new(
-                    vd_parent.x.clone() + w_parent.y.clone() * two_qd.clone(),
-                    vd_parent.y.clone() - w_parent.x.clone() * two_qd,
-                    vd_parent.z.clone() + qdd_i,
-                );
+                (
+                    w_parent.clone(),
+                    wd_parent,
+                    Vector3::new(
+                        vd_parent.x.clone() + w_parent.y.clone() * two_qd.clone(),
+                        vd_parent.y.clone() - w_parent.x.clone() * two_qd,
+                        vd_parent.z.clone() + qdd_i,
+                    ),
+                )
             }
-        }
-        w = named(w, || format!("w{link}"));
-        wd = named(wd, || format!("wd{link}"));
-        vd = named(vd, || format!("vd{link}"));
+        };
+        let w = named(w, || format!("w{link}"));
+        let wd = named(wd, || format!("wd{link}"));
+        let vd = named(vd, || format!("vd{link}"));
         let products = VelocityProducts::of(&w, link);
-        u = products.angular_operator(&wd, link);
+        let u = products.angular_operator(&wd, link);
+        let frame = FrameMotion {
+            rotation,
+            offset: p,
+            w,
+            wd,
+            vd,
+            products,
+            u,
+        };
+        visit(i, &frame);
+        frames.push(frame);
+    }
+    frames
+}
 
-        let body = &step.body;
-        let (mass, ms, j) = body_parameters::<S>(body, link);
-        let force = vd.clone() * mass + mat_vec(&u, &ms);
-        let moment =
-            mat_vec(&j, &wd) + products.gyroscopic(&body.inertia_at_origin, link) + cross(&ms, &vd);
+/// A payload's ten parameters (the layout of `dh_core::inertia::inertial_parameters`, about
+/// the file's frame {N}) as mass, first moment and inertia in the chain's last joint frame.
+fn payload_in_last_frame<S: Scalar>(chain: &Chain, p: &[S; PARAMETERS]) -> Parameters<S> {
+    let e = |k: usize| p[k].clone();
+    let h = Vector3::new(e(1), e(2), e(3));
+    let j = Matrix3::new(e(4), e(5), e(6), e(5), e(7), e(8), e(6), e(8), e(9));
+    let (rotation, offset) = &chain.flange;
+    moved_parameters(&e(0), &h, &j, rotation, offset)
+}
+
+/// Where a payload's parameters enter the recursion: per link (`links[i]` for joint frame
+/// i + 1) and for the base. The payload is fixed to the last link; regrouped like the file's
+/// links over the last `depth` revolute joints (what each joint's rotation does not see moves
+/// to the link before it), so that it joins terms the recursion computes anyway. Any depth
+/// gives the same result; the generator picks the cheapest.
+struct PayloadShares<S> {
+    links: Vec<Option<Parameters<S>>>,
+    base: Option<Parameters<S>>,
+}
+
+fn add_parameters<S: Scalar>(to: &mut Option<Parameters<S>>, more: Parameters<S>) {
+    *to = Some(match to.take() {
+        Some((m, h, j)) => (m + more.0, h + more.1, j + more.2),
+        None => more,
+    });
+}
+
+fn payload_shares<S: Scalar>(
+    chain: &Chain,
+    payload: &[S; PARAMETERS],
+    depth: usize,
+) -> PayloadShares<S> {
+    let n = chain.dof();
+    let mut links: Vec<Option<Parameters<S>>> = (0..n).map(|_| None).collect();
+    let mut base = None;
+    links[n - 1] = Some(payload_in_last_frame(chain, payload));
+    for j in (0..n).rev().take(depth) {
+        let step = &chain.steps[j];
+        let Some(share) = links[j].take() else { break };
+        if step.kind != JointKind::Revolute {
+            links[j] = Some(share);
+            break;
+        }
+        let (kept, moved) = split_invariant(&share);
+        links[j] = Some(kept);
+        let (rotation, offset) = step_placement(step);
+        let moved = moved_parameters(&moved.0, &moved.1, &moved.2, &rotation, &offset);
+        match j {
+            0 => add_parameters(&mut base, moved),
+            _ => add_parameters(&mut links[j - 1], moved),
+        }
+    }
+    PayloadShares { links, base }
+}
+
+/// Runs the recursion for joint positions `q`, velocities `qd` and accelerations `qdd` (SI).
+/// All three slices must have `chain.dof()` entries.
+pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) -> Dynamics<S> {
+    recursion(chain, q, qd, qdd, None)
+}
+
+/// [`inverse_dynamics`] with a payload fixed to the last link: its ten parameters about {N}
+/// (`dh_core::Payload::parameters`), which may be run-time inputs of generated code.
+/// `regroup_depth` (any value gives the same result, to rounding) is how many joints down
+/// from the flange the payload is regrouped: generated code picks the cheapest.
+pub fn inverse_dynamics_with_payload<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    payload: &[S; PARAMETERS],
+    regroup_depth: usize,
+) -> Dynamics<S> {
+    let shares = payload_shares(chain, payload, regroup_depth);
+    recursion(chain, q, qd, qdd, Some(&shares))
+}
+
+fn recursion<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    payload: Option<&PayloadShares<S>>,
+) -> Dynamics<S> {
+    let n = chain.dof();
+    // Forward: each link's inertial force and moment from its frame's motion.
+    let mut forces = Vec::with_capacity(n);
+    let mut moments = Vec::with_capacity(n);
+    let frames = forward_pass(chain, q, qd, qdd, |i, frame| {
+        let link = i + 1;
+        let body = &chain.steps[i].body;
+        let (mut mass, mut ms, mut j) = body_parameters::<S>(body, link);
+        let extra = payload.and_then(|p| p.links[i].as_ref());
+        if let Some((pm, ph, pj)) = extra {
+            mass += pm.clone();
+            ms += ph.clone();
+            j += pj.clone();
+        }
+        let (vd, wd) = (&frame.vd, &frame.wd);
+        let force = vd.clone() * mass + mat_vec(&frame.u, &ms);
+        let rotational = frame.products.inertial_moment(
+            &body.inertia_at_origin,
+            extra.map(|(_, _, pj)| pj),
+            wd,
+            link,
+        );
+        let moment = rotational + cross(&ms, vd);
         forces.push(named(force, || format!("fi{link}")));
         moments.push(named(moment, || format!("ni{link}")));
-        rotations.push(rotation);
-        offsets.push(p);
-    }
+    });
 
     // Backward: force and moment each link receives from its parent, in its own frame.
     let mut joint_torques = vec![S::zero(); n];
@@ -228,10 +386,10 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
     let mut m: Vector3<S> = Vector3::zeros();
     for i in (0..n).rev() {
         let link = i + 1;
-        let (f_child, m_child) = match rotations.get(i + 1) {
-            Some(r) => {
-                let f_child = named(r.to_parent(&f), || format!("fc{link}"));
-                let m_child = r.to_parent(&m) + cross(&offsets[i + 1], &f_child);
+        let (f_child, m_child) = match frames.get(i + 1) {
+            Some(child) => {
+                let f_child = named(child.rotation.to_parent(&f), || format!("fc{link}"));
+                let m_child = child.rotation.to_parent(&m) + cross(&child.offset, &f_child);
                 (f_child, m_child)
             }
             None => (Vector3::zeros(), Vector3::zeros()),
@@ -245,12 +403,21 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
     }
 
     // The base link and the first joint's link, in {0}.
-    let f1 = named(rotations[0].to_parent(&f), || "f01".to_owned());
+    let first = &frames[0];
+    let f1 = named(first.rotation.to_parent(&f), || "f01".to_owned());
     let mut base_force = f1.clone();
-    let mut base_moment = rotations[0].to_parent(&m) + cross(&offsets[0], &f1);
-    if let Some(base) = &chain.base {
+    let mut base_moment = first.rotation.to_parent(&m) + cross(&first.offset, &f1);
+    let base_extra = payload.and_then(|p| p.base.as_ref());
+    if chain.base.is_some() || base_extra.is_some() {
         let vd0 = constant_vector::<S>(&-chain.gravity);
-        let (mass, ms, _) = body_parameters::<S>(base, 0);
+        let (mut mass, mut ms, _) = match &chain.base {
+            Some(base) => body_parameters::<S>(base, 0),
+            None => (S::zero(), Vector3::zeros(), Matrix3::zeros()),
+        };
+        if let Some((pm, ph, _)) = base_extra {
+            mass += pm.clone();
+            ms += ph.clone();
+        }
         base_force += vd0.clone() * mass;
         base_moment += cross(&ms, &vd0);
     }
@@ -264,7 +431,105 @@ pub fn inverse_dynamics<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S]) 
     }
 }
 
+/// What a payload adds to the base wrench per unit of each of its ten parameters: six rows
+/// (force, then moment, in {S}) of ten (the layout of `Payload::parameters`, about {N}). The
+/// last frame's motion comes from the forward pass; its pose in {S} is composed once, and each
+/// parameter's wrench at {N} (linear in the parameters) is carried to the sensor with it.
+pub fn payload_regressor<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+) -> [[S; PARAMETERS]; 6] {
+    let frames = forward_pass(chain, q, qd, qdd, |_, _| {});
+    // Pose of each joint frame in {S}: rows of the rotation turn with each step.
+    let sensor = &chain.sensor;
+    let mut rotation: Matrix3<S> = constant_matrix(&sensor.rotation.transpose());
+    let mut origin: Vector3<S> = -mat_vec(&rotation, &constant_vector(&sensor.origin));
+    for frame in &frames {
+        origin += mat_vec(&rotation, &frame.offset);
+        let rows: Vec<Vector3<S>> = (0..3)
+            .map(|r| frame.rotation.to_child(&rotation.row(r).transpose()))
+            .collect();
+        rotation = Matrix3::from_fn(|r, k| rows[r][k].clone());
+    }
+    let last = frames.last().expect("a chain has at least one joint");
+    // Each parameter's force and moment at the last frame's origin, in that frame.
+    let (w, wd, vd) = (&last.w, &last.wd, &last.vd);
+    let unit = |k: usize| Vector3::from_fn(|r, _| c::<S>(if r == k { 1.0 } else { 0.0 }));
+    let mut columns: Vec<(Vector3<S>, Vector3<S>)> = vec![(vd.clone(), Vector3::zeros())];
+    for k in 0..3 {
+        columns.push((last.u.column(k).into_owned(), cross(&unit(k), vd)));
+    }
+    for (a, b) in [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2), (2, 2)] {
+        let e = Matrix3::from_fn(|r, k| {
+            c::<S>(if (r, k) == (a, b) || (r, k) == (b, a) {
+                1.0
+            } else {
+                0.0
+            })
+        });
+        columns.push((
+            Vector3::zeros(),
+            mat_vec(&e, wd) + cross(w, &mat_vec(&e, w)),
+        ));
+    }
+    // In {S}, negated: the robot pushes on the sensor with the opposite of what it needs.
+    let in_sensor: Vec<(Vector3<S>, Vector3<S>)> = columns
+        .iter()
+        .map(|(f, n)| {
+            let force = mat_vec(&rotation, f);
+            let moment = mat_vec(&rotation, n) + cross(&origin, &force);
+            (-force, -moment)
+        })
+        .collect();
+    // The parameters are given about {N}; the chain's last frame may differ (standard D-H):
+    // the parameters map linearly, so each column is a constant combination of these.
+    let (turn, offset) = &chain.flange;
+    let moved: Vec<[f64; PARAMETERS]> = (0..PARAMETERS)
+        .map(|k| {
+            let mut p = [0.0; PARAMETERS];
+            p[k] = 1.0;
+            let (m, h, j) = payload_in_frame_parameters(&p, turn, offset);
+            inertial_parameters(m, &h, &j)
+        })
+        .collect();
+    std::array::from_fn(|row| {
+        std::array::from_fn(|k| {
+            (0..PARAMETERS).fold(S::zero(), |sum, j| {
+                let part = if row < 3 {
+                    &in_sensor[j].0[row]
+                } else {
+                    &in_sensor[j].1[row - 3]
+                };
+                sum + part.clone() * c::<S>(moved[k][j])
+            })
+        })
+    })
+}
+
+/// One set of f64 parameters about {N} moved into the chain's last frame.
+fn payload_in_frame_parameters(
+    p: &[f64; PARAMETERS],
+    rotation: &Matrix3<f64>,
+    offset: &Vector3<f64>,
+) -> (f64, Vector3<f64>, Matrix3<f64>) {
+    let (m, h, j) = from_inertial_parameters(p);
+    moved_parameters(&m, &h, &j, rotation, offset)
+}
+
 /// The f64 reference: base wrench (force, moment in {S}) and joint torques.
 pub fn reference(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> Dynamics<f64> {
     inverse_dynamics(chain, q, qd, qdd)
+}
+
+/// The f64 reference with a payload's ten parameters about {N}.
+pub fn reference_with_payload(
+    chain: &Chain,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    payload: &[f64; PARAMETERS],
+) -> Dynamics<f64> {
+    inverse_dynamics_with_payload(chain, q, qd, qdd, payload, 0)
 }

@@ -5,8 +5,8 @@ use crate::chain::Chain;
 use crate::diagnostics::FileError;
 use crate::kinematics::capsule_points;
 use crate::model::Robot;
-use crate::newton_euler::{reference, Dynamics};
-use dh_core::{Capsule, RobotDynamics, Wrench};
+use crate::newton_euler::{payload_regressor, reference, reference_with_payload, Dynamics};
+use dh_core::{Capsule, Payload, PayloadRegressor, RobotDynamics, Wrench};
 use std::fmt;
 use std::path::Path;
 use std::str::FromStr;
@@ -92,6 +92,16 @@ impl<const N: usize> RuntimeRobot<N> {
     fn evaluate(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> Dynamics<f64> {
         reference(&self.chain, q, qd, qdd)
     }
+
+    fn evaluate_with(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+        payload: &Payload,
+    ) -> Dynamics<f64> {
+        reference_with_payload(&self.chain, q, qd, qdd, &payload.parameters())
+    }
 }
 
 impl<const N: usize> TryFrom<Robot> for RuntimeRobot<N> {
@@ -148,5 +158,46 @@ impl<const N: usize> RobotDynamics<N> for RuntimeRobot<N> {
             let p = points[i]?;
             Some(Capsule::new([p[0], p[1], p[2]], [p[3], p[4], p[5]], radius))
         })
+    }
+
+    fn base_wrench_with_payload(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+        payload: &Payload,
+    ) -> Wrench {
+        wrench_of(&self.evaluate_with(q, qd, qdd, payload))
+    }
+
+    fn gravity_wrench_with_payload(&self, q: &[f64; N], payload: &Payload) -> Wrench {
+        wrench_of(&self.evaluate_with(q, &[0.0; N], &[0.0; N], payload))
+    }
+
+    fn joint_torques_with_payload(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+        payload: &Payload,
+    ) -> [f64; N] {
+        let d = self.evaluate_with(q, qd, qdd, payload);
+        core::array::from_fn(|i| d.joint_torques[i])
+    }
+
+    fn base_wrench_and_joint_torques_with_payload(
+        &self,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+        payload: &Payload,
+    ) -> (Wrench, [f64; N]) {
+        let d = self.evaluate_with(q, qd, qdd, payload);
+        (wrench_of(&d), core::array::from_fn(|i| d.joint_torques[i]))
+    }
+
+    fn payload_regressor(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> PayloadRegressor {
+        let rows = payload_regressor(&self.chain, q, qd, qdd);
+        PayloadRegressor::from_fn(|r, k| rows[r][k])
     }
 }
