@@ -97,12 +97,29 @@ out.append("| | time | share of a 1 kHz cycle |")
 out.append("| --- | --- | --- |")
 out.append(f"| `CollisionMonitor::update` (compensation, filter, thresholds, impulse) | {fmt(update)} ns | {fmt(update / 1e4 if update else None, 3)} % |")
 out.append(f"| `fit_contact` (once per contact) | {fmt(fit / 1e3 if fit else None)} us | {fmt(fit / 1e4 if fit else None, 1)} % |\n")
+plain = criterion_ns("payload", "base_wrench_and_joint_torques")
+carrying = criterion_ns("payload", "base_wrench_and_joint_torques_with_payload")
+out.append("## Payload (KUKA, `benches/payload.rs`)\n")
+out.append("| | time | share of a 1 kHz cycle |")
+out.append("| --- | --- | --- |")
+for name, what in [
+    ("base_wrench_and_joint_torques", "one pass, no payload"),
+    ("base_wrench_and_joint_torques_with_payload", "one pass with a payload"),
+    ("payload_regressor", "`payload_regressor` (6 x 10)"),
+    ("estimator_observe", "`PayloadEstimator::observe` (regressor, base wrench, normal equations)"),
+    ("estimate", "`PayloadEstimator::estimate`, least squares physically possible"),
+    ("estimate_constrained", "`PayloadEstimator::estimate`, constrained solve"),
+]:
+    ns = criterion_ns("payload", name)
+    out.append(f"| {what} | {fmt(ns / 1e3 if ns else None, 3)} us | {fmt(ns / 1e4 if ns else None, 3)} % |")
+if plain and carrying:
+    out.append(f"\nCarrying a payload costs {fmt(carrying / plain, 2)} times the plain one pass, measured in the same run.\n")
 out.append("## Findings\n")
 out.append("- Every joint's sin and cos cost one glibc `sincos` call (LLVM fuses `f64::sin_cos`), about "
            "7 ns: 6 of them are some 45 ns of the KUKA's one pass. An own inlined `sin_cos` "
            "(Cody-Waite reduction, minimax kernels) measured 62 ns for six angles against glibc's 43 ns "
            "and was dropped.")
-out.append("- The KUKA's count (209 multiplications for base wrench and torques together) comes from "
+out.append("- The KUKA's count (205 multiplications for base wrench and torques together) comes from "
            "the Khalil-Kleinfinger form, exact regrouping of each revolute link's axis-symmetric "
            "inertia into its parent (the base wrench and all torques unchanged, tested), the "
            "gyroscopic term from shared velocity products, and constant folding.")

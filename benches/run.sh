@@ -13,6 +13,7 @@ echo "== criterion: generated code and reference" >&2
 cargo bench --bench dynamics >&2
 cargo bench -p dh-codegen --bench expansion >&2
 cargo bench --bench collision >&2
+cargo bench --bench payload >&2
 
 echo "== operation counts" >&2
 cargo run -q --release -p dh-codegen --example op_counts -- robots/*.yaml benches/robots/*.yaml > "$results/op_counts.jsonl"

@@ -35,12 +35,15 @@ mod surface;
 
 pub use collision::{
     CollisionEvent, CollisionMonitor, ContactImpulse, Health, Limits, MonitorConfig, MonitorError,
-    Status,
+    PayloadChangeConfig, PayloadPhase, Status,
 };
 /// The linear-algebra crate of the value types (`Vector3`, `SMatrix`), re-exported so that
 /// users' code names the same versions.
 pub use dh_core::nalgebra;
-pub use dh_core::{Axis, Capsule, Payload, PayloadError, PayloadRegressor, RobotDynamics, Wrench};
+pub use dh_core::{
+    Axis, Capsule, EstimatorConfig, EstimatorError, Payload, PayloadError, PayloadEstimate,
+    PayloadEstimator, PayloadRegressor, RobotDynamics, Wrench,
+};
 pub use localisation::{fit_contact, locate_contact, ContactEstimate, ContactFit, LineOfAction};
 
 /// The runtime model: robot files read at run time, the f64 recursion, kinematics,

@@ -16,6 +16,7 @@ mod dynamics;
 pub mod inertia;
 pub mod math;
 mod payload;
+mod payload_estimation;
 mod wrench;
 
 pub use nalgebra;
@@ -24,4 +25,5 @@ pub use capsule::{nearest_on_segment, point_segment_distance, segment_distance, 
 pub use dynamics::{PayloadRegressor, RobotDynamics};
 pub use inertia::{check_inertia, InertiaProblem};
 pub use payload::{Payload, PayloadError};
+pub use payload_estimation::{EstimatorConfig, EstimatorError, PayloadEstimate, PayloadEstimator};
 pub use wrench::{Axis, Wrench};

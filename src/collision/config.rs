@@ -1,6 +1,6 @@
 //! The monitor's settings and plausibility limits.
 
-use super::MonitorError;
+use super::{MonitorError, PayloadChangeConfig};
 
 /// Settings of a [`CollisionMonitor`](super::CollisionMonitor). [`MonitorConfig::default`] suits a 1 kHz loop and a
 /// sensor with a few newtons of noise.
@@ -44,6 +44,8 @@ pub struct MonitorConfig {
     /// What a sample may hold at most (larger values are refused as implausible, so that one
     /// absurd sample cannot blind the monitor).
     pub limits: Limits,
+    /// How an announced grasp or release is handled.
+    pub payload_change: PayloadChangeConfig,
 }
 
 /// Plausibility limits on a sample: each value beyond its limit (in magnitude) is refused with
@@ -95,6 +97,7 @@ impl Default for MonitorConfig {
             impulse_window: 0.2,
             combined_threshold: 0.0,
             limits: Limits::default(),
+            payload_change: PayloadChangeConfig::default(),
         }
     }
 }
@@ -143,6 +146,31 @@ impl MonitorConfig {
         if !non_negative(config.bias_time_constant) {
             return Err(MonitorError::InvalidConfig(
                 "bias_time_constant must be >= 0",
+            ));
+        }
+        let p = &config.payload_change;
+        if !non_negative(p.settle_time) || !positive(p.estimation_time) {
+            return Err(MonitorError::InvalidConfig(
+                "payload_change: settle_time must be >= 0 and estimation_time > 0",
+            ));
+        }
+        if !(p.threshold_factor.is_finite() && p.threshold_factor >= 1.0) {
+            return Err(MonitorError::InvalidConfig(
+                "payload_change.threshold_factor must be >= 1",
+            ));
+        }
+        if p.reestimate_samples == 0 {
+            return Err(MonitorError::InvalidConfig(
+                "payload_change.reestimate_samples must be >= 1",
+            ));
+        }
+        let e = &p.estimator;
+        if ![e.force_noise, e.moment_noise, e.max_mass, e.max_offset]
+            .iter()
+            .all(|&v| positive(v))
+        {
+            return Err(MonitorError::InvalidConfig(
+                "payload_change.estimator: every value must be finite and > 0",
             ));
         }
         let l = &config.limits;

@@ -16,12 +16,15 @@
 
 mod config;
 mod error;
+mod payload_change;
 
 pub use config::{Limits, MonitorConfig};
 pub use error::{Input, MonitorError, Stage};
+pub use payload_change::{PayloadChangeConfig, PayloadPhase};
 
-use crate::{Axis, RobotDynamics, Wrench};
+use crate::{Axis, Payload, PayloadEstimate, PayloadEstimator, RobotDynamics, Wrench};
 use dh_core::math::sqrt;
+use payload_change::PayloadChange;
 
 /// A contact was raised.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -76,6 +79,10 @@ pub struct Status {
     pub in_contact: bool,
     /// Set on the sample that raises a contact.
     pub event: Option<CollisionEvent>,
+    /// Where an announced payload change is (`None`: no change in progress).
+    pub payload_change: Option<PayloadPhase>,
+    /// Set on the sample that ends a payload change: the payload now compensated, estimated.
+    pub payload_adopted: Option<PayloadEstimate>,
 }
 
 /// A contact's impulse starts this many samples before its run above threshold: the filter and
@@ -106,6 +113,10 @@ pub enum Health {
     /// The last `consecutive` samples were refused: nothing is being detected until one is
     /// accepted again.
     Refusing { consecutive: u32 },
+    /// A payload change was announced and is settling: nothing is being detected until
+    /// [`PayloadChangeConfig::settle_time`] has passed and the first running estimate is made
+    /// ([`PayloadChangeConfig::reestimate_samples`] samples later).
+    SettlingPayload,
 }
 
 /// Everything a sample changes, kept apart from the robot and the settings so that a sample
@@ -230,6 +241,7 @@ impl<const N: usize> State<N> {
         &mut self,
         robot: &R,
         config: &MonitorConfig,
+        compensation: &Compensation,
         t: f64,
         dt: f64,
         raw: &Wrench,
@@ -237,8 +249,17 @@ impl<const N: usize> State<N> {
         qd: &[f64; N],
         qdd: &[f64; N],
     ) -> Result<Status, MonitorError> {
-        let predicted = robot.base_wrench(q, qd, qdd);
-        let dynamic = (predicted - robot.gravity_wrench(q)).to_array();
+        let payload = &compensation.payload;
+        // Without a payload the plain functions: the same numbers, fewer operations.
+        let (predicted, still) = if *payload == Payload::NONE {
+            (robot.base_wrench(q, qd, qdd), robot.gravity_wrench(q))
+        } else {
+            (
+                robot.base_wrench_with_payload(q, qd, qdd, payload),
+                robot.gravity_wrench_with_payload(q, payload),
+            )
+        };
+        let dynamic = (predicted - still).to_array();
         let compensated = (*raw - self.bias - predicted).to_array();
         if !all_finite(&compensated) || !all_finite(&dynamic) {
             return Err(MonitorError::NonFiniteResult(Stage::Compensation));
@@ -260,7 +281,7 @@ impl<const N: usize> State<N> {
             } else {
                 config.moment_threshold
             };
-            base + config.dynamic_fraction * dynamic[k].abs()
+            compensation.threshold_scale * (base + config.dynamic_fraction * dynamic[k].abs())
         });
         if !all_finite(&threshold) {
             return Err(MonitorError::NonFiniteResult(Stage::Threshold));
@@ -315,7 +336,7 @@ impl<const N: usize> State<N> {
             }
             _ => {
                 let tau_bias = config.bias_time_constant;
-                if tau_bias > 0.0 && dt > 0.0 {
+                if compensation.track_bias && tau_bias > 0.0 && dt > 0.0 {
                     let gain = dt / (tau_bias + dt);
                     let mut bias = self.bias.to_array();
                     for (b, x) in bias.iter_mut().zip(compensated) {
@@ -333,8 +354,19 @@ impl<const N: usize> State<N> {
             threshold: Wrench::from_array(threshold),
             in_contact: matches!(self.phase, Phase::Contact { .. }),
             event,
+            payload_change: None,
+            payload_adopted: None,
         })
     }
+}
+
+/// What a sample is compensated and judged with.
+struct Compensation {
+    payload: Payload,
+    threshold_scale: f64,
+    /// The bias follows drift only while the payload is known: during a change it would take
+    /// up the payload's error.
+    track_bias: bool,
 }
 
 /// Collision monitor for a robot model `R` (a generated type or a runtime model) with `N`
@@ -344,6 +376,9 @@ pub struct CollisionMonitor<R, const N: usize> {
     robot: R,
     config: MonitorConfig,
     state: State<N>,
+    /// What the robot carries, compensated for.
+    payload: Payload,
+    change: Option<PayloadChange>,
     /// Samples refused in a row since the last accepted one (diagnostics only: detection
     /// never depends on it).
     refused_in_a_row: u32,
@@ -357,6 +392,8 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             robot,
             config,
             state: State::new(),
+            payload: Payload::NONE,
+            change: None,
             refused_in_a_row: 0,
         })
     }
@@ -381,8 +418,16 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
 
     /// Whether the monitor can detect contacts right now.
     pub fn health(&self) -> Health {
+        let first_estimate = self.config.payload_change.reestimate_samples;
+        let settling = match self.change.as_ref().map(|c| c.phase) {
+            Some(PayloadPhase::Announced | PayloadPhase::Settling { .. }) => true,
+            Some(PayloadPhase::Estimating { samples, .. }) => samples < first_estimate,
+            None => false,
+        };
         if !self.state.tared {
             Health::NotTared
+        } else if settling {
+            Health::SettlingPayload
         } else if self.refused_in_a_row > 0 {
             Health::Refusing {
                 consecutive: self.refused_in_a_row,
@@ -442,8 +487,57 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         Ok(())
     }
 
-    /// Takes the sensor's bias with the robot at rest and untouched: the mean of
-    /// `raw - gravity_wrench(q)` over the samples. Resets the filter and any contact. Refused
+    /// What the robot carries, as compensated for (the last one set or adopted).
+    pub fn payload(&self) -> &Payload {
+        &self.payload
+    }
+
+    /// Sets the payload the robot carries now, known exactly (a part from a catalogue, a tool
+    /// change): compensated from the next sample on. Ends any announced change.
+    pub fn set_payload(&mut self, payload: Payload) {
+        self.payload = payload;
+        self.change = None;
+        self.state.filtered = Wrench::ZERO;
+    }
+
+    /// The controller announces a grasp or a release: the payload is about to change to one
+    /// near `prior` (the part expected, or [`Payload::NONE`] for a release). The monitor lets
+    /// the change settle, estimates the new payload from the motion that follows and adopts it
+    /// (see [`PayloadChangeConfig`]); contacts are detected during the estimation.
+    pub fn begin_payload_change(&mut self, prior: &Payload) {
+        let estimator = PayloadEstimator::new(self.config.payload_change.estimator, prior);
+        // The estimator's configuration was checked when the monitor was made.
+        if let Ok(estimator) = estimator {
+            self.change = Some(PayloadChange {
+                prior: *prior,
+                phase: PayloadPhase::Announced,
+                estimator,
+                running: *prior,
+            });
+        }
+    }
+
+    /// Where an announced payload change is, and the running estimate.
+    pub fn payload_change(&self) -> Option<(PayloadPhase, Payload)> {
+        self.change.as_ref().map(|c| (c.phase, c.running))
+    }
+
+    /// Ends an announced change now with the estimate so far (the controller knows the motion
+    /// since has shown enough); `None` if no change is estimating.
+    pub fn finish_payload_change(&mut self) -> Option<PayloadEstimate> {
+        let change = self.change.as_ref()?;
+        if !matches!(change.phase, PayloadPhase::Estimating { .. }) {
+            return None;
+        }
+        let estimate = change.estimator.estimate().ok()?;
+        self.payload = estimate.payload;
+        self.change = None;
+        self.state.filtered = Wrench::ZERO;
+        Some(estimate)
+    }
+
+    /// Takes the sensor's bias with the robot at rest and untouched, carrying the current
+    /// [`payload`](Self::payload): the mean of `raw - gravity_wrench(q)` over the samples. Resets the filter and any contact. Refused
     /// whole (nothing changes) if any sample is not finite or not plausible, or the mean is
     /// not finite.
     pub fn tare<'a>(
@@ -455,7 +549,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         let mut count = 0usize;
         for (raw, q) in samples {
             self.check(raw, &[(q, Input::Position, limits.position)])?;
-            sum += *raw - self.robot.gravity_wrench(q);
+            sum += *raw - self.robot.gravity_wrench_with_payload(q, &self.payload);
             count += 1;
         }
         if count == 0 {
@@ -544,13 +638,156 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             Some(last) => t - last,
             None => 0.0,
         };
+        let settings = &self.config.payload_change;
+        let compensation = match self.change.as_mut() {
+            None => Compensation {
+                payload: self.payload,
+                threshold_scale: 1.0,
+                track_bias: true,
+            },
+            Some(change) => {
+                if change.phase == PayloadPhase::Announced {
+                    change.phase = PayloadPhase::Settling {
+                        until: t + settings.settle_time,
+                    };
+                }
+                match change.phase {
+                    PayloadPhase::Settling { until } if t < until => {
+                        // Nothing is watched: the time moves on, the filter and any contact
+                        // start afresh when the estimation begins.
+                        self.state.reset();
+                        self.state.last_time = Some(t);
+                        return Ok(Status {
+                            compensated: Wrench::ZERO,
+                            threshold: Wrench::from([f64::INFINITY; 6]),
+                            in_contact: false,
+                            event: None,
+                            payload_change: Some(change.phase),
+                            payload_adopted: None,
+                        });
+                    }
+                    PayloadPhase::Settling { .. } => {
+                        change.phase = PayloadPhase::Estimating {
+                            since: t,
+                            samples: 0,
+                        };
+                        change.estimator.reset(&change.prior);
+                        change.running = change.prior;
+                    }
+                    _ => {}
+                }
+                // Until the first running estimate the prior may be far off (a release, a part
+                // of unknown mass): the samples only feed the estimator.
+                if let PayloadPhase::Estimating { since, samples } = change.phase {
+                    if samples < settings.reestimate_samples {
+                        let unbiased = *raw - self.state.bias;
+                        let mut samples = samples;
+                        if change
+                            .estimator
+                            .observe(&self.robot, q, qd, qdd, &unbiased)
+                            .is_ok()
+                        {
+                            samples += 1;
+                        }
+                        if samples == settings.reestimate_samples {
+                            if let Ok(estimate) = change.estimator.estimate() {
+                                change.running = estimate.payload;
+                            }
+                        }
+                        change.phase = PayloadPhase::Estimating { since, samples };
+                        self.state.reset();
+                        self.state.last_time = Some(t);
+                        return Ok(Status {
+                            compensated: Wrench::ZERO,
+                            threshold: Wrench::from([f64::INFINITY; 6]),
+                            in_contact: false,
+                            event: None,
+                            payload_change: Some(change.phase),
+                            payload_adopted: None,
+                        });
+                    }
+                }
+                Compensation {
+                    payload: change.running,
+                    threshold_scale: settings.threshold_factor,
+                    track_bias: false,
+                }
+            }
+        };
         // On a copy: the sample is taken only if everything it produced is finite.
         let mut next = self.state;
-        let status = next.step(&self.robot, &self.config, t, dt, raw, q, qd, qdd)?;
+        let mut status = next.step(
+            &self.robot,
+            &self.config,
+            &compensation,
+            t,
+            dt,
+            raw,
+            q,
+            qd,
+            qdd,
+        )?;
         if let Some(stage) = next.non_finite() {
             return Err(MonitorError::NonFiniteResult(stage));
         }
         self.state = next;
+        if let Some(change) = self.change.as_mut() {
+            status.payload_adopted = Self::estimate_payload(
+                &self.robot,
+                settings,
+                change,
+                &status,
+                t,
+                &(*raw - self.state.bias),
+                (q, qd, qdd),
+            );
+            status.payload_change = Some(change.phase);
+            if let Some(estimate) = status.payload_adopted {
+                self.payload = estimate.payload;
+                self.change = None;
+                status.payload_change = None;
+            }
+        }
         Ok(status)
+    }
+
+    /// Feeds an accepted, contact-free sample to the estimator of a change in progress;
+    /// updates the running estimate and, once the estimation time is over, gives the estimate
+    /// to adopt.
+    fn estimate_payload(
+        robot: &R,
+        settings: &PayloadChangeConfig,
+        change: &mut PayloadChange,
+        status: &Status,
+        t: f64,
+        unbiased: &Wrench,
+        (q, qd, qdd): (&[f64; N], &[f64; N], &[f64; N]),
+    ) -> Option<PayloadEstimate> {
+        let PayloadPhase::Estimating { since, samples } = change.phase else {
+            return None;
+        };
+        // A contact's samples (and those rising towards one) stay out of the estimate.
+        let quiet = !status.in_contact && status.compensated.is_finite();
+        let above = (0..6).any(|k| status.compensated[k].abs() > status.threshold[k]);
+        let mut samples = samples;
+        if quiet
+            && !above
+            && change
+                .estimator
+                .observe(robot, q, qd, qdd, unbiased)
+                .is_ok()
+        {
+            samples += 1;
+            if samples % settings.reestimate_samples.max(1) == 0 {
+                if let Ok(estimate) = change.estimator.estimate() {
+                    change.running = estimate.payload;
+                }
+            }
+        }
+        change.phase = PayloadPhase::Estimating { since, samples };
+        if t - since >= settings.estimation_time && samples > 0 {
+            return change.estimator.estimate().ok();
+        }
+        None
     }
 }
