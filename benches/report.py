@@ -122,7 +122,7 @@ out.append("- Every joint's sin and cos cost one glibc `sincos` call (LLVM fuses
 out.append("- The KUKA's count (205 multiplications for base wrench and torques together) comes from "
            "the Khalil-Kleinfinger form, exact regrouping of each revolute link's axis-symmetric "
            "inertia into its parent (the base wrench and all torques unchanged, tested), the "
-           "gyroscopic term from shared velocity products, and constant folding.")
+           "rotational terms grouped by tensor entry over shared velocity products, and constant folding.")
 out.append("- Robots whose links all carry full inertia tensors and first moments (the Panda's identified "
            "parameters, the random chains) need about twice the multiplications per joint and reach "
            "5-6x Pinocchio, not 7x: 383 multiplications and 7 sincos for the Panda.")
