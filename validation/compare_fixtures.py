@@ -1,6 +1,6 @@
 """Compares freshly generated reference data with the committed fixtures, so a fixture can
-never go stale: same columns, same inputs (joint states, payloads), and outputs equal to 1e-12
-of their scale.
+never go stale: same columns, same inputs (joint states, torques, payloads), and outputs equal
+to 1e-12 of their scale.
 
     python compare_fixtures.py COMMITTED_DIR FRESH_DIR
     python compare_fixtures.py --plain COMMITTED.csv FRESH.csv   (every column, 1e-9 of its scale)
@@ -70,10 +70,11 @@ def main():
         h2, b = read(fresh / name)
         if h1 != h2 or a.shape != b.shape:
             sys.exit(f"{name}: columns or row count changed; regenerate with validation/make_fixtures.py")
-        # The inputs lead: the joint state, then (payload fixtures) the payload's pl_ columns.
-        n_inputs = sum(1 for h in h1 if h.startswith(("q", "pl_")))
+        # The inputs lead: the joint state, (joint-space fixtures) the torques, then (payload and
+        # joint-space fixtures) the payload's pl_ columns.
+        n_inputs = sum(1 for h in h1 if h.startswith(("q", "tau", "pl_")))
         if not np.array_equal(a[:, :n_inputs], b[:, :n_inputs]):
-            sys.exit(f"{name}: the joint states or payloads changed; regenerate with validation/make_fixtures.py")
+            sys.exit(f"{name}: the joint states, torques or payloads changed; regenerate with validation/make_fixtures.py")
         s = np.maximum(np.max(np.abs(a[:, n_inputs:]), axis=1, keepdims=True), 1e-9)
         err = float(np.max(np.abs(a[:, n_inputs:] - b[:, n_inputs:]) / s))
         if err > TOLERANCE:

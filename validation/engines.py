@@ -1,4 +1,5 @@
-"""Base wrench and joint torques of a robot file, by Pinocchio and by MuJoCo.
+"""Base wrench and joint torques of a robot file, by Pinocchio and by MuJoCo; and the
+joint-space dynamics (mass matrix, nonlinear effects, gravity torques, forward dynamics).
 
 Sign convention of the results (the spec's): the wrench the robot exerts ON the sensor, in
 the sensor frame {S}, moment about the origin of {S}.
@@ -63,6 +64,18 @@ class PinocchioRobot:
     def com_and_mass(self, q):
         com = pin.centerOfMass(self.model, self.data, q)
         return com, self.data.mass[0]
+
+    def joint_space(self, q, qd, tau):
+        """Mass matrix (`crba`, made symmetric from its upper triangle: the C++ fills only that;
+        pin 4.1's Python `crba` returns it full already, so this changes no bit), nonlinear
+        effects C(q, qd) qd + g(q), gravity torques g(q), and forward dynamics (`aba`) under tau."""
+        model, data = self.model, self.data
+        upper = np.triu(pin.crba(model, data, q))
+        mass_matrix = upper + np.triu(upper, 1).T
+        nle = pin.nonLinearEffects(model, data, q, qd).copy()
+        gravity = pin.computeGeneralizedGravity(model, data, q).copy()
+        qdd = pin.aba(model, data, q, qd, tau).copy()
+        return mass_matrix, nle, gravity, qdd
 
 
 def quaternion(r):
@@ -149,6 +162,27 @@ class MujocoRobot:
         qdd = d.qacc.copy()
         d.qfrc_applied[:] = 0
         return qdd
+
+    def joint_space(self, q, qd, tau):
+        """Mass matrix (`mj_fullM`), qfrc_bias (C(q, qd) qd + g(q), the sign of Pinocchio's
+        nonlinear effects: M qacc + qfrc_bias = qfrc_applied), gravity torques (qfrc_bias at
+        qvel = 0) and qacc under qfrc_applied = tau; nothing passive acts (checked)."""
+        model, d = self.model, self.data
+        d.qpos[:] = q
+        d.qvel[:] = 0
+        d.qfrc_applied[:] = 0
+        d.xfrc_applied[:] = 0
+        mujoco.mj_forward(model, d)
+        gravity = d.qfrc_bias.copy()
+        d.qvel[:] = qd
+        d.qfrc_applied[:] = tau
+        mujoco.mj_forward(model, d)
+        assert not np.any(d.qfrc_passive) and not np.any(d.qfrc_constraint), "passive or constraint forces"
+        mass_matrix = np.zeros((model.nv, model.nv))
+        mujoco.mj_fullM(model, d, mass_matrix)
+        nle, qdd = d.qfrc_bias.copy(), d.qacc.copy()
+        d.qfrc_applied[:] = 0
+        return mass_matrix, nle, gravity, qdd
 
     def dynamics(self, q, qd, qdd):
         d = self.data

@@ -6,12 +6,22 @@ With --payload: 200 random states, each with its own random payload fixed to the
 the engines carrying it (validation/fixtures/payload/<stem>.csv). A few rows carry nothing
 (all zero) and a few a point mass.
 
+With --joint-space: 200 random states, each with its own random payload drawn as --payload
+draws them, and joint torques tau (columns tau1..tauN) for which the robot carrying the payload
+accelerates by a random 10 rad/s^2 (2 m/s^2 prismatic) or less, Coriolis aside: tau = g + M a.
+Pinocchio's mass matrix (full, row-major pin_M_i_j), nonlinear effects C qd + g (pin_nle),
+gravity torques (pin_g) and forward dynamics under tau (pin_aba), of the bare robot; the same
+with the row's payload (pinp_); and MuJoCo's (mj_, mjp_: mj_fullM, qfrc_bias, qfrc_bias at rest,
+qacc) (validation/fixtures/joint_space/<stem>.csv). Checks: the engines agree, M is symmetric
+positive definite and its columns are rnea(q, 0, e_i) - g, M aba + nle = tau, g = nle at qd = 0,
+an empty payload changes nothing.
+
 Before writing, the harness checks itself: at rest both engines read the total weight (the
 payload's included) and sum r x m g about the sensor, the payload's centre of mass placed by a
 forward kinematics of our own, and the two engines agree with each other; an empty payload
 changes nothing.
 
-    python make_fixtures.py [--payload] [--out DIR] [--states N] [robot.yaml ...]
+    python make_fixtures.py [--payload | --joint-space] [--out DIR] [--states N] [robot.yaml ...]
 """
 
 import argparse
@@ -20,6 +30,7 @@ import pathlib
 import sys
 
 import numpy as np
+import pinocchio as pin
 
 import robot_file
 from engines import MujocoRobot, PinocchioRobot
@@ -205,26 +216,120 @@ def fixture(path, count, payload=False):
     return robot, header, rows, worst
 
 
+JOINT_SPACE_GROUPS = ("M", "nle", "g", "aba")
+RESIDUAL = 1e-10  # M aba + nle = tau, relative to the torques' scale
+# The engines' accelerations differ by up to 2e-12 of their scale where M is ill-conditioned
+# (the Stanford arm's reaches 7e5); M times their difference stays below 1e-12 of tau's.
+ACCELERATIONS_AGREE = 1e-10
+ACCELERATION = 10.0  # rad/s^2; a fifth of it in m/s^2 for prismatic joints
+
+
+def joint_space_header(n):
+    header = [f"{k}{i + 1}" for k in ("q", "qd", "tau") for i in range(n)] + PAYLOAD_COLUMNS
+    for engine in ("pin", "pinp", "mj", "mjp"):
+        header += [f"{engine}_M_{i + 1}_{j + 1}" for i in range(n) for j in range(n)]
+        header += [f"{engine}_{k}{i + 1}" for k in ("nle", "g", "aba") for i in range(n)]
+    return header
+
+
+def joint_space_fixture(path, count):
+    """Joint-space dynamics of the bare robot and of the robot carrying each row's payload."""
+    robot = robot_file.load(path)
+    pin_robot, mj_robot = PinocchioRobot(robot), MujocoRobot(robot)
+    n = robot.dof
+    zeros = np.zeros(n)
+    prismatic = np.array([j.prismatic for j in robot.joints])
+    qs, qds, _ = states(robot, count, seed=20270120 + n)
+    loads = payloads(path.stem, robot, count, seed=20270121 + n)
+    rng = np.random.default_rng(20270122 + n)
+    accelerations = rng.uniform(-ACCELERATION, ACCELERATION, (count, n)) * np.where(prismatic, 0.2, 1.0)
+    rows = []
+    worst = {g: 0.0 for g in JOINT_SPACE_GROUPS} | {"aba as torques": 0.0, "residual": 0.0, "cond": 0.0}
+    accelerations_seen = {"pin": [], "pinp": []}
+    for q, qd, a, load in zip(qs, qds, accelerations, loads):
+        pinp, mjp = PinocchioRobot(robot, payload=load), MujocoRobot(robot, payload=load)
+        m_p, _, g_p, _ = pinp.joint_space(q, zeros, zeros)
+        tau = g_p + m_p @ a  # written by repr: the CSV holds what the engines are given
+        row = [repr(float(x)) for x in np.concatenate([q, qd, tau, payload_values(load)])]
+        results = {}
+        for engine, model in (("pin", pin_robot), ("pinp", pinp), ("mj", mj_robot), ("mjp", mjp)):
+            results[engine] = model.joint_space(q, qd, tau)
+            row += [f"{x:.17g}" for x in np.concatenate([results[engine][0].reshape(-1), *results[engine][1:]])]
+        rows.append(row)
+        for engine, model in (("pin", pin_robot), ("pinp", pinp), ("mj", mj_robot), ("mjp", mjp)):
+            mass_matrix, nle, gravity, qdd = results[engine]
+            what = f"{engine}_ at row {len(rows)}"
+            if engine.startswith("pin"):
+                # crba against rnea: column i of M is the torque of a unit acceleration of joint i.
+                columns = np.column_stack([pin.rnea(model.model, model.data, q, zeros, e) - gravity for e in np.eye(n)])
+                check(robot.name, f"{what}: M and rnea(q, 0, e_i) - g", mass_matrix, columns, ENGINES_AGREE)
+            check(robot.name, f"{what}: M and its transpose", mass_matrix, mass_matrix.T, 0.0)
+            eigenvalues = np.linalg.eigvalsh(mass_matrix)
+            if eigenvalues[0] <= 0:
+                sys.exit(f"{robot.name}: {what}: M not positive definite")
+            worst["cond"] = max(worst["cond"], eigenvalues[-1] / eigenvalues[0])
+            worst["residual"] = max(worst["residual"], check(robot.name, f"{what}: M aba + nle and tau", mass_matrix @ qdd + nle, tau, RESIDUAL))
+            if engine.startswith("pin"):  # MuJoCo's g is its qfrc_bias at rest already
+                rest = pin.nonLinearEffects(model.model, model.data, q, zeros)
+                check(robot.name, f"{what}: g and nle at qd = 0", gravity, rest, ENGINES_AGREE)
+        for pin_engine, mj_engine in (("pin", "mj"), ("pinp", "mjp")):
+            for group, a_, b_ in zip(JOINT_SPACE_GROUPS, results[pin_engine], results[mj_engine]):
+                worst[group] = max(worst[group], check(robot.name, f"Pinocchio and MuJoCo {group} ({pin_engine}_ and {mj_engine}_)", a_, b_,
+                                                       ACCELERATIONS_AGREE if group == "aba" else ENGINES_AGREE))
+            # As torques, the accelerations agree to 1e-12: the difference above is M's condition.
+            mass_matrix, aba_pin, aba_mj = results[pin_engine][0], results[pin_engine][3], results[mj_engine][3]
+            err = float(np.max(np.abs(mass_matrix @ (aba_pin - aba_mj)))) / scale(tau)
+            if err > ENGINES_AGREE:
+                sys.exit(f"{robot.name}: Pinocchio and MuJoCo M aba ({pin_engine}_ and {mj_engine}_) differ by {err:.3e} of tau's scale")
+            worst["aba as torques"] = max(worst["aba as torques"], err)
+        if load.mass == 0:
+            for engine in ("pin", "mj"):
+                for group, a_, b_ in zip(JOINT_SPACE_GROUPS, results[engine], results[engine + "p"]):
+                    check(robot.name, f"no payload and an empty one: {engine}_{group}", a_, b_, ENGINES_AGREE)
+        for engine in ("pin", "pinp"):
+            accelerations_seen[engine].append(np.abs(results[engine][3]))
+    for engine, seen in accelerations_seen.items():
+        worst[f"{engine}_aba median"] = float(np.median(seen))
+        worst[f"{engine}_aba max"] = float(np.max(seen))
+    return robot, joint_space_header(n), rows, worst
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--payload", action="store_true", help="a random payload on the last link in every row")
-    parser.add_argument("--out", type=pathlib.Path, help="default validation/fixtures (--payload: validation/fixtures/payload)")
-    parser.add_argument("--states", type=int, help="default 1000 (--payload: 200)")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--payload", action="store_true", help="a random payload on the last link in every row")
+    mode.add_argument("--joint-space", action="store_true", help="mass matrix, nonlinear effects, gravity torques, forward dynamics")
+    parser.add_argument("--out", type=pathlib.Path,
+                        help="default validation/fixtures (--payload: validation/fixtures/payload, --joint-space: validation/fixtures/joint_space)")
+    parser.add_argument("--states", type=int, help="default 1000 (--payload, --joint-space: 200)")
     parser.add_argument("robots", nargs="*", type=pathlib.Path)
     args = parser.parse_args()
-    out_dir = args.out or ROOT / "validation" / "fixtures" / ("payload" if args.payload else "")
-    count = args.states or (200 if args.payload else 1000)
+    sub = "payload" if args.payload else "joint_space" if args.joint_space else ""
+    out_dir = args.out or ROOT / "validation" / "fixtures" / sub
+    count = args.states or (200 if sub else 1000)
     robots = args.robots or sorted((ROOT / "robots").glob("*.yaml"))
     out_dir.mkdir(parents=True, exist_ok=True)
     for path in robots:
-        robot, header, rows, worst = fixture(path, count, payload=args.payload)
+        if args.joint_space:
+            robot, header, rows, worst = joint_space_fixture(path, count)
+        else:
+            robot, header, rows, worst = fixture(path, count, payload=args.payload)
         target = out_dir / f"{path.stem}.csv"
         with open(target, "w", newline="") as f:
             out = csv.writer(f, lineterminator="\n")
             out.writerow(header)
             out.writerows(rows)
-        print(f"{path.name}: {len(rows)} states -> {target.relative_to(ROOT) if target.is_relative_to(ROOT) else target}; "
-              f"Pinocchio vs MuJoCo {worst['engines']:.1e}, statics {worst['statics']:.1e} of scale")
+        where = target.relative_to(ROOT) if target.is_relative_to(ROOT) else target
+        if args.joint_space:
+            print(f"{path.name}: {len(rows)} states -> {where}; Pinocchio vs MuJoCo "
+                  + ", ".join(f"{g} {worst[g]:.1e}" for g in JOINT_SPACE_GROUPS)
+                  + f" of scale (aba as torques {worst['aba as torques']:.1e}, cond(M) up to {worst['cond']:.1e}); "
+                  + f"M aba + nle - tau {worst['residual']:.1e}; |aba| median/max "
+                  + f"{worst['pin_aba median']:.2g}/{worst['pin_aba max']:.3g} bare, "
+                  + f"{worst['pinp_aba median']:.2g}/{worst['pinp_aba max']:.3g} with the payload")
+        else:
+            print(f"{path.name}: {len(rows)} states -> {where}; "
+                  f"Pinocchio vs MuJoCo {worst['engines']:.1e}, statics {worst['statics']:.1e} of scale")
 
 
 if __name__ == "__main__":
