@@ -6,6 +6,8 @@
 use dh_dynamics::{Payload, RobotDynamics, Wrench};
 use nalgebra::SVector;
 use std::collections::BTreeMap;
+mod support;
+use support::Fixture;
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
 dh_dynamics::dh_robot!("robots/franka_panda.yaml");
@@ -26,49 +28,6 @@ dh_dynamics::dh_robot!("tests/robots/random_robot_6.yaml");
 const PAYLOAD_COLUMNS: [&str; 10] = [
     "pl_m", "pl_cx", "pl_cy", "pl_cz", "pl_ixx", "pl_iyy", "pl_izz", "pl_ixy", "pl_ixz", "pl_iyz",
 ];
-
-/// Reference data written by `validation/make_fixtures.py --payload` (Pinocchio and MuJoCo),
-/// in `payload/` of `validation/fixtures` or of `DH_REFERENCE_DIR` (CI points it at freshly
-/// made data).
-struct Fixture {
-    header: Vec<String>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Fixture {
-    fn load(stem: &str) -> Fixture {
-        let dir = std::env::var("DH_REFERENCE_DIR").unwrap_or_else(|_| {
-            concat!(env!("CARGO_MANIFEST_DIR"), "/validation/fixtures").to_owned()
-        });
-        let path = format!("{dir}/payload/{stem}.csv");
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-        let mut lines = text.lines();
-        let header = lines
-            .next()
-            .unwrap()
-            .split(',')
-            .map(str::to_owned)
-            .collect();
-        let rows = lines
-            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-            .collect();
-        Fixture { header, rows }
-    }
-
-    fn columns(&self, row: &[f64], names: impl IntoIterator<Item = String>) -> Vec<f64> {
-        names
-            .into_iter()
-            .map(|name| {
-                let k = self
-                    .header
-                    .iter()
-                    .position(|h| *h == name)
-                    .unwrap_or_else(|| panic!("no column {name}"));
-                row[k]
-            })
-            .collect()
-    }
-}
 
 /// What the generated functions give for one row.
 struct Computed<const N: usize> {
@@ -103,7 +62,7 @@ fn check_against_engines<R: RobotDynamics<N> + Default, const N: usize>(
     stem: &str,
     generated: impl Fn(&[f64; N], &[f64; N], &[f64; N], &Payload) -> Computed<N>,
 ) -> (f64, String) {
-    let fixture = Fixture::load(stem);
+    let fixture = Fixture::load("payload", stem);
     assert!(
         fixture.rows.len() >= 200,
         "{stem}: {} states",

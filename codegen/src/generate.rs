@@ -3,7 +3,7 @@
 //! `RobotDynamics` impl and the rebuild tracking. Every path goes through the facade's
 //! `__private` module, so nothing in the caller's scope can change what the code means.
 
-use crate::record::{record, Function, OpCount, Recorded};
+use crate::record::{record, Function, OpCount, Recorded, JOINT_SPACE_MAX_DOF};
 use crate::render::{render, Body, Statement};
 use crate::symbolic::{Expr, Graph, Input};
 use dh_model::{Chain, Robot};
@@ -71,6 +71,7 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
     docs.push("Operations per call:".to_owned());
     let recorded: Vec<(Function, Recorded, OpCount)> = Function::ALL
         .iter()
+        .filter(|f| !f.joint_space() || n <= JOINT_SPACE_MAX_DOF)
         .map(|&function| {
             let recorded = record(&chain, function);
             let counts = recorded.count();
@@ -126,6 +127,43 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
         quote! { #[doc = #line] }
     });
     let state = quote! { &[#p::f64; #n] };
+    // Larger robots get the trait's defaults (loops over `joint_torques`).
+    let joint_space_impl = (robot.dof() <= JOINT_SPACE_MAX_DOF).then(|| {
+        quote! {
+            #[inline]
+            fn mass_matrix(&self, q: #state) -> [[#p::f64; #n]; #n] {
+                Self::mass_matrix(q)
+            }
+            #[inline]
+            fn mass_matrix_with_payload(&self, q: #state, payload: &#p::Payload) -> [[#p::f64; #n]; #n] {
+                Self::mass_matrix_with_payload(q, payload)
+            }
+            #[inline]
+            fn bias_torques(&self, q: #state, qd: #state) -> [#p::f64; #n] {
+                Self::bias_torques(q, qd)
+            }
+            #[inline]
+            fn bias_torques_with_payload(&self, q: #state, qd: #state, payload: &#p::Payload) -> [#p::f64; #n] {
+                Self::bias_torques_with_payload(q, qd, payload)
+            }
+            #[inline]
+            fn gravity_torques(&self, q: #state) -> [#p::f64; #n] {
+                Self::gravity_torques(q)
+            }
+            #[inline]
+            fn gravity_torques_with_payload(&self, q: #state, payload: &#p::Payload) -> [#p::f64; #n] {
+                Self::gravity_torques_with_payload(q, payload)
+            }
+            #[inline]
+            fn forward_dynamics(&self, q: #state, qd: #state, tau: #state) -> [#p::f64; #n] {
+                Self::forward_dynamics(q, qd, tau)
+            }
+            #[inline]
+            fn forward_dynamics_with_payload(&self, q: #state, qd: #state, tau: #state, payload: &#p::Payload) -> [#p::f64; #n] {
+                Self::forward_dynamics_with_payload(q, qd, tau, payload)
+            }
+        }
+    });
     quote! {
         #(#doc_lines)*
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
@@ -221,6 +259,7 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
             fn payload_regressor(&self, q: #state, qd: #state, qdd: #state) -> #p::PayloadRegressor {
                 Self::payload_regressor(q, qd, qdd)
             }
+            #joint_space_impl
         }
 
         #track
@@ -337,10 +376,11 @@ fn emit_function(
     reuse_one_pass: bool,
 ) -> TokenStream {
     let p = quote! { #krate::__private };
+    let n_count = n;
     let n = Literal::usize_unsuffixed(n);
     let body = render(recorded);
     let used = if reuse_one_pass {
-        [true; 4]
+        [true; 5]
     } else {
         body.inputs_used
     };
@@ -352,6 +392,8 @@ fn emit_function(
         parameter("qdd", used[2]),
     );
     let payload = parameter("payload", used[3]);
+    let tau = parameter("tau", used[4]);
+    let n_joints = n_count;
     // The payload's ten parameters, made once when the payload was: `pl[k]` in the body.
     let read_payload = used[3].then(|| quote! { let pl = #p::Payload::parameters(#payload); });
     let wrench = |o: &[TokenStream]| {
@@ -407,6 +449,37 @@ fn emit_function(
                  that need both",
             )
         }
+        Function::MassMatrix => {
+            let rows = outputs
+                .chunks(outputs.len() / n_joints.max(1))
+                .map(|row| quote! { [#(#row),*] });
+            (
+                quote! { #q: #state },
+                quote! { [[#p::f64; #n]; #n] },
+                quote! { [#(#rows),*] },
+                "The joint-space mass matrix M(q), symmetric positive definite: the joint torques \
+                 of a unit acceleration of each joint at rest, without gravity",
+            )
+        }
+        Function::BiasTorques => (
+            quote! { #q: #state, #qd: #state },
+            quote! { [#p::f64; #n] },
+            quote! { [#(#outputs),*] },
+            "Coriolis, centrifugal and gravity torques: `joint_torques(q, qd, 0)`",
+        ),
+        Function::GravityTorques => (
+            quote! { #q: #state },
+            quote! { [#p::f64; #n] },
+            quote! { [#(#outputs),*] },
+            "The torques that hold the robot still against gravity: `joint_torques(q, 0, 0)`",
+        ),
+        Function::ForwardDynamics => (
+            quote! { #q: #state, #qd: #state, #tau: #state },
+            quote! { [#p::f64; #n] },
+            quote! { [#(#outputs),*] },
+            "The joint accelerations that torques `tau` give (no friction): M(q)^-1 (tau - \
+             bias_torques(q, qd)), by a straight-line LDL^T factorisation of M",
+        ),
         _ => {
             // Column-major storage: ten columns of six rows.
             let columns = (0..10).map(|k| {
@@ -560,6 +633,14 @@ pub fn stub(
             _payload: &#p::Payload,
         ) -> (#p::Wrench, [#p::f64; #n]) { #never }
         pub fn payload_regressor #generics(_q: #state, _qd: #state, _qdd: #state) -> #p::PayloadRegressor { #never }
+        pub fn mass_matrix #generics(_q: #state) -> [[#p::f64; #n]; #n] { #never }
+        pub fn mass_matrix_with_payload #generics(_q: #state, _payload: &#p::Payload) -> [[#p::f64; #n]; #n] { #never }
+        pub fn bias_torques #generics(_q: #state, _qd: #state) -> [#p::f64; #n] { #never }
+        pub fn bias_torques_with_payload #generics(_q: #state, _qd: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
+        pub fn gravity_torques #generics(_q: #state) -> [#p::f64; #n] { #never }
+        pub fn gravity_torques_with_payload #generics(_q: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
+        pub fn forward_dynamics #generics(_q: #state, _qd: #state, _tau: #state) -> [#p::f64; #n] { #never }
+        pub fn forward_dynamics_with_payload #generics(_q: #state, _qd: #state, _tau: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
     };
     let constants = dof.map(|_| {
         quote! {
@@ -596,6 +677,14 @@ pub fn stub(
                     _payload: &#p::Payload,
                 ) -> (#p::Wrench, [#p::f64; #n]) { #never }
                 fn payload_regressor(&self, _q: #state, _qd: #state, _qdd: #state) -> #p::PayloadRegressor { #never }
+                fn mass_matrix(&self, _q: #state) -> [[#p::f64; #n]; #n] { #never }
+                fn mass_matrix_with_payload(&self, _q: #state, _payload: &#p::Payload) -> [[#p::f64; #n]; #n] { #never }
+                fn bias_torques(&self, _q: #state, _qd: #state) -> [#p::f64; #n] { #never }
+                fn bias_torques_with_payload(&self, _q: #state, _qd: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
+                fn gravity_torques(&self, _q: #state) -> [#p::f64; #n] { #never }
+                fn gravity_torques_with_payload(&self, _q: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
+                fn forward_dynamics(&self, _q: #state, _qd: #state, _tau: #state) -> [#p::f64; #n] { #never }
+                fn forward_dynamics_with_payload(&self, _q: #state, _qd: #state, _tau: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
             }
         }
     });

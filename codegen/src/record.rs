@@ -4,7 +4,8 @@
 use crate::symbolic::{Expr, Graph, Id, Input, Op};
 use dh_core::inertia::PARAMETERS;
 use dh_model::{
-    inverse_dynamics, inverse_dynamics_with_payload, payload_regressor, Chain, Dynamics, Robot,
+    inverse_dynamics, inverse_dynamics_with_payload, joint_space, payload_regressor, Chain,
+    Dynamics, Robot,
 };
 use std::cell::RefCell;
 use std::collections::HashSet;
@@ -18,6 +19,7 @@ pub struct OpCount {
     /// Additions and subtractions.
     pub additions: usize,
     pub negations: usize,
+    pub divisions: usize,
     /// Calls of `sin_cos` (or of a lone `sin` or `cos`).
     pub sin_cos: usize,
 }
@@ -26,9 +28,13 @@ impl fmt::Display for OpCount {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{} multiplications, {} additions, {} negations, {} sin/cos",
-            self.multiplications, self.additions, self.negations, self.sin_cos
-        )
+            "{} multiplications, {} additions, {} negations, ",
+            self.multiplications, self.additions, self.negations
+        )?;
+        if self.divisions > 0 {
+            write!(f, "{} divisions, ", self.divisions)?;
+        }
+        write!(f, "{} sin/cos", self.sin_cos)
     }
 }
 
@@ -45,10 +51,18 @@ pub enum Function {
     BaseWrenchAndJointTorquesWithPayload,
     /// 6 x 10: the base wrench per unit of each payload parameter.
     PayloadRegressor,
+    MassMatrix,
+    BiasTorques,
+    GravityTorques,
+    ForwardDynamics,
+    MassMatrixWithPayload,
+    BiasTorquesWithPayload,
+    GravityTorquesWithPayload,
+    ForwardDynamicsWithPayload,
 }
 
 impl Function {
-    pub const ALL: [Function; 9] = [
+    pub const ALL: [Function; 17] = [
         Function::BaseWrench,
         Function::GravityWrench,
         Function::JointTorques,
@@ -58,6 +72,14 @@ impl Function {
         Function::JointTorquesWithPayload,
         Function::BaseWrenchAndJointTorquesWithPayload,
         Function::PayloadRegressor,
+        Function::MassMatrix,
+        Function::BiasTorques,
+        Function::GravityTorques,
+        Function::ForwardDynamics,
+        Function::MassMatrixWithPayload,
+        Function::BiasTorquesWithPayload,
+        Function::GravityTorquesWithPayload,
+        Function::ForwardDynamicsWithPayload,
     ];
 
     pub fn name(self) -> &'static str {
@@ -73,7 +95,26 @@ impl Function {
                 "base_wrench_and_joint_torques_with_payload"
             }
             Function::PayloadRegressor => "payload_regressor",
+            Function::MassMatrix => "mass_matrix",
+            Function::BiasTorques => "bias_torques",
+            Function::GravityTorques => "gravity_torques",
+            Function::ForwardDynamics => "forward_dynamics",
+            Function::MassMatrixWithPayload => "mass_matrix_with_payload",
+            Function::BiasTorquesWithPayload => "bias_torques_with_payload",
+            Function::GravityTorquesWithPayload => "gravity_torques_with_payload",
+            Function::ForwardDynamicsWithPayload => "forward_dynamics_with_payload",
         }
+    }
+
+    /// Whether this is one of the joint-space functions.
+    pub fn joint_space(self) -> bool {
+        matches!(
+            self.without_payload(),
+            Function::MassMatrix
+                | Function::BiasTorques
+                | Function::GravityTorques
+                | Function::ForwardDynamics
+        )
     }
 
     pub fn static_only(self) -> bool {
@@ -96,6 +137,10 @@ impl Function {
             Function::GravityWrenchWithPayload => Function::GravityWrench,
             Function::JointTorquesWithPayload => Function::JointTorques,
             Function::BaseWrenchAndJointTorquesWithPayload => Function::BaseWrenchAndJointTorques,
+            Function::MassMatrixWithPayload => Function::MassMatrix,
+            Function::BiasTorquesWithPayload => Function::BiasTorques,
+            Function::GravityTorquesWithPayload => Function::GravityTorques,
+            Function::ForwardDynamicsWithPayload => Function::ForwardDynamics,
             other => other,
         }
     }
@@ -104,7 +149,7 @@ impl Function {
         !matches!(
             self.without_payload(),
             Function::JointTorques | Function::PayloadRegressor
-        )
+        ) && !self.joint_space()
     }
 
     fn wants_torques(self) -> bool {
@@ -138,14 +183,18 @@ impl Recorded {
         qdd: &[f64],
         payload: &[f64; PARAMETERS],
     ) -> Vec<f64> {
-        self.graph
-            .borrow()
-            .evaluate(&self.outputs, |input| match input {
-                Input::Q(i) => q[i],
-                Input::Qd(i) => qd[i],
-                Input::Qdd(i) => qdd[i],
-                Input::Payload(k) => payload[k],
-            })
+        self.evaluate_at(|input| match input {
+            Input::Q(i) => q[i],
+            Input::Qd(i) => qd[i],
+            Input::Qdd(i) => qdd[i],
+            Input::Payload(k) => payload[k],
+            Input::Tau(_) => f64::NAN,
+        })
+    }
+
+    /// Evaluates the graph with any inputs.
+    pub fn evaluate_at(&self, input: impl Fn(Input) -> f64) -> Vec<f64> {
+        self.graph.borrow().evaluate(&self.outputs, input)
     }
 
     pub fn count(&self) -> OpCount {
@@ -158,6 +207,7 @@ impl Recorded {
                 Op::Mul(..) => count.multiplications += 1,
                 Op::Add(..) | Op::Sub(..) => count.additions += 1,
                 Op::Neg(..) => count.negations += 1,
+                Op::Div(..) => count.divisions += 1,
                 Op::Sin(x) | Op::Cos(x) => {
                     trig_arguments.insert(x);
                 }
@@ -208,6 +258,41 @@ pub fn record_depth(chain: &Chain, function: Function, depth: usize) -> Recorded
     };
     let mut outputs = Vec::new();
     let mut output_names = Vec::new();
+    if function.joint_space() {
+        let payload: [Expr; PARAMETERS] =
+            std::array::from_fn(|k| Expr::input(&graph, Input::Payload(k)));
+        let carried = function.with_payload().then_some((&payload, depth));
+        let (values, name): (Vec<Expr>, fn(usize) -> String) = match function.without_payload() {
+            Function::MassMatrix => (joint_space::mass_matrix(chain, &q, carried).concat(), |k| {
+                format!("m{k}")
+            }),
+            Function::BiasTorques => (joint_space::bias_torques(chain, &q, &qd, carried), |k| {
+                format!("bias{}", k + 1)
+            }),
+            Function::GravityTorques => (joint_space::gravity_torques(chain, &q, carried), |k| {
+                format!("g{}", k + 1)
+            }),
+            _ => {
+                let tau: Vec<Expr> = (0..n).map(|i| Expr::input(&graph, Input::Tau(i))).collect();
+                (
+                    joint_space::forward_dynamics(chain, &q, &qd, &tau, carried),
+                    |k| format!("qdd{}", k + 1),
+                )
+            }
+        };
+        for (k, value) in values.iter().enumerate() {
+            outputs.push(value.id_in(&graph));
+            output_names.push(match function.without_payload() {
+                Function::MassMatrix => format!("m{}_{}", k / n + 1, k % n + 1),
+                _ => name(k),
+            });
+        }
+        return Recorded {
+            graph,
+            outputs,
+            output_names,
+        };
+    }
     if function == Function::PayloadRegressor {
         let rows = payload_regressor(chain, &q, &qd, &qdd);
         for (r, row) in rows.iter().enumerate() {
@@ -250,11 +335,16 @@ pub fn record_depth(chain: &Chain, function: Function, depth: usize) -> Recorded
     }
 }
 
+/// Robots with more joints get no straight-line joint-space functions (their code grows with
+/// the cube of the DOF): the `RobotDynamics` defaults compute them from `joint_torques`.
+pub const JOINT_SPACE_MAX_DOF: usize = 24;
+
 /// Operation counts of every generated function of a robot.
 pub fn op_counts(robot: &Robot) -> Vec<(Function, OpCount)> {
     let chain = Chain::new(robot);
     Function::ALL
         .iter()
+        .filter(|f| !f.joint_space() || robot.dof() <= JOINT_SPACE_MAX_DOF)
         .map(|&f| (f, record(&chain, f).count()))
         .collect()
 }

@@ -41,8 +41,8 @@ pub struct Body {
     pub constants: Vec<(String, f64)>,
     pub statements: Vec<Statement>,
     pub outputs: Vec<String>,
-    /// Whether `q`, `qd`, `qdd` and the payload's parameters are read.
-    pub inputs_used: [bool; 4],
+    /// Whether `q`, `qd`, `qdd`, the payload's parameters and `tau` are read.
+    pub inputs_used: [bool; 5],
 }
 
 /// Renders a recorded graph.
@@ -62,7 +62,7 @@ impl FunctionBody<'_> {
         let mut uses = vec![0u32; graph.len()];
         for id in (0..graph.len()).filter(|&i| needed[i]) {
             match graph.op(id as Id) {
-                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
                     uses[a as usize] += 1;
                     uses[b as usize] += 1;
                 }
@@ -88,7 +88,7 @@ impl FunctionBody<'_> {
                 continue;
             };
             let children = match graph.op(id as Id) {
-                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => vec![a, b],
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
                 Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => vec![a],
                 Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => vec![],
             };
@@ -143,16 +143,11 @@ impl FunctionBody<'_> {
         let trig_first: Vec<usize> = (0..graph.len())
             .filter(|&id| needed[id] && matches!(graph.op(id as Id), Op::Sin(x) | Op::Cos(x) if body.depends_only_on_inputs(x)))
             .collect();
-        let mut inputs_used = [false; 4];
+        let mut inputs_used = [false; 5];
         for id in trig_first.iter().copied().chain(0..graph.len()) {
             if needed[id] {
                 if let Op::Input(input) = graph.op(id as Id) {
-                    inputs_used[match input {
-                        Input::Q(_) => 0,
-                        Input::Qd(_) => 1,
-                        Input::Qdd(_) => 2,
-                        Input::Payload(_) => 3,
-                    }] = true;
+                    inputs_used[input.argument()] = true;
                 }
             }
             if done[id] || body.names[id].is_none() {
@@ -226,7 +221,7 @@ impl FunctionBody<'_> {
         match self.graph.op(id) {
             Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => true,
             _ if self.names[id as usize].is_some() => false,
-            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
+            Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
                 self.depends_only_on_inputs(a) && self.depends_only_on_inputs(b)
             }
             Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => self.depends_only_on_inputs(a),
@@ -276,6 +271,7 @@ impl FunctionBody<'_> {
             Op::Input(Input::Qd(i)) => (format!("qd[{i}]"), Atom),
             Op::Input(Input::Qdd(i)) => (format!("qdd[{i}]"), Atom),
             Op::Input(Input::Payload(k)) => (format!("pl[{k}]"), Atom),
+            Op::Input(Input::Tau(i)) => (format!("tau[{i}]"), Atom),
             // Operands keep the graph's association: a right operand that is itself a sum
             // (or a product, under *) is parenthesised.
             // `x + -c` is written `x - c` and `x - -c` is `x + c`: the same IEEE result.
@@ -289,6 +285,10 @@ impl FunctionBody<'_> {
             }
             Op::Mul(a, b) => (
                 format!("{} * {}", self.render(a, Product), self.render(b, Unary)),
+                Product,
+            ),
+            Op::Div(a, b) => (
+                format!("{} / {}", self.render(a, Product), self.render(b, Unary)),
                 Product,
             ),
             Op::Neg(a) => (format!("-{}", self.render(a, Unary)), Unary),

@@ -19,6 +19,21 @@ pub enum Input {
     Qdd(usize),
     /// One of the payload's ten inertial parameters about {N} (`Payload::parameters`).
     Payload(usize),
+    /// A joint torque (N*m; force in N for a prismatic joint), for forward dynamics.
+    Tau(usize),
+}
+
+impl Input {
+    /// Which argument of a generated function holds this input.
+    pub fn argument(self) -> usize {
+        match self {
+            Input::Q(_) => 0,
+            Input::Qd(_) => 1,
+            Input::Qdd(_) => 2,
+            Input::Payload(_) => 3,
+            Input::Tau(_) => 4,
+        }
+    }
 }
 
 /// One node; children always have smaller ids, so id order is a topological order.
@@ -34,6 +49,7 @@ pub enum Op {
     Add(Id, Id),
     Sub(Id, Id),
     Mul(Id, Id),
+    Div(Id, Id),
     Neg(Id),
     Sin(Id),
     Cos(Id),
@@ -211,6 +227,20 @@ impl Graph {
         self.intern(Op::Mul(a.min(b), a.max(b)))
     }
 
+    pub fn div(&mut self, a: Id, b: Id) -> Id {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x / y),
+            (Some(0.0), _) => return self.constant(0.0),
+            (_, Some(1.0)) => return a,
+            _ => {}
+        }
+        if let Some(x) = self.negated(a) {
+            let quotient = self.div(x, b);
+            return self.neg(quotient);
+        }
+        self.intern(Op::Div(a, b))
+    }
+
     pub fn neg(&mut self, a: Id) -> Id {
         match self.op(a) {
             Op::Const(bits) => self.constant(-f64::from_bits(bits)),
@@ -271,6 +301,7 @@ impl Graph {
                 Op::Add(a, b) => v(a) + v(b),
                 Op::Sub(a, b) => v(a) - v(b),
                 Op::Mul(a, b) => v(a) * v(b),
+                Op::Div(a, b) => v(a) / v(b),
                 Op::Neg(a) => -v(a),
                 Op::Sin(a) => v(a).sin(),
                 Op::Cos(a) => v(a).cos(),
@@ -290,7 +321,7 @@ impl Graph {
                 continue;
             }
             match self.ops[id] {
-                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
+                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
                     needed[a as usize] = true;
                     needed[b as usize] = true;
                 }
@@ -413,6 +444,13 @@ impl Mul for Expr {
     type Output = Expr;
     fn mul(self, other: Expr) -> Expr {
         self.binary(other, |a, b| a * b, Graph::mul)
+    }
+}
+
+impl std::ops::Div for Expr {
+    type Output = Expr;
+    fn div(self, other: Expr) -> Expr {
+        self.binary(other, |a, b| a / b, Graph::div)
     }
 }
 

@@ -3,6 +3,7 @@
 //! that becomes the generated code agrees with the f64 reference.
 
 use dh_codegen::parse_robot;
+use dh_codegen::symbolic::Input;
 use dh_codegen::{record, Function};
 use dh_core::Payload;
 use dh_model::{reference, reference_with_payload, Chain};
@@ -61,6 +62,10 @@ proptest! {
         for (q, qd, qdd) in random_states(seed, n) {
             let zeros = vec![0.0; n];
             for (function, rec) in &recorded {
+                if function.joint_space() {
+                    check_joint_space(*function, rec, &recorded, &chain, (&q, &qd, &qdd), &pl)?;
+                    continue;
+                }
                 let (qd, qdd) = if function.static_only() { (&zeros, &zeros) } else { (&qd, &qdd) };
                 let out = rec.evaluate_with_payload(&q, qd, qdd, &pl);
                 // The reference regroups nothing of the payload: any depth the generator chose
@@ -92,6 +97,77 @@ proptest! {
                     }
                 }
             }
+        }
+    }
+}
+
+/// The joint-space functions against the recursion: M(q) qdd + bias(q, qd) is the joint
+/// torques of (q, qd, qdd), bias and gravity torques are those at zero acceleration (and
+/// velocity), M is symmetric, and forward dynamics inverts the joint torques.
+fn check_joint_space(
+    function: Function,
+    rec: &dh_codegen::Recorded,
+    all: &[(Function, dh_codegen::Recorded)],
+    chain: &Chain,
+    (q, qd, qdd): (&[f64], &[f64], &[f64]),
+    pl: &[f64; 10],
+) -> Result<(), TestCaseError> {
+    let n = q.len();
+    let with = function.with_payload();
+    let zeros = vec![0.0; n];
+    let reference = |qd: &[f64], qdd: &[f64]| match with {
+        true => reference_with_payload(chain, q, qd, qdd, pl).joint_torques,
+        false => reference(chain, q, qd, qdd).joint_torques,
+    };
+    let run = |f: Function, tau: &[f64]| {
+        let (_, r) = all.iter().find(|(g, _)| *g == f).expect("recorded");
+        r.evaluate_at(|input| match input {
+            Input::Q(i) => q[i],
+            Input::Qd(i) => qd[i],
+            Input::Qdd(i) => qdd[i],
+            Input::Payload(k) => pl[k],
+            Input::Tau(i) => tau[i],
+        })
+    };
+    let pick = |plain: Function, payload: Function| if with { payload } else { plain };
+    let mass = pick(Function::MassMatrix, Function::MassMatrixWithPayload);
+    let bias = pick(Function::BiasTorques, Function::BiasTorquesWithPayload);
+    let tau = reference(qd, qdd);
+    let m = run(mass, &tau);
+    let b = run(bias, &tau);
+    let _ = rec;
+    match function.without_payload() {
+        Function::MassMatrix => {
+            for i in 0..n {
+                for j in 0..n {
+                    prop_assert_eq!(m[i * n + j], m[j * n + i], "M not symmetric");
+                }
+            }
+            let predicted: Vec<f64> = (0..n)
+                .map(|i| b[i] + (0..n).map(|j| m[i * n + j] * qdd[j]).sum::<f64>())
+                .collect();
+            close(&predicted, &tau, "M qdd + bias")
+        }
+        Function::BiasTorques => close(&b, &reference(qd, &zeros), "bias torques"),
+        Function::GravityTorques => close(
+            &run(function, &tau),
+            &reference(&zeros, &zeros),
+            "gravity torques",
+        ),
+        _ => {
+            // M fd + bias = tau: the accelerations forward dynamics gives produce the torques.
+            let fd = run(function, &tau);
+            let produced: Vec<f64> = (0..n)
+                .map(|i| b[i] + (0..n).map(|j| m[i * n + j] * fd[j]).sum::<f64>())
+                .collect();
+            let scale = tau.iter().fold(1e-9f64, |s, v| s.max(v.abs()));
+            for (k, (p, t)) in produced.iter().zip(&tau).enumerate() {
+                prop_assert!(
+                    (p - t).abs() <= 1e-8 * scale,
+                    "forward dynamics[{k}]: {p} vs {t}"
+                );
+            }
+            Ok(())
         }
     }
 }

@@ -13,6 +13,7 @@ mod description;
 pub mod diagnostics;
 pub mod frames;
 pub mod identification;
+pub mod joint_space;
 pub mod kinematics;
 pub mod model;
 pub mod newton_euler;
