@@ -117,6 +117,26 @@ fn bench_robot<R: RobotDynamics<N> + Default, const N: usize>(
                 reference(&chain, black_box(&states.q[i]), &zeros, &zeros)
             })
         });
+        // Joint-space dynamics, against Pinocchio's crba and aba (benches/pinocchio).
+        group.bench_function("mass_matrix/generated", |b| {
+            b.iter(|| {
+                let i = next();
+                robot.mass_matrix(black_box(&states.q[i]))
+            })
+        });
+        let torques: Vec<[f64; N]> = (0..64)
+            .map(|i| robot.joint_torques(&states.q[i], &states.qd[i], &states.qdd[i]))
+            .collect();
+        group.bench_function("forward_dynamics/generated", |b| {
+            b.iter(|| {
+                let i = next();
+                robot.forward_dynamics(
+                    black_box(&states.q[i]),
+                    black_box(&states.qd[i]),
+                    black_box(&torques[i]),
+                )
+            })
+        });
     }
     group.finish();
 }
