@@ -12,10 +12,12 @@ criterion = pathlib.Path("target/criterion")
 
 
 def ns(group, function, variant):
-    path = criterion / group / f"{function}_{variant}" / "new" / "estimates.json"
-    if not path.exists():
-        return None
-    return json.loads(path.read_text())["mean"]["point_estimate"]
+    # criterion writes the id "function/variant" as the directory function_variant.
+    for path in (criterion / group / f"{function}_{variant}" / "new" / "estimates.json",
+                 criterion / group / function / variant / "new" / "estimates.json"):
+        if path.exists():
+            return json.loads(path.read_text())["mean"]["point_estimate"]
+    return None
 
 
 def expansion_ms(stem):
@@ -32,8 +34,28 @@ def fmt(v, digits=1):
     return "n/a" if v is None else f"{v:.{digits}f}"
 
 
+def number(row, i):
+    """Column i of a results row as a float, None when absent or "-"."""
+    try:
+        return float(row[i])
+    except (IndexError, ValueError):
+        return None
+
+
+def ratio(slow, fast):
+    return f"{slow / fast:.1f}x" if slow and fast else "n/a"
+
+
+def ops(count):
+    """multiplications / additions of one function's op count, n/a when not counted."""
+    return "n/a" if not count else f"{count['multiplications']} / {count['additions']}"
+
+
 counts = {json.loads(l)["file"].rsplit("/", 1)[-1][:-5]: json.loads(l) for l in (results / "op_counts.jsonl").read_text().splitlines()}
+# pinocchio.txt: stem rnea_ns max_relative_difference crba_ns aba_ns ("-" where not timed).
 pinocchio = {row[0]: float(row[1]) for row in lines("pinocchio.txt")}
+pinocchio_crba = {row[0]: number(row, 3) for row in lines("pinocchio.txt")}
+pinocchio_aba = {row[0]: number(row, 4) for row in lines("pinocchio.txt")}
 instructions = {row[0]: int(row[1]) for row in lines("instructions.txt")}
 compile_time = {row[0]: float(row[1]) for row in lines("compile_time.txt")}
 cpu = next((l.split(":", 1)[1].strip() for l in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines() if l.startswith("Model name")), platform.processor())
@@ -58,6 +80,26 @@ for stem in ("kuka_kr1000", "franka_panda", "stanford_arm"):
     p = pinocchio.get(stem)
     out.append(f"| {stem} | {counts[stem]['dof']} | {fmt(g)} | {fmt(r)} | {fmt(r / g if g and r else None)}x | {fmt(p)} | {fmt(p / g if g and p else None)}x "
                f"| {fmt(ns(stem, 'base_wrench', 'generated'))} | {fmt(ns(stem, 'joint_torques', 'generated'))} | {fmt(ns(stem, 'gravity_wrench', 'generated'))} |")
+out.append("\n## Joint-space dynamics\n")
+out.append("Generated `mass_matrix` (the full symmetric M(q)) and `forward_dynamics` (qdd from q, qd and "
+           "the torques: M's LDL^T factorisation in the same straight-line code) against Pinocchio's native "
+           "C++ `crba` and `aba`, timed by the same loop as its `rnea` above and checked against the "
+           "reference data before timing (M qdd + nle and M aba + nle give the reference torques). "
+           "`crba` is timed as Pinocchio users call it, `crba(model, data, q)`: it fills only the upper "
+           "triangle of `data.M`, and copying it to the lower one is not in its time. Both sides' forward "
+           "dynamics get the torques of random states' accelerations, tau = rnea(q, qd, qdd) (gravity "
+           "included), computed once before timing. Ratios are Pinocchio's time over ours; operation "
+           "counts are multiplications / additions (with subtractions), divisions not counted.\n")
+out.append("| robot | DOF | generated mass_matrix | Pinocchio crba | ratio | generated forward_dynamics | Pinocchio aba | ratio | mass_matrix ops | forward_dynamics ops |")
+out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+order = ("kuka_kr1000", "franka_panda", "stanford_arm")
+robot_stems = [f.stem for f in pathlib.Path("robots").glob("*.yaml")]
+for stem in sorted(robot_stems, key=lambda s: (order.index(s) if s in order else len(order), s)):
+    c = counts.get(stem, {})
+    m, f = ns(stem, "mass_matrix", "generated"), ns(stem, "forward_dynamics", "generated")
+    pc, pa = pinocchio_crba.get(stem), pinocchio_aba.get(stem)
+    out.append(f"| {stem} | {c.get('dof', 'n/a')} | {fmt(m)} | {fmt(pc)} | {ratio(pc, m)} | {fmt(f)} | {fmt(pa)} | {ratio(pa, f)} "
+               f"| {ops(c.get('mass_matrix'))} | {ops(c.get('forward_dynamics'))} |")
 out.append("\n## Operation counts (deterministic)\n")
 out.append("multiplications / additions (with subtractions) / negations / sin_cos calls per call.\n")
 out.append("| robot | base_wrench | joint_torques | gravity_wrench | one pass |")

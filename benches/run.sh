@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs every benchmark and rewrites BENCHMARKS.md: criterion timings of the generated code and
-# the f64 reference, Pinocchio's native rnea on the same robots, operation and instruction
+# the f64 reference, Pinocchio's native rnea, crba and aba on the same robots, operation and instruction
 # counts, and how time, operations, macro expansion and compile time scale with DOF.
-# Takes about 10 minutes; needs nothing installed by hand (it makes validation/.venv).
+# Takes about 12 minutes; needs nothing installed by hand (it makes validation/.venv).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 results=target/bench-results
@@ -29,7 +29,9 @@ if command -v valgrind > /dev/null; then
   done
 fi
 
-echo "== Pinocchio rnea (C++)" >&2
+# pinocchio.txt: stem rnea_ns max_relative_difference crba_ns aba_ns ("-" where not timed:
+# crba and aba only for robots/, against the generated mass_matrix and forward_dynamics).
+echo "== Pinocchio rnea, crba, aba (C++)" >&2
 bench=$(bash benches/pinocchio/build.sh)
 py=validation/.venv/bin/python
 $py validation/make_fixtures.py --states 64 --out "$results/chain_fixtures" benches/robots/*.yaml >&2
@@ -37,9 +39,10 @@ $py validation/make_fixtures.py --states 64 --out "$results/chain_fixtures" benc
 for file in robots/*.yaml benches/robots/*.yaml; do
   stem=$(basename "$file" .yaml)
   fixture=validation/fixtures/$stem.csv
-  [ -f "$fixture" ] || fixture=$results/chain_fixtures/$stem.csv
+  only=
+  [ -f "$fixture" ] || { fixture=$results/chain_fixtures/$stem.csv; only=--rnea-only; }
   $py benches/pinocchio/export_model.py "$file" "$results/$stem.model"
-  echo "$stem $("$bench" "$results/$stem.model" "$fixture")" >> "$results/pinocchio.txt"
+  echo "$stem $("$bench" "$results/$stem.model" "$fixture" $only)" >> "$results/pinocchio.txt"
 done
 
 echo "== compile time of the generated code (rustc -O, per chain)" >&2

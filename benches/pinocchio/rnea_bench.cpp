@@ -1,12 +1,22 @@
-// Pinocchio's native rnea plus the base wrench, timed on the same robot files as the generated
-// code. Before timing, every result is checked against the committed reference data (which the
-// Rust tests check against the generated code to 1e-14).
+// Pinocchio's native rnea plus the base wrench, crba (the joint-space mass matrix) and aba
+// (forward dynamics), timed on the same robot files as the generated code. Before timing, every
+// result is checked against the committed reference data (which the Rust tests check against the
+// generated code to 1e-14): rnea's base wrench and torques directly, crba and aba through
+// M qdd + nle = tau and M aba(q, qd, tau) + nle = tau.
 //
-//   rnea_bench model.txt fixture.csv
+//   rnea_bench model.txt fixture.csv [--rnea-only]
 //
-// Prints: name ns_per_call max_relative_difference
+// Prints: rnea_ns max_relative_difference crba_ns aba_ns ("-" for crba and aba with --rnea-only)
+//
+// All three are timed the same way: the same 64 states cycled, 2e6 calls, best of 7, a result
+// folded into a sink. crba is timed as Pinocchio users call it, `crba(model, data, q)`, which
+// fills only the upper triangle of data.M (nothing copies it to the lower one). aba gets
+// tau = rnea(q, qd, qdd), computed once per state before timing, so its accelerations are the
+// fixture's.
 
 #include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 
 #include <algorithm>
@@ -76,6 +86,7 @@ inline void base_wrench(const Robot& robot, const pinocchio::Data& data, Eigen::
 
 struct Row {
   Eigen::VectorXd q, qd, qdd, wrench, tau;
+  Eigen::VectorXd rnea_tau;  // aba's input: rnea(q, qd, qdd), filled in main
 };
 
 std::vector<Row> load_fixture(const std::string& path, int n) {
@@ -96,7 +107,8 @@ std::vector<Row> load_fixture(const std::string& path, int n) {
     std::vector<double> v;
     std::stringstream ls(line);
     for (std::string x; std::getline(ls, x, ',');) v.push_back(std::stod(x));
-    Row row{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(6), Eigen::VectorXd(n)};
+    Row row{Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(n), Eigen::VectorXd(6), Eigen::VectorXd(n),
+            Eigen::VectorXd(n)};
     for (int i = 0; i < n; ++i) {
       row.q[i] = v[column("q" + std::to_string(i + 1))];
       row.qd[i] = v[column("qd" + std::to_string(i + 1))];
@@ -114,11 +126,28 @@ double relative(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1e-9, b.cwiseAbs().maxCoeff());
 }
 
+// Best of 7 runs of 2e6 calls over the first 64 states, ns per call. `call` folds a result into
+// the sink so that nothing is dead code.
+template <typename Call>
+double time_calls(const std::vector<Row>& rows, double& sink, Call call) {
+  const size_t states = std::min<size_t>(64, rows.size());
+  const long calls = 2000000;
+  double best = 1e300;
+  for (int repeat = 0; repeat < 7; ++repeat) {
+    auto start = std::chrono::steady_clock::now();
+    for (long i = 0; i < calls; ++i) sink += call(rows[i % states]);
+    auto ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
+    best = std::min(best, ns / calls);
+  }
+  return best;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::cerr << "usage: rnea_bench model.txt fixture.csv\n";
+  const bool rnea_only = argc == 4 && std::string(argv[3]) == "--rnea-only";
+  if (argc != 3 && !rnea_only) {
+    std::cerr << "usage: rnea_bench model.txt fixture.csv [--rnea-only]\n";
     return 2;
   }
   try {
@@ -136,25 +165,46 @@ int main(int argc, char** argv) {
       worst = std::max({worst, relative(w.head<3>(), row.wrench.head<3>()), relative(w.tail<3>(), row.wrench.tail<3>()),
                         relative(data.tau, row.tau)});
     }
+    // Joint-space dynamics: aba's torques are rnea's, once per state; M (crba's upper triangle
+    // mirrored, for the check only) and nle = rnea(q, qd, 0) give back the reference torques.
+    if (!rnea_only) {
+      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+      for (Row& row : rows) {
+        row.rnea_tau = pinocchio::rnea(robot.model, data, row.q, row.qd, row.qdd);
+        const Eigen::VectorXd nle = pinocchio::rnea(robot.model, data, row.q, row.qd, zero);
+        pinocchio::crba(robot.model, data, row.q);
+        Eigen::MatrixXd m = data.M;
+        m.triangularView<Eigen::StrictlyLower>() = data.M.transpose();
+        pinocchio::aba(robot.model, data, row.q, row.qd, row.rnea_tau);
+        const Eigen::VectorXd mqdd = m * row.qdd + nle, maba = m * data.ddq + nle;
+        worst = std::max({worst, relative(mqdd, row.tau), relative(maba, row.tau)});
+      }
+    }
     if (worst > 1e-9) {
       std::cerr << "Pinocchio's results differ from the reference by " << worst << " of scale\n";
       return 1;
     }
-    const size_t states = std::min<size_t>(64, rows.size());
-    const long calls = 2000000;
-    double best = 1e300, sink = 0;
-    for (int repeat = 0; repeat < 7; ++repeat) {
-      auto start = std::chrono::steady_clock::now();
-      for (long i = 0; i < calls; ++i) {
-        const Row& row = rows[i % states];
-        pinocchio::rnea(robot.model, data, row.q, row.qd, row.qdd);
-        base_wrench(robot, data, force, moment);
-        sink += force[0] + data.tau[0];
-      }
-      auto ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - start).count();
-      best = std::min(best, ns / calls);
+    double sink = 0;
+    const double rnea_ns = time_calls(rows, sink, [&](const Row& row) {
+      pinocchio::rnea(robot.model, data, row.q, row.qd, row.qdd);
+      base_wrench(robot, data, force, moment);
+      return force[0] + data.tau[0];
+    });
+    std::cout << rnea_ns << " " << worst;
+    if (rnea_only) {
+      std::cout << " - -";
+    } else {
+      const double crba_ns = time_calls(rows, sink, [&](const Row& row) {
+        pinocchio::crba(robot.model, data, row.q);
+        return data.M(0, n - 1);
+      });
+      const double aba_ns = time_calls(rows, sink, [&](const Row& row) {
+        pinocchio::aba(robot.model, data, row.q, row.qd, row.rnea_tau);
+        return data.ddq[0];
+      });
+      std::cout << " " << crba_ns << " " << aba_ns;
     }
-    std::cout << best << " " << worst << " " << (sink == 12345.678 ? "!" : "") << "\n";
+    std::cout << " " << (sink == 12345.678 ? "!" : "") << "\n";
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;
