@@ -152,8 +152,8 @@ for name, what in [
     ("estimate", "`PayloadEstimator::estimate`, least squares physically possible"),
     ("estimate_constrained", "`PayloadEstimator::estimate`, constrained solve"),
 ]:
-    ns = criterion_ns("payload", name)
-    out.append(f"| {what} | {fmt(ns / 1e3 if ns else None, 3)} us | {fmt(ns / 1e4 if ns else None, 3)} % |")
+    measured = criterion_ns("payload", name)
+    out.append(f"| {what} | {fmt(measured / 1e3 if measured else None, 3)} us | {fmt(measured / 1e4 if measured else None, 3)} % |")
 if plain and carrying:
     out.append(f"\nCarrying a payload costs {fmt(carrying / plain, 2)} times the plain one pass, measured in the same run.\n")
 out.append("## Findings\n")
