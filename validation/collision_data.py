@@ -133,11 +133,12 @@ def perturbed(robot, rng):
 
 
 class Simulation:
-    def __init__(self, robot, trajectory, simulated=None):
+    def __init__(self, robot, trajectory, simulated=None, payload=None):
         self.robot = robot
         self.trajectory = trajectory
-        # The simulated robot may differ from the model the controller uses.
-        self.sim = MujocoRobot(simulated or robot)
+        # The simulated robot may differ from the model the controller uses, and may carry a
+        # payload (a `robot_file.Body` in {N}; carrying_data.py varies it with `vary`).
+        self.sim = MujocoRobot(simulated or robot, payload)
         self.planner = MujocoRobot(robot)
         m, d = self.sim.model, self.sim.data
         m.opt.timestep = DT
@@ -165,7 +166,16 @@ class Simulation:
         qr, qdr, _ = self.trajectory(d.time)
         middle = self.trajectory(d.time + DT / 2)
         _, _, ff = self.planner.dynamics(*middle)
-        return ff + self.kp * (qr - d.qpos) + self.kd * (qdr - d.qvel), qdr, self.planner.forward(d.qpos, qdr, ff)
+        return self.torque(ff, qr - d.qpos, qdr - d.qvel), qdr, self.planner.forward(d.qpos, qdr, ff)
+
+    def torque(self, ff, error, rate):
+        """Feed-forward plus PD: a position loop per joint."""
+        return ff + self.kp * error + self.kd * rate
+
+    def vary(self, t):
+        """What changes with time besides the trajectory, set for time t: called with the
+        middle of each step before the step, and with the new time before the logged instant.
+        Nothing here (carrying_data.py: the payload and the controller's model of it)."""
 
     def step(self, contact=None):
         """One 1 ms step; contact = (link index, point in the link frame, force in the link
@@ -180,10 +190,12 @@ class Simulation:
             world_force = rotation @ force
             d.xfrc_applied[body, :3] = world_force
             d.xfrc_applied[body, 3:] = np.cross(world_point - d.xipos[body], world_force)
+        self.vary(d.time + DT / 2)
         tau, _, _ = self.control()
         d.qfrc_applied[:] = tau
         mujoco.mj_step(m, d)
         # The sensor at the new instant, under the torque the controller applies there.
+        self.vary(d.time)
         tau, qdr, qdd_ff = self.control()
         d.qfrc_applied[:] = tau
         mujoco.mj_forward(m, d)

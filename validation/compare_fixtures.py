@@ -39,19 +39,21 @@ def compare_plain(committed, fresh, tolerance=1e-9):
 
 def compare_f32(committed, fresh):
     """The collision datasets are float32: regenerated with the pinned engines they must match
-    to the last bit, or to 1e-6 of each column's scale where a library rounds differently."""
+    to the last bit, or to 1e-6 of each column's scale where a library rounds differently.
+    A folder's tables and index.json (collision_data.py's, or carrying_data.py's in carrying/)."""
     committed, fresh = pathlib.Path(committed), pathlib.Path(fresh)
+    script = "validation/carrying_data.py" if committed.name == "carrying" else "validation/collision_data.py"
     for path in sorted(committed.glob("*.f32z")):
         a = f32z.read(path).astype(float)
         b = f32z.read(fresh / path.name).astype(float)
         if a.shape != b.shape:
-            sys.exit(f"{path}: {a.shape[0]} rows, regenerated {b.shape[0]}; rerun validation/collision_data.py")
+            sys.exit(f"{path}: {a.shape[0]} rows, regenerated {b.shape[0]}; rerun {script}")
         err = float(np.max(np.abs(a - b) / np.maximum(np.max(np.abs(a), axis=0), 1e-9)))
         if err > 1e-6:
-            sys.exit(f"{path}: moved by {err:.2e} of a column's scale; rerun validation/collision_data.py")
+            sys.exit(f"{path}: moved by {err:.2e} of a column's scale; rerun {script}")
         print(f"{path.name}: up to date ({a.shape[0]} rows, largest change {err:.1e} of scale)")
     if (committed / "index.json").read_text() != (fresh / "index.json").read_text():
-        sys.exit(f"{committed}/index.json changed; rerun validation/collision_data.py")
+        sys.exit(f"{committed}/index.json changed; rerun {script}")
 
 
 def main():
