@@ -134,7 +134,7 @@ pub struct Dataset {
     pub identification: Option<Vec<Row>>,
 }
 
-fn rows_from(bytes: &[u8], name: &str, columns: usize) -> Result<Vec<Row>, String> {
+pub(crate) fn rows_from(bytes: &[u8], name: &str, columns: usize) -> Result<Vec<Row>, String> {
     let table = crate::f32z::decode(bytes, name)?;
     if table.columns != columns {
         return Err(format!(

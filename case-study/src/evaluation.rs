@@ -110,7 +110,7 @@ fn monitor<R: RobotDynamics<N>>(
     m
 }
 
-fn percentile(values: &mut [f64], p: f64) -> Option<f64> {
+pub fn percentile(values: &mut [f64], p: f64) -> Option<f64> {
     if values.is_empty() {
         return None;
     }

@@ -11,6 +11,7 @@
 //! - [`report`]: the printed tables and `summary.json`;
 //! - [`plots`]: the figures, as SVG and PNG.
 
+pub mod carrying;
 pub mod data;
 pub mod evaluation;
 pub mod f32z;

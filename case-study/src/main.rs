@@ -11,8 +11,8 @@
 //! detection on simulated contacts. Writes the figures (SVG and PNG), the identified robot
 //! file and `summary.json` to DIR (default `target/kuka_case_study` in the workspace).
 
-use kuka_case_study::evaluation::{CollisionStudy, Compensation};
-use kuka_case_study::{data, plots, report};
+use kuka_case_study::evaluation::{self, CollisionStudy, Compensation};
+use kuka_case_study::{carrying, data, plots, report};
 use std::path::PathBuf;
 
 fn out_dir() -> Result<PathBuf, String> {
@@ -50,10 +50,19 @@ fn run() -> Result<(), String> {
         &report::identified_yaml(&collision),
     )?;
     plots::write_all(&out, &compensation, &collision)?;
+    // Carrying loads: grasps and releases announced, payloads estimated, contacts meanwhile.
+    let carrying = carrying::evaluate_carrying(
+        &carrying::load_carrying(carrying::CARRYING)?,
+        carrying::carrying_config(),
+        2031,
+        carrying::CARRYING_REPEATS,
+        evaluation::HOUR,
+    );
+    report::print_carrying(&carrying);
     report::write(
         &out,
         "summary.json",
-        &report::summary_text(&compensation, &collision)?,
+        &report::summary_text(&compensation, &collision, &carrying)?,
     )?;
     println!("\nPlots and summary.json written to {}", out.display());
     Ok(())

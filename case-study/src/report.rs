@@ -1,6 +1,7 @@
 //! What the case study prints and writes besides the figures: the article's Table 2 and the
 //! collision tables on standard output, `summary.json` and the identified robot file.
 
+use crate::carrying::{carrying_config, CarryingResults};
 use crate::evaluation::{self, CollisionStudy, Compensation, Results};
 use crate::{Robot, AXES};
 use dh_dynamics::MonitorConfig;
@@ -95,7 +96,11 @@ fn json_array(values: &[f64]) -> serde_json::Value {
 }
 
 /// `summary.json`: every figure the README quotes.
-pub fn summary(c: &Compensation, s: &CollisionStudy) -> serde_json::Value {
+pub fn summary(
+    c: &Compensation,
+    s: &CollisionStudy,
+    carrying: &CarryingResults,
+) -> serde_json::Value {
     let mut collision_summary = collision_json(
         &s.config,
         &s.exact_model,
@@ -133,12 +138,84 @@ pub fn summary(c: &Compensation, s: &CollisionStudy) -> serde_json::Value {
         },
         "article_table2_range_pct": [ARTICLE_RANGE_PCT.0, ARTICLE_RANGE_PCT.1],
         "collision": collision_summary,
+        "payload": payload_json(carrying),
+        "collision_carrying": collision_carrying_json(carrying),
     })
 }
 
+fn payload_json(r: &CarryingResults) -> serde_json::Value {
+    let max = |v: &[f64]| {
+        v.iter()
+            .copied()
+            .fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x))))
+    };
+    serde_json::json!({
+        "grasps": r.mass_error_pct.len(),
+        "grasps_not_adopted": r.grasps_not_adopted,
+        "mass_error_pct_p95": CarryingResults::p95(&r.mass_error_pct),
+        "mass_error_pct_max": max(&r.mass_error_pct),
+        "com_error_mm_p95": CarryingResults::p95(&r.com_error_mm),
+        "com_error_mm_max": max(&r.com_error_mm),
+        "seconds_to_estimate": max(&r.seconds_to_estimate),
+        "nominal_mass_error_pct_p95": CarryingResults::p95(&r.nominal_mass_error_pct),
+        "nominal_com_error_mm_p95": CarryingResults::p95(&r.nominal_com_error_mm),
+        "release_mass_kg_p95": CarryingResults::p95(&r.release_mass_kg),
+        "monitor": monitor_json(&carrying_config()),
+    })
+}
+
+fn collision_carrying_json(r: &CarryingResults) -> serde_json::Value {
+    serde_json::json!({
+        "detection_rate_200n": r.detection_rate(200.0),
+        "detection_rate_200n_carrying_900kg_and_more": r.heavy_200n.0 as f64 / r.heavy_200n.1.max(1) as f64,
+        "trials_200n_carrying_900kg_and_more": r.heavy_200n.1,
+        "delay_ms_p95_200n": CarryingResults::p95(&r.delays_ms_200n),
+        "false_positives": r.false_positives,
+        "collision_free_seconds": r.collision_free_seconds,
+        "false_alarms_before_onset_in_trials": r.false_alarms_before_onset_in_trials,
+        "detection_rate_by_force": r.by_force.iter().map(|&(force, detected, trials)| serde_json::json!({
+            "force_n": force,
+            "rate": detected as f64 / trials.max(1) as f64,
+            "trials": trials,
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// Prints the carrying evaluation.
+pub fn print_carrying(r: &CarryingResults) {
+    let fmt = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.3}"));
+    println!("\nCarrying loads of 100 to 1000 kg (payload announced at each grasp and release, estimated, adopted):");
+    println!(
+        "  grasps: {} adopted, {} not; mass error p95 {} % (entered load {} %), COM error p95 {} mm (entered {} mm), {} s from grasp to adoption",
+        r.mass_error_pct.len(),
+        r.grasps_not_adopted,
+        fmt(CarryingResults::p95(&r.mass_error_pct)),
+        fmt(CarryingResults::p95(&r.nominal_mass_error_pct)),
+        fmt(CarryingResults::p95(&r.com_error_mm)),
+        fmt(CarryingResults::p95(&r.nominal_com_error_mm)),
+        fmt(r.seconds_to_estimate.iter().copied().reduce(f64::max)),
+    );
+    for &(force, detected, trials) in &r.by_force {
+        println!("  {force} N contacts while carrying: {detected} of {trials} raised");
+    }
+    println!(
+        "  200 N contacts while carrying 900 kg or more: {} of {} raised",
+        r.heavy_200n.0, r.heavy_200n.1
+    );
+    println!(
+        "  contact-free: {} false alarms in {:.0} s; {} alarms before onset in the trials",
+        r.false_positives, r.collision_free_seconds, r.false_alarms_before_onset_in_trials
+    );
+}
+
 /// [`summary`] as pretty-printed JSON with a final newline.
-pub fn summary_text(c: &Compensation, s: &CollisionStudy) -> Result<String, String> {
-    let mut text = serde_json::to_string_pretty(&summary(c, s)).map_err(|e| e.to_string())?;
+pub fn summary_text(
+    c: &Compensation,
+    s: &CollisionStudy,
+    carrying: &CarryingResults,
+) -> Result<String, String> {
+    let mut text =
+        serde_json::to_string_pretty(&summary(c, s, carrying)).map_err(|e| e.to_string())?;
     let _ = writeln!(text);
     Ok(text)
 }

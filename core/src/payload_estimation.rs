@@ -98,6 +98,20 @@ pub struct PayloadEstimate {
     pub constrained: bool,
     /// Samples the estimate rests on.
     pub samples: u64,
+    /// The parameters' covariance (the same scaling as `standard_deviation`).
+    pub covariance: SMatrix<f64, PARAMETERS, PARAMETERS>,
+}
+
+impl PayloadEstimate {
+    /// One standard deviation of what the estimate predicts for each wrench axis with this
+    /// regressor (`sqrt(y_k C y_k^T)` for row k): how far a sample may fall from the running
+    /// estimate for reasons of the estimate alone.
+    pub fn prediction_deviation(&self, regressor: &PayloadRegressor) -> [f64; 6] {
+        core::array::from_fn(|k| {
+            let y = regressor.row(k);
+            sqrt((y * self.covariance * y.transpose())[(0, 0)].max(0.0))
+        })
+    }
 }
 
 /// Recursive least squares for a payload's ten parameters (normal equations, no forgetting):
@@ -285,6 +299,7 @@ impl PayloadEstimator {
             com_standard_deviation,
             constrained,
             samples: self.samples,
+            covariance,
         })
     }
 }

@@ -159,6 +159,11 @@ impl MonitorConfig {
                 "payload_change.threshold_factor must be >= 1",
             ));
         }
+        if !non_negative(p.uncertainty_gate) {
+            return Err(MonitorError::InvalidConfig(
+                "payload_change.uncertainty_gate must be >= 0",
+            ));
+        }
         if p.reestimate_samples == 0 {
             return Err(MonitorError::InvalidConfig(
                 "payload_change.reestimate_samples must be >= 1",

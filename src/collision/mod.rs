@@ -282,6 +282,7 @@ impl<const N: usize> State<N> {
                 config.moment_threshold
             };
             compensation.threshold_scale * (base + config.dynamic_fraction * dynamic[k].abs())
+                + compensation.extra_threshold[k]
         });
         if !all_finite(&threshold) {
             return Err(MonitorError::NonFiniteResult(Stage::Threshold));
@@ -364,6 +365,8 @@ impl<const N: usize> State<N> {
 struct Compensation {
     payload: Payload,
     threshold_scale: f64,
+    /// Added to each axis's threshold.
+    extra_threshold: [f64; 6],
     /// The bias follows drift only while the payload is known: during a change it would take
     /// up the payload's error.
     track_bias: bool,
@@ -513,6 +516,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
                 phase: PayloadPhase::Announced,
                 estimator,
                 running: *prior,
+                estimate: None,
             });
         }
     }
@@ -643,6 +647,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             None => Compensation {
                 payload: self.payload,
                 threshold_scale: 1.0,
+                extra_threshold: [0.0; 6],
                 track_bias: true,
             },
             Some(change) => {
@@ -673,6 +678,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
                         };
                         change.estimator.reset(&change.prior);
                         change.running = change.prior;
+                        change.estimate = None;
                     }
                     _ => {}
                 }
@@ -692,6 +698,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
                         if samples == settings.reestimate_samples {
                             if let Ok(estimate) = change.estimator.estimate() {
                                 change.running = estimate.payload;
+                                change.estimate = Some(estimate);
                             }
                         }
                         change.phase = PayloadPhase::Estimating { since, samples };
@@ -707,9 +714,18 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
                         });
                     }
                 }
+                // What the running estimate cannot yet tell along this motion widens the
+                // thresholds.
+                let extra = change.estimate.as_ref().map_or([0.0; 6], |estimate| {
+                    let y = self.robot.payload_regressor(q, qd, qdd);
+                    estimate
+                        .prediction_deviation(&y)
+                        .map(|d| settings.uncertainty_gate * d)
+                });
                 Compensation {
                     payload: change.running,
                     threshold_scale: settings.threshold_factor,
+                    extra_threshold: extra,
                     track_bias: false,
                 }
             }

@@ -10,7 +10,7 @@
 //! estimate). After [`PayloadChangeConfig::estimation_time`] it adopts the estimate and detects
 //! as before. A payload step nobody announced is a wrench like any contact's: it raises one.
 
-use crate::{EstimatorConfig, Payload, PayloadEstimator};
+use crate::{EstimatorConfig, Payload, PayloadEstimate, PayloadEstimator};
 
 /// How the monitor handles an announced payload change.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,6 +24,10 @@ pub struct PayloadChangeConfig {
     pub threshold_factor: f64,
     /// Samples between updates of the running estimate that compensates during the change.
     pub reestimate_samples: u32,
+    /// While the payload is estimated, each axis's threshold also grows by this many standard
+    /// deviations of what the running estimate predicts there (its uncertainty along the
+    /// current motion): what the motion has not yet shown of the payload raises no alarm.
+    pub uncertainty_gate: f64,
     /// Noise and range of the estimator.
     pub estimator: EstimatorConfig,
 }
@@ -35,6 +39,7 @@ impl Default for PayloadChangeConfig {
             estimation_time: 2.0,
             threshold_factor: 3.0,
             reestimate_samples: 100,
+            uncertainty_gate: 6.0,
             estimator: EstimatorConfig::KR1000,
         }
     }
@@ -59,4 +64,6 @@ pub(super) struct PayloadChange {
     pub(super) estimator: PayloadEstimator,
     /// What compensates while the change lasts: the prior, then the running estimate.
     pub(super) running: Payload,
+    /// The running estimate with its covariance, once there is one.
+    pub(super) estimate: Option<PayloadEstimate>,
 }
