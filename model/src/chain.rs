@@ -84,19 +84,18 @@ pub fn moved_parameters<S: Scalar>(
     let m = mass.clone();
     let h = mat_vec(&r, first_moment);
     let turned = mat_mul(&mat_mul(&r, inertia), &r_t);
-    // m (|p|^2 E - p p^T) + 2 (p . h) E - p h^T - h p^T, entry by entry, so that the terms
-    // of a zero offset component vanish instead of cancelling: on the diagonal
-    // sum over k != r of (p_k^2 m + 2 p_k h_k), off it -(p_r p_k m + p_r h_k + h_r p_k).
+    // m (|p|^2 E - p p^T) + 2 (p . h) E - p h^T - h p^T, entry by entry and through the moved
+    // first moment h' = p m + h, so that the terms of a zero offset component vanish instead of
+    // cancelling and each product of an offset with a parameter is made once: on the diagonal
+    // sum over k != r of p_k (h'_k + h_k), off it -(p_r h'_k + p_k h_r).
+    let moved_h = p.clone() * m.clone() + h.clone();
     let entry = |r: usize, k: usize| {
         let moved = if r == k {
             (0..3).filter(|&i| i != r).fold(S::zero(), |sum, i| {
-                sum + c::<S>(offset[i] * offset[i]) * m.clone()
-                    + c::<S>(2.0 * offset[i]) * h[i].clone()
+                sum + c::<S>(offset[i]) * (moved_h[i].clone() + h[i].clone())
             })
         } else {
-            -(c::<S>(offset[r] * offset[k]) * m.clone()
-                + c::<S>(offset[r]) * h[k].clone()
-                + h[r].clone() * c::<S>(offset[k]))
+            -(c::<S>(offset[r]) * moved_h[k].clone() + c::<S>(offset[k]) * h[r].clone())
         };
         turned[(r, k)].clone() + moved
     };
@@ -106,7 +105,7 @@ pub fn moved_parameters<S: Scalar>(
         [S::zero(), S::zero(), entry(2, 2)],
     ];
     let j = Matrix3::from_fn(|r, k| upper[r.min(k)][r.max(k)].clone());
-    (m.clone(), p * m + h, j)
+    (m, moved_h, j)
 }
 
 /// One joint of the chain in modified form: `RotX(alpha) TransX(a) RotZ(theta) TransZ(d)` from
