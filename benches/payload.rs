@@ -36,6 +36,19 @@ fn payload(c: &mut Criterion) {
     let reading = Kuka::base_wrench_with_payload(&q, &qd, &qdd, &carried);
     let mut estimator = PayloadEstimator::new(EstimatorConfig::KR1000, &Payload::NONE)
         .expect("a valid configuration");
+    // What `estimate` solves after a grasp: 2 s of a motion at 1 kHz.
+    let mut window = estimator.clone();
+    for k in 0..2000 {
+        let s = k as f64 * 1e-3;
+        let w = |i: usize| 1.0 + i as f64;
+        let q: [f64; 6] = std::array::from_fn(|i| q[i] + 0.5 * (s * w(i)).sin());
+        let qd: [f64; 6] = std::array::from_fn(|i| 0.5 * w(i) * (s * w(i)).cos());
+        let qdd: [f64; 6] = std::array::from_fn(|i| -0.5 * w(i) * w(i) * (s * w(i)).sin());
+        let reading = Kuka::base_wrench_with_payload(&q, &qd, &qdd, &carried);
+        window
+            .observe(&Kuka, &q, &qd, &qdd, &reading)
+            .expect("finite");
+    }
     group.bench_function("estimator_observe", |b| {
         b.iter(|| {
             estimator
@@ -44,7 +57,7 @@ fn payload(c: &mut Criterion) {
         })
     });
     group.bench_function("estimate", |b| {
-        b.iter(|| black_box(&estimator).estimate().expect("an estimate"))
+        b.iter(|| black_box(&window).estimate().expect("an estimate"))
     });
     // Nothing carried, a few static samples: least squares is impossible, the constraint acts.
     let mut empty = PayloadEstimator::new(EstimatorConfig::KR1000, &Payload::NONE)

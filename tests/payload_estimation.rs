@@ -206,3 +206,24 @@ fn bad_samples_are_refused_and_change_nothing() {
         Some(EstimatorError::Config("force_noise"))
     );
 }
+
+#[test]
+fn a_million_samples_of_one_state_still_give_an_estimate() {
+    // The prior drowns in rounding; the estimator still solves, physically possible, and
+    // explains the state it saw to 0.2 % of the payload's weight (the constrained solve on
+    // such ill-conditioned sums stops at its step bound before the last digits).
+    let robot = KukaKr1000Titan;
+    let truth = carried();
+    let (q, qd, qdd) = motion(0.3);
+    let reading = robot.base_wrench_with_payload(&q, &qd, &qdd, &truth);
+    let mut estimator = PayloadEstimator::new(EstimatorConfig::KR1000, &Payload::NONE).unwrap();
+    for _ in 0..1_000_000 {
+        estimator.observe(&robot, &q, &qd, &qdd, &reading).unwrap();
+    }
+    let estimate = estimator.estimate().unwrap();
+    let predicted = robot.base_wrench_with_payload(&q, &qd, &qdd, &estimate.payload);
+    let error = predicted - reading;
+    let weight = truth.mass() * 9.80665;
+    assert!(error.force.norm() < 2e-3 * weight, "{error:?}");
+    assert!(error.moment.norm() < 2e-3 * weight * 0.3, "{error:?}");
+}

@@ -61,6 +61,8 @@ pub enum EstimatorError {
     NonFinite(&'static str),
     /// The estimate is not a payload (only if the accumulated sums overflowed).
     Payload(PayloadError),
+    /// The accumulated normal equations cannot be solved (they overflowed).
+    Unsolvable,
 }
 
 impl fmt::Display for EstimatorError {
@@ -76,6 +78,9 @@ impl fmt::Display for EstimatorError {
                 write!(f, "payload sample refused: its {what} is not finite")
             }
             EstimatorError::Payload(e) => write!(f, "payload estimate: {e}"),
+            EstimatorError::Unsolvable => f.write_str(
+                "payload estimate: the accumulated samples overflowed; reset the estimator",
+            ),
         }
     }
 }
@@ -254,13 +259,15 @@ impl PayloadEstimator {
         let prior_information = Square::from_diagonal(&self.prior_information);
         let information = self.information + prior_information;
         let right = self.projection + prior_information * self.prior;
-        // Positive definite: the prior's information is.
-        let cholesky =
-            information
-                .cholesky()
-                .ok_or(EstimatorError::Payload(PayloadError::NonFinite(
-                    "parameters",
-                )))?;
+        // Positive definite, since the prior's information is; but after very many samples
+        // of a few states the prior drowns in the sums' rounding (about 1e-16 of the largest
+        // information per sample). Then the smallest floor relative to the largest
+        // information that makes it definite again stands in for the prior.
+        let largest = (0..PARAMETERS).fold(0.0f64, |m, k| m.max(information[(k, k)]));
+        let cholesky = [0.0, 1e-12, 1e-9, 1e-6]
+            .iter()
+            .find_map(|floor| (information + Square::identity() * (floor * largest)).cholesky())
+            .ok_or(EstimatorError::Unsolvable)?;
         let solution = cholesky.solve(&right);
         let (parameters, constrained) = match physically_possible(&solution) {
             true => (solution, false),
