@@ -181,6 +181,21 @@ impl<const N: usize> State<N> {
         (!impulse_finite).then_some(Stage::Impulse)
     }
 
+    /// A sample taken while nothing is watched (a payload change settling): the time moves on,
+    /// the filter and any contact start afresh afterwards.
+    fn watch_nothing(&mut self, t: f64, phase: PayloadPhase) -> Status {
+        self.reset();
+        self.last_time = Some(t);
+        Status {
+            compensated: Wrench::ZERO,
+            threshold: Wrench::from([f64::INFINITY; 6]),
+            in_contact: false,
+            event: None,
+            payload_change: Some(phase),
+            payload_adopted: None,
+        }
+    }
+
     fn reset(&mut self) {
         self.filtered = Wrench::ZERO;
         self.last_time = None;
@@ -660,16 +675,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
                     PayloadPhase::Settling { until } if t < until => {
                         // Nothing is watched: the time moves on, the filter and any contact
                         // start afresh when the estimation begins.
-                        self.state.reset();
-                        self.state.last_time = Some(t);
-                        return Ok(Status {
-                            compensated: Wrench::ZERO,
-                            threshold: Wrench::from([f64::INFINITY; 6]),
-                            in_contact: false,
-                            event: None,
-                            payload_change: Some(change.phase),
-                            payload_adopted: None,
-                        });
+                        return Ok(self.state.watch_nothing(t, change.phase));
                     }
                     PayloadPhase::Settling { .. } => {
                         change.phase = PayloadPhase::Estimating {
@@ -702,16 +708,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
                             }
                         }
                         change.phase = PayloadPhase::Estimating { since, samples };
-                        self.state.reset();
-                        self.state.last_time = Some(t);
-                        return Ok(Status {
-                            compensated: Wrench::ZERO,
-                            threshold: Wrench::from([f64::INFINITY; 6]),
-                            in_contact: false,
-                            event: None,
-                            payload_change: Some(change.phase),
-                            payload_adopted: None,
-                        });
+                        return Ok(self.state.watch_nothing(t, change.phase));
                     }
                 }
                 // What the running estimate cannot yet tell along this motion widens the
