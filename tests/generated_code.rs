@@ -1,6 +1,9 @@
 //! The code `dh_robot!` generates for every file in `robots/`, against the f64 reference of
 //! `dh-codegen` and against physics that does not use the recursion.
 
+mod support;
+use support::Fixture;
+
 #[path = "../codegen/tests/support/physics.rs"]
 mod physics;
 
@@ -204,48 +207,6 @@ fn kuka_at_rest_reads_its_weight() {
         ["a1", "a2", "a3", "a4", "a5", "a6"]
     );
     assert_eq!(StanfordArm::JOINT_NAMES[2], "joint3");
-}
-
-/// Reference data written by `validation/make_fixtures.py` (Pinocchio and MuJoCo). The
-/// directory can be overridden with `DH_REFERENCE_DIR` (CI points it at freshly made data).
-struct Fixture {
-    header: Vec<String>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Fixture {
-    fn load(stem: &str) -> Fixture {
-        let dir = std::env::var("DH_REFERENCE_DIR").unwrap_or_else(|_| {
-            concat!(env!("CARGO_MANIFEST_DIR"), "/validation/fixtures").to_owned()
-        });
-        let path = format!("{dir}/{stem}.csv");
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-        let mut lines = text.lines();
-        let header = lines
-            .next()
-            .unwrap()
-            .split(',')
-            .map(str::to_owned)
-            .collect();
-        let rows = lines
-            .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-            .collect();
-        Fixture { header, rows }
-    }
-
-    fn columns(&self, row: &[f64], names: impl IntoIterator<Item = String>) -> Vec<f64> {
-        names
-            .into_iter()
-            .map(|name| {
-                let k = self
-                    .header
-                    .iter()
-                    .position(|h| *h == name)
-                    .unwrap_or_else(|| panic!("no column {name}"));
-                row[k]
-            })
-            .collect()
-    }
 }
 
 fn check_against_engines<R: RobotDynamics<N> + Default, const N: usize>(stem: &str) -> f64 {

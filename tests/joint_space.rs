@@ -142,7 +142,7 @@ use support::Fixture;
 /// with each row's payload: at most 1e-9 of each quantity's scale over the file.
 fn against_engines<R: RobotDynamics<N> + Default, const N: usize>(stem: &str) -> f64 {
     let r = R::default();
-    let fixture = Fixture::load("joint_space", stem);
+    let fixture = Fixture::load(&format!("joint_space/{stem}"));
     let names = |prefix: &str| {
         (1..=N)
             .map(move |i| format!("{prefix}{i}"))

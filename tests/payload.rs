@@ -62,7 +62,7 @@ fn check_against_engines<R: RobotDynamics<N> + Default, const N: usize>(
     stem: &str,
     generated: impl Fn(&[f64; N], &[f64; N], &[f64; N], &Payload) -> Computed<N>,
 ) -> (f64, String) {
-    let fixture = Fixture::load("payload", stem);
+    let fixture = Fixture::load(&format!("payload/{stem}"));
     assert!(
         fixture.rows.len() >= 200,
         "{stem}: {} states",

@@ -8,11 +8,12 @@ pub struct Fixture {
 }
 
 impl Fixture {
-    pub fn load(folder: &str, stem: &str) -> Fixture {
+    /// `name`: the file's path under the fixtures folder, without `.csv` (`payload/kuka_kr1000`).
+    pub fn load(name: &str) -> Fixture {
         let dir = std::env::var("DH_REFERENCE_DIR").unwrap_or_else(|_| {
             concat!(env!("CARGO_MANIFEST_DIR"), "/validation/fixtures").to_owned()
         });
-        let path = format!("{dir}/{folder}/{stem}.csv");
+        let path = format!("{dir}/{name}.csv");
         let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
         let mut lines = text.lines();
         let header = lines
