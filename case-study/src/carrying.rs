@@ -104,17 +104,11 @@ fn segment(entry: &serde_json::Value, rows: &[Row], what: &str) -> Result<Segmen
             })
         })
         .collect::<Result<Vec<_>, String>>()?;
-    let rows = rows
-        .iter()
-        .map(|r| Row {
-            t: r.t,
-            q: r.q,
-            qd: r.qd,
-            qdd: r.qdd,
-            wrench: r.wrench,
-        })
-        .collect();
-    Ok(Segment { rows, load, events })
+    Ok(Segment {
+        rows: rows.to_vec(),
+        load,
+        events,
+    })
 }
 
 /// Reads the carrying dataset in `dir` ([`CARRYING`]).

@@ -106,6 +106,7 @@ pub fn kuka_model() -> Result<dh_dynamics::Robot, String> {
 
 /// One simulated instant of a collision dataset: the clean (noise-free) joint state and base
 /// wrench.
+#[derive(Clone)]
 pub struct Row {
     pub t: f64,
     pub q: [f64; N],
@@ -206,16 +207,7 @@ pub fn load_collision(dir: &str) -> Result<Dataset, String> {
             link: t["link"].as_u64().unwrap_or(1) as usize,
             point: Vector3::new(point[0], point[1], point[2]),
             direction: Vector3::new(direction[0], direction[1], direction[2]),
-            rows: rows
-                .iter()
-                .map(|r| Row {
-                    t: r.t,
-                    q: r.q,
-                    qd: r.qd,
-                    qdd: r.qdd,
-                    wrench: r.wrench,
-                })
-                .collect(),
+            rows: rows.to_vec(),
         });
     }
     let identification = match index["identification"]["file"].as_str() {
