@@ -35,8 +35,14 @@ impl Angle {
     }
 
     pub fn from_radians(radians: f64) -> Angle {
+        Angle::from_radians_within(radians, QUARTER_TURN_TOLERANCE_RAD)
+    }
+
+    /// As [`Angle::from_radians`], taking angles within `tolerance` rad of a multiple of pi/2
+    /// as that multiple (URDFs write pi/2 as `1.57079632679`).
+    pub fn from_radians_within(radians: f64, tolerance: f64) -> Angle {
         let k = (radians / FRAC_PI_2).round();
-        if radians.is_finite() && (radians - k * FRAC_PI_2).abs() <= QUARTER_TURN_TOLERANCE_RAD {
+        if radians.is_finite() && (radians - k * FRAC_PI_2).abs() <= tolerance {
             Angle::quarter(k.rem_euclid(4.0) as u8)
         } else {
             Angle {

@@ -561,7 +561,7 @@ impl Reader {
 /// Half a unit in the last significant digit of `v` as written, taken from its shortest
 /// decimal form (what a file that wrote it would hold; trailing zeros are not seen, so
 /// `0.500` counts as `0.5`): 0.00167 -> 5e-6.
-fn half_unit_of_last_digit(v: f64) -> f64 {
+pub(crate) fn half_unit_of_last_digit(v: f64) -> f64 {
     if v == 0.0 || !v.is_finite() {
         return 0.0;
     }

@@ -20,6 +20,7 @@ pub mod newton_euler;
 pub mod robot_file;
 mod runtime;
 pub mod scalar;
+pub mod urdf;
 mod yaml;
 
 pub use chain::Chain;

@@ -1,0 +1,520 @@
+//! From a URDF's tree to one serial chain of rigid bodies: the root link and everything fixed
+//! (or locked) to it, then one body per moving joint from the root to the tip. Fixed and
+//! locked joints merge their child links into the parent body exactly (the inertial
+//! parameters about one frame add); a second moving branch is an error that names its branch
+//! point, unless the robot file locks it.
+
+use super::pose::{axis_rotation, Pose};
+use super::xml::{located, Document, Joint as XmlJoint, JointType, Shape};
+use super::UrdfOptions;
+use crate::angle::Angle;
+use crate::chain::BodyInertia;
+use crate::diagnostics::{Location, Problem};
+use crate::model::{Capsule, JointKind, Link as ModelLink};
+use nalgebra::{Matrix3, Vector3};
+use std::collections::HashMap;
+
+/// A rigid body of the chain: links fixed to one another.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// The link whose frame is the body's frame, then the links merged into it.
+    pub links: Vec<String>,
+    /// Each link's frame in the body's frame.
+    pub poses: Vec<Pose>,
+    /// The merged inertial parameters, about the body frame's origin.
+    pub inertia: BodyInertia,
+    /// In the body's frame, when its links' collision geometry is one cylinder, capsule or
+    /// sphere.
+    pub capsule: Option<Capsule>,
+}
+
+impl Body {
+    pub fn pose_of(&self, link: &str) -> Option<&Pose> {
+        self.links
+            .iter()
+            .position(|l| l == link)
+            .map(|i| &self.poses[i])
+    }
+}
+
+/// A joint that moves, between two bodies.
+#[derive(Clone, Debug)]
+pub struct ChainJoint {
+    pub name: String,
+    pub kind: JointKind,
+    /// The joint frame (at q = 0) in the parent body's frame.
+    pub frame: Pose,
+    /// Unit axis in the joint frame.
+    pub axis: Vector3<f64>,
+}
+
+/// The serial chain: `bodies[0]` is the root body, `joints[i]` moves `bodies[i + 1]`.
+#[derive(Clone, Debug)]
+pub struct SerialChain {
+    pub bodies: Vec<Body>,
+    pub joints: Vec<ChainJoint>,
+    /// The link the chain ends at, and the body it belongs to.
+    pub tip: String,
+}
+
+struct Tree<'a> {
+    document: &'a Document,
+    /// Link name -> index in `document.links`.
+    links: HashMap<&'a str, usize>,
+    /// Link -> the joints whose parent it is, in file order.
+    children: HashMap<&'a str, Vec<&'a XmlJoint>>,
+    /// Link -> the joint whose child it is.
+    parent: HashMap<&'a str, &'a XmlJoint>,
+    locked: HashMap<&'a str, f64>,
+}
+
+/// The chain from the root to the tip, or every problem that stops it.
+pub fn serial_chain(
+    document: &Document,
+    options: &UrdfOptions,
+    document_at: Location,
+) -> Result<SerialChain, Vec<Problem>> {
+    let mut problems = Vec::new();
+    let tree = index(document, options, document_at, &mut problems);
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    let root = roots(&tree, document_at)?;
+    let tip_path = match &options.tip {
+        Some(tip) => {
+            if !tree.links.contains_key(tip.as_str()) {
+                return Err(vec![located(
+                    document_at,
+                    format!(
+                        "the tip `{tip}` is no link of the URDF; its links are {}",
+                        names(document.links.iter().map(|l| l.name.as_str()))
+                    ),
+                )]);
+            }
+            Some(path_to(&tree, tip))
+        }
+        None => None,
+    };
+    // Walk the bodies from the root: each body takes its reference link and all that is
+    // rigidly attached; a moving joint out of it starts the next body.
+    let mut bodies = Vec::new();
+    let mut joints = Vec::new();
+    let mut reference = root;
+    loop {
+        let (body, moving) = collect_body(&tree, reference, &mut problems);
+        let next: Vec<&XmlJoint> = match &tip_path {
+            Some(path) => {
+                let (on, off): (Vec<&XmlJoint>, Vec<&XmlJoint>) = moving
+                    .into_iter()
+                    .partition(|j| path.contains(&j.name.as_str()));
+                if !off.is_empty() {
+                    problems.push(located(
+                        off[0].at,
+                        format!(
+                            "joint{} {} move{} but lie{} off the chain from `{root}` to the tip `{}`; the base sensor carries every link, so lock {} in the robot file (`locked:`)",
+                            plural(off.len()),
+                            names(off.iter().map(|j| j.name.as_str())),
+                            if off.len() == 1 { "s" } else { "" },
+                            if off.len() == 1 { "s" } else { "" },
+                            options.tip.as_deref().unwrap_or(""),
+                            if off.len() == 1 { "it" } else { "them" }
+                        ),
+                    ));
+                }
+                on
+            }
+            None => moving,
+        };
+        bodies.push(body);
+        match next.as_slice() {
+            [] => break,
+            [joint] => {
+                let Some(chain_joint) = chain_joint(&bodies, joint, &mut problems) else {
+                    break;
+                };
+                joints.push(chain_joint);
+                reference = joint.child.as_str();
+            }
+            several => {
+                let at: Vec<&str> = several.iter().map(|j| j.parent.as_str()).collect();
+                problems.push(located(
+                    several[1].at,
+                    format!(
+                        "the URDF branches at link `{}`: joints {} both move (a tree, not one chain); write a robot file that refers to this URDF and locks the joints of all branches but one (`locked:`), or names the `tip`",
+                        at[1],
+                        names(several.iter().map(|j| j.name.as_str()))
+                    ),
+                ));
+                break;
+            }
+        }
+    }
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    if joints.is_empty() {
+        return Err(vec![located(
+            document_at,
+            "the chain has no moving joint (revolute, continuous or prismatic); a robot needs at least one",
+        )]);
+    }
+    let tip = match &options.tip {
+        Some(tip) => tip.clone(),
+        None => bodies
+            .last()
+            .map(|b| b.links[0].clone())
+            .unwrap_or_default(),
+    };
+    Ok(SerialChain {
+        bodies,
+        joints,
+        tip,
+    })
+}
+
+fn index<'a>(
+    document: &'a Document,
+    options: &'a UrdfOptions,
+    document_at: Location,
+    problems: &mut Vec<Problem>,
+) -> Tree<'a> {
+    let mut links = HashMap::new();
+    for (i, link) in document.links.iter().enumerate() {
+        if links.insert(link.name.as_str(), i).is_some() {
+            problems.push(located(
+                link.at,
+                format!(
+                    "a second <link name=\"{}\">; link names must be unique",
+                    link.name
+                ),
+            ));
+        }
+    }
+    let mut children: HashMap<&str, Vec<&XmlJoint>> = HashMap::new();
+    let mut parent: HashMap<&str, &XmlJoint> = HashMap::new();
+    let mut seen = HashMap::new();
+    for joint in &document.joints {
+        if seen.insert(joint.name.as_str(), ()).is_some() {
+            problems.push(located(
+                joint.at,
+                format!(
+                    "a second <joint name=\"{}\">; joint names must be unique",
+                    joint.name
+                ),
+            ));
+        }
+        for (role, link) in [("parent", &joint.parent), ("child", &joint.child)] {
+            if !links.contains_key(link.as_str()) {
+                problems.push(located(
+                    joint.at,
+                    format!(
+                        "<joint name=\"{}\">: its {role} `{link}` is no <link> of the file",
+                        joint.name
+                    ),
+                ));
+            }
+        }
+        if joint.parent == joint.child {
+            problems.push(located(
+                joint.at,
+                format!(
+                    "<joint name=\"{}\">: the link `{}` is its own parent (a loop)",
+                    joint.name, joint.child
+                ),
+            ));
+        }
+        if let Some(first) = parent.insert(joint.child.as_str(), joint) {
+            problems.push(located(
+                joint.at,
+                format!(
+                    "<joint name=\"{}\">: link `{}` is already the child of joint `{}`; a link has one parent in a URDF (two make a loop)",
+                    joint.name, joint.child, first.name
+                ),
+            ));
+        }
+        children
+            .entry(joint.parent.as_str())
+            .or_default()
+            .push(joint);
+    }
+    let mut locked = HashMap::new();
+    for (name, position) in &options.locked {
+        match document.joints.iter().find(|j| &j.name == name) {
+            None => problems.push(located(
+                document_at,
+                format!(
+                    "`locked` names joint `{name}`, which the URDF does not have; its joints are {}",
+                    names(document.joints.iter().map(|j| j.name.as_str()))
+                ),
+            )),
+            Some(joint) if !movable(joint.kind) => problems.push(located(
+                joint.at,
+                format!(
+                    "`locked` names joint `{name}`, a {} joint: only revolute, continuous and prismatic joints can be locked at a position",
+                    joint.kind.as_str()
+                ),
+            )),
+            Some(_) if !position.is_finite() => problems.push(located(
+                document_at,
+                format!("`locked`: the position of `{name}` is not a finite number"),
+            )),
+            Some(_) => {
+                locked.insert(name.as_str(), *position);
+            }
+        }
+    }
+    Tree {
+        document,
+        links,
+        children,
+        parent,
+        locked,
+    }
+}
+
+fn movable(kind: JointType) -> bool {
+    matches!(
+        kind,
+        JointType::Revolute | JointType::Continuous | JointType::Prismatic
+    )
+}
+
+/// The one link that is no joint's child.
+fn roots<'a>(tree: &Tree<'a>, document_at: Location) -> Result<&'a str, Vec<Problem>> {
+    let roots: Vec<&str> = tree
+        .document
+        .links
+        .iter()
+        .map(|l| l.name.as_str())
+        .filter(|l| !tree.parent.contains_key(l))
+        .collect();
+    match roots.as_slice() {
+        [root] => {
+            // Every link must hang from the root: links on a cycle have parents but no root.
+            let unreached: Vec<&str> = tree
+                .document
+                .links
+                .iter()
+                .map(|l| l.name.as_str())
+                .filter(|l| !reaches_root(tree, l, root))
+                .collect();
+            if unreached.is_empty() {
+                Ok(root)
+            } else {
+                Err(vec![located(
+                    tree.document.link(unreached[0]).map_or(document_at, |l| l.at),
+                    format!(
+                        "link{} {} hang{} on a loop of joints, not from the root `{root}`",
+                        plural(unreached.len()),
+                        names(unreached.iter().copied()),
+                        if unreached.len() == 1 { "s" } else { "" }
+                    ),
+                )])
+            }
+        }
+        [] => Err(vec![located(
+            document_at,
+            if tree.document.links.is_empty() {
+                "the URDF has no <link>".to_owned()
+            } else {
+                "every link is some joint's child: the joints form a loop and there is no root link"
+                    .to_owned()
+            },
+        )]),
+        several => Err(vec![located(
+            tree.document.link(several[1]).map_or(document_at, |l| l.at),
+            format!(
+                "the URDF holds {} separate trees: links {} are no joint's child; a robot has one root link",
+                several.len(),
+                names(several.iter().copied())
+            ),
+        )]),
+    }
+}
+
+fn reaches_root(tree: &Tree, link: &str, root: &str) -> bool {
+    let mut current = link;
+    for _ in 0..=tree.document.links.len() {
+        if current == root {
+            return true;
+        }
+        match tree.parent.get(current) {
+            Some(joint) => current = joint.parent.as_str(),
+            None => return false,
+        }
+    }
+    false
+}
+
+/// The joints from the root to `tip`.
+fn path_to<'a>(tree: &Tree<'a>, tip: &str) -> Vec<&'a str> {
+    let mut path = Vec::new();
+    let mut current = tip;
+    while let Some(joint) = tree.parent.get(current) {
+        path.push(joint.name.as_str());
+        current = joint.parent.as_str();
+        if path.len() > tree.document.joints.len() {
+            break;
+        }
+    }
+    path
+}
+
+/// Whether a joint of the tree joins its child rigidly to its parent, and with which
+/// transform from the joint frame (a locked joint at its position).
+fn rigid_motion(tree: &Tree, joint: &XmlJoint) -> Option<Pose> {
+    if joint.kind == JointType::Fixed {
+        return Some(Pose::identity());
+    }
+    let q = *tree.locked.get(joint.name.as_str())?;
+    let axis = joint.axis.try_normalize(0.0).unwrap_or(Vector3::x());
+    Some(match joint.kind {
+        JointType::Prismatic => Pose {
+            rotation: Matrix3::identity(),
+            origin: axis * q,
+        },
+        _ => Pose {
+            rotation: axis_rotation(&axis, Angle::from_radians(q)),
+            origin: Vector3::zeros(),
+        },
+    })
+}
+
+/// The body whose frame is `reference`'s, and the moving joints out of it.
+fn collect_body<'a>(
+    tree: &Tree<'a>,
+    reference: &'a str,
+    problems: &mut Vec<Problem>,
+) -> (Body, Vec<&'a XmlJoint>) {
+    let mut body = Body {
+        links: vec![reference.to_owned()],
+        poses: vec![Pose::identity()],
+        inertia: BodyInertia::zero(),
+        capsule: None,
+    };
+    let mut shapes = Some(Vec::new());
+    let mut moving = Vec::new();
+    let mut stack = vec![(reference, Pose::identity())];
+    while let Some((link, pose)) = stack.pop() {
+        let link_data = tree.links.get(link).map(|&i| &tree.document.links[i]);
+        match (link_data.and_then(|l| l.collisions.as_ref()), &mut shapes) {
+            (Some(found), Some(list)) => list.extend(
+                found
+                    .iter()
+                    .map(|c| (pose.then(&Pose::of_origin(&c.origin)), c)),
+            ),
+            _ => shapes = None,
+        }
+        if let Some(inertial) = link_data.and_then(|l| l.inertial.as_ref()) {
+            let frame = pose.then(&Pose::of_origin(&inertial.origin));
+            let link_inertia = ModelLink {
+                mass: inertial.mass,
+                com: Vector3::zeros(),
+                inertia: inertial.inertia,
+                capsule: None,
+            };
+            let part = BodyInertia::of_link(&link_inertia, &frame.rotation, &frame.origin);
+            body.inertia
+                .absorb(&part, &Matrix3::identity(), &Vector3::zeros());
+        }
+        for joint in tree.children.get(link).into_iter().flatten().rev() {
+            match rigid_motion(tree, joint) {
+                Some(motion) => {
+                    let child = pose.then(&Pose::of_origin(&joint.origin)).then(&motion);
+                    body.links.push(joint.child.clone());
+                    body.poses.push(child);
+                    stack.push((joint.child.as_str(), child));
+                }
+                None => match joint.kind {
+                    JointType::Floating | JointType::Planar => problems.push(located(
+                        joint.at,
+                        format!(
+                            "<joint name=\"{}\">: a {} joint; the model is a fixed-base serial chain of revolute and prismatic joints (lock it or remove it)",
+                            joint.name,
+                            joint.kind.as_str()
+                        ),
+                    )),
+                    _ if joint.mimic.is_some() => problems.push(located(
+                        joint.at,
+                        format!(
+                            "<joint name=\"{}\">: it mimics joint `{}`; mimic joints are not supported (lock it in a robot file that refers to this URDF)",
+                            joint.name,
+                            joint.mimic.as_deref().unwrap_or("?")
+                        ),
+                    )),
+                    _ => moving.push(*joint),
+                },
+            }
+        }
+    }
+    if let Some([(pose, collision)]) = shapes.as_deref() {
+        body.capsule = Some(capsule_of(pose, &collision.shape));
+    }
+    // The links in the order met, the reference first; `moving` in file order.
+    moving.sort_by_key(|j| j.at);
+    (body, moving)
+}
+
+/// A cylinder or capsule along its frame's z axis, centred on its origin; a sphere as a
+/// capsule of zero length.
+fn capsule_of(pose: &Pose, shape: &Shape) -> Capsule {
+    let (radius, half) = match *shape {
+        Shape::Cylinder { radius, length } | Shape::Capsule { radius, length } => {
+            (radius, length / 2.0)
+        }
+        Shape::Sphere { radius } => (radius, 0.0),
+    };
+    Capsule {
+        from: pose.point(&Vector3::new(0.0, 0.0, -half)),
+        to: pose.point(&Vector3::new(0.0, 0.0, half)),
+        radius,
+    }
+}
+
+/// The moving joint `joint`, whose parent link lies in the last body.
+fn chain_joint(
+    bodies: &[Body],
+    joint: &XmlJoint,
+    problems: &mut Vec<Problem>,
+) -> Option<ChainJoint> {
+    let body = bodies.last()?;
+    let parent = *body.pose_of(&joint.parent)?;
+    // A unit axis as written stays exact (divided by 1).
+    let norm = joint.axis.norm();
+    let axis = joint.axis / norm;
+    if norm <= 1e-9 {
+        problems.push(located(
+            joint.axis_at,
+            format!(
+                "<joint name=\"{}\">: the axis is zero (`{} {} {}`); a moving joint needs a direction",
+                joint.name, joint.axis.x, joint.axis.y, joint.axis.z
+            ),
+        ));
+        return None;
+    };
+    Some(ChainJoint {
+        name: joint.name.clone(),
+        kind: if joint.kind == JointType::Prismatic {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        },
+        frame: parent.then(&Pose::of_origin(&joint.origin)),
+        axis,
+    })
+}
+
+fn names<'a>(items: impl Iterator<Item = &'a str>) -> String {
+    items
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn plural(n: usize) -> &'static str {
+    if n == 1 {
+        ""
+    } else {
+        "s"
+    }
+}

@@ -1,0 +1,486 @@
+//! A URDF's XML read into plain values, each element keeping its place in the file for
+//! messages. Only what the dynamics needs is read: links' `<inertial>`, joints' type,
+//! parent, child, `<origin>`, `<axis>` and `<mimic>`, and collision cylinders, capsules and
+//! spheres. Meshes, materials, transmissions and extension elements (`<gazebo>`,
+//! `<ros2_control>`) are never looked at.
+
+use crate::description::half_unit_of_last_digit;
+use crate::diagnostics::{KeyPath, Location, Problem};
+use crate::model::Inertia;
+use nalgebra::Vector3;
+
+/// An `<origin xyz rpy>`: the child frame's position and roll, pitch, yaw in the parent's.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Origin {
+    pub xyz: Vector3<f64>,
+    pub rpy: [f64; 3],
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Inertial {
+    pub origin: Origin,
+    pub mass: f64,
+    /// About the centre of mass, in the `<inertial><origin>` frame.
+    pub inertia: Inertia,
+    /// How far rounding at the digits written can move the principal moments.
+    pub rounding: f64,
+    pub at: Location,
+}
+
+/// Collision geometry the capsule model can take: a sphere is a capsule of zero length.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Shape {
+    /// Along the z axis of `origin`, centred on it.
+    Cylinder {
+        radius: f64,
+        length: f64,
+    },
+    Capsule {
+        radius: f64,
+        length: f64,
+    },
+    Sphere {
+        radius: f64,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Collision {
+    pub origin: Origin,
+    pub shape: Shape,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    pub name: String,
+    /// `None`: a massless link, as URDF defines a link without `<inertial>`.
+    pub inertial: Option<Inertial>,
+    /// Only the shapes listed in [`Shape`]; `None` when the link has other collision geometry.
+    pub collisions: Option<Vec<Collision>>,
+    pub at: Location,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointType {
+    Revolute,
+    Continuous,
+    Prismatic,
+    Fixed,
+    Floating,
+    Planar,
+}
+
+impl JointType {
+    const NAMES: [(&'static str, JointType); 6] = [
+        ("revolute", JointType::Revolute),
+        ("continuous", JointType::Continuous),
+        ("prismatic", JointType::Prismatic),
+        ("fixed", JointType::Fixed),
+        ("floating", JointType::Floating),
+        ("planar", JointType::Planar),
+    ];
+
+    pub fn as_str(self) -> &'static str {
+        Self::NAMES
+            .iter()
+            .find(|(_, t)| *t == self)
+            .map_or("?", |(n, _)| n)
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointType,
+    pub parent: String,
+    pub child: String,
+    pub origin: Origin,
+    /// As written (URDF's default `1 0 0` when absent); not yet normalised.
+    pub axis: Vector3<f64>,
+    pub axis_at: Location,
+    /// The joint it mimics, if it has `<mimic>`.
+    pub mimic: Option<String>,
+    pub at: Location,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Document {
+    pub name: String,
+    pub links: Vec<Link>,
+    pub joints: Vec<Joint>,
+}
+
+impl Document {
+    pub fn link(&self, name: &str) -> Option<&Link> {
+        self.links.iter().find(|l| l.name == name)
+    }
+}
+
+/// Larger numbers are no physical robot's (as in robot files).
+const MAX_MAGNITUDE: f64 = 1e12;
+
+/// Reads the XML; every problem found is returned, each with its line and column.
+pub fn read(text: &str) -> Result<Document, Vec<Problem>> {
+    let document = roxmltree::Document::parse(text).map_err(|e| {
+        let pos = e.pos();
+        vec![located(
+            Location {
+                line: pos.row as usize,
+                column: pos.col as usize,
+            },
+            format!("malformed XML: {}", xml_message(&e)),
+        )]
+    })?;
+    let mut reader = Reader {
+        document: &document,
+        problems: Vec::new(),
+    };
+    let result = reader.robot();
+    match result {
+        Some(robot) if reader.problems.is_empty() => Ok(robot),
+        _ => Err(reader.problems),
+    }
+}
+
+/// roxmltree's message without its own trailing ` at L:C` (the location is reported apart).
+fn xml_message(e: &roxmltree::Error) -> String {
+    let text = e.to_string();
+    match text.rsplit_once(" at ") {
+        Some((message, place)) if place.chars().all(|c| c.is_ascii_digit() || c == ':') => {
+            message.to_owned()
+        }
+        _ => text,
+    }
+}
+
+pub fn located(at: Location, message: impl Into<String>) -> Problem {
+    let mut problem = Problem::at(&KeyPath::root(), message);
+    problem.location = Some(at);
+    problem
+}
+
+struct Reader<'a, 'input> {
+    document: &'a roxmltree::Document<'input>,
+    problems: Vec<Problem>,
+}
+
+type Node<'a, 'input> = roxmltree::Node<'a, 'input>;
+
+/// `<link name="x">`, as messages name an element.
+fn describe(node: Node) -> String {
+    match node.attribute("name") {
+        Some(name) => format!("<{} name=\"{name}\">", node.tag_name().name()),
+        None => format!("<{}>", node.tag_name().name()),
+    }
+}
+
+impl<'a, 'input> Reader<'a, 'input> {
+    fn at(&self, node: Node) -> Location {
+        self.position(node.range().start)
+    }
+
+    fn position(&self, byte: usize) -> Location {
+        let pos = self.document.text_pos_at(byte);
+        Location {
+            line: pos.row as usize,
+            column: pos.col as usize,
+        }
+    }
+
+    fn problem(&mut self, node: Node, message: impl Into<String>) {
+        let at = self.at(node);
+        self.problems.push(located(at, message));
+    }
+
+    /// A required attribute's text.
+    fn required(&mut self, node: Node<'a, 'input>, attribute: &str) -> Option<&'a str> {
+        let value = node.attribute(attribute);
+        if value.is_none() {
+            self.problem(
+                node,
+                format!("{}: missing attribute `{attribute}`", describe(node)),
+            );
+        }
+        value
+    }
+
+    fn numbers<const N: usize>(
+        &mut self,
+        node: Node<'a, 'input>,
+        attribute: &str,
+        default: [f64; N],
+    ) -> Option<[f64; N]> {
+        let Some(attr) = node.attribute_node(attribute) else {
+            return Some(default);
+        };
+        let at = self.position(attr.range_value().start);
+        let words: Vec<&str> = attr.value().split_whitespace().collect();
+        if words.len() != N {
+            self.problems.push(located(
+                at,
+                format!(
+                    "{}: `{attribute}` must hold {N} number{}, found `{}`",
+                    describe(node),
+                    if N == 1 { "" } else { "s" },
+                    attr.value()
+                ),
+            ));
+            return None;
+        }
+        let mut values = [0.0; N];
+        for (value, word) in values.iter_mut().zip(&words) {
+            match word.parse::<f64>() {
+                Ok(v) if v.is_finite() && v.abs() <= MAX_MAGNITUDE => *value = v,
+                Ok(v) if v.is_finite() => {
+                    self.problems.push(located(
+                        at,
+                        format!(
+                            "{}: `{attribute}`: {v:e} is too large to be a physical value (at most {MAX_MAGNITUDE:e} in magnitude)",
+                            describe(node)
+                        ),
+                    ));
+                    return None;
+                }
+                _ => {
+                    self.problems.push(located(
+                        at,
+                        format!(
+                            "{}: `{attribute}`: `{word}` is not a finite number",
+                            describe(node)
+                        ),
+                    ));
+                    return None;
+                }
+            }
+        }
+        Some(values)
+    }
+
+    fn number(&mut self, node: Node<'a, 'input>, attribute: &str) -> Option<f64> {
+        self.required(node, attribute)?;
+        self.numbers::<1>(node, attribute, [0.0]).map(|[v]| v)
+    }
+
+    fn child(&mut self, node: Node<'a, 'input>, tag: &str) -> Option<Node<'a, 'input>> {
+        let mut found = node.children().filter(|c| c.has_tag_name(tag));
+        let first = found.next();
+        if let Some(second) = found.next() {
+            self.problem(
+                second,
+                format!("{}: a second <{tag}>; URDF allows one", describe(node)),
+            );
+        }
+        first
+    }
+
+    fn origin(&mut self, parent: Node<'a, 'input>) -> Option<Origin> {
+        let Some(origin) = self.child(parent, "origin") else {
+            return Some(Origin::default());
+        };
+        let xyz = self.numbers(origin, "xyz", [0.0; 3]);
+        let rpy = self.numbers(origin, "rpy", [0.0; 3]);
+        Some(Origin {
+            xyz: Vector3::from(xyz?),
+            rpy: rpy?,
+        })
+    }
+
+    fn robot(&mut self) -> Option<Document> {
+        let root = self.document.root_element();
+        if !root.has_tag_name("robot") {
+            self.problem(
+                root,
+                format!(
+                    "the root element is <{}>; a URDF's is <robot>",
+                    root.tag_name().name()
+                ),
+            );
+            return None;
+        }
+        let name = self.required(root, "name").map(str::to_owned);
+        let mut links = Vec::new();
+        let mut joints = Vec::new();
+        for element in root.children().filter(Node::is_element) {
+            match element.tag_name().name() {
+                "link" => links.extend(self.link(element)),
+                "joint" => joints.extend(self.joint(element)),
+                _ => {}
+            }
+        }
+        Some(Document {
+            name: name?,
+            links,
+            joints,
+        })
+    }
+
+    fn link(&mut self, node: Node<'a, 'input>) -> Option<Link> {
+        let name = self.required(node, "name")?.to_owned();
+        let inertial = match self.child(node, "inertial") {
+            Some(inertial) => Some(self.inertial(node, inertial)?),
+            None => None,
+        };
+        let collisions = self.collisions(node);
+        Some(Link {
+            name,
+            inertial,
+            collisions,
+            at: self.at(node),
+        })
+    }
+
+    fn inertial(&mut self, link: Node<'a, 'input>, node: Node<'a, 'input>) -> Option<Inertial> {
+        let origin = self.origin(node);
+        let mass_node = self.child(node, "mass");
+        let inertia_node = self.child(node, "inertia");
+        let (Some(mass_node), Some(inertia_node)) = (mass_node, inertia_node) else {
+            self.problem(
+                node,
+                format!(
+                    "{}: <inertial> needs <mass value> and <inertia ixx ixy ixz iyy iyz izz>",
+                    describe(link)
+                ),
+            );
+            return None;
+        };
+        let mass = self.number(mass_node, "value");
+        if let Some(m) = mass {
+            if m < 0.0 {
+                self.problem(
+                    mass_node,
+                    format!("{}: the mass is negative ({m} kg)", describe(link)),
+                );
+            }
+        }
+        const KEYS: [&str; 6] = ["ixx", "iyy", "izz", "ixy", "ixz", "iyz"];
+        let mut values = [0.0; 6];
+        let mut rounding = 0.0;
+        let mut complete = true;
+        for (i, key) in KEYS.iter().enumerate() {
+            match self.number(inertia_node, key) {
+                Some(v) => {
+                    values[i] = v;
+                    let weight = if i < 3 { 1.0 } else { 2.0 };
+                    rounding += weight * half_unit_of_last_digit(v);
+                }
+                None => complete = false,
+            }
+        }
+        let [xx, yy, zz, xy, xz, yz] = values;
+        let inertia = Inertia {
+            xx,
+            yy,
+            zz,
+            xy,
+            xz,
+            yz,
+        };
+        if complete {
+            if let Some(why) = crate::model::inertia_problem(&inertia, rounding) {
+                self.problem(
+                    inertia_node,
+                    format!("{}: the inertia is impossible: {why}", describe(link)),
+                );
+            }
+        }
+        if !complete {
+            return None;
+        }
+        Some(Inertial {
+            origin: origin?,
+            mass: mass.filter(|m| *m >= 0.0)?,
+            inertia,
+            rounding,
+            at: self.at(node),
+        })
+    }
+
+    /// The link's collision shapes, or `None` if any is of another kind (meshes, boxes).
+    fn collisions(&mut self, link: Node<'a, 'input>) -> Option<Vec<Collision>> {
+        let mut shapes = Vec::new();
+        for collision in link.children().filter(|c| c.has_tag_name("collision")) {
+            let geometry = collision.children().find(|c| c.has_tag_name("geometry"))?;
+            let shape = geometry.children().find(Node::is_element)?;
+            let positive = |v: Option<f64>| v.filter(|v| *v >= 0.0);
+            let read = |this: &mut Self, key: &str| {
+                shape
+                    .attribute(key)
+                    .and_then(|_| this.numbers::<1>(shape, key, [0.0]))
+                    .map(|[v]| v)
+            };
+            let shape = match shape.tag_name().name() {
+                "cylinder" => Shape::Cylinder {
+                    radius: positive(read(self, "radius"))?,
+                    length: positive(read(self, "length"))?,
+                },
+                "capsule" => Shape::Capsule {
+                    radius: positive(read(self, "radius"))?,
+                    length: positive(read(self, "length"))?,
+                },
+                "sphere" => Shape::Sphere {
+                    radius: positive(read(self, "radius"))?,
+                },
+                _ => return None,
+            };
+            let origin = self.origin(collision)?;
+            shapes.push(Collision { origin, shape });
+        }
+        Some(shapes)
+    }
+
+    fn joint(&mut self, node: Node<'a, 'input>) -> Option<Joint> {
+        let name = self.required(node, "name").map(str::to_owned);
+        let kind_text = self.required(node, "type");
+        let kind = kind_text.and_then(|t| {
+            let kind = JointType::NAMES
+                .iter()
+                .find(|(n, _)| *n == t)
+                .map(|(_, k)| *k);
+            if kind.is_none() {
+                self.problem(
+                    node,
+                    format!(
+                        "{}: unknown joint type `{t}`; URDF's are revolute, continuous, prismatic, fixed, floating and planar",
+                        describe(node)
+                    ),
+                );
+            }
+            kind
+        });
+        let parent = self.link_reference(node, "parent");
+        let child = self.link_reference(node, "child");
+        let origin = self.origin(node);
+        let axis_node = self.child(node, "axis");
+        let axis = match axis_node {
+            Some(axis) => self
+                .numbers(axis, "xyz", [1.0, 0.0, 0.0])
+                .map(Vector3::from),
+            None => Some(Vector3::x()),
+        };
+        let mimic = self
+            .child(node, "mimic")
+            .map(|m| m.attribute("joint").unwrap_or("?").to_owned());
+        Some(Joint {
+            name: name?,
+            kind: kind?,
+            parent: parent?,
+            child: child?,
+            origin: origin?,
+            axis: axis?,
+            axis_at: self.at(axis_node.unwrap_or(node)),
+            mimic,
+            at: self.at(node),
+        })
+    }
+
+    fn link_reference(&mut self, joint: Node<'a, 'input>, tag: &str) -> Option<String> {
+        let Some(element) = self.child(joint, tag) else {
+            self.problem(
+                joint,
+                format!("{}: missing <{tag} link=\"...\">", describe(joint)),
+            );
+            return None;
+        };
+        self.required(element, "link").map(str::to_owned)
+    }
+}
