@@ -4,7 +4,7 @@
 
 mod support;
 
-use dh_dynamics::model::urdf::{parse_urdf, UrdfOptions};
+use dh_dynamics::model::urdf::{parse_urdf, JointPosition, UrdfOptions};
 use dh_dynamics::model::{reference, Chain};
 use support::Fixture;
 
@@ -56,7 +56,11 @@ fn convert(entry: &Entry) -> dh_dynamics::model::urdf::Conversion {
     let text = std::fs::read_to_string(&path).unwrap();
     let options = UrdfOptions {
         tip: Some(entry.tip.clone()),
-        locked: entry.locked.iter().map(|j| (j.clone(), 0.0)).collect(),
+        locked: entry
+            .locked
+            .iter()
+            .map(|j| (j.clone(), JointPosition::ZERO))
+            .collect(),
         ..UrdfOptions::default()
     };
     match parse_urdf(&entry.urdf, &text, &options) {
@@ -76,7 +80,7 @@ fn convert(entry: &Entry) -> dh_dynamics::model::urdf::Conversion {
 #[test]
 fn every_urdf_matches_both_engines() {
     let entries = index();
-    assert_eq!(entries.len(), 16);
+    assert_eq!(entries.len(), 18);
     let mut report = Vec::new();
     for entry in &entries {
         let conversion = convert(entry);

@@ -73,6 +73,13 @@ ROBOTS = [
      "flying_arm_5__gripper", ()),
 ]
 
+# Written for this project (not from the package; no copy to check): the conversion's
+# corner cases that no real arm above has. (file under validation/urdf, None, tip, locked)
+ROBOTS += [
+    ("synthetic/skew_chain.urdf", None, "hand", ()),
+    ("synthetic/gantry_wrist.urdf", None, "tool", ()),
+]
+
 MOVING = ("revolute", "continuous", "prismatic")
 
 # Files MuJoCo cannot load as they are: Pinocchio alone (and its centroidal cross-check). The
@@ -328,7 +335,8 @@ def vec(text):
 
 def fixture(file, source, tip, locked, count):
     path = URDF_DIR / file
-    check_copy(path, source)
+    if source is not None:
+        check_copy(path, source)
     stem = path.stem
     urdf = Urdf(path.read_text(), tip, locked)
     pin_robot = PinocchioUrdf(path, urdf)
@@ -379,7 +387,7 @@ def fixture(file, source, tip, locked, count):
     bodies = urdf.bodies()
     entry = {
         "urdf": f"validation/urdf/{file}",
-        "source": f"{PACKAGE} {PACKAGE_VERSION}: robots/{source}",
+        "source": f"{PACKAGE} {PACKAGE_VERSION}: robots/{source}" if source else "written for dh-dynamics",
         "robot": urdf.name,
         "root": urdf.root,
         "tip": tip,

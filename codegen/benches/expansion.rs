@@ -30,7 +30,7 @@ fn expansion(c: &mut Criterion) {
                     &Source {
                         display_path: file,
                         origin: file,
-                        track: None,
+                        track: &[],
                     },
                     &quote::quote!(::dh_dynamics),
                 )

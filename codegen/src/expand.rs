@@ -7,7 +7,8 @@
 //!    with `dh-dynamics` (its `robots/` folder, shipped in the published package).
 
 use crate::generate::{generate, stub, Source};
-use dh_model::{declared_type, parse_robot};
+use dh_model::urdf::UrdfOptions;
+use dh_model::{declared_type, load_robot, RobotFile};
 use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
 use std::path::{Path, PathBuf};
 
@@ -119,30 +120,23 @@ pub fn expand(input: TokenStream) -> TokenStream {
         Ok(found) => found,
         Err(message) => return error(message),
     };
-    if let Err(file_error) = dh_model::check_size(&relative, &found.path) {
-        return error(file_error.to_string());
-    }
-    let text = match std::fs::read_to_string(&found.path) {
-        Ok(text) => text,
-        Err(e) => {
-            return error(format!(
-                "cannot read robot file `{relative}` ({}): {}",
-                found.path.display(),
-                describe_io_error(&e)
-            ))
+    match load_robot(&relative, &found.path, &UrdfOptions::default()) {
+        Ok(loaded) => {
+            let track: Vec<String> = loaded
+                .files
+                .iter()
+                .map(|f| f.to_string_lossy().into_owned())
+                .collect();
+            generate(
+                &loaded.robot,
+                &Source {
+                    display_path: &relative,
+                    origin: &found.origin,
+                    track: &track,
+                },
+                &krate,
+            )
         }
-    };
-    let full_text = found.path.to_string_lossy().into_owned();
-    match parse_robot(&relative, &text) {
-        Ok(robot) => generate(
-            &robot,
-            &Source {
-                display_path: &relative,
-                origin: &found.origin,
-                track: Some(&full_text),
-            },
-            &krate,
-        ),
         Err(file_error) => {
             let mut errors = file_error
                 .lines()
@@ -155,24 +149,33 @@ pub fn expand(input: TokenStream) -> TokenStream {
             let compile_errors = combined.to_compile_error();
             // The type the file names, with bodies that never run, so that code using it
             // reports nothing but the file's errors.
+            let text = std::fs::read_to_string(&found.path).unwrap_or_default();
             let stub = declared_type(&text)
                 .map(|(type_name, dof)| stub(&type_name, dof, &krate, Span::call_site()));
-            // Still depend on the file, so editing it re-runs the macro.
+            // Still depend on the files, so editing them re-runs the macro.
+            let tracked = tracked_files(&found.path, &text)
+                .into_iter()
+                .map(|path| path.to_string_lossy().into_owned());
             quote::quote! {
                 #compile_errors
                 #stub
-                const _: &[u8] = #krate::__private::include_bytes!(#full_text);
+                #(const _: &[u8] = #krate::__private::include_bytes!(#tracked);)*
             }
         }
     }
 }
 
-fn describe_io_error(e: &std::io::Error) -> String {
-    match e.kind() {
-        std::io::ErrorKind::NotFound => "no such file".into(),
-        std::io::ErrorKind::InvalidData => "the file is not UTF-8 text".into(),
-        _ => e.to_string(),
+/// The file, and the URDF a robot file refers to if it names one that exists (so that
+/// fixing either re-runs the macro).
+fn tracked_files(path: &Path, text: &str) -> Vec<PathBuf> {
+    let mut files = vec![path.to_owned()];
+    if let Ok(RobotFile::Urdf(reference)) = dh_model::read_document("", text) {
+        let urdf = path.parent().unwrap_or(Path::new("")).join(&reference.urdf);
+        if urdf.is_file() {
+            files.push(urdf);
+        }
     }
+    files
 }
 
 fn manifest_dir() -> Option<PathBuf> {

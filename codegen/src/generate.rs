@@ -16,8 +16,9 @@ pub struct Source<'a> {
     pub display_path: &'a str,
     /// Which file that was, for the doc comment (the calling crate's own, or bundled).
     pub origin: &'a str,
-    /// Absolute path to `include_bytes!`, so editing the file triggers a rebuild.
-    pub track: Option<&'a str>,
+    /// Absolute paths to `include_bytes!`, so editing a file triggers a rebuild: the robot
+    /// file, and the URDF it refers to.
+    pub track: &'a [String],
 }
 
 /// What the names in generated code stand for, for the doc comment.
@@ -120,6 +121,7 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
     let p = quote! { #krate::__private };
     let track = source
         .track
+        .iter()
         .map(|path| quote! { const _: &[u8] = #p::include_bytes!(#path); });
     // A leading space, as `/// text` would have.
     let doc_lines = docs.iter().map(|line| {
@@ -262,7 +264,7 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
             #joint_space_impl
         }
 
-        #track
+        #(#track)*
     }
 }
 
@@ -585,7 +587,7 @@ pub fn pretty(robot: &Robot, display_path: &str) -> String {
         &Source {
             display_path,
             origin: &origin,
-            track: None,
+            track: &[],
         },
         &quote! { ::dh_dynamics },
     );

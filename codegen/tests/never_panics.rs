@@ -111,7 +111,7 @@ fn mutated_robot_files_never_panic() {
                     &Source {
                         display_path: "mutated.yaml",
                         origin: "mutated.yaml",
-                        track: None,
+                        track: &[],
                     },
                     &quote::quote!(::dh_dynamics),
                 );

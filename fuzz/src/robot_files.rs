@@ -381,7 +381,7 @@ pub fn run(budget: Duration, seed: u64) -> Report {
                         &Source {
                             display_path: "fuzz.yaml",
                             origin: "fuzz.yaml",
-                            track: None,
+                            track: &[],
                         },
                         &quote::quote!(::dh_dynamics),
                     );

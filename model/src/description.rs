@@ -7,19 +7,64 @@ use crate::model::{
     inertia_problem, type_name_of, Capsule, Convention, Inertia, Joint, JointKind, Link, Robot,
     SensorPose, STANDARD_GRAVITY,
 };
+use crate::urdf::UrdfOptions;
 use crate::yaml::{self, Node};
+
+mod urdf_reference;
 use nalgebra::Vector3;
 
 /// Parses and validates a robot file. `file` is the path as the user wrote it, used in messages.
+/// A file that refers to a URDF (`urdf:`, format 1.1) needs the file system: see
+/// [`crate::load_robot`].
 pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
+    match read_document(file, text)? {
+        RobotFile::Robot(robot) => Ok(robot),
+        RobotFile::Urdf(reference) => Err(FileError {
+            file: file.to_owned(),
+            problems: locate_all(
+                text,
+                vec![Problem::at(
+                    &KeyPath::root().key("urdf"),
+                    format!(
+                        "the file refers to the URDF `{}`; read it from its path (`Robot::from_path`, `dh_robot!`) so that the URDF can be found",
+                        reference.urdf
+                    ),
+                )],
+            ),
+        }),
+    }
+}
+
+/// What a robot file holds: the robot, or (format 1.1) a reference to a URDF with what the
+/// file says about it.
+pub enum RobotFile {
+    Robot(Robot),
+    Urdf(UrdfReference),
+}
+
+/// `urdf:` and the keys that go with it.
+pub struct UrdfReference {
+    /// As written: relative to the robot file's folder.
+    pub urdf: String,
+    pub options: UrdfOptions,
+}
+
+/// Parses and validates a robot file of either kind.
+pub fn read_document(file: &str, text: &str) -> Result<RobotFile, FileError> {
     // A UTF-8 byte-order mark, as some editors write it, is not part of the document.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let node = yaml::parse(text).map_err(|problem| FileError::single(file, problem))?;
     let mut reader = Reader::default();
-    let robot = reader.robot(&node);
+    let refers_to_urdf =
+        matches!(&node, Node::Map(entries) if entries.iter().any(|(k, _)| k == "urdf"));
+    let found = if refers_to_urdf {
+        reader.urdf_reference(&node).map(RobotFile::Urdf)
+    } else {
+        reader.robot(&node).map(RobotFile::Robot)
+    };
     if reader.problems.is_empty() {
-        if let Some(robot) = robot {
-            return Ok(robot);
+        if let Some(found) = found {
+            return Ok(found);
         }
     }
     let mut problems = reader.problems;
@@ -30,6 +75,14 @@ pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
             "the file does not describe a robot",
         ));
     }
+    Err(FileError {
+        file: file.to_owned(),
+        problems: locate_all(text, problems),
+    })
+}
+
+/// The problems' lines and columns in `text`, in document order.
+pub(crate) fn locate_all(text: &str, mut problems: Vec<Problem>) -> Vec<Problem> {
     // Each location costs a pass of the parser over the file: report the first problems only,
     // and look up lines while the passes stay within a budget of bytes parsed, so that a
     // large file with many problems costs a few passes; the rest keep their key path.
@@ -44,6 +97,9 @@ pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
         yaml::locate(text, path, target)
     };
     for problem in &mut problems {
+        if problem.location.is_some() {
+            continue;
+        }
         problem.location = locate(&problem.path, problem.target);
         // A missing key's problem points at its parent mapping: the nearest ancestor found.
         let mut path = problem.path.clone();
@@ -59,10 +115,7 @@ pub fn parse_robot(file: &str, text: &str) -> Result<Robot, FileError> {
             format!("and {more} more problems (the first {MAX_REPORTED} are listed)"),
         ));
     }
-    Err(FileError {
-        file: file.to_owned(),
-        problems,
-    })
+    problems
 }
 
 /// The largest robot supported, in joints: `tests/large_robot.rs` builds one in debug.

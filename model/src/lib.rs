@@ -15,6 +15,7 @@ pub mod frames;
 pub mod identification;
 pub mod joint_space;
 pub mod kinematics;
+mod loading;
 pub mod model;
 pub mod newton_euler;
 pub mod robot_file;
@@ -24,8 +25,11 @@ pub mod urdf;
 mod yaml;
 
 pub use chain::Chain;
-pub use description::{check_size, declared_type, parse_robot, MAX_REPORTED};
+pub use description::{
+    check_size, declared_type, parse_robot, read_document, RobotFile, UrdfReference, MAX_REPORTED,
+};
 pub use diagnostics::FileError;
+pub use loading::{is_urdf, load_robot, Loaded};
 pub use model::Robot;
 pub use newton_euler::{
     inverse_dynamics, inverse_dynamics_with_payload, payload_regressor, reference,

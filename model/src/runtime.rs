@@ -14,12 +14,11 @@ use std::str::FromStr;
 impl Robot {
     /// Reads and validates a robot file at run time, with the errors `dh_robot!` gives at
     /// compile time (`file:line:col: key.path: what is wrong`).
+    /// A `.urdf` path is converted (`docs/urdf.md`), as is a robot file that refers to one.
     pub fn from_path(path: impl AsRef<Path>) -> Result<Robot, FileError> {
         let path = path.as_ref();
         let shown = path.to_string_lossy();
-        crate::description::check_size(&shown, path)?;
-        let text = std::fs::read_to_string(path).map_err(|e| FileError::unreadable(&shown, &e))?;
-        Robot::parse(&shown, &text)
+        crate::load_robot(&shown, path, &Default::default()).map(|loaded| loaded.robot)
     }
 
     /// Validates the text of a robot file; `file` names it in messages.

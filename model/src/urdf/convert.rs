@@ -10,7 +10,7 @@
 //! offsets.
 
 use super::pose::Pose;
-use super::tree::SerialChain;
+use super::tree::{Body, SerialChain};
 use super::LENGTH_TOLERANCE_M;
 use crate::angle::Angle;
 use crate::chain::BodyInertia;
@@ -139,7 +139,7 @@ pub fn to_dh(
             theta,
             link: {
                 let body_in_frame = target.inverse().then(&body_poses[i + 1]);
-                let mut link = link_in(&body.inertia, &body_in_frame);
+                let mut link = link_in(body, &body_in_frame);
                 link.capsule = body.capsule.as_ref().map(|c| Capsule {
                     from: body_in_frame.point(&c.from),
                     to: body_in_frame.point(&c.to),
@@ -152,7 +152,7 @@ pub fn to_dh(
 
     let base_frame = frames[0].pose();
     let root_in_base = base_frame.inverse();
-    let base = link_in(&chain.bodies[0].inertia, &root_in_base);
+    let base = link_in(&chain.bodies[0], &root_in_base);
     let sensor_in_base = root_in_base.then(sensor_in_root);
     let sensor = sensor_pose(&sensor_in_base);
     if (sensor.rotation() - sensor_in_base.rotation).amax() > 1e-12 {
@@ -242,16 +242,29 @@ fn snap_length(v: f64) -> f64 {
     }
 }
 
-/// A body's inertial parameters (about its own frame) as a link of the frame `body_in_frame`
-/// is given in.
-fn link_in(body: &BodyInertia, body_in_frame: &Pose) -> Link {
-    let mut moved = BodyInertia::zero();
-    moved.absorb(body, &body_in_frame.rotation, &body_in_frame.origin);
-    let (com, inertia) = moved
-        .about_com()
-        .unwrap_or((Vector3::zeros(), Matrix3::zeros()));
+/// A body's inertia as a link of the frame `body_in_frame` is given in.
+fn link_in(body: &Body, body_in_frame: &Pose) -> Link {
+    let (mass, com, inertia) = match body.parts.as_slice() {
+        [(frame, mass, inertia)] => {
+            let frame = body_in_frame.then(frame);
+            let r = frame.rotation;
+            (*mass, frame.origin, r * inertia.matrix() * r.transpose())
+        }
+        _ => {
+            let mut moved = BodyInertia::zero();
+            moved.absorb(
+                &body.inertia,
+                &body_in_frame.rotation,
+                &body_in_frame.origin,
+            );
+            let (com, inertia) = moved
+                .about_com()
+                .unwrap_or((Vector3::zeros(), Matrix3::zeros()));
+            (moved.mass, com, inertia)
+        }
+    };
     Link {
-        mass: moved.mass,
+        mass,
         com,
         inertia: Inertia {
             xx: inertia[(0, 0)],

@@ -11,7 +11,7 @@ mod xml;
 pub use pose::Pose;
 
 use crate::diagnostics::{FileError, Location, Problem};
-use crate::model::{type_name_of, Convention, Robot, STANDARD_GRAVITY};
+use crate::model::{type_name_of, Capsule, Convention, Robot, STANDARD_GRAVITY};
 use nalgebra::Vector3;
 
 /// URDF angles within this of a multiple of pi/2 are taken as that multiple: files write pi/2
@@ -31,10 +31,30 @@ pub struct UrdfOptions {
     pub description: Option<String>,
     /// The link the chain ends at (default: the end of the one chain of moving joints).
     pub tip: Option<String>,
-    /// Joints held at a position (rad or m): their child links join their parent's body.
-    pub locked: Vec<(String, f64)>,
+    /// Joints held at a position: their child links join their parent's body.
+    pub locked: Vec<(String, JointPosition)>,
     /// The sensor frame {S} in the root link's frame (default: the root link's frame).
     pub sensor: Option<Pose>,
+    /// Gravity in the root link's frame, m/s^2 (default `[0, 0, -9.80665]`).
+    pub gravity: Option<Vector3<f64>>,
+    /// Capsules that replace those from the collision geometry: per link, in its frame.
+    pub capsules: Vec<(String, Capsule)>,
+}
+
+/// A locked joint's position, as a revolute joint's angle and as a prismatic joint's length
+/// (which one applies is known only from the URDF).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointPosition {
+    pub radians: f64,
+    pub metres: f64,
+}
+
+impl JointPosition {
+    /// The zero position, for either kind.
+    pub const ZERO: JointPosition = JointPosition {
+        radians: 0.0,
+        metres: 0.0,
+    };
 }
 
 /// A converted URDF: the robot, and what the conversion did, for reports and file headers.
@@ -88,7 +108,9 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
             ),
         )]));
     }
-    let gravity = Vector3::new(0.0, 0.0, -STANDARD_GRAVITY);
+    let gravity = options
+        .gravity
+        .unwrap_or(Vector3::new(0.0, 0.0, -STANDARD_GRAVITY));
     let sensor = options.sensor.unwrap_or_else(Pose::identity);
     let converted = convert::to_dh(&chain, &gravity, &sensor)
         .map_err(|why| fail(vec![xml::located(robot_at, why)]))?;

@@ -6,11 +6,12 @@
 
 use super::pose::{axis_rotation, Pose};
 use super::xml::{located, Document, Joint as XmlJoint, JointType, Shape};
-use super::UrdfOptions;
+use super::{JointPosition, UrdfOptions};
 use crate::angle::Angle;
 use crate::chain::BodyInertia;
+use crate::diagnostics::KeyPath;
 use crate::diagnostics::{Location, Problem};
-use crate::model::{Capsule, JointKind, Link as ModelLink};
+use crate::model::{Capsule, Inertia, JointKind, Link as ModelLink};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 
@@ -23,6 +24,10 @@ pub struct Body {
     pub poses: Vec<Pose>,
     /// The merged inertial parameters, about the body frame's origin.
     pub inertia: BodyInertia,
+    /// The `<inertial>` elements that have mass or inertia: their frames in the body's
+    /// frame, masses and inertias about the centre of mass (a body of one is re-expressed
+    /// directly, without the round trip through the sums).
+    pub parts: Vec<(Pose, f64, Inertia)>,
     /// In the body's frame, when its links' collision geometry is one cylinder, capsule or
     /// sphere.
     pub capsule: Option<Capsule>,
@@ -65,7 +70,7 @@ struct Tree<'a> {
     children: HashMap<&'a str, Vec<&'a XmlJoint>>,
     /// Link -> the joint whose child it is.
     parent: HashMap<&'a str, &'a XmlJoint>,
-    locked: HashMap<&'a str, f64>,
+    locked: HashMap<&'a str, JointPosition>,
 }
 
 /// The chain from the root to the tip, or every problem that stops it.
@@ -75,7 +80,7 @@ pub fn serial_chain(
     document_at: Location,
 ) -> Result<SerialChain, Vec<Problem>> {
     let mut problems = Vec::new();
-    let tree = index(document, options, document_at, &mut problems);
+    let tree = index(document, options, &mut problems);
     if !problems.is_empty() {
         return Err(problems);
     }
@@ -83,8 +88,8 @@ pub fn serial_chain(
     let tip_path = match &options.tip {
         Some(tip) => {
             if !tree.links.contains_key(tip.as_str()) {
-                return Err(vec![located(
-                    document_at,
+                return Err(vec![Problem::at(
+                    &KeyPath::root().key("tip"),
                     format!(
                         "the tip `{tip}` is no link of the URDF; its links are {}",
                         names(document.links.iter().map(|l| l.name.as_str()))
@@ -149,6 +154,28 @@ pub fn serial_chain(
             }
         }
     }
+    for (link, capsule) in &options.capsules {
+        let key = KeyPath::root().key("capsules").key(link);
+        match bodies.iter().position(|b| b.pose_of(link).is_some()) {
+            Some(0) => problems.push(Problem::at(
+                &key,
+                format!("`{link}` belongs to the root body, which does not move; only moving links have capsules"),
+            )),
+            Some(i) => {
+                let body = &mut bodies[i];
+                let pose = *body.pose_of(link).unwrap_or(&Pose::identity());
+                body.capsule = Some(Capsule {
+                    from: pose.point(&capsule.from),
+                    to: pose.point(&capsule.to),
+                    radius: capsule.radius,
+                });
+            }
+            None => problems.push(Problem::at(
+                &key,
+                format!("no link `{link}` in the chain from `{root}` to the tip"),
+            )),
+        }
+    }
     if !problems.is_empty() {
         return Err(problems);
     }
@@ -175,7 +202,6 @@ pub fn serial_chain(
 fn index<'a>(
     document: &'a Document,
     options: &'a UrdfOptions,
-    document_at: Location,
     problems: &mut Vec<Problem>,
 ) -> Tree<'a> {
     let mut links = HashMap::new();
@@ -239,24 +265,21 @@ fn index<'a>(
     }
     let mut locked = HashMap::new();
     for (name, position) in &options.locked {
+        let key = KeyPath::root().key("locked").key(name);
         match document.joints.iter().find(|j| &j.name == name) {
-            None => problems.push(located(
-                document_at,
+            None => problems.push(Problem::at(
+                &key,
                 format!(
                     "`locked` names joint `{name}`, which the URDF does not have; its joints are {}",
                     names(document.joints.iter().map(|j| j.name.as_str()))
                 ),
             )),
-            Some(joint) if !movable(joint.kind) => problems.push(located(
-                joint.at,
+            Some(joint) if !movable(joint.kind) => problems.push(Problem::at(
+                &key,
                 format!(
                     "`locked` names joint `{name}`, a {} joint: only revolute, continuous and prismatic joints can be locked at a position",
                     joint.kind.as_str()
                 ),
-            )),
-            Some(_) if !position.is_finite() => problems.push(located(
-                document_at,
-                format!("`locked`: the position of `{name}` is not a finite number"),
             )),
             Some(_) => {
                 locked.insert(name.as_str(), *position);
@@ -366,15 +389,15 @@ fn rigid_motion(tree: &Tree, joint: &XmlJoint) -> Option<Pose> {
     if joint.kind == JointType::Fixed {
         return Some(Pose::identity());
     }
-    let q = *tree.locked.get(joint.name.as_str())?;
+    let position = *tree.locked.get(joint.name.as_str())?;
     let axis = joint.axis.try_normalize(0.0).unwrap_or(Vector3::x());
     Some(match joint.kind {
         JointType::Prismatic => Pose {
             rotation: Matrix3::identity(),
-            origin: axis * q,
+            origin: axis * position.metres,
         },
         _ => Pose {
-            rotation: axis_rotation(&axis, Angle::from_radians(q)),
+            rotation: axis_rotation(&axis, Angle::from_radians(position.radians)),
             origin: Vector3::zeros(),
         },
     })
@@ -390,6 +413,7 @@ fn collect_body<'a>(
         links: vec![reference.to_owned()],
         poses: vec![Pose::identity()],
         inertia: BodyInertia::zero(),
+        parts: Vec::new(),
         capsule: None,
     };
     let mut shapes = Some(Vec::new());
@@ -416,6 +440,9 @@ fn collect_body<'a>(
             let part = BodyInertia::of_link(&link_inertia, &frame.rotation, &frame.origin);
             body.inertia
                 .absorb(&part, &Matrix3::identity(), &Vector3::zeros());
+            if inertial.mass != 0.0 || !inertial.inertia.is_zero() {
+                body.parts.push((frame, inertial.mass, inertial.inertia));
+            }
         }
         for joint in tree.children.get(link).into_iter().flatten().rev() {
             match rigid_motion(tree, joint) {

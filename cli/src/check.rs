@@ -1,0 +1,48 @@
+//! `dh check`: what a robot is, in a few lines: joints, masses and the generated code's cost.
+
+use dh_model::model::JointKind;
+use dh_model::Loaded;
+use std::fmt::Write as _;
+
+pub fn report(loaded: &Loaded) -> String {
+    let robot = &loaded.robot;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} (type `{}`): {} joints, {} convention, total mass {} kg",
+        robot.name,
+        robot.type_name,
+        robot.dof(),
+        robot.convention.as_str(),
+        robot.total_mass()
+    );
+    if let Some(description) = &robot.description {
+        let _ = writeln!(out, "{description}");
+    }
+    if let Some(base) = &robot.base {
+        let _ = writeln!(out, "  base: {} kg", base.mass);
+    }
+    for (i, joint) in robot.joints.iter().enumerate() {
+        let kind = match joint.kind {
+            JointKind::Revolute => "revolute",
+            JointKind::Prismatic => "prismatic",
+        };
+        let _ = writeln!(
+            out,
+            "  {:>2} {:<24} {:<9} alpha {:>9.4} deg  a {:>9.5} m  d {:>9.5} m  theta {:>9.4} deg  mass {} kg",
+            i + 1,
+            joint.name,
+            kind,
+            joint.alpha.radians().to_degrees(),
+            joint.a,
+            joint.d,
+            joint.theta.radians().to_degrees(),
+            joint.link.mass
+        );
+    }
+    let _ = writeln!(out, "Generated code, per call:");
+    for (function, count) in dh_codegen::op_counts(robot) {
+        let _ = writeln!(out, "  {:<44} {count}", function.name());
+    }
+    out
+}
