@@ -6,6 +6,7 @@ mod support;
 
 use dh_dynamics::model::urdf::{parse_urdf, JointPosition, UrdfOptions};
 use dh_dynamics::model::{reference, Chain};
+use dh_dynamics::RobotDynamics;
 use support::Fixture;
 
 /// At most this far from each engine, relative to the quantity's largest magnitude over the
@@ -77,6 +78,107 @@ fn convert(entry: &Entry) -> dh_dynamics::model::urdf::Conversion {
     }
 }
 
+/// Our [moving wrench, gravity wrench, torques] for a state.
+type Evaluate<'a> = dyn Fn(&[f64], &[f64], &[f64]) -> Vec<f64> + 'a;
+
+/// The largest difference from either engine over the fixture, relative to each quantity's
+/// largest magnitude over the states (the force, the moment, moving and at rest, and each
+/// joint's torque); panics beyond `tolerance`.
+fn compare(stem: &str, dof: usize, engines: &[String], tolerance: f64, ours: &Evaluate) -> f64 {
+    let fixture = Fixture::load(&format!("urdf/{stem}"));
+    let n = dof;
+    let names = |prefix: &str, count: usize| -> Vec<String> {
+        (1..=count).map(|i| format!("{prefix}{i}")).collect()
+    };
+    let wrench = ["fx", "fy", "fz", "tx", "ty", "tz"];
+    let gravity = ["gfx", "gfy", "gfz", "gtx", "gty", "gtz"];
+    let computed: Vec<Vec<f64>> = fixture
+        .rows
+        .iter()
+        .map(|row| {
+            ours(
+                &fixture.columns(row, names("q", n)),
+                &fixture.columns(row, names("qd", n)),
+                &fixture.columns(row, names("qdd", n)),
+            )
+        })
+        .collect();
+    let groups: Vec<std::ops::Range<usize>> = [0..3, 3..6, 6..9, 9..12]
+        .into_iter()
+        .chain((12..12 + n).map(|k| k..k + 1))
+        .collect();
+    let mut worst = 0.0f64;
+    for engine in engines {
+        let mut columns: Vec<String> = wrench.iter().map(|w| format!("{engine}_{w}")).collect();
+        columns.extend(gravity.iter().map(|w| format!("{engine}_{w}")));
+        columns.extend(names(&format!("{engine}_tau"), n));
+        let theirs: Vec<Vec<f64>> = fixture
+            .rows
+            .iter()
+            .map(|row| fixture.columns(row, columns.clone()))
+            .collect();
+        for group in &groups {
+            let scale = theirs
+                .iter()
+                .flat_map(|r| r[group.clone()].iter())
+                .fold(1e-12f64, |m, v| m.max(v.abs()));
+            for (a, b) in computed.iter().zip(&theirs) {
+                for k in group.clone() {
+                    let error = (a[k] - b[k]).abs() / scale;
+                    worst = worst.max(error);
+                    assert!(
+                        error <= tolerance,
+                        "{stem} {engine} column {k}: {} vs {} ({error:e} of scale)",
+                        a[k],
+                        b[k]
+                    );
+                }
+            }
+        }
+    }
+    worst
+}
+
+/// The runtime recursion on a converted robot, as [`compare`] wants it.
+fn runtime(robot: &dh_dynamics::Robot) -> impl Fn(&[f64], &[f64], &[f64]) -> Vec<f64> {
+    let chain = Chain::new(robot);
+    move |q, qd, qdd| {
+        let n = q.len();
+        let moving = reference(&chain, q, qd, qdd);
+        let resting = reference(&chain, q, &vec![0.0; n], &vec![0.0; n]);
+        let mut out: Vec<f64> = moving
+            .force
+            .iter()
+            .chain(moving.moment.iter())
+            .copied()
+            .collect();
+        out.extend(resting.force.iter().chain(resting.moment.iter()));
+        out.extend(&moving.joint_torques);
+        out
+    }
+}
+
+/// A generated type, as [`compare`] wants it.
+fn generated<const N: usize>(
+    robot: impl RobotDynamics<N>,
+) -> impl Fn(&[f64], &[f64], &[f64]) -> Vec<f64> {
+    move |q, qd, qdd| {
+        let array = |v: &[f64]| -> [f64; N] { v.try_into().unwrap() };
+        let (q, qd, qdd) = (array(q), array(qd), array(qdd));
+        let (moving, torques) = robot.base_wrench_and_joint_torques(&q, &qd, &qdd);
+        let resting = robot.gravity_wrench(&q);
+        let mut out: Vec<f64> = moving
+            .force
+            .iter()
+            .chain(moving.moment.iter())
+            .copied()
+            .collect();
+        out.extend(resting.force.iter().chain(resting.moment.iter()));
+        out.extend(torques);
+        out
+    }
+}
+
 #[test]
 fn every_urdf_matches_both_engines() {
     let entries = index();
@@ -93,68 +195,94 @@ fn every_urdf_matches_both_engines() {
             robot.total_mass(),
             entry.total_mass
         );
-        let chain = Chain::new(robot);
-        let fixture = Fixture::load(&format!("urdf/{}", entry.stem));
-        let n = entry.dof;
-        let names = |prefix: &str, count: usize| -> Vec<String> {
-            (1..=count).map(|i| format!("{prefix}{i}")).collect()
-        };
-        let wrench = ["fx", "fy", "fz", "tx", "ty", "tz"];
-        let gravity = ["gfx", "gfy", "gfz", "gtx", "gty", "gtz"];
-        let mut worst = 0.0f64;
-        for engine in &entry.engines {
-            let mut ours = Vec::new();
-            let mut theirs = Vec::new();
-            for row in &fixture.rows {
-                let q = fixture.columns(row, names("q", n));
-                let qd = fixture.columns(row, names("qd", n));
-                let qdd = fixture.columns(row, names("qdd", n));
-                let moving = reference(&chain, &q, &qd, &qdd);
-                let resting = reference(&chain, &q, &vec![0.0; n], &vec![0.0; n]);
-                let mut mine: Vec<f64> = moving
-                    .force
-                    .iter()
-                    .chain(moving.moment.iter())
-                    .copied()
-                    .collect();
-                mine.extend(resting.force.iter().chain(resting.moment.iter()));
-                mine.extend(&moving.joint_torques);
-                let mut columns: Vec<String> =
-                    wrench.iter().map(|w| format!("{engine}_{w}")).collect();
-                columns.extend(gravity.iter().map(|w| format!("{engine}_{w}")));
-                columns.extend(names(&format!("{engine}_tau"), n));
-                ours.push(mine);
-                theirs.push(fixture.columns(row, columns));
-            }
-            // Relative to each quantity's largest magnitude over the states: the force, the
-            // moment (moving and at rest) and the joint torques (each joint's own).
-            let groups: Vec<std::ops::Range<usize>> = [0..3, 3..6, 6..9, 9..12]
-                .into_iter()
-                .chain((12..12 + n).map(|k| k..k + 1))
-                .collect();
-            for k in 0..ours[0].len() {
-                let group = groups.iter().find(|g| g.contains(&k)).unwrap().clone();
-                let scale = theirs
-                    .iter()
-                    .flat_map(|r| r[group.clone()].iter())
-                    .fold(1e-12f64, |m, v| m.max(v.abs()));
-                for (a, b) in ours.iter().zip(&theirs) {
-                    let error = (a[k] - b[k]).abs() / scale;
-                    worst = worst.max(error);
-                    assert!(
-                        error <= TOLERANCE,
-                        "{} {engine} column {k}: {} vs {} ({error:e} of scale)",
-                        entry.stem,
-                        a[k],
-                        b[k]
-                    );
-                }
-            }
-        }
+        let worst = compare(
+            &entry.stem,
+            entry.dof,
+            &entry.engines,
+            TOLERANCE,
+            &runtime(robot),
+        );
         report.push(format!("{}: {worst:.1e}", entry.stem));
     }
     println!(
         "largest difference of scale per URDF: {}",
         report.join(", ")
     );
+}
+
+dh_dynamics::dh_robot!("validation/urdf/ur_description/ur5_robot.urdf");
+dh_dynamics::dh_robot!("validation/urdf/synthetic/skew_chain.urdf");
+dh_dynamics::dh_robot!("validation/urdf/synthetic/gantry_wrist.urdf");
+// The Panda's URDF has two finger joints (a branch): a robot file locks them.
+dh_dynamics::dh_robot!("tests/robots/panda_from_urdf.yaml");
+
+#[test]
+fn generated_code_from_urdfs_matches_both_engines() {
+    let both = ["pin".to_owned(), "mj".to_owned()];
+    let report = [
+        compare("ur5_robot", 6, &both, TOLERANCE, &generated(Ur5)),
+        compare("skew_chain", 6, &both, TOLERANCE, &generated(SkewChain)),
+        compare("gantry_wrist", 5, &both, TOLERANCE, &generated(GantryWrist)),
+        compare("panda", 7, &both, TOLERANCE, &generated(PandaFromUrdf)),
+    ];
+    println!(
+        "generated from URDFs (UR5, skew chain, gantry, Panda), largest difference of scale: {}",
+        report
+            .iter()
+            .map(|w| format!("{w:.1e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+}
+
+/// The hand-written D-H file of the UR5 is the URDF's robot (so the op-count comparison
+/// below compares the same robot).
+#[test]
+fn hand_written_ur5_is_the_urdf_robot() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/robots/ur5_modified_dh.yaml"
+    );
+    let robot = dh_dynamics::Robot::from_path(path).unwrap();
+    let both = ["pin".to_owned(), "mj".to_owned()];
+    compare("ur5_robot", 6, &both, TOLERANCE, &runtime(&robot));
+}
+
+/// Issue 13 section 5: code generated from a URDF costs what a hand-written D-H file of the
+/// same robot costs, within 5 %, function by function (multiplications and additions).
+#[test]
+fn urdf_code_costs_what_hand_written_files_cost() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    // The Panda file ends at joint 7's frame, without the hand: so does the URDF's chain
+    // with the tip at `panda_link7` (the hand still merged into the last body). With the tip
+    // at `panda_hand`, {N} is the hand's frame, 107 mm out and turned -45 degrees.
+    let pairs = [
+        ("ur5_robot", "tool0", "tests/robots/ur5_modified_dh.yaml"),
+        ("panda", "panda_link7", "robots/franka_panda.yaml"),
+    ];
+    for (stem, tip, hand) in pairs {
+        let mut entry = index().into_iter().find(|e| e.stem == stem).unwrap();
+        entry.tip = tip.to_owned();
+        let from_urdf = dh_codegen::op_counts(&convert(&entry).robot);
+        let hand_written = dh_codegen::op_counts(
+            &dh_dynamics::Robot::from_path(format!("{root}/{hand}")).unwrap(),
+        );
+        for ((function, ours), (_, theirs)) in from_urdf.iter().zip(&hand_written) {
+            for (what, a, b) in [
+                (
+                    "multiplications",
+                    ours.multiplications,
+                    theirs.multiplications,
+                ),
+                ("additions", ours.additions, theirs.additions),
+            ] {
+                assert!(
+                    a as f64 <= 1.05 * b as f64,
+                    "{stem} {}: {a} {what} from the URDF, {b} from {hand}",
+                    function.name()
+                );
+            }
+            assert_eq!(ours.sin_cos, theirs.sin_cos, "{stem} {}", function.name());
+        }
+    }
 }

@@ -637,7 +637,7 @@ fn list(words: &[&str]) -> String {
 }
 
 /// The allowed word a misspelt one most likely meant: at most two edits away.
-fn closest<'a>(word: &str, allowed: &[&'a str]) -> Option<&'a str> {
+pub(crate) fn closest<'a>(word: &str, allowed: &[&'a str]) -> Option<&'a str> {
     allowed
         .iter()
         .map(|a| (edit_distance(word, a), *a))

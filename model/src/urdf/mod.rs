@@ -145,3 +145,93 @@ fn location_of(text: &str, byte: usize) -> Location {
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     Location { line, column }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const ARM: &str = r#"<robot name="arm">
+  <link name="base"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/><child link="l1"/>
+    <origin xyz="0 0 0.5"/><axis xyz="0 0 1"/>
+  </joint>
+  <link name="l1"><inertial><mass value="2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="j2" type="prismatic">
+    <parent link="l1"/><child link="l2"/>
+    <origin xyz="0.3 0 0"/><axis xyz="1 0 0"/>
+  </joint>
+  <link name="l2"><inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+</robot>"#;
+
+    fn error(text: &str, options: &UrdfOptions) -> String {
+        parse_urdf("arm.urdf", text, options)
+            .unwrap_err()
+            .to_string()
+    }
+
+    #[test]
+    fn a_vertical_then_radial_arm_is_the_textbook_table() {
+        let robot = parse_urdf("arm.urdf", ARM, &UrdfOptions::default())
+            .unwrap()
+            .robot;
+        assert_eq!(robot.type_name, "Arm");
+        assert_eq!(robot.dof(), 2);
+        let (j1, j2) = (&robot.joints[0], &robot.joints[1]);
+        // {0} at the root's origin on joint 1's line, so d1 = 0.5; the lines meet there, so
+        // x1 = z1 x z2 = y_root and alpha1 turns z1 (up) into z2 (x_root): +90 degrees.
+        assert_eq!((j1.a, j1.d, j1.alpha.quarter_turns()), (0.0, 0.5, Some(0)));
+        assert_eq!(j2.alpha.quarter_turns(), Some(1));
+        assert_eq!(j2.kind, crate::model::JointKind::Prismatic);
+        assert_eq!(robot.sensor, crate::model::SensorPose::identity());
+        assert!(robot.base.is_none(), "a massless root link makes no base");
+        assert_eq!(robot.total_mass(), 3.0);
+    }
+
+    #[test]
+    fn tree_errors_name_what_is_wrong() {
+        let no_options = UrdfOptions::default();
+        let two_roots = ARM.replace("</robot>", "<link name=\"stray\"/></robot>");
+        assert!(error(&two_roots, &no_options).contains("2 separate trees"));
+        let unknown = ARM.replace("<child link=\"l2\"/>", "<child link=\"l9\"/>");
+        assert!(error(&unknown, &no_options).contains("its child `l9` is no <link>"));
+        let tip = UrdfOptions {
+            tip: Some("l7".into()),
+            ..UrdfOptions::default()
+        };
+        assert!(error(ARM, &tip).contains("tip: the tip `l7` is no link"));
+        let short = UrdfOptions {
+            tip: Some("l1".into()),
+            ..UrdfOptions::default()
+        };
+        assert!(error(ARM, &short).contains("joint `j2` moves but lies off the chain"));
+        let bad_name = ARM.replace("name=\"arm\"", "name=\"2arm\"");
+        assert!(error(&bad_name, &no_options).contains("can set `name`"));
+        let no_joint = "<robot name=\"a\"><link name=\"base\"/></robot>";
+        assert!(error(no_joint, &no_options).contains("no moving joint"));
+        let nan = ARM.replace("xyz=\"0.3 0 0\"", "xyz=\"0.3 nan 0\"");
+        assert!(error(&nan, &no_options).contains("`nan` is not a finite number"));
+        assert!(error("<robt name=\"a\"/>", &no_options).contains("a URDF's is <robot>"));
+    }
+
+    #[test]
+    fn a_locked_prismatic_joint_moves_its_child_and_joins_the_parent_body() {
+        let locked = UrdfOptions {
+            tip: Some("l1".into()),
+            locked: vec![(
+                "j2".into(),
+                JointPosition {
+                    radians: 0.0,
+                    metres: 0.1,
+                },
+            )],
+            ..UrdfOptions::default()
+        };
+        let conversion = parse_urdf("arm.urdf", ARM, &locked).unwrap();
+        let link = &conversion.robot.joints[0].link;
+        assert_eq!(conversion.bodies[1], ["l1", "l2"]);
+        assert_eq!(link.mass, 3.0);
+        // l2's mass 1 kg at x = 0.3 + 0.1 in l1's frame: the body's COM at 0.4 / 3.
+        assert!((link.com.x - 0.4 / 3.0).abs() < 1e-15);
+    }
+}

@@ -145,7 +145,7 @@ pub fn serial_chain(
                 problems.push(located(
                     several[1].at,
                     format!(
-                        "the URDF branches at link `{}`: joints {} both move (a tree, not one chain); write a robot file that refers to this URDF and locks the joints of all branches but one (`locked:`), or names the `tip`",
+                        "the URDF branches at link `{}`: joints {} both move (a tree, not one chain); write a robot file that refers to this URDF and locks the joints of every branch but one (`locked:`)",
                         at[1],
                         names(several.iter().map(|j| j.name.as_str()))
                     ),
@@ -269,10 +269,16 @@ fn index<'a>(
         match document.joints.iter().find(|j| &j.name == name) {
             None => problems.push(Problem::at(
                 &key,
-                format!(
-                    "`locked` names joint `{name}`, which the URDF does not have; its joints are {}",
-                    names(document.joints.iter().map(|j| j.name.as_str()))
-                ),
+                {
+                    let joints: Vec<&str> = document.joints.iter().map(|j| j.name.as_str()).collect();
+                    let hint = crate::description::closest(name, &joints)
+                        .map(|j| format!(" (did you mean `{j}`?)"))
+                        .unwrap_or_default();
+                    format!(
+                        "`locked` names joint `{name}`, which the URDF does not have{hint}; its joints are {}",
+                        names(joints.iter().copied())
+                    )
+                },
             )),
             Some(joint) if !movable(joint.kind) => problems.push(Problem::at(
                 &key,
@@ -456,7 +462,7 @@ fn collect_body<'a>(
                     JointType::Floating | JointType::Planar => problems.push(located(
                         joint.at,
                         format!(
-                            "<joint name=\"{}\">: a {} joint; the model is a fixed-base serial chain of revolute and prismatic joints (lock it or remove it)",
+                            "<joint name=\"{}\">: a {} joint; the model is a fixed-base serial chain of revolute and prismatic joints (make it fixed, or leave it out)",
                             joint.name,
                             joint.kind.as_str()
                         ),

@@ -1,0 +1,8 @@
+# The Franka Panda of example-robot-data's URDF, with its hand: the two finger joints branch
+# off the hand, so this robot file (format 1.1) locks them closed and names the tip.
+urdf: ../../validation/urdf/panda_description/panda.urdf
+name: panda_from_urdf
+tip: panda_hand
+locked:
+  panda_finger_joint1: 0
+  panda_finger_joint2: 0
