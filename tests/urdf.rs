@@ -235,6 +235,42 @@ fn generated_code_from_urdfs_matches_both_engines() {
     );
 }
 
+// `dh convert validation/urdf/ur_description/ur5_robot.urdf --tip tool0 --name ur5_converted`
+// (cli/tests/cli.rs keeps it up to date).
+dh_dynamics::dh_robot!("tests/robots/ur5_converted.yaml");
+
+/// Issue 13 section 2: the robot file `dh convert` writes compiles to the numbers of the
+/// URDF itself, within 1e-12 of each quantity's scale.
+#[test]
+fn converted_robot_file_compiles_to_the_urdfs_numbers() {
+    let (direct, converted) = (generated(Ur5), generated(Ur5Converted));
+    let fixture = Fixture::load("urdf/ur5_robot");
+    let names = |prefix: &str| -> Vec<String> { (1..=6).map(|i| format!("{prefix}{i}")).collect() };
+    let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+    for row in &fixture.rows {
+        let state = [names("q"), names("qd"), names("qdd")].map(|n| fixture.columns(row, n));
+        ours.push(converted(&state[0], &state[1], &state[2]));
+        theirs.push(direct(&state[0], &state[1], &state[2]));
+    }
+    let groups = [0..3, 3..6, 6..9, 9..12, 12..18];
+    for group in groups {
+        let scale = theirs
+            .iter()
+            .flat_map(|r| r[group.clone()].iter())
+            .fold(1e-12f64, |m, v| m.max(v.abs()));
+        for (a, b) in ours.iter().zip(&theirs) {
+            for k in group.clone() {
+                assert!(
+                    (a[k] - b[k]).abs() <= 1e-12 * scale,
+                    "column {k}: {} vs {}",
+                    a[k],
+                    b[k]
+                );
+            }
+        }
+    }
+}
+
 /// The hand-written D-H file of the UR5 is the URDF's robot (so the op-count comparison
 /// below compares the same robot).
 #[test]
