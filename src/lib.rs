@@ -17,7 +17,8 @@
 //! ```
 //!
 //! The robot-file format is described in `docs/robot-file.md` of the repository; the path is
-//! relative to the calling crate's `Cargo.toml`.
+//! relative to the calling crate's `Cargo.toml`. A `.urdf` path works too: the URDF's serial
+//! chain is converted exactly to modified D-H (`docs/urdf.md`).
 //!
 //! With `default-features = false` the crate is `#![no_std]`: generated code, [`Wrench`],
 //! [`RobotDynamics`], the [`CollisionMonitor`] and localisation, with `libm` for trigonometry.
@@ -57,7 +58,9 @@ pub use dh_model::{FileError, Robot, RuntimeRobot};
 /// `base_wrench`, `gravity_wrench`, `joint_torques`, `base_wrench_and_joint_torques`, each
 /// also `_with_payload` (a [`Payload`] on the last link), `payload_regressor` and `capsules`,
 /// and implements [`RobotDynamics`] for it.
-/// Any problem in the file is a compile error that names the file, the key and the line.
+/// The path may name a robot file (`docs/robot-file.md`), a URDF or a robot file that refers
+/// to one (`docs/urdf.md`). Any problem in the file is a compile error that names the file, the
+/// key or element, and the line.
 #[macro_export]
 macro_rules! dh_robot {
     ($($input:tt)*) => {
