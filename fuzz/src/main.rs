@@ -6,6 +6,8 @@
 //!   refused with located problems or accepted; an accepted one is generated, and its recorded
 //!   graph must agree with the f64 reference recursion at a random state. No panics; the
 //!   slowest input is reported.
+//! - URDFs: mutations of the URDFs in `validation/urdf` with random tips and locked joints;
+//!   each refused with located problems or converted, and a converted robot weighs m g.
 //! - Monitor streams: random sequences of sane, huge, tiny, non-finite, stale and late samples;
 //!   afterwards the bias is finite and a 200 N push on sane samples is raised.
 //!
@@ -14,6 +16,7 @@
 
 mod monitor_streams;
 mod robot_files;
+mod urdf_files;
 
 use clap::Parser;
 use std::time::{Duration, Instant};
@@ -21,7 +24,7 @@ use std::time::{Duration, Instant};
 #[derive(Parser)]
 #[command(about = "Bounded-time fuzzing of robot files and monitor sample streams")]
 struct Args {
-    /// Seconds for each of the two fuzzers.
+    /// Seconds for each of the three fuzzers.
     #[arg(long, default_value_t = 30.0)]
     seconds: f64,
     /// Seed of the random mutations (the run is reproducible for a seed and a count).
@@ -42,6 +45,14 @@ fn main() {
         files.slowest.as_secs_f64() * 1e3,
         files.findings.len()
     );
+    let urdfs = urdf_files::run(budget, args.seed);
+    println!(
+        "URDFs: {} inputs in {:.1} s ({} converted), {} findings",
+        urdfs.inputs,
+        urdfs.elapsed.as_secs_f64(),
+        urdfs.accepted,
+        urdfs.findings.len()
+    );
     let started = Instant::now();
     let streams = monitor_streams::run(budget, args.seed);
     println!(
@@ -51,7 +62,12 @@ fn main() {
         started.elapsed().as_secs_f64(),
         streams.findings.len()
     );
-    let findings: Vec<String> = files.findings.into_iter().chain(streams.findings).collect();
+    let findings: Vec<String> = files
+        .findings
+        .into_iter()
+        .chain(urdfs.findings)
+        .chain(streams.findings)
+        .collect();
     for finding in findings.iter().take(10) {
         eprintln!("finding:\n{finding}\n");
     }
