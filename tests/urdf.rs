@@ -322,3 +322,49 @@ fn urdf_code_costs_what_hand_written_files_cost() {
         }
     }
 }
+
+/// Capsules from the URDF's collision cylinders, and from a robot file that refers to a URDF,
+/// land where the URDF's frames put them (derived by hand from the files' origins).
+#[test]
+fn capsules_come_from_collision_cylinders_and_robot_files() {
+    use dh_dynamics::nalgebra::{Matrix3, Vector3};
+    let close = |a: &Vector3<f64>, b: &Vector3<f64>| (a - b).amax() < 1e-12;
+    // skew_chain.urdf: the column's cylinder (radius 0.06, length 0.3, centred 0.15 up its z)
+    // spans z = 0 .. 0.3 of the column frame, whose origin is the joint `turn`'s: xyz
+    // (0.1, -0.05, 0.2), rpy (0.3, -0.2, 0.5) in the root frame. At q = 0 that is where it is;
+    // it lies on the joint's own axis, so turning joint 1 does not move it.
+    let (r, p, y) = (0.3f64, -0.2f64, 0.5f64);
+    let rx = Matrix3::new(1.0, 0.0, 0.0, 0.0, r.cos(), -r.sin(), 0.0, r.sin(), r.cos());
+    let ry = Matrix3::new(p.cos(), 0.0, p.sin(), 0.0, 1.0, 0.0, -p.sin(), 0.0, p.cos());
+    let rz = Matrix3::new(y.cos(), -y.sin(), 0.0, y.sin(), y.cos(), 0.0, 0.0, 0.0, 1.0);
+    let origin = Vector3::new(0.1, -0.05, 0.2);
+    let top = origin + rz * ry * rx * Vector3::new(0.0, 0.0, 0.3);
+    for q1 in [0.0, 0.7] {
+        let capsules = SkewChain::capsules(&[q1, 0.0, 0.0, 0.0, 0.0, 0.0]);
+        let column = capsules[0].expect("the column has one cylinder");
+        assert!(
+            close(&column.from, &origin) && close(&column.to, &top),
+            "{column:?}"
+        );
+        assert_eq!(column.radius, 0.06);
+    }
+    let capsules = SkewChain::capsules(&[0.0; 6]);
+    assert!(capsules[1].is_none(), "the arm has no collision geometry");
+    assert_eq!(
+        capsules[5].map(|c| c.radius),
+        Some(0.03),
+        "the hand's cylinder"
+    );
+    // panda_from_urdf.yaml: link 3's frame at q = 0 is the root's turned back to identity,
+    // 0.333 + 0.316 m up; its capsule runs from 0.1 below to 0.05 above that.
+    let link3 = PandaFromUrdf::capsules(&[0.0; 7])[2].expect("the robot file's capsule");
+    assert!(
+        close(&link3.from, &Vector3::new(0.0, 0.0, 0.549)),
+        "{link3:?}"
+    );
+    assert!(
+        close(&link3.to, &Vector3::new(0.0, 0.0, 0.699)),
+        "{link3:?}"
+    );
+    assert_eq!(link3.radius, 0.06);
+}

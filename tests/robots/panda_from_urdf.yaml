@@ -6,3 +6,6 @@ tip: panda_hand
 locked:
   panda_finger_joint1: 0
   panda_finger_joint2: 0
+# A capsule on link 3, in its URDF frame (tests/urdf.rs checks where it lands in {S}).
+capsules:
+  panda_link3: {from: [0, 0, -0.1], to: [0, 0, 0.05], radius: 0.06}
