@@ -214,7 +214,7 @@ dh_dynamics::dh_robot!("validation/urdf/ur_description/ur5_robot.urdf");
 dh_dynamics::dh_robot!("validation/urdf/synthetic/skew_chain.urdf");
 dh_dynamics::dh_robot!("validation/urdf/synthetic/gantry_wrist.urdf");
 // The Panda's URDF has two finger joints (a branch): a robot file locks them.
-dh_dynamics::dh_robot!("tests/robots/panda_from_urdf.yaml");
+dh_dynamics::dh_robot!("tests/urdf_robots/panda_from_urdf.yaml");
 
 #[test]
 fn generated_code_from_urdfs_matches_both_engines() {
@@ -237,7 +237,7 @@ fn generated_code_from_urdfs_matches_both_engines() {
 
 // `dh convert validation/urdf/ur_description/ur5_robot.urdf --tip tool0 --name ur5_converted`
 // (cli/tests/cli.rs keeps it up to date).
-dh_dynamics::dh_robot!("tests/robots/ur5_converted.yaml");
+dh_dynamics::dh_robot!("tests/urdf_robots/ur5_converted.yaml");
 
 /// Issue 13 section 2: the robot file `dh convert` writes compiles to the numbers of the
 /// URDF itself, within 1e-12 of each quantity's scale.
@@ -277,7 +277,7 @@ fn converted_robot_file_compiles_to_the_urdfs_numbers() {
 fn hand_written_ur5_is_the_urdf_robot() {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/tests/robots/ur5_modified_dh.yaml"
+        "/tests/urdf_robots/ur5_modified_dh.yaml"
     );
     let robot = dh_dynamics::Robot::from_path(path).unwrap();
     let both = ["pin".to_owned(), "mj".to_owned()];
@@ -293,7 +293,7 @@ fn urdf_code_costs_what_hand_written_files_cost() {
     // with the tip at `panda_link7` (the hand still merged into the last body). With the tip
     // at `panda_hand`, {N} is the hand's frame, 107 mm out and turned -45 degrees.
     let pairs = [
-        ("ur5_robot", "tool0", "tests/robots/ur5_modified_dh.yaml"),
+        ("ur5_robot", "tool0", "tests/urdf_robots/ur5_modified_dh.yaml"),
         ("panda", "panda_link7", "robots/franka_panda.yaml"),
     ];
     for (stem, tip, hand) in pairs {
