@@ -77,7 +77,7 @@ pub mod __private {
     pub use core::primitive::{f64, str, usize};
     pub use core::unreachable;
     pub use dh_core::math::{cos, sin, sin_cos};
-    pub use dh_core::nalgebra::ArrayStorage;
+    pub use dh_core::nalgebra::{ArrayStorage, SMatrix};
     pub use dh_core::{Capsule, Payload, PayloadRegressor, RobotDynamics, Wrench};
     pub use dh_macro::dh_robot_impl;
 }

@@ -293,7 +293,11 @@ fn urdf_code_costs_what_hand_written_files_cost() {
     // with the tip at `panda_link7` (the hand still merged into the last body). With the tip
     // at `panda_hand`, {N} is the hand's frame, 107 mm out and turned -45 degrees.
     let pairs = [
-        ("ur5_robot", "tool0", "tests/urdf_robots/ur5_modified_dh.yaml"),
+        (
+            "ur5_robot",
+            "tool0",
+            "tests/urdf_robots/ur5_modified_dh.yaml",
+        ),
         ("panda", "panda_link7", "robots/franka_panda.yaml"),
     ];
     for (stem, tip, hand) in pairs {

@@ -44,5 +44,22 @@ pub fn report(loaded: &Loaded) -> String {
     for (function, count) in dh_codegen::op_counts(robot) {
         let _ = writeln!(out, "  {:<44} {count}", function.name());
     }
+    if let Some((base, count)) = dh_codegen::base_regressor::analyse(robot) {
+        let _ = writeln!(out, "  {:<44} {count}", "base_wrench_regressor");
+        let _ = writeln!(
+            out,
+            "Base parameters (what the base sensor sees): {}",
+            base.len()
+        );
+        for (j, formula) in base.formulas().iter().enumerate() {
+            let _ = writeln!(out, "  beta[{j}] = {formula}");
+        }
+        let unseen: Vec<String> = base
+            .unseen
+            .iter()
+            .map(|&k| dh_model::base_parameters::full_name(k))
+            .collect();
+        let _ = writeln!(out, "  not seen at all: {}", unseen.join(", "));
+    }
     out
 }

@@ -118,10 +118,10 @@ fn committed_conversion_is_current() {
     ]);
     assert!(ok, "{errors}");
     let committed =
-        std::fs::read_to_string(root().join("tests/robots/ur5_converted.yaml")).unwrap();
+        std::fs::read_to_string(root().join("tests/urdf_robots/ur5_converted.yaml")).unwrap();
     assert!(
         committed == yaml,
-        "tests/robots/ur5_converted.yaml is out of date: regenerate it with the command in tests/urdf.rs"
+        "tests/urdf_robots/ur5_converted.yaml is out of date: regenerate it with the command in tests/urdf.rs"
     );
 }
 

@@ -3,6 +3,7 @@
 //! `RobotDynamics` impl and the rebuild tracking. Every path goes through the facade's
 //! `__private` module, so nothing in the caller's scope can change what the code means.
 
+use crate::base_regressor::emit_base_regressor;
 use crate::record::{record, Function, OpCount, Recorded, JOINT_SPACE_MAX_DOF};
 use crate::render::{render, Body, Statement};
 use crate::symbolic::{Expr, Graph, Input};
@@ -110,6 +111,12 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
         };
         let reuse = one_pass == Some(*counts);
         functions.push(emit_function(*function, recorded, counts, n, krate, reuse));
+    }
+    if let Some((tokens, counts, count)) = emit_base_regressor(robot, krate) {
+        docs.push(format!(
+            "- `base_wrench_regressor` ({count} base parameters): {counts}"
+        ));
+        functions.push(tokens);
     }
     functions.push(emit_capsules(robot, krate));
     docs.push(String::new());
@@ -268,7 +275,7 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
     }
 }
 
-fn parse(text: &str) -> TokenStream {
+pub(crate) fn parse(text: &str) -> TokenStream {
     text.parse().expect("emitted expressions are valid Rust")
 }
 
@@ -327,7 +334,7 @@ fn statement_tokens(statement: &Statement, p: &TokenStream) -> TokenStream {
 
 /// The named constants and `let` statements of a body, as tokens, in blocks of at most
 /// [`STATEMENTS_PER_BLOCK`].
-fn statements(body: &Body, krate: &TokenStream) -> TokenStream {
+pub(crate) fn statements(body: &Body, krate: &TokenStream) -> TokenStream {
     let p = quote! { #krate::__private };
     let constants = body.constants.iter().map(|(name, value)| {
         let (name, value) = (format_ident!("{name}"), parse(&format!("{value:?}")));

@@ -3,6 +3,7 @@
 //! straight-line statements (rendered) -> Rust tokens (generated). Ordinary library code,
 //! testable without the macro.
 
+pub mod base_regressor;
 pub mod expand;
 pub mod generate;
 pub mod record;

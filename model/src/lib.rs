@@ -8,6 +8,7 @@
 //! The robot-file format is described in `docs/robot-file.md` of the repository.
 
 pub mod angle;
+pub mod base_parameters;
 pub mod chain;
 mod description;
 pub mod diagnostics;
@@ -32,7 +33,7 @@ pub use diagnostics::FileError;
 pub use loading::{is_urdf, load_robot, Loaded};
 pub use model::Robot;
 pub use newton_euler::{
-    inverse_dynamics, inverse_dynamics_with_payload, payload_regressor, reference,
+    inverse_dynamics, inverse_dynamics_with_payload, link_regressors, payload_regressor, reference,
     reference_with_payload, Dynamics,
 };
 pub use runtime::{DofMismatch, RuntimeRobot};

@@ -1,0 +1,335 @@
+//! The base parameters: the combinations of inertial parameters that the base sensor sees.
+//!
+//! The base wrench is linear in every body's ten parameters (mass, first moment and inertia
+//! about its frame's origin, the layout of `dh_core::inertia::inertial_parameters`): W(q, qd,
+//! qdd) pi. Some columns of W are zero at every state (a parameter the sensor never sees) and
+//! some are combinations of others (parameters seen only together). Stacking W over many
+//! random states and keeping, in a fixed order of preference, each column that is not a
+//! combination of those kept gives P independent columns B; every other column is W_B K, so
+//! that W pi = W_B beta with beta = pi_B + K pi_D: the base parameters.
+
+use crate::chain::Chain;
+use crate::model::Robot;
+use crate::newton_euler::link_regressors;
+use dh_core::inertia::PARAMETERS;
+use nalgebra::{DMatrix, DVector};
+
+/// Names of a body's ten parameters (Khalil's: `XX3` is link 3's J_xx about its frame's origin,
+/// `MX3` its first moment m c_x, `M3` its mass); body 0 is the base link.
+const NAMES: [&str; PARAMETERS] = ["M", "MX", "MY", "MZ", "XX", "XY", "XZ", "YY", "YZ", "ZZ"];
+
+/// States sampled to find the base parameters: at least this many, and enough for twice as
+/// many rows (6 each) as columns.
+const STATES: usize = 24;
+
+/// A column is kept when what the kept ones leave of it is at least this fraction of it.
+const INDEPENDENT: f64 = 1e-7;
+
+/// Coefficients below this are rounding of zero.
+const NEGLIGIBLE: f64 = 1e-10;
+
+/// The base parameters of a chain, each a combination of the full parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BaseParameters {
+    /// Number of bodies (the base link and the N links): 10 * bodies full parameters.
+    pub bodies: usize,
+    /// For each base parameter, the full parameter it is kept as (an index into the full
+    /// vector: body * 10 + k) and every full parameter it combines, with its coefficient (the
+    /// kept one's is 1).
+    pub combinations: Vec<Vec<(usize, f64)>>,
+    /// Full parameters the sensor does not see at all (zero columns).
+    pub unseen: Vec<usize>,
+}
+
+impl BaseParameters {
+    pub fn len(&self) -> usize {
+        self.combinations.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.combinations.is_empty()
+    }
+
+    /// The full parameter each base parameter keeps.
+    pub fn kept(&self) -> Vec<usize> {
+        self.combinations.iter().map(|c| c[0].0).collect()
+    }
+
+    /// beta from the full parameters.
+    pub fn values(&self, full: &[f64]) -> Vec<f64> {
+        self.combinations
+            .iter()
+            .map(|c| c.iter().map(|&(k, a)| a * full[k]).sum())
+            .collect()
+    }
+
+    /// `XX6 - YY6`, `M2 + M3 + 0.36 MX3`: what each base parameter is.
+    pub fn formulas(&self) -> Vec<String> {
+        self.combinations
+            .iter()
+            .map(|terms| {
+                let mut text = String::new();
+                for (i, &(k, a)) in terms.iter().enumerate() {
+                    let name = full_name(k);
+                    let (sign, magnitude) = if a < 0.0 { ("-", -a) } else { ("+", a) };
+                    if i == 0 {
+                        text.push_str(&name);
+                    } else if (magnitude - 1.0).abs() < 1e-12 {
+                        text.push_str(&format!(" {sign} {name}"));
+                    } else {
+                        text.push_str(&format!(" {sign} {} {name}", shortest(magnitude)));
+                    }
+                }
+                text
+            })
+            .collect()
+    }
+}
+
+/// A coefficient within 1e-10 of a number of at most ten significant digits is that number:
+/// the coefficients are products of the file's lengths (0.065^2 = 0.004225), and the least
+/// squares that finds them leaves a few units in the twelfth digit.
+fn tidy(a: f64) -> f64 {
+    for digits in 1..=10 {
+        if let Ok(rounded) = format!("{a:.*e}", digits - 1).parse::<f64>() {
+            if (rounded - a).abs() <= 1e-10 * a.abs() {
+                return rounded;
+            }
+        }
+    }
+    a
+}
+
+/// `MX3` for full index 32.
+pub fn full_name(index: usize) -> String {
+    format!("{}{}", NAMES[index % PARAMETERS], index / PARAMETERS)
+}
+
+/// The fewest digits (up to 12 significant) that give the value back to 1e-12.
+fn shortest(v: f64) -> String {
+    for digits in 1..=12 {
+        let text = format!("{v:.*e}", digits - 1);
+        if let Ok(back) = text.parse::<f64>() {
+            if (back - v).abs() <= 1e-12 * v.abs() {
+                let plain = format!("{back}");
+                return if plain.len() <= text.len() + 2 {
+                    plain
+                } else {
+                    text
+                };
+            }
+        }
+    }
+    format!("{v:e}")
+}
+
+/// The robot's full parameters about each body's frame, in the recursion's step frames
+/// (`Chain::without_regrouping`): the base link's, then each link's.
+pub fn full_parameters(chain: &Chain) -> Vec<f64> {
+    let base = chain
+        .base
+        .as_ref()
+        .map(|b| {
+            dh_core::inertia::inertial_parameters(b.mass, &b.first_moment, &b.inertia_at_origin)
+        })
+        .unwrap_or([0.0; PARAMETERS]);
+    let mut full = base.to_vec();
+    for step in &chain.steps {
+        let b = &step.body;
+        full.extend(dh_core::inertia::inertial_parameters(
+            b.mass,
+            &b.first_moment,
+            &b.inertia_at_origin,
+        ));
+    }
+    full
+}
+
+/// The full base-wrench regressor at one state: 6 rows, 10 * (N + 1) columns.
+pub fn full_regressor(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
+    let blocks = link_regressors(chain, q, qd, qdd);
+    let mut w = DMatrix::zeros(6, PARAMETERS * blocks.len());
+    for (body, block) in blocks.iter().enumerate() {
+        for (r, row) in block.iter().enumerate() {
+            for (k, v) in row.iter().enumerate() {
+                w[(r, PARAMETERS * body + k)] = *v;
+            }
+        }
+    }
+    w
+}
+
+/// The order in which columns are offered: the inertia and the first moments across the
+/// axis (XX, XY, XZ, YZ, ZZ, MX, MY) from the flange in, then YY, MZ and M from the base out,
+/// so that (as in the classical regrouping) YY joins XX, and MZ and M join the link before.
+fn preference(bodies: usize) -> Vec<usize> {
+    let mut order = Vec::with_capacity(PARAMETERS * bodies);
+    for body in (0..bodies).rev() {
+        order.extend([4, 5, 6, 8, 9, 1, 2].map(|k| PARAMETERS * body + k));
+    }
+    for body in 0..bodies {
+        order.extend([7, 3, 0].map(|k| PARAMETERS * body + k));
+    }
+    order
+}
+
+/// A small deterministic generator, so that the analysis (and the generated code) is the same
+/// on every machine and build.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn uniform(&mut self, low: f64, high: f64) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        low + (high - low) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    }
+}
+
+/// The base parameters of `robot` (its chain without regrouping).
+pub fn base_parameters(robot: &Robot) -> BaseParameters {
+    let chain = Chain::without_regrouping(robot);
+    let n = chain.steps.len();
+    let bodies = n + 1;
+    let columns = PARAMETERS * bodies;
+    let mut random = SplitMix(0x5eed_0013);
+    let states = STATES.max(2 * columns / 6 + 8);
+    let mut stacked = DMatrix::zeros(6 * states, columns);
+    for s in 0..states {
+        let q: Vec<f64> = (0..n).map(|_| random.uniform(-3.1, 3.1)).collect();
+        let qd: Vec<f64> = (0..n).map(|_| random.uniform(-2.0, 2.0)).collect();
+        let qdd: Vec<f64> = (0..n).map(|_| random.uniform(-5.0, 5.0)).collect();
+        stacked
+            .view_mut((6 * s, 0), (6, columns))
+            .copy_from(&full_regressor(&chain, &q, &qd, &qdd));
+    }
+    let norms: Vec<f64> = (0..columns).map(|k| stacked.column(k).norm()).collect();
+    let largest = norms.iter().fold(0.0f64, |m, v| m.max(*v));
+    let unseen: Vec<usize> = (0..columns)
+        .filter(|&k| norms[k] <= 1e-12 * largest.max(f64::MIN_POSITIVE))
+        .collect();
+    // Greedy selection with an orthonormal basis of the kept columns (Gram-Schmidt twice).
+    let mut basis: Vec<DVector<f64>> = Vec::new();
+    let mut kept = Vec::new();
+    let mut dependent = Vec::new();
+    for k in preference(bodies) {
+        if unseen.contains(&k) {
+            continue;
+        }
+        let column = stacked.column(k) / norms[k];
+        let mut rest = column.clone_owned();
+        for _ in 0..2 {
+            for b in &basis {
+                let along = b.dot(&rest);
+                rest -= b * along;
+            }
+        }
+        if rest.norm() > INDEPENDENT {
+            basis.push(&rest / rest.norm());
+            kept.push(k);
+        } else {
+            dependent.push(k);
+        }
+    }
+    // Each dependent column as a combination of the kept ones: W_B K = W_D.
+    let w_b = DMatrix::from_columns(&kept.iter().map(|&k| stacked.column(k)).collect::<Vec<_>>());
+    let qr = w_b.qr();
+    let (q_t, r) = (qr.q().transpose(), qr.r());
+    let mut combinations: Vec<Vec<(usize, f64)>> = kept.iter().map(|&k| vec![(k, 1.0)]).collect();
+    for &d in &dependent {
+        let Some(coefficients) = r.solve_upper_triangular(&(&q_t * stacked.column(d))) else {
+            continue;
+        };
+        for (j, &a) in coefficients.iter().enumerate() {
+            // Relative to the columns' sizes: a coefficient that moves nothing is rounding.
+            if (a * norms[kept[j]]).abs() > NEGLIGIBLE * norms[d] {
+                combinations[j].push((d, tidy(a)));
+            }
+        }
+    }
+    for terms in &mut combinations {
+        terms[1..].sort_by_key(|&(k, _)| k);
+    }
+    BaseParameters {
+        bodies,
+        combinations,
+        unseen,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description::parse_robot;
+    use crate::newton_euler::reference;
+
+    /// One joint about the vertical through the sensor's origin, on a base link: by hand, the
+    /// sensor sees the weight (both bodies' masses together: M0 + M1), the base link's first
+    /// moments across gravity (MX0, MY0), the link's (MX1, MY1: centripetal and tangential
+    /// forces), and of the link's inertia only what turning about z moves (XZ1, YZ1, ZZ1).
+    #[test]
+    fn a_vertical_joint_shows_eight_parameters() {
+        let text = "name: turntable\nconvention: modified\n\
+            base: {mass: 5, com: [0.1, 0.2, -0.1], inertia: {xx: 1, yy: 1, zz: 1}}\n\
+            joints:\n  - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, \
+            link: {mass: 3, com: [0.2, 0.1, 0.3], inertia: {xx: 0.2, yy: 0.3, zz: 0.25, xz: 0.01}}}\n";
+        let robot = parse_robot("t.yaml", text).unwrap();
+        let base = base_parameters(&robot);
+        let mut formulas = base.formulas();
+        formulas.sort();
+        assert_eq!(
+            formulas,
+            ["M0 + M1", "MX0", "MX1", "MY0", "MY1", "XZ1", "YZ1", "ZZ1"],
+            "{:?}",
+            base.combinations
+        );
+        let mut unseen: Vec<String> = base.unseen.iter().map(|&k| full_name(k)).collect();
+        unseen.sort();
+        assert_eq!(
+            unseen,
+            ["MZ0", "MZ1", "XX0", "XX1", "XY0", "XY1", "XZ0", "YY0", "YY1", "YZ0", "ZZ0"]
+        );
+    }
+
+    /// W_B beta is the base wrench, on states the analysis never drew.
+    #[test]
+    fn the_base_regressor_times_the_base_parameters_is_the_base_wrench() {
+        for file in ["kuka_kr1000.yaml", "franka_panda.yaml", "stanford_arm.yaml"] {
+            let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+            let robot = parse_robot(file, &std::fs::read_to_string(path).unwrap()).unwrap();
+            let chain = Chain::without_regrouping(&robot);
+            let base = base_parameters(&robot);
+            let beta = DVector::from_vec(base.values(&full_parameters(&chain)));
+            let kept = base.kept();
+            let n = robot.dof();
+            let mut random = SplitMix(7);
+            for _ in 0..50 {
+                let q: Vec<f64> = (0..n).map(|_| random.uniform(-6.0, 6.0)).collect();
+                let qd: Vec<f64> = (0..n).map(|_| random.uniform(-3.0, 3.0)).collect();
+                let qdd: Vec<f64> = (0..n).map(|_| random.uniform(-8.0, 8.0)).collect();
+                let w = full_regressor(&chain, &q, &qd, &qdd);
+                let w_b =
+                    DMatrix::from_columns(&kept.iter().map(|&k| w.column(k)).collect::<Vec<_>>());
+                let predicted = w_b * &beta;
+                let truth = reference(&chain, &q, &qd, &qdd);
+                let expected: Vec<f64> = truth
+                    .force
+                    .iter()
+                    .chain(truth.moment.iter())
+                    .copied()
+                    .collect();
+                let scale = expected.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for (a, b) in predicted.iter().zip(&expected) {
+                    assert!((a - b).abs() <= 1e-12 * scale, "{file}: {a} vs {b}");
+                }
+            }
+            assert!(
+                base.len() < 10 * (n + 1),
+                "{file}: {} base parameters",
+                base.len()
+            );
+        }
+    }
+}
