@@ -4,8 +4,8 @@
 use crate::angle::Angle;
 use crate::diagnostics::{FileError, KeyPath, Problem};
 use crate::model::{
-    inertia_problem, type_name_of, Capsule, Convention, Inertia, Joint, JointKind, Link, Robot,
-    SensorPose, STANDARD_GRAVITY,
+    inertia_problem, type_name_of, Capsule, Convention, Inertia, Joint, JointKind, JointLimits,
+    Link, Robot, SensorPose, STANDARD_GRAVITY,
 };
 use crate::urdf::UrdfOptions;
 use crate::yaml::{self, Node};
@@ -463,7 +463,7 @@ impl Reader {
         let fields = self.mapping(
             node,
             path,
-            &["name", "type", "alpha", "a", "d", "theta", "link"],
+            &["name", "type", "alpha", "a", "d", "theta", "link", "limits"],
         )?;
         let name = match fields.get("name") {
             Some(n) => self.string(n, &path.key("name")),
@@ -488,6 +488,10 @@ impl Reader {
         let link = self
             .required(&fields, "link")
             .and_then(|l| self.link(l, &path.key("link"), true));
+        let limits = match (fields.get("limits"), kind) {
+            (Some(l), Some(kind)) => self.limits(l, &path.key("limits"), kind),
+            _ => Some(JointLimits::default()),
+        };
         Some(Joint {
             name: name?,
             kind: kind?,
@@ -496,7 +500,60 @@ impl Reader {
             d: d? / self.units.per_metre,
             theta: theta?,
             link: link?,
+            limits: limits?,
         })
+    }
+
+    /// Format 1.1: `limits: {position: [low, high], velocity, acceleration}`, each optional,
+    /// in the file's angle unit (revolute) or length unit (prismatic), per s and per s^2.
+    fn limits(&mut self, node: &Node, path: &KeyPath, kind: JointKind) -> Option<JointLimits> {
+        let fields = self.mapping(node, path, &["position", "velocity", "acceleration"])?;
+        let si = |this: &Self, v: f64| match kind {
+            JointKind::Revolute if this.units.degrees => v.to_radians(),
+            JointKind::Revolute => v,
+            JointKind::Prismatic => v / this.units.per_metre,
+        };
+        let mut limits = JointLimits::default();
+        let mut complete = true;
+        if let Some(range) = fields.get("position") {
+            let at = path.key("position");
+            match range {
+                Node::Seq(items) if items.len() == 2 => {
+                    let low = self.number(&items[0], &at.index(0));
+                    let high = self.number(&items[1], &at.index(1));
+                    match (low, high) {
+                        (Some(low), Some(high)) if low < high => {
+                            limits.position = Some((si(self, low), si(self, high)));
+                        }
+                        (Some(low), Some(high)) => {
+                            self.problem(&at, format!("the range [{low}, {high}] is empty: write [low, high] with low < high"));
+                            complete = false;
+                        }
+                        _ => complete = false,
+                    }
+                }
+                other => {
+                    self.problem(&at, format!("expected [low, high], found {}", other.kind()));
+                    complete = false;
+                }
+            }
+        }
+        for (key, slot) in [
+            ("velocity", &mut limits.velocity),
+            ("acceleration", &mut limits.acceleration),
+        ] {
+            if let Some(n) = fields.get(key) {
+                match self.number(n, &path.key(key)) {
+                    Some(v) if v > 0.0 => *slot = Some(si(self, v)),
+                    Some(v) => {
+                        self.problem(&path.key(key), format!("must be > 0, found {v}"));
+                        complete = false;
+                    }
+                    None => complete = false,
+                }
+            }
+        }
+        complete.then_some(limits)
     }
 
     fn link(&mut self, node: &Node, path: &KeyPath, moving: bool) -> Option<Link> {
@@ -711,5 +768,56 @@ mod declared_type_tests {
         assert_eq!(declared_type("name: 'bad name'\njoints: []\n"), None);
         assert_eq!(declared_type("joints: [1, 2]\n"), None);
         assert_eq!(declared_type(": : :"), None);
+    }
+}
+
+#[cfg(test)]
+mod limits_tests {
+    use super::parse_robot;
+    use crate::robot_file::to_yaml;
+
+    const ARM: &str = "name: arm\nconvention: modified\nunits: {length: mm, angle: deg}\njoints:\n  \
+        - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, limits: {position: [-170, 170], velocity: 90, acceleration: 360}, \
+        link: {mass: 2, com: [0, 0, 0], inertia: {xx: 1, yy: 1, zz: 1}}}\n  \
+        - {type: prismatic, alpha: 90, a: 0, d: 100, theta: 0, limits: {position: [0, 500], velocity: 250}, \
+        link: {mass: 1, com: [0, 0, 0], inertia: {xx: 1, yy: 1, zz: 1}}}\n";
+
+    #[test]
+    fn limits_are_read_in_the_files_units_and_written_back() {
+        let robot = parse_robot("arm.yaml", ARM).unwrap();
+        let (revolute, prismatic) = (robot.joints[0].limits, robot.joints[1].limits);
+        let (low, high) = revolute.position.unwrap();
+        assert!(
+            (low + 170f64.to_radians()).abs() < 1e-15 && (high - 170f64.to_radians()).abs() < 1e-15
+        );
+        assert!((revolute.velocity.unwrap() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
+        assert!((revolute.acceleration.unwrap() - 2.0 * std::f64::consts::PI).abs() < 1e-15);
+        assert_eq!(prismatic.position, Some((0.0, 0.5)));
+        assert_eq!(
+            (prismatic.velocity, prismatic.acceleration),
+            (Some(0.25), None)
+        );
+        let again = parse_robot("again.yaml", &to_yaml(&robot, "arm", "")).unwrap();
+        for (a, b) in robot.joints.iter().zip(&again.joints) {
+            let (p, q) = (a.limits.position.unwrap(), b.limits.position.unwrap());
+            assert!((p.0 - q.0).abs() < 1e-15 && (p.1 - q.1).abs() < 1e-15);
+            assert_eq!(
+                a.limits.velocity.map(|v| (v * 1e12).round()),
+                b.limits.velocity.map(|v| (v * 1e12).round())
+            );
+        }
+        // Version-1.0 files (no limits) stay valid; bad limits are named.
+        let empty = ARM.replace("position: [-170, 170]", "position: [170, -170]");
+        let error = parse_robot("arm.yaml", &empty).unwrap_err().to_string();
+        assert!(
+            error.contains("joints[0].limits.position: the range [170, -170] is empty"),
+            "{error}"
+        );
+        let zero = ARM.replace("velocity: 90", "velocity: 0");
+        let error = parse_robot("arm.yaml", &zero).unwrap_err().to_string();
+        assert!(
+            error.contains("joints[0].limits.velocity: must be > 0"),
+            "{error}"
+        );
     }
 }

@@ -69,6 +69,23 @@ pub struct Joint {
     pub d: f64,
     pub theta: Angle,
     pub link: Link,
+    /// Format 1.1: what the joint may do (for excitation trajectories); none by default.
+    pub limits: JointLimits,
+}
+
+/// A joint's limits in SI units (rad or m, per second, per second squared), each optional.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct JointLimits {
+    /// Lowest and highest position of q (the joint variable, offsets not included).
+    pub position: Option<(f64, f64)>,
+    pub velocity: Option<f64>,
+    pub acceleration: Option<f64>,
+}
+
+impl JointLimits {
+    pub fn is_empty(&self) -> bool {
+        *self == JointLimits::default()
+    }
 }
 
 /// Pose of the sensor frame {S} in the base frame {0}.

@@ -123,8 +123,32 @@ pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
         let _ = writeln!(out, "    theta: {}", degrees(joint.theta));
         let _ = writeln!(out, "    link:");
         link(&mut out, "      ", &joint.link);
+        limits(&mut out, joint);
     }
     out
+}
+
+/// Format 1.1 limits, in degrees (revolute) or metres, as the file's units say.
+fn limits(out: &mut String, joint: &crate::model::Joint) {
+    let l = &joint.limits;
+    if l.is_empty() {
+        return;
+    }
+    let unit = |v: f64| match joint.kind {
+        JointKind::Revolute => number(v.to_degrees()),
+        JointKind::Prismatic => number(v),
+    };
+    let mut parts = Vec::new();
+    if let Some((low, high)) = l.position {
+        parts.push(format!("position: [{}, {}]", unit(low), unit(high)));
+    }
+    if let Some(v) = l.velocity {
+        parts.push(format!("velocity: {}", unit(v)));
+    }
+    if let Some(a) = l.acceleration {
+        parts.push(format!("acceleration: {}", unit(a)));
+    }
+    let _ = writeln!(out, "    limits: {{{}}}", parts.join(", "));
 }
 
 #[cfg(test)]

@@ -147,6 +147,7 @@ pub fn to_dh(
                 });
                 link
             },
+            limits: joint.limits,
         });
     }
 

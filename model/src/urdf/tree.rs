@@ -11,7 +11,7 @@ use crate::angle::Angle;
 use crate::chain::BodyInertia;
 use crate::diagnostics::KeyPath;
 use crate::diagnostics::{Location, Problem};
-use crate::model::{Capsule, Inertia, JointKind, Link as ModelLink};
+use crate::model::{Capsule, Inertia, JointKind, JointLimits, Link as ModelLink};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 
@@ -51,6 +51,8 @@ pub struct ChainJoint {
     pub frame: Pose,
     /// Unit axis in the joint frame.
     pub axis: Vector3<f64>,
+    /// From `<limit>`: URDF's q is the model's, so they carry over as they are.
+    pub limits: JointLimits,
 }
 
 /// The serial chain: `bodies[0]` is the root body, `joints[i]` moves `bodies[i + 1]`.
@@ -534,6 +536,15 @@ fn chain_joint(
         },
         frame: parent.then(&Pose::of_origin(&joint.origin)),
         axis,
+        limits: JointLimits {
+            position: match (joint.kind, joint.limit[0], joint.limit[1]) {
+                (JointType::Continuous, ..) => None,
+                (_, Some(low), Some(high)) if low < high => Some((low, high)),
+                _ => None,
+            },
+            velocity: joint.limit[2].filter(|v| *v > 0.0),
+            acceleration: None,
+        },
     })
 }
 

@@ -100,6 +100,8 @@ pub struct Joint {
     pub axis_at: Location,
     /// The joint it mimics, if it has `<mimic>`.
     pub mimic: Option<String>,
+    /// `<limit lower upper velocity>`, each optional (`effort` is not read).
+    pub limit: [Option<f64>; 3],
     pub at: Location,
 }
 
@@ -460,6 +462,14 @@ impl<'a, 'input> Reader<'a, 'input> {
         let mimic = self
             .child(node, "mimic")
             .map(|m| m.attribute("joint").unwrap_or("?").to_owned());
+        let mut limit = [None; 3];
+        if let Some(element) = self.child(node, "limit") {
+            for (slot, key) in limit.iter_mut().zip(["lower", "upper", "velocity"]) {
+                if element.attribute(key).is_some() {
+                    *slot = Some(self.numbers::<1>(element, key, [0.0])?[0]);
+                }
+            }
+        }
         Some(Joint {
             name: name?,
             kind: kind?,
@@ -469,6 +479,7 @@ impl<'a, 'input> Reader<'a, 'input> {
             axis: axis?,
             axis_at: self.at(axis_node.unwrap_or(node)),
             mimic,
+            limit,
             at: self.at(node),
         })
     }
