@@ -17,6 +17,7 @@ pub mod inertia;
 pub mod math;
 mod payload;
 mod payload_estimation;
+pub mod pseudo_inertia;
 mod wrench;
 
 pub use nalgebra;

@@ -1,25 +1,28 @@
 //! Inertial parameters identified from contact-free readings of the base sensor.
 //!
-//! The base wrench is linear in every link's mass m, first moment MS = m c and inertia J about
-//! its frame's origin (the form the recursion uses), so contact-free samples of the sensor and
-//! the joint state give a linear least-squares problem in the parameters' errors and the
-//! sensor's offset. Not every parameter shows at the base (some only in combinations), and a
-//! short trajectory excites some weakly: a prior keeps each parameter near the file's value
-//! unless the data say otherwise (ridge regression towards the model), so what the data
-//! cannot see stays as the file has it.
+//! The base wrench is linear in every body's mass m, first moment MS = m c and inertia J about
+//! its frame's origin (the form the recursion uses): W(q, qd, qdd) pi, with W the full
+//! regressor (`base_parameters::full_regressor`). Contact-free samples of the sensor and the
+//! joint state give a linear least-squares problem in pi and the sensor's offset. Only the
+//! base parameters show at the base (`base_parameters`), and a short trajectory excites some
+//! weakly: a prior keeps each parameter near the file's value unless the data say otherwise,
+//! so what the base cannot see stays as the file has it. Every identified body is physically
+//! possible by construction: when the least-squares solution is not, the problem is solved
+//! again under the constraint (each body's pseudo-inertia positive semi-definite,
+//! `constrained.rs`), not projected afterwards.
 
+mod constrained;
+
+use crate::base_parameters::{base_parameters, full_name, full_parameters, full_regressor};
 use crate::chain::{link_to_step_frame, BodyInertia, Chain};
 use crate::model::{Inertia, Link, Robot};
-use crate::newton_euler::reference;
-use dh_core::inertia::{from_inertial_parameters, inertial_parameters, PARAMETERS};
+use dh_core::inertia::{from_inertial_parameters, PARAMETERS};
+use dh_core::pseudo_inertia::Vector;
 use dh_core::Wrench;
-use nalgebra::{DMatrix, DVector, Matrix3};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// Parameters per link: m, MSx, MSy, MSz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz.
 const PER_LINK: usize = PARAMETERS;
-
-/// What a model leaves of one sample's residual, given its regressor row.
-type Fit<'a> = dyn Fn(&DMatrix<f64>, &[f64; 6]) -> [f64; 6] + 'a;
 
 /// One contact-free sample: the joint state and the raw sensor reading in {S} (offset and all).
 #[derive(Clone, Copy, Debug)]
@@ -78,26 +81,51 @@ impl Default for Prior {
     }
 }
 
+/// A base parameter as identified: what it combines, its value, and how well the data fix
+/// it (one standard deviation from the data alone, the prior left out).
+#[derive(Clone, Debug, PartialEq)]
+pub struct IdentifiedBase {
+    pub formula: String,
+    pub file: f64,
+    pub identified: f64,
+    pub standard_deviation: f64,
+}
+
 /// The result: the robot with identified links, and the sensor offset found with them.
 #[derive(Clone, Debug)]
 pub struct Identified {
     pub robot: Robot,
     /// Constant offset of the sensor.
     pub sensor_offset: Wrench,
-    /// RMS per axis (`[fx, fy, fz, mx, my, mz]`) of `raw - offset - base_wrench` over the samples, with the file's model
-    /// (the offset fitted alone) and with the identified one.
+    /// RMS per axis (`[fx, fy, fz, mx, my, mz]`) of `raw - offset - base_wrench` over the
+    /// samples, with the file's model (the offset fitted alone) and with the identified one.
     pub rms_before: [f64; 6],
     pub rms_after: [f64; 6],
     pub samples: usize,
-    /// Joints whose link's identified inertia was moved to the nearest physically possible one.
-    pub projected: Vec<String>,
     /// Joints whose link is massless in the file and stays so (the prior keeps its mass at
     /// zero; the base cannot weigh what is not there).
     pub massless: Vec<String>,
+    /// The base parameters: the combinations the sensor sees, file and identified values.
+    pub base: Vec<IdentifiedBase>,
+    /// Full parameters the sensor does not see at all: they keep the file's values.
+    pub unseen: Vec<String>,
+    /// Condition number of the stacked base regressor, columns scaled to unit norm (1 is
+    /// ideal; what excitation design minimises).
+    pub condition_number: f64,
+    /// Whether the least-squares solution had a physically impossible body, so that the
+    /// constrained problem was solved (and in how many steps).
+    pub constrained: Option<usize>,
 }
 
-fn parameters(body: &BodyInertia) -> [f64; PER_LINK] {
-    inertial_parameters(body.mass, &body.first_moment, &body.inertia_at_origin)
+impl Identified {
+    /// Base parameters the data fix to worse than 10 % (one standard deviation): weakly
+    /// excited; they lean on the prior.
+    pub fn weakly_identified(&self) -> Vec<&IdentifiedBase> {
+        self.base
+            .iter()
+            .filter(|b| b.standard_deviation > 0.1 * b.identified.abs().max(b.file.abs()))
+            .collect()
+    }
 }
 
 fn body(p: &[f64]) -> BodyInertia {
@@ -111,108 +139,75 @@ fn body(p: &[f64]) -> BodyInertia {
     }
 }
 
-/// The link (in its own frame) whose body in the recursion's frame has parameters `p`, made
-/// physically possible, and whether that took a change; or why there is none.
-fn link_of(robot: &Robot, i: usize, p: &[f64]) -> Result<(Link, bool), String> {
+/// The link, in its own frame, of a body whose parameters about the recursion's frame are
+/// `p` (`frame`: the link frame's rotation and origin there; identity for the base link).
+fn link_of(
+    p: &[f64],
+    frame: (Matrix3<f64>, Vector3<f64>),
+    capsule: Option<crate::model::Capsule>,
+) -> Result<Link, String> {
     let b = body(p);
-    let name = &robot.joints[i].name;
     let (c, about_com) = b
         .about_com()
-        .ok_or_else(|| format!("{name}: identified mass {} kg is not positive", b.mass))?;
-    let (rotation, offset) = link_to_step_frame(robot, i);
+        .ok_or_else(|| format!("identified mass {} kg is not positive", b.mass))?;
+    let (rotation, offset) = frame;
     let com = rotation.transpose() * (c - offset);
-    let (inertia, projected) = physically_possible(rotation.transpose() * about_com * rotation);
-    Ok((
-        Link {
-            mass: b.mass,
-            com,
-            inertia: Inertia {
-                xx: inertia[(0, 0)],
-                yy: inertia[(1, 1)],
-                zz: inertia[(2, 2)],
-                xy: inertia[(0, 1)],
-                xz: inertia[(0, 2)],
-                yz: inertia[(1, 2)],
-            },
-            capsule: robot.joints[i].link.capsule,
+    let inertia = rotation.transpose() * about_com * rotation;
+    Ok(Link {
+        mass: b.mass,
+        com,
+        inertia: Inertia {
+            xx: inertia[(0, 0)],
+            yy: inertia[(1, 1)],
+            zz: inertia[(2, 2)],
+            xy: inertia[(0, 1)],
+            xz: inertia[(0, 2)],
+            yz: inertia[(1, 2)],
         },
-        projected,
-    ))
+        capsule,
+    })
 }
 
-/// The nearest inertia tensor whose principal moments are non-negative and meet the triangle
-/// inequality (what the robot-file checker asks), and whether it had to move: noise can push
-/// a weakly observed link's tensor just past the limit, as for a thin disc at the flange.
-fn physically_possible(inertia: Matrix3<f64>) -> (Matrix3<f64>, bool) {
-    let eigen = inertia.symmetric_eigen();
-    let mut l = eigen.eigenvalues;
-    let before = l;
-    for _ in 0..3 {
-        for k in 0..3 {
-            l[k] = l[k].max(0.0);
-        }
-        // Project onto l_k = l_i + l_j (normal (1, 1, -1)) if the largest breaks it.
-        let (k, _) = l.argmax();
-        let excess = l[k] - (l.sum() - l[k]);
-        if excess > 0.0 {
-            for j in 0..3 {
-                l[j] += if j == k { -excess / 3.0 } else { excess / 3.0 };
-            }
-        }
+/// The prior's standard deviation for each of a body's ten parameters.
+fn prior_scales(b: &BodyInertia, prior: &Prior) -> [f64; PER_LINK] {
+    let m = b.mass.max(1e-9);
+    let largest = b.inertia_at_origin.symmetric_eigenvalues().max().max(1e-12);
+    let mut scales = [prior.inertia_fraction * largest; PER_LINK];
+    scales[0] = prior.mass_fraction * m;
+    for scale in &mut scales[1..4] {
+        *scale = prior.com_offset * m;
     }
-    if l == before {
-        return (inertia, false);
-    }
-    let v = eigen.eigenvectors;
-    (v * Matrix3::from_diagonal(&l) * v.transpose(), true)
+    scales
 }
 
-/// The base wrench's derivative with respect to each link's 10 parameters at one state: the
-/// recursion run with one parameter at 1 and every other at 0 (it is linear in them).
-fn regressor(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
-    let n = chain.steps.len();
-    let mut unit = chain.clone();
-    unit.base = None;
-    for step in &mut unit.steps {
-        step.body = body(&[0.0; PER_LINK]);
-    }
-    let mut y = DMatrix::zeros(6, PER_LINK * n);
-    for i in 0..n {
-        for k in 0..PER_LINK {
-            let mut p = [0.0; PER_LINK];
-            p[k] = 1.0;
-            unit.steps[i].body = body(&p);
-            let w = reference(&unit, q, qd, qdd);
-            for a in 0..3 {
-                y[(a, PER_LINK * i + k)] = w.force[a];
-                y[(3 + a, PER_LINK * i + k)] = w.moment[a];
-            }
-        }
-        unit.steps[i].body = body(&[0.0; PER_LINK]);
-    }
-    y
-}
-
-/// Identifies every link's inertial parameters and the sensor's offset from contact-free
+/// Identifies every body's inertial parameters and the sensor's offset from contact-free
 /// samples (they should move every joint, with accelerations, over much of its range).
 pub fn identify<'a>(
     robot: &Robot,
     samples: impl IntoIterator<Item = Sample<'a>>,
     prior: &Prior,
 ) -> Result<Identified, String> {
+    prior.validate()?;
     let chain = Chain::without_regrouping(robot);
     let n = chain.steps.len();
-    let unknowns = PER_LINK * n + 6;
-    let nominal: Vec<f64> = chain
-        .steps
-        .iter()
-        .flat_map(|s| parameters(&s.body))
-        .collect();
-    // Normal equations of the weighted problem, accumulated sample by sample.
+    let bodies = n + 1;
+    let full = PER_LINK * bodies;
+    let unknowns = full + 6;
+    let nominal = full_parameters(&chain);
+    // Normal equations of the data, accumulated sample by sample, and the sums the residual
+    // RMS needs: (W x - y)^2 = x^T (W^T W) x - 2 x^T W^T y + y^T y, per axis.
     let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
     let mut rhs = DVector::<f64>::zeros(unknowns);
-    prior.validate()?;
-    let mut kept: Vec<(DMatrix<f64>, [f64; 6])> = Vec::new();
+    let mut per_axis: Vec<(DMatrix<f64>, DVector<f64>, f64)> = (0..6)
+        .map(|_| {
+            (
+                DMatrix::zeros(unknowns, unknowns),
+                DVector::zeros(unknowns),
+                0.0,
+            )
+        })
+        .collect();
+    let mut count = 0usize;
     for (index, sample) in samples.into_iter().enumerate() {
         if sample.q.len() != n || sample.qd.len() != n || sample.qdd.len() != n {
             return Err(format!("sample {index} has not {n} joint values"));
@@ -231,97 +226,159 @@ pub fn identify<'a>(
                 ));
             }
         }
-        let predicted = reference(&chain, sample.q, sample.qd, sample.qdd);
-        let residual = (sample.wrench - Wrench::new(predicted.force, predicted.moment)).to_array();
         let mut row = DMatrix::<f64>::zeros(6, unknowns);
-        row.view_mut((0, 0), (6, PER_LINK * n))
-            .copy_from(&regressor(&chain, sample.q, sample.qd, sample.qdd));
+        row.view_mut((0, 0), (6, full))
+            .copy_from(&full_regressor(&chain, sample.q, sample.qd, sample.qdd));
         for a in 0..6 {
-            row[(a, PER_LINK * n + a)] = 1.0;
+            row[(a, full + a)] = 1.0;
         }
-        normal += row.transpose() * &row;
-        rhs += row.transpose() * DVector::from_column_slice(&residual);
-        kept.push((row, residual));
+        for (a, (axis_normal, axis_rhs, axis_square)) in per_axis.iter_mut().enumerate() {
+            let r = row.row(a);
+            *axis_normal += r.transpose() * r;
+            *axis_rhs += r.transpose() * wrench[a];
+            *axis_square += wrench[a] * wrench[a];
+        }
+        count += 1;
     }
-    if kept.is_empty() {
+    if count == 0 {
         return Err("no samples".into());
     }
-    // The prior, in the units of the data (divided by the sensor's variance).
+    for (axis_normal, axis_rhs, _) in &per_axis {
+        normal += axis_normal;
+        rhs += axis_rhs;
+    }
+    let rms = |x: &DVector<f64>| -> [f64; 6] {
+        core::array::from_fn(|a| {
+            let (m, r, y2) = &per_axis[a];
+            let square = (x.transpose() * m * x)[0] - 2.0 * x.dot(r) + y2;
+            (square.max(0.0) / count as f64).sqrt()
+        })
+    };
+    // Before: the file's model with the offset alone fitted (the mean residual).
+    let mut before = DVector::zeros(unknowns);
+    before
+        .rows_mut(0, full)
+        .copy_from(&DVector::from_column_slice(&nominal));
+    let mut offset_alone = [0.0; 6];
+    for (a, (m, r, _)) in per_axis.iter().enumerate() {
+        let predicted: f64 = (0..full).map(|k| m[(full + a, k)] * nominal[k]).sum();
+        offset_alone[a] = (r[full + a] - predicted) / count as f64;
+    }
+    for a in 0..6 {
+        before[full + a] = offset_alone[a];
+    }
+    let rms_before = rms(&before);
+    // The data weighed by the sensor's variance, and the prior towards the file.
     let sigma2 = prior.sensor_sigma * prior.sensor_sigma;
-    for (i, step) in chain.steps.iter().enumerate() {
-        let m = step.body.mass.max(1e-9);
-        let largest = step
-            .body
-            .inertia_at_origin
-            .symmetric_eigenvalues()
-            .max()
-            .max(1e-12);
-        let scales = [
-            prior.mass_fraction * m,
-            prior.com_offset * m,
-            prior.com_offset * m,
-            prior.com_offset * m,
-        ];
-        for (k, &scale) in scales.iter().enumerate() {
-            normal[(PER_LINK * i + k, PER_LINK * i + k)] += sigma2 / (scale * scale);
-        }
-        for k in 4..PER_LINK {
-            let scale = prior.inertia_fraction * largest;
-            normal[(PER_LINK * i + k, PER_LINK * i + k)] += sigma2 / (scale * scale);
+    let data_normal = &normal / sigma2;
+    let mut hessian = data_normal.clone();
+    let mut gradient = &rhs / sigma2;
+    let base_body = chain.base.clone().unwrap_or_else(BodyInertia::zero);
+    let mut fixed = vec![false; bodies];
+    for (b, held) in fixed.iter_mut().enumerate() {
+        let body_inertia = if b == 0 {
+            &base_body
+        } else {
+            &chain.steps[b - 1].body
+        };
+        *held = body_inertia.mass == 0.0;
+        for (k, scale) in prior_scales(body_inertia, prior).iter().enumerate() {
+            let i = PER_LINK * b + k;
+            let weight = 1.0 / (scale * scale);
+            hessian[(i, i)] += weight;
+            gradient[i] += weight * nominal[i];
         }
     }
-    let solution = normal
+    let mut solution = hessian
         .clone()
         .cholesky()
         .ok_or("the identification's normal equations are singular")?
-        .solve(&rhs);
-    let rms = |fit: &Fit| {
-        let mut sum = [0.0; 6];
-        for (row, residual) in &kept {
-            for (s, e) in sum.iter_mut().zip(fit(row, residual)) {
-                *s += e * e;
-            }
-        }
-        sum.map(|s| (s / kept.len() as f64).sqrt())
+        .solve(&gradient);
+    let possible = |x: &DVector<f64>, b: usize| {
+        fixed[b]
+            || dh_core::pseudo_inertia::physically_possible(&Vector::from_iterator(
+                x.rows(PER_LINK * b, PER_LINK).iter().copied(),
+            ))
     };
-    // Before: the file's model with the offset alone fitted (the mean residual).
-    let mut mean = [0.0; 6];
-    for (_, residual) in &kept {
-        for (m, r) in mean.iter_mut().zip(residual) {
-            *m += r / kept.len() as f64;
-        }
+    let mut constrained_steps = None;
+    if (0..bodies).any(|b| !possible(&solution, b)) {
+        let (x, steps) = constrained::constrained_solution(&hessian, &solution, bodies, &fixed);
+        solution = x;
+        constrained_steps = Some(steps);
     }
-    let rms_before = rms(&|_, r| core::array::from_fn(|a| r[a] - mean[a]));
-    let rms_after = rms(&|row, r| {
-        let fitted = row * &solution;
-        core::array::from_fn(|a| r[a] - fitted[a])
-    });
+    let rms_after = rms(&solution);
+    // The identified robot: each body back in its link frame.
     let mut identified = robot.clone();
-    let mut projected = Vec::new();
     let mut massless = Vec::new();
+    if !fixed[0] {
+        let base = link_of(
+            solution.as_slice(),
+            (Matrix3::identity(), Vector3::zeros()),
+            None,
+        )
+        .map_err(|e| format!("base link: {e}"))?;
+        identified.base = Some(base);
+    }
     for i in 0..n {
-        if robot.joints[i].link.mass == 0.0 {
-            // Its prior holds the mass at zero to within rounding: it stays massless.
+        if fixed[i + 1] {
             massless.push(robot.joints[i].name.clone());
             continue;
         }
-        let p: Vec<f64> = (0..PER_LINK)
-            .map(|k| nominal[PER_LINK * i + k] + solution[PER_LINK * i + k])
-            .collect();
-        let (link, moved) = link_of(robot, i, &p)?;
-        identified.joints[i].link = link;
-        if moved {
-            projected.push(robot.joints[i].name.clone());
-        }
+        let p = &solution.as_slice()[PER_LINK * (i + 1)..PER_LINK * (i + 2)];
+        identified.joints[i].link = link_of(
+            p,
+            link_to_step_frame(robot, i),
+            robot.joints[i].link.capsule,
+        )
+        .map_err(|e| format!("{}: {e}", robot.joints[i].name))?;
     }
+    // What the data fix: the base parameters, their spread, and the excitation's condition.
+    let analysis = base_parameters(robot);
+    let kept = analysis.kept();
+    let information = DMatrix::from_fn(kept.len(), kept.len(), |r, k| {
+        data_normal[(kept[r], kept[k])]
+    });
+    let scale: Vec<f64> = (0..kept.len())
+        .map(|k| information[(k, k)].sqrt().max(1e-300))
+        .collect();
+    let scaled = DMatrix::from_fn(kept.len(), kept.len(), |r, k| {
+        information[(r, k)] / (scale[r] * scale[k])
+    });
+    let eigen = scaled.symmetric_eigenvalues();
+    let condition_number = (eigen.max() / eigen.min().max(0.0)).sqrt();
+    let deviation = information
+        .clone()
+        .try_inverse()
+        .map(|inverse| {
+            (0..kept.len())
+                .map(|k| inverse[(k, k)].max(0.0).sqrt())
+                .collect::<Vec<_>>()
+        })
+        .unwrap_or_else(|| vec![f64::INFINITY; kept.len()]);
+    let identified_full: Vec<f64> = solution.iter().take(full).copied().collect();
+    let (file_beta, found_beta) = (analysis.values(&nominal), analysis.values(&identified_full));
+    let base = analysis
+        .formulas()
+        .into_iter()
+        .enumerate()
+        .map(|(k, formula)| IdentifiedBase {
+            formula,
+            file: file_beta[k],
+            identified: found_beta[k],
+            standard_deviation: deviation[k],
+        })
+        .collect();
     Ok(Identified {
         robot: identified,
-        sensor_offset: Wrench::from_array(core::array::from_fn(|a| solution[PER_LINK * n + a])),
+        sensor_offset: Wrench::from_array(core::array::from_fn(|a| solution[full + a])),
         rms_before,
         rms_after,
-        samples: kept.len(),
-        projected,
+        samples: count,
         massless,
+        base,
+        unseen: analysis.unseen.iter().map(|&k| full_name(k)).collect(),
+        condition_number,
+        constrained: constrained_steps,
     })
 }
 
@@ -329,7 +386,7 @@ pub fn identify<'a>(
 mod tests {
     use super::*;
     use crate::description::parse_robot;
-    use nalgebra::Vector3;
+    use crate::newton_euler::reference;
 
     fn two_link(text_mass: f64, com_x: f64) -> Robot {
         let text = format!(
@@ -404,29 +461,6 @@ mod tests {
                 );
             }
         }
-    }
-
-    #[test]
-    fn an_impossible_tensor_moves_to_the_nearest_possible_one() {
-        let thin = Matrix3::from_diagonal(&Vector3::new(0.30, 0.31, 0.65));
-        let (fixed, moved) = physically_possible(thin);
-        assert!(moved);
-        let l = fixed.symmetric_eigenvalues();
-        let (max, sum) = (l.max(), l.sum());
-        assert!((max - (sum - max)).abs() < 1e-12, "{l:?}");
-        // The Euclidean projection onto the limit l3 = l1 + l2: each moment moves by a third of
-        // the excess (0.04), along (1, 1, -1).
-        let mut sorted: Vec<f64> = l.iter().copied().collect();
-        sorted.sort_by(f64::total_cmp);
-        for (got, want) in
-            sorted
-                .iter()
-                .zip([0.30 + 0.04 / 3.0, 0.31 + 0.04 / 3.0, 0.65 - 0.04 / 3.0])
-        {
-            assert!((got - want).abs() < 1e-12, "{sorted:?}");
-        }
-        let fine = Matrix3::from_diagonal(&Vector3::new(0.3, 0.4, 0.5));
-        assert_eq!(physically_possible(fine), (fine, false));
     }
 
     #[test]
