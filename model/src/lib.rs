@@ -17,6 +17,7 @@ pub mod identification;
 pub mod joint_space;
 pub mod kinematics;
 mod loading;
+pub mod log;
 pub mod model;
 pub mod newton_euler;
 pub mod robot_file;

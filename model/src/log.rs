@@ -1,0 +1,413 @@
+//! Robot logs for identification (`docs/identification.md`): CSV with a header, columns found
+//! by name, SI units. `t`, `q1..qN` and the raw sensor reading `fx, fy, fz, mx, my, mz` in {S}
+//! are required; `qd1..qdN` and `qdd1..qddN` are optional, and when absent are estimated from
+//! q offline: a zero-phase low-pass (second-order Butterworth run forwards and backwards) and
+//! central differences. Other columns are ignored. A bad row is an error with its line number;
+//! nothing is dropped.
+
+use std::fmt;
+
+/// A log's rows, in SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Log {
+    pub t: Vec<f64>,
+    pub q: Vec<Vec<f64>>,
+    pub qd: Vec<Vec<f64>>,
+    pub qdd: Vec<Vec<f64>>,
+    /// Raw readings `[fx, fy, fz, mx, my, mz]` in {S}.
+    pub wrench: Vec<[f64; 6]>,
+    /// The file line of each row (the header is line 1).
+    pub lines: Vec<usize>,
+    /// Whether `qd` and `qdd` (or `qdd` alone) were estimated from q.
+    pub estimated: Derivatives,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Derivatives {
+    /// Both were in the log.
+    Logged,
+    /// `qdd` from the logged `qd`.
+    Acceleration,
+    /// Both from q.
+    Both,
+}
+
+/// The estimator of missing derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DerivativeFilter {
+    /// Cut-off of the zero-phase low-pass, Hz (at most 0.4 of the sampling rate is used).
+    pub cutoff_hz: f64,
+}
+
+impl Default for DerivativeFilter {
+    fn default() -> Self {
+        DerivativeFilter { cutoff_hz: 20.0 }
+    }
+}
+
+/// What is wrong with a log, and where.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LogError {
+    pub file: String,
+    pub line: Option<usize>,
+    pub message: String,
+}
+
+impl fmt::Display for LogError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(f, "{}:{line}: {}", self.file, self.message),
+            None => write!(f, "{}: {}", self.file, self.message),
+        }
+    }
+}
+
+impl std::error::Error for LogError {}
+
+/// The wrench columns, in the order of `Log::wrench`.
+pub const WRENCH: [&str; 6] = ["fx", "fy", "fz", "mx", "my", "mz"];
+
+/// Reads a log of a robot with `dof` joints; `file` names it in messages.
+pub fn read_log(
+    file: &str,
+    text: &str,
+    dof: usize,
+    filter: &DerivativeFilter,
+) -> Result<Log, LogError> {
+    let error = |line: Option<usize>, message: String| LogError {
+        file: file.to_owned(),
+        line,
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_reader(text.strip_prefix('\u{feff}').unwrap_or(text).as_bytes());
+    let header: Vec<String> = reader
+        .headers()
+        .map_err(|e| error(Some(1), format!("unreadable header: {e}")))?
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    let find = |name: &str| header.iter().position(|h| h == name);
+    let joints = |prefix: &str| -> Vec<Option<usize>> {
+        (1..=dof).map(|i| find(&format!("{prefix}{i}"))).collect()
+    };
+    let mut missing: Vec<String> = Vec::new();
+    let t_column = find("t");
+    if t_column.is_none() {
+        missing.push("t".into());
+    }
+    let q_columns = joints("q");
+    for (i, c) in q_columns.iter().enumerate() {
+        if c.is_none() {
+            missing.push(format!("q{}", i + 1));
+        }
+    }
+    let wrench_columns: Vec<Option<usize>> = WRENCH.iter().map(|w| find(w)).collect();
+    for (w, c) in WRENCH.iter().zip(&wrench_columns) {
+        if c.is_none() {
+            missing.push((*w).to_owned());
+        }
+    }
+    if !missing.is_empty() {
+        return Err(error(
+            Some(1),
+            format!(
+                "the header lacks {} (the robot has {dof} joints; columns are found by name: t, q1..q{dof}, fx, fy, fz, mx, my, mz, optionally qd1..qd{dof} and qdd1..qdd{dof})",
+                missing.join(", ")
+            ),
+        ));
+    }
+    let optional = |prefix: &str| -> Result<Option<Vec<usize>>, LogError> {
+        let found = joints(prefix);
+        match found.iter().filter(|c| c.is_some()).count() {
+            0 => Ok(None),
+            k if k == dof => Ok(Some(found.into_iter().flatten().collect())),
+            _ => Err(error(
+                Some(1),
+                format!(
+                    "the header has some of {prefix}1..{prefix}{dof} but not all: give all or none"
+                ),
+            )),
+        }
+    };
+    let (qd_columns, qdd_columns) = (optional("qd")?, optional("qdd")?);
+    if qd_columns.is_none() && qdd_columns.is_some() {
+        return Err(error(
+            Some(1),
+            "the header has qdd but not qd: give qd too, or neither (both are then estimated from q)".into(),
+        ));
+    }
+    let q_columns: Vec<usize> = q_columns.into_iter().flatten().collect();
+    let wrench_columns: Vec<usize> = wrench_columns.into_iter().flatten().collect();
+    let t_column = t_column.unwrap_or(0);
+    let mut log = Log {
+        t: Vec::new(),
+        q: Vec::new(),
+        qd: Vec::new(),
+        qdd: Vec::new(),
+        wrench: Vec::new(),
+        lines: Vec::new(),
+        estimated: match (&qd_columns, &qdd_columns) {
+            (Some(_), Some(_)) => Derivatives::Logged,
+            (Some(_), None) => Derivatives::Acceleration,
+            _ => Derivatives::Both,
+        },
+    };
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            let line = e.position().map(|p| p.line() as usize);
+            error(line, format!("unreadable row: {e}"))
+        })?;
+        let line = record.position().map_or(0, |p| p.line() as usize);
+        let value = |column: usize| -> Result<f64, LogError> {
+            let text = record.get(column).unwrap_or("");
+            match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(error(
+                    Some(line),
+                    format!(
+                        "column `{}`: `{text}` is not a finite number",
+                        header[column]
+                    ),
+                )),
+            }
+        };
+        let values = |columns: &[usize]| -> Result<Vec<f64>, LogError> {
+            columns.iter().map(|&c| value(c)).collect()
+        };
+        let t = value(t_column)?;
+        if let Some(&previous) = log.t.last() {
+            if t <= previous {
+                return Err(error(
+                    Some(line),
+                    format!("t = {t} s does not increase (the row before has {previous} s)"),
+                ));
+            }
+        }
+        log.t.push(t);
+        log.q.push(values(&q_columns)?);
+        if let Some(columns) = &qd_columns {
+            log.qd.push(values(columns)?);
+        }
+        if let Some(columns) = &qdd_columns {
+            log.qdd.push(values(columns)?);
+        }
+        let w = values(&wrench_columns)?;
+        log.wrench.push(core::array::from_fn(|a| w[a]));
+        log.lines.push(line);
+    }
+    if log.t.len() < 3 {
+        return Err(error(
+            None,
+            format!(
+                "{} rows; identification needs many (a log of the robot moving)",
+                log.t.len()
+            ),
+        ));
+    }
+    if log.estimated != Derivatives::Logged {
+        let dt = uniform_step(&log).map_err(|(line, message)| error(Some(line), message))?;
+        let cutoff = filter.cutoff_hz.min(0.4 / dt);
+        if log.estimated == Derivatives::Both {
+            let (qd, qdd) = differentiate(&log.q, dt, cutoff, true);
+            log.qd = qd;
+            log.qdd = qdd;
+        } else {
+            let (qdd, _) = differentiate(&log.qd, dt, cutoff, false);
+            log.qdd = qdd;
+        }
+    }
+    Ok(log)
+}
+
+/// The sampling step, if the samples are evenly spaced (within 1 % of the median step).
+fn uniform_step(log: &Log) -> Result<f64, (usize, String)> {
+    let mut steps: Vec<f64> = log.t.windows(2).map(|w| w[1] - w[0]).collect();
+    steps.sort_by(f64::total_cmp);
+    let median = steps[steps.len() / 2];
+    for (k, w) in log.t.windows(2).enumerate() {
+        let step = w[1] - w[0];
+        if (step - median).abs() > 0.01 * median {
+            return Err((
+                log.lines[k + 1],
+                format!(
+                    "the step to this row is {step} s, the log's is {median} s: estimating qd and qdd needs evenly spaced samples (log qd and qdd, or resample)"
+                ),
+            ));
+        }
+    }
+    Ok(median)
+}
+
+/// Per joint: the signal low-passed forwards and backwards (zero phase), then its first
+/// derivative and (when `second`) its second, by central differences (one-sided at the ends).
+fn differentiate(
+    signal: &[Vec<f64>],
+    dt: f64,
+    cutoff: f64,
+    second: bool,
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let rows = signal.len();
+    let dof = signal[0].len();
+    let mut first = vec![vec![0.0; dof]; rows];
+    let mut other = vec![vec![0.0; dof]; rows];
+    for j in 0..dof {
+        let x: Vec<f64> = signal.iter().map(|r| r[j]).collect();
+        let smooth = zero_phase_low_pass(&x, dt, cutoff);
+        for k in 0..rows {
+            first[k][j] = match k {
+                0 => (-3.0 * smooth[0] + 4.0 * smooth[1] - smooth[2]) / (2.0 * dt),
+                k if k == rows - 1 => {
+                    (3.0 * smooth[k] - 4.0 * smooth[k - 1] + smooth[k - 2]) / (2.0 * dt)
+                }
+                k => (smooth[k + 1] - smooth[k - 1]) / (2.0 * dt),
+            };
+        }
+        if second {
+            for k in 0..rows {
+                let c = k.clamp(1, rows - 2);
+                other[k][j] = (smooth[c + 1] - 2.0 * smooth[c] + smooth[c - 1]) / (dt * dt);
+            }
+        }
+    }
+    (first, other)
+}
+
+/// A second-order Butterworth low-pass (bilinear transform) run forwards, then backwards,
+/// over the signal extended at both ends by its odd reflection (so that the ends do not
+/// start from rest): no phase lag, twice the attenuation.
+pub fn zero_phase_low_pass(x: &[f64], dt: f64, cutoff: f64) -> Vec<f64> {
+    let n = x.len();
+    let pad = (n - 1).min(3 * ((1.0 / (cutoff * dt)).ceil() as usize).max(6));
+    let mut extended = Vec::with_capacity(n + 2 * pad);
+    for k in (1..=pad).rev() {
+        extended.push(2.0 * x[0] - x[k]);
+    }
+    extended.extend_from_slice(x);
+    for k in 1..=pad {
+        extended.push(2.0 * x[n - 1] - x[n - 1 - k]);
+    }
+    let k = (std::f64::consts::PI * cutoff * dt).tan();
+    let norm = 1.0 / (1.0 + std::f64::consts::SQRT_2 * k + k * k);
+    let b = [k * k * norm, 2.0 * k * k * norm, k * k * norm];
+    let a = [
+        2.0 * (k * k - 1.0) * norm,
+        (1.0 - std::f64::consts::SQRT_2 * k + k * k) * norm,
+    ];
+    let run = |signal: &mut Vec<f64>| {
+        let (mut x1, mut x2, mut y1, mut y2) = (signal[0], signal[0], signal[0], signal[0]);
+        for v in signal.iter_mut() {
+            let y = b[0] * *v + b[1] * x1 + b[2] * x2 - a[0] * y1 - a[1] * y2;
+            (x2, x1, y2, y1) = (x1, *v, y1, y);
+            *v = y;
+        }
+    };
+    run(&mut extended);
+    extended.reverse();
+    run(&mut extended);
+    extended.reverse();
+    extended[pad..pad + n].to_vec()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn log_text(rows: usize, rate: f64, with_rates: bool) -> String {
+        let mut text = String::from(if with_rates {
+            "t,q1,q2,qd1,qd2,qdd1,qdd2,fx,fy,fz,mx,my,mz,note\n"
+        } else {
+            "t,q1,q2,fx,fy,fz,mx,my,mz,note\n"
+        });
+        for k in 0..rows {
+            let t = k as f64 / rate;
+            let w = std::f64::consts::PI; // 0.5 Hz
+            let (q1, q2) = ((w * t).sin(), 0.5 * (2.0 * w * t).cos());
+            if with_rates {
+                text += &format!("{t},{q1},{q2},0,0,0,0,1,2,3,4,5,6,x\n");
+            } else {
+                text += &format!("{t},{q1},{q2},1,2,3,4,5,6,x\n");
+            }
+        }
+        text
+    }
+
+    /// q = sin(pi t): the estimated qd and qdd are pi cos(pi t) and -pi^2 sin(pi t), to a
+    /// small fraction of their amplitude away from the ends (the filter's 20 Hz leaves 0.5 Hz
+    /// untouched and adds no lag).
+    #[test]
+    fn derivatives_from_q_have_no_lag() {
+        let log = read_log(
+            "a.csv",
+            &log_text(4000, 1000.0, false),
+            2,
+            &DerivativeFilter::default(),
+        )
+        .unwrap();
+        assert_eq!(log.estimated, Derivatives::Both);
+        assert_eq!(log.wrench[10], [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        let pi = std::f64::consts::PI;
+        for k in 200..3800 {
+            let t = log.t[k];
+            assert!(
+                (log.qd[k][0] - pi * (pi * t).cos()).abs() < 1e-4 * pi,
+                "{k}"
+            );
+            assert!(
+                (log.qdd[k][0] + pi * pi * (pi * t).sin()).abs() < 1e-3 * pi * pi,
+                "{k}"
+            );
+        }
+        assert_eq!(log.lines[0], 2);
+    }
+
+    /// The text with field `field` of file line `line` (1-based) set to `value`.
+    fn edit(text: &str, line: usize, field: usize, value: &str) -> String {
+        let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+        let mut fields: Vec<&str> = lines[line - 1].split(',').collect();
+        fields[field] = value;
+        lines[line - 1] = fields.join(",");
+        lines.join("\n") + "\n"
+    }
+
+    #[test]
+    fn bad_logs_are_errors_with_their_line() {
+        let filter = DerivativeFilter::default();
+        let good = log_text(100, 100.0, true);
+        assert_eq!(
+            read_log("a.csv", &good, 2, &filter).unwrap().estimated,
+            Derivatives::Logged
+        );
+        let bad = edit(&good, 7, 1, "nan_here");
+        let e = read_log("a.csv", &bad, 2, &filter).unwrap_err().to_string();
+        assert!(
+            e.starts_with("a.csv:7: column `q1`: `nan_here` is not a finite number"),
+            "{e}"
+        );
+        let e = read_log("a.csv", &good, 3, &filter)
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("a.csv:1: the header lacks q3"), "{e}");
+        let backwards = edit(&good, 7, 0, "0.01");
+        let e = read_log("a.csv", &backwards, 2, &filter)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(":7: t = 0.01 s does not increase"), "{e}");
+        let partial = good.replacen("qd2,", "speed,", 1);
+        let e = read_log("a.csv", &partial, 2, &filter)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("some of qd1..qd2 but not all"), "{e}");
+        let uneven = edit(&log_text(100, 100.0, false), 7, 0, "0.0505");
+        let e = read_log("a.csv", &uneven, 2, &filter)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(":7: the step to this row"), "{e}");
+        let short_row = edit(&good, 7, 13, "x,extra");
+        assert!(read_log("a.csv", &short_row, 2, &filter)
+            .unwrap_err()
+            .line
+            .is_some());
+    }
+}
