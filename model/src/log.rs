@@ -255,8 +255,8 @@ fn differentiate(
     for j in 0..dof {
         let x: Vec<f64> = signal.iter().map(|r| r[j]).collect();
         let smooth = zero_phase_low_pass(&x, dt, cutoff);
-        for k in 0..rows {
-            first[k][j] = match k {
+        for (k, row) in first.iter_mut().enumerate() {
+            row[j] = match k {
                 0 => (-3.0 * smooth[0] + 4.0 * smooth[1] - smooth[2]) / (2.0 * dt),
                 k if k == rows - 1 => {
                     (3.0 * smooth[k] - 4.0 * smooth[k - 1] + smooth[k - 2]) / (2.0 * dt)
@@ -265,9 +265,9 @@ fn differentiate(
             };
         }
         if second {
-            for k in 0..rows {
+            for (k, row) in other.iter_mut().enumerate() {
                 let c = k.clamp(1, rows - 2);
-                other[k][j] = (smooth[c + 1] - 2.0 * smooth[c] + smooth[c - 1]) / (dt * dt);
+                row[j] = (smooth[c + 1] - 2.0 * smooth[c] + smooth[c - 1]) / (dt * dt);
             }
         }
     }
