@@ -12,6 +12,7 @@ pub mod base_parameters;
 pub mod chain;
 mod description;
 pub mod diagnostics;
+pub mod excitation;
 pub mod frames;
 pub mod identification;
 pub mod joint_space;

@@ -1,0 +1,303 @@
+//! Excitation trajectories for identification: per joint a periodic finite Fourier series,
+//! q_j(t) = c_j + sum_l (a_jl sin(l w t) + b_jl cos(l w t)), w = 2 pi / period, kept within the
+//! joint's limits (position range, velocity, acceleration) and chosen so that the stacked base
+//! regressor over one period is as well conditioned as the search finds: random candidates,
+//! then a (1+1) evolution strategy around the best. Periodic, so a log of several periods
+//! can be averaged, and smooth, so that q, qd and qdd are exact functions of t.
+
+use crate::base_parameters::{base_parameters, full_regressor};
+use crate::chain::Chain;
+use crate::model::{JointKind, JointLimits, Robot};
+use nalgebra::DMatrix;
+
+/// Limits assumed where the robot file gives none (documented in `docs/identification.md`):
+/// revolute +-90 degrees about zero, 1 rad/s, 3 rad/s^2; prismatic +-0.1 m, 0.2 m/s, 0.5 m/s^2.
+pub fn limits_or_defaults(kind: JointKind, limits: &JointLimits) -> (f64, f64, f64, f64) {
+    let (range, velocity, acceleration) = match kind {
+        JointKind::Revolute => (std::f64::consts::FRAC_PI_2, 1.0, 3.0),
+        JointKind::Prismatic => (0.1, 0.2, 0.5),
+    };
+    let (low, high) = limits.position.unwrap_or((-range, range));
+    (
+        low,
+        high,
+        limits.velocity.unwrap_or(velocity),
+        limits.acceleration.unwrap_or(acceleration),
+    )
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExcitationConfig {
+    /// Period of the series, s.
+    pub period: f64,
+    pub harmonics: usize,
+    /// Candidate trajectories tried (random, then refined).
+    pub candidates: usize,
+    /// States per period at which the regressor is stacked.
+    pub states: usize,
+    pub seed: u64,
+}
+
+impl Default for ExcitationConfig {
+    fn default() -> Self {
+        ExcitationConfig {
+            period: 10.0,
+            harmonics: 5,
+            candidates: 400,
+            states: 200,
+            seed: 1,
+        }
+    }
+}
+
+/// A periodic trajectory.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Excitation {
+    pub period: f64,
+    pub centre: Vec<f64>,
+    /// Per joint, per harmonic l = 1.. : the sine and cosine amplitudes.
+    pub sine: Vec<Vec<f64>>,
+    pub cosine: Vec<Vec<f64>>,
+}
+
+impl Excitation {
+    /// q, qd, qdd at time t.
+    pub fn state(&self, t: f64) -> [Vec<f64>; 3] {
+        let w = 2.0 * std::f64::consts::PI / self.period;
+        let n = self.centre.len();
+        let mut q = self.centre.clone();
+        let mut qd = vec![0.0; n];
+        let mut qdd = vec![0.0; n];
+        for j in 0..n {
+            for (l, (a, b)) in self.sine[j].iter().zip(&self.cosine[j]).enumerate() {
+                let lw = (l + 1) as f64 * w;
+                let (s, c) = (lw * t).sin_cos();
+                q[j] += a * s + b * c;
+                qd[j] += lw * (a * c - b * s);
+                qdd[j] -= lw * lw * (a * s + b * c);
+            }
+        }
+        [q, qd, qdd]
+    }
+}
+
+/// The trajectory found, and how good it is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Design {
+    pub excitation: Excitation,
+    /// Condition number of the base regressor stacked over one period, columns scaled to unit
+    /// norm (the figure minimised).
+    pub condition_number: f64,
+    /// The same for the best random candidate before refinement, for the report.
+    pub first_condition_number: f64,
+    /// The limits used per joint: low, high, velocity, acceleration (SI).
+    pub limits: Vec<(f64, f64, f64, f64)>,
+    pub base_parameters: usize,
+}
+
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn uniform(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+}
+
+/// The series scaled, joint by joint, to the largest amplitude within the limits (with 2 %
+/// to spare), centred in the position range.
+fn within_limits(
+    sine: &[Vec<f64>],
+    cosine: &[Vec<f64>],
+    period: f64,
+    limits: &[(f64, f64, f64, f64)],
+) -> Excitation {
+    let n = limits.len();
+    let raw = Excitation {
+        period,
+        centre: vec![0.0; n],
+        sine: sine.to_vec(),
+        cosine: cosine.to_vec(),
+    };
+    let mut peaks = vec![[0.0f64; 3]; n];
+    let checks = 2000;
+    for k in 0..checks {
+        let [q, qd, qdd] = raw.state(period * k as f64 / checks as f64);
+        for j in 0..n {
+            peaks[j][0] = peaks[j][0].max(q[j].abs());
+            peaks[j][1] = peaks[j][1].max(qd[j].abs());
+            peaks[j][2] = peaks[j][2].max(qdd[j].abs());
+        }
+    }
+    let mut scaled = raw.clone();
+    for j in 0..n {
+        let (low, high, velocity, acceleration) = limits[j];
+        let scale = 0.98
+            * [
+                0.5 * (high - low) / peaks[j][0],
+                velocity / peaks[j][1],
+                acceleration / peaks[j][2],
+            ]
+            .into_iter()
+            .filter(|s| s.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        let scale = if scale.is_finite() { scale } else { 0.0 };
+        scaled.centre[j] = 0.5 * (low + high);
+        for v in scaled.sine[j].iter_mut().chain(scaled.cosine[j].iter_mut()) {
+            *v *= scale;
+        }
+    }
+    scaled
+}
+
+/// Condition number of the column-scaled base regressor stacked over `states` states.
+fn condition(chain: &Chain, kept: &[usize], excitation: &Excitation, states: usize) -> f64 {
+    let mut information = DMatrix::<f64>::zeros(kept.len(), kept.len());
+    for k in 0..states {
+        let [q, qd, qdd] = excitation.state(excitation.period * k as f64 / states as f64);
+        let w = full_regressor(chain, &q, &qd, &qdd);
+        let w_b = DMatrix::from_fn(6, kept.len(), |r, c| w[(r, kept[c])]);
+        information += w_b.transpose() * &w_b;
+    }
+    let scale: Vec<f64> = (0..kept.len())
+        .map(|k| information[(k, k)].sqrt().max(1e-300))
+        .collect();
+    let scaled = DMatrix::from_fn(kept.len(), kept.len(), |r, c| {
+        information[(r, c)] / (scale[r] * scale[c])
+    });
+    let eigen = scaled.symmetric_eigenvalues();
+    let smallest = eigen.min();
+    if smallest <= 0.0 {
+        f64::INFINITY
+    } else {
+        (eigen.max() / smallest).sqrt()
+    }
+}
+
+/// An excitation for `robot` within its joints' limits; `progress` is told each candidate.
+pub fn design(
+    robot: &Robot,
+    config: &ExcitationConfig,
+    mut progress: impl FnMut(usize),
+) -> Result<Design, String> {
+    if !(config.period.is_finite() && config.period > 0.0) {
+        return Err(format!("the period must be > 0 s, found {}", config.period));
+    }
+    if config.harmonics == 0 || config.candidates == 0 || config.states == 0 {
+        return Err("harmonics, candidates and states must each be at least 1".into());
+    }
+    let chain = Chain::without_regrouping(robot);
+    let kept = base_parameters(robot).kept();
+    let limits: Vec<_> = robot
+        .joints
+        .iter()
+        .map(|j| limits_or_defaults(j.kind, &j.limits))
+        .collect();
+    let n = robot.dof();
+    let h = config.harmonics;
+    let mut random = SplitMix(config.seed ^ 0x0e5c_17a7_1011);
+    // Amplitudes fall with the harmonic, as position amplitudes of a smooth motion do.
+    let mut draw = |spread: f64, around: Option<&[Vec<Vec<f64>>; 2]>| -> [Vec<Vec<f64>>; 2] {
+        std::array::from_fn(|part| {
+            (0..n)
+                .map(|j| {
+                    (0..h)
+                        .map(|l| {
+                            let base = around.map_or(0.0, |a| a[part][j][l]);
+                            base + spread * random.uniform() / (l + 1) as f64
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+    };
+    let evaluate = |coefficients: &[Vec<Vec<f64>>; 2]| {
+        let excitation = within_limits(&coefficients[0], &coefficients[1], config.period, &limits);
+        let c = condition(&chain, &kept, &excitation, config.states);
+        (excitation, c)
+    };
+    let random_tries = (config.candidates / 2).max(1);
+    let mut best = draw(1.0, None);
+    let (mut best_excitation, mut best_condition) = evaluate(&best);
+    progress(1);
+    for k in 1..random_tries {
+        let candidate = draw(1.0, None);
+        let (excitation, c) = evaluate(&candidate);
+        if c < best_condition {
+            (best, best_excitation, best_condition) = (candidate, excitation, c);
+        }
+        progress(k + 1);
+    }
+    let first_condition_number = best_condition;
+    // (1+1)-ES: a step that improves is kept and the spread grows; otherwise it shrinks.
+    let mut spread = 0.3;
+    for k in random_tries..config.candidates {
+        let candidate = draw(spread, Some(&best));
+        let (excitation, c) = evaluate(&candidate);
+        if c < best_condition {
+            (best, best_excitation, best_condition) = (candidate, excitation, c);
+            spread *= 1.5;
+        } else {
+            spread *= 0.9;
+        }
+        spread = spread.clamp(1e-3, 1.0);
+        progress(k + 1);
+    }
+    Ok(Design {
+        excitation: best_excitation,
+        condition_number: best_condition,
+        first_condition_number,
+        limits,
+        base_parameters: kept.len(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::description::parse_robot;
+
+    #[test]
+    fn the_trajectory_keeps_to_the_limits_and_its_derivatives_are_exact() {
+        let path = format!("{}/../robots/kuka_kr1000.yaml", env!("CARGO_MANIFEST_DIR"));
+        let mut robot = parse_robot("k.yaml", &std::fs::read_to_string(path).unwrap()).unwrap();
+        robot.joints[1].limits = JointLimits {
+            position: Some((-1.0, 0.2)),
+            velocity: Some(0.5),
+            acceleration: Some(1.0),
+        };
+        let config = ExcitationConfig {
+            candidates: 12,
+            states: 60,
+            ..ExcitationConfig::default()
+        };
+        let design = design(&robot, &config, |_| {}).unwrap();
+        assert!(design.condition_number.is_finite());
+        assert!(design.condition_number <= design.first_condition_number);
+        let e = &design.excitation;
+        let dt = 1e-5;
+        for k in 0..500 {
+            let t = 0.02 * k as f64;
+            let [q, qd, qdd] = e.state(t);
+            for (j, &(low, high, v, a)) in design.limits.iter().enumerate() {
+                assert!(q[j] >= low && q[j] <= high, "joint {j} at {t}: {}", q[j]);
+                assert!(qd[j].abs() <= v && qdd[j].abs() <= a);
+            }
+            // Central differences of q and qd give qd and qdd.
+            let ([q0, qd0, _], [q1, qd1, _]) = (e.state(t - dt), e.state(t + dt));
+            for j in 0..6 {
+                assert!(((q1[j] - q0[j]) / (2.0 * dt) - qd[j]).abs() < 1e-6);
+                assert!(((qd1[j] - qd0[j]) / (2.0 * dt) - qdd[j]).abs() < 1e-5);
+            }
+        }
+        // Joint 2's range is [-1, 0.2]: the trajectory is centred in it.
+        assert!((e.centre[1] + 0.4).abs() < 1e-12);
+        // Periodic.
+        let ([a, ..], [b, ..]) = (e.state(0.3), e.state(0.3 + e.period));
+        assert!(a.iter().zip(&b).all(|(x, y)| (x - y).abs() < 1e-9));
+    }
+}
