@@ -1,0 +1,124 @@
+//! Identification from a robot's log, as `dh identify` runs it: the log's first part trains,
+//! its last part (never seen by the fit) tells how well the identified model predicts; both
+//! parts report the residual before (the file's model, the offset fitted alone on the
+//! training part) and after (the identified model and offset).
+
+use super::{identify, Identified, Prior, Sample};
+use crate::chain::Chain;
+use crate::log::Log;
+use crate::model::Robot;
+use crate::newton_euler::reference;
+use dh_core::Wrench;
+
+/// How a log is split and weighed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LogIdentificationConfig {
+    /// The fraction of the log, at its end, held out of the fit (0 to 0.9).
+    pub held_out: f64,
+    pub prior: Prior,
+}
+
+impl Default for LogIdentificationConfig {
+    fn default() -> Self {
+        LogIdentificationConfig {
+            held_out: 0.25,
+            prior: Prior::default(),
+        }
+    }
+}
+
+/// The identification of a log and its residuals (RMS per axis, `[fx, fy, fz, mx, my, mz]`).
+#[derive(Clone, Debug)]
+pub struct LogIdentification {
+    pub identified: Identified,
+    pub training_rows: usize,
+    pub held_out_rows: usize,
+    pub training_before: [f64; 6],
+    pub training_after: [f64; 6],
+    pub held_out_before: [f64; 6],
+    pub held_out_after: [f64; 6],
+}
+
+/// RMS per axis of `raw - offset - base_wrench` of `robot` over rows `range` of the log.
+pub fn residual_rms(
+    robot: &Robot,
+    offset: &Wrench,
+    log: &Log,
+    range: std::ops::Range<usize>,
+) -> [f64; 6] {
+    let chain = Chain::new(robot);
+    let mut sum = [0.0; 6];
+    let count = range.len().max(1) as f64;
+    for k in range {
+        let w = reference(&chain, &log.q[k], &log.qd[k], &log.qdd[k]);
+        let predicted = Wrench::new(w.force, w.moment) + *offset;
+        let residual = Wrench::from_array(log.wrench[k]) - predicted;
+        for (s, e) in sum.iter_mut().zip(residual.to_array()) {
+            *s += e * e;
+        }
+    }
+    sum.map(|s| (s / count).sqrt())
+}
+
+/// Identifies `robot` from the training part of `log` and reports both parts.
+pub fn identify_log(
+    robot: &Robot,
+    log: &Log,
+    config: &LogIdentificationConfig,
+) -> Result<LogIdentification, String> {
+    if !(0.0..=0.9).contains(&config.held_out) {
+        return Err(format!(
+            "the held-out fraction must be within 0 and 0.9, found {}",
+            config.held_out
+        ));
+    }
+    let rows = log.t.len();
+    let training = ((rows as f64) * (1.0 - config.held_out)).round() as usize;
+    let training = training.clamp(1, rows);
+    let samples = (0..training).map(|k| Sample {
+        q: &log.q[k],
+        qd: &log.qd[k],
+        qdd: &log.qdd[k],
+        wrench: Wrench::from_array(log.wrench[k]),
+    });
+    let identified = identify(robot, samples, &config.prior).map_err(|e| {
+        // Sample indices are rows of the log: name the file line.
+        match e
+            .strip_prefix("sample ")
+            .and_then(|rest| rest.split_once(':'))
+        {
+            Some((index, what)) => match index.parse::<usize>() {
+                Ok(i) if i < log.lines.len() => format!("line {}:{what}", log.lines[i]),
+                _ => e,
+            },
+            None => e,
+        }
+    })?;
+    // The file's model with the offset fitted alone on the training part.
+    let chain = Chain::new(robot);
+    let mut mean = [0.0; 6];
+    for k in 0..training {
+        let w = reference(&chain, &log.q[k], &log.qd[k], &log.qdd[k]);
+        let residual =
+            (Wrench::from_array(log.wrench[k]) - Wrench::new(w.force, w.moment)).to_array();
+        for (m, r) in mean.iter_mut().zip(residual) {
+            *m += r / training as f64;
+        }
+    }
+    let file_offset = Wrench::from_array(mean);
+    let held_out = training..rows;
+    Ok(LogIdentification {
+        training_before: residual_rms(robot, &file_offset, log, 0..training),
+        training_after: residual_rms(
+            &identified.robot,
+            &identified.sensor_offset,
+            log,
+            0..training,
+        ),
+        held_out_before: residual_rms(robot, &file_offset, log, held_out.clone()),
+        held_out_after: residual_rms(&identified.robot, &identified.sensor_offset, log, held_out),
+        training_rows: training,
+        held_out_rows: rows - training,
+        identified,
+    })
+}
