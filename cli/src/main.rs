@@ -4,6 +4,9 @@
 
 mod check;
 mod convert;
+mod excite;
+mod identify;
+mod payload;
 
 use clap::{Parser, Subcommand};
 use dh_model::urdf::UrdfOptions;
@@ -31,6 +34,58 @@ enum Command {
     },
     /// Print the code `dh_robot!` generates for a robot, formatted.
     Expand { robot: PathBuf },
+    /// Write an excitation trajectory for identification (CSV: t, q, qd, qdd), within the
+    /// joints' limits, optimised for the condition of the base regressor.
+    Excite {
+        robot: PathBuf,
+        /// Length of the trajectory, s.
+        #[arg(long)]
+        seconds: f64,
+        #[arg(long)]
+        out: PathBuf,
+        /// Rows per second.
+        #[arg(long, default_value_t = 1000.0)]
+        rate: f64,
+        /// Period of the Fourier series, s.
+        #[arg(long, default_value_t = 10.0)]
+        period: f64,
+        #[arg(long, default_value_t = 5)]
+        harmonics: usize,
+        /// Candidate trajectories tried.
+        #[arg(long, default_value_t = 400)]
+        candidates: usize,
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// Identify the robot's inertial parameters and the sensor's offset from a log; write the
+    /// identified robot file and report residuals on training and held-out rows.
+    Identify {
+        robot: PathBuf,
+        /// CSV: t, q1..qN, fx, fy, fz, mx, my, mz, optionally qd1..qdN, qdd1..qddN.
+        log: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+        /// Fraction of the log, at its end, held out of the fit.
+        #[arg(long, default_value_t = 0.25)]
+        held_out: f64,
+        /// Sensor noise per sample and axis (N, N*m).
+        #[arg(long, default_value_t = 5.0)]
+        sigma: f64,
+        /// Cut-off of the zero-phase filter when qd or qdd are estimated, Hz.
+        #[arg(long, default_value_t = 20.0)]
+        cutoff: f64,
+    },
+    /// Estimate the payload (ten parameters about {N}, with uncertainties) from a log of the
+    /// robot moving with it.
+    Payload {
+        robot: PathBuf,
+        log: PathBuf,
+        /// The largest payload expected, kg (the prior's spread).
+        #[arg(long, default_value_t = 1000.0)]
+        max_mass: f64,
+        #[arg(long, default_value_t = 20.0)]
+        cutoff: f64,
+    },
     /// Convert a URDF to the equivalent modified D-H robot file, written to standard output.
     Convert {
         urdf: PathBuf,
@@ -54,6 +109,51 @@ fn main() -> ExitCode {
         }
         Command::Expand { robot } => load(&robot, &UrdfOptions::default())
             .map(|loaded| dh_codegen::pretty(&loaded.robot, &robot.to_string_lossy())),
+        Command::Excite {
+            robot,
+            seconds,
+            out,
+            rate,
+            period,
+            harmonics,
+            candidates,
+            seed,
+        } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
+            let config = dh_model::excitation::ExcitationConfig {
+                period,
+                harmonics,
+                candidates,
+                seed,
+                ..Default::default()
+            };
+            excite::run(
+                &loaded,
+                &out,
+                &excite::Options {
+                    seconds,
+                    rate,
+                    config,
+                },
+            )
+        }),
+        Command::Identify {
+            robot,
+            log,
+            out,
+            held_out,
+            sigma,
+            cutoff,
+        } => load(&robot, &UrdfOptions::default())
+            .and_then(|loaded| identify::run(&loaded, &log, &out, held_out, sigma, cutoff)),
+        Command::Payload {
+            robot,
+            log,
+            max_mass,
+            cutoff,
+        } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
+            let rows = identify::read(&loaded, &log, cutoff)?;
+            payload::run(&loaded, &rows, max_mass)
+        }),
         Command::Convert {
             urdf,
             tip,

@@ -170,3 +170,125 @@ fn bad_inputs_are_errors_with_file_and_line() {
     assert!(!ok);
     assert!(errors.contains("no/such/robot.yaml"), "{errors}");
 }
+
+/// Writes a log of the KUKA following `trajectory` (dh excite's CSV), read by a sensor with an
+/// offset and 2 N noise, optionally carrying a payload; the robot is `truth`.
+fn write_log(truth: &Robot, trajectory: &str, payload: Option<&dh_core::Payload>, path: &Path) {
+    use rand_distr::{Distribution, Normal};
+    let chain = Chain::new(truth);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let noise = Normal::new(0.0, 2.0).unwrap();
+    // q, qd and qdd logged (the robot's controller knows them): estimating qdd of a 1000 kg
+    // robot from q at 100 Hz would cost more than the sensor's noise.
+    let mut out = String::from("t,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,fx,fy,fz,mx,my,mz\n");
+    for line in trajectory.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (q, qd, qdd) = (&v[1..7], &v[7..13], &v[13..19]);
+        let w = match payload {
+            Some(p) => dh_model::reference_with_payload(&chain, q, qd, qdd, &p.parameters()),
+            None => reference(&chain, q, qd, qdd),
+        };
+        let offset = [5.0, -3.0, 20.0, 1.0, 2.0, -1.0];
+        let reading: Vec<String> = w
+            .force
+            .iter()
+            .chain(w.moment.iter())
+            .zip(offset)
+            .map(|(x, o)| (x + o + noise.sample(&mut rng)).to_string())
+            .collect();
+        let state: Vec<String> = v[1..19].iter().map(|x| x.to_string()).collect();
+        out += &format!("{},{},{}\n", v[0], state.join(","), reading.join(","));
+    }
+    std::fs::write(path, out).unwrap();
+}
+
+#[test]
+fn excite_identify_and_payload_from_logs() {
+    let dir = std::env::temp_dir().join(format!("dh-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let trajectory = dir.join("traj.csv");
+    let (ok, report, errors) = dh(&[
+        "excite",
+        "robots/kuka_kr1000.yaml",
+        "--seconds",
+        "30",
+        "--rate",
+        "50",
+        "--candidates",
+        "6",
+        "--out",
+        trajectory.to_str().unwrap(),
+    ]);
+    assert!(ok, "{errors}");
+    assert!(
+        report.contains("condition number of the stacked base regressor"),
+        "{report}"
+    );
+    let file = Robot::from_path(root().join("robots/kuka_kr1000.yaml")).unwrap();
+    // The real robot: every link 3 % heavier than the file says.
+    let mut truth = file.clone();
+    for joint in &mut truth.joints {
+        joint.link.mass *= 1.03;
+    }
+    let log = dir.join("log.csv");
+    let text = std::fs::read_to_string(&trajectory).unwrap();
+    write_log(&truth, &text, None, &log);
+    let identified = dir.join("identified.yaml");
+    let (ok, report, errors) = dh(&[
+        "identify",
+        "robots/kuka_kr1000.yaml",
+        log.to_str().unwrap(),
+        "--out",
+        identified.to_str().unwrap(),
+        "--sigma",
+        "2",
+    ]);
+    assert!(ok, "{errors}");
+    let after = report
+        .lines()
+        .find(|l| l.contains("held out, identified"))
+        .unwrap();
+    let values: Vec<f64> = after
+        .split_whitespace()
+        .skip(3)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert!(values.iter().all(|&v| v < 1.2 * 2.0), "{report}");
+    assert!(report.contains("Not identifiable"), "{report}");
+    // The identified file is a robot file dh (and so dh_robot!) reads.
+    let again = Robot::from_path(&identified).unwrap();
+    assert!((again.total_mass() - truth.total_mass()).abs() < 0.01 * truth.total_mass());
+    // A payload of 400 kg, 0.2 m out along z of {N}.
+    let payload =
+        dh_core::Payload::new(400.0, [0.0, 0.05, 0.2], [20.0, 20.0, 10.0, 0.0, 0.0, 0.0]).unwrap();
+    let carrying = dir.join("carrying.csv");
+    write_log(&file, &text, Some(&payload), &carrying);
+    let (ok, report, errors) = dh(&[
+        "payload",
+        "robots/kuka_kr1000.yaml",
+        carrying.to_str().unwrap(),
+    ]);
+    assert!(ok, "{errors}");
+    let mass_line = report.lines().find(|l| l.starts_with("Mass ")).unwrap();
+    let mass: f64 = mass_line
+        .split_whitespace()
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!((mass - 400.0).abs() < 0.5, "{report}");
+    // A bad row names its line.
+    let mut broken = std::fs::read_to_string(&log).unwrap();
+    broken = broken.replacen("\n0.1,", "\n0.1,oops,", 1);
+    std::fs::write(&log, broken).unwrap();
+    let (ok, _, errors) = dh(&[
+        "identify",
+        "robots/kuka_kr1000.yaml",
+        log.to_str().unwrap(),
+        "--out",
+        identified.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(errors.contains("log.csv:7: "), "{errors}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

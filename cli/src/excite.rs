@@ -1,0 +1,88 @@
+//! `dh excite`: an excitation trajectory for identification, as CSV (`t, q1.., qd1.., qdd1..`).
+
+use dh_model::excitation::{design, ExcitationConfig};
+use dh_model::Loaded;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::fmt::Write as _;
+use std::path::Path;
+
+pub struct Options {
+    pub seconds: f64,
+    pub rate: f64,
+    pub config: ExcitationConfig,
+}
+
+pub fn run(loaded: &Loaded, out: &Path, options: &Options) -> Result<String, String> {
+    if !(options.seconds.is_finite() && options.seconds > 0.0) {
+        return Err(format!("--seconds must be > 0, found {}", options.seconds));
+    }
+    if !(options.rate.is_finite() && options.rate > 0.0 && options.rate <= 1e5) {
+        return Err(format!(
+            "--rate must be within 0 and 100000 Hz, found {}",
+            options.rate
+        ));
+    }
+    let robot = &loaded.robot;
+    let bar = ProgressBar::new(options.config.candidates as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} candidates ({eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message("optimising the excitation");
+    let found = design(robot, &options.config, |k| bar.set_position(k as u64))?;
+    bar.finish_and_clear();
+    let n = robot.dof();
+    let mut writer = csv::Writer::from_path(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut header = vec!["t".to_owned()];
+    for prefix in ["q", "qd", "qdd"] {
+        header.extend((1..=n).map(|i| format!("{prefix}{i}")));
+    }
+    writer.write_record(&header).map_err(|e| e.to_string())?;
+    let rows = (options.seconds * options.rate).round() as usize + 1;
+    for k in 0..rows {
+        let t = k as f64 / options.rate;
+        let [q, qd, qdd] = found.excitation.state(t);
+        let record: Vec<String> = std::iter::once(t)
+            .chain(q)
+            .chain(qd)
+            .chain(qdd)
+            .map(|v| v.to_string())
+            .collect();
+        writer.write_record(&record).map_err(|e| e.to_string())?;
+    }
+    writer
+        .flush()
+        .map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut report = String::new();
+    let _ = writeln!(
+        report,
+        "{}: {} s at {} Hz ({rows} rows), period {} s, {} harmonics per joint",
+        out.display(),
+        options.seconds,
+        options.rate,
+        options.config.period,
+        options.config.harmonics
+    );
+    let _ = writeln!(
+        report,
+        "condition number of the stacked base regressor ({} base parameters, columns scaled): {:.1} (best random candidate {:.1})",
+        found.base_parameters, found.condition_number, found.first_condition_number
+    );
+    for (joint, (low, high, velocity, acceleration)) in robot.joints.iter().zip(&found.limits) {
+        let default = if joint.limits.is_empty() {
+            " (defaults: the file gives no limits)"
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            report,
+            "  {:<24} q in [{low:.4}, {high:.4}], |qd| <= {velocity:.4}, |qdd| <= {acceleration:.4}{default}",
+            joint.name
+        );
+    }
+    let _ = writeln!(
+        report,
+        "The trajectory starts at q(0), moving: bring the robot there and up to speed before logging."
+    );
+    Ok(report)
+}
