@@ -211,6 +211,7 @@ pub fn identify<'a>(
         })
         .collect();
     let mut count = 0usize;
+    let mut column = DVector::<f64>::zeros(unknowns);
     for (index, sample) in samples.into_iter().enumerate() {
         if sample.q.len() != n || sample.qd.len() != n || sample.qdd.len() != n {
             return Err(format!("sample {index} has not {n} joint values"));
@@ -235,10 +236,11 @@ pub fn identify<'a>(
         for a in 0..6 {
             row[(a, full + a)] = 1.0;
         }
+        // Rank-one updates in place: the sums cost no allocation per sample.
         for (a, (axis_normal, axis_rhs, axis_square)) in per_axis.iter_mut().enumerate() {
-            let r = row.row(a);
-            *axis_normal += r.transpose() * r;
-            *axis_rhs += r.transpose() * wrench[a];
+            column.copy_from(&row.row(a).transpose());
+            axis_normal.ger(1.0, &column, &column, 1.0);
+            axis_rhs.axpy(wrench[a], &column, 1.0);
             *axis_square += wrench[a] * wrench[a];
         }
         count += 1;
