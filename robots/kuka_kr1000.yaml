@@ -36,9 +36,12 @@ base:                       # the foot: 1.2 x 1.2 x 0.6 m box
   mass: 1000.0
   com: [0, 0, -300]
   inertia: {xx: 150.0, yy: 150.0, zz: 240.0}
+# Joint limits (format 1.1, for excitation trajectories): the range the case study's motions
+# use, well inside the KR 1000 titan's axis ranges, at about 1 rad/s and 3 rad/s^2.
 joints:
   - name: a1
     type: revolute
+    limits: {position: [-60, 60], velocity: 57, acceleration: 170}
     alpha: 0
     a: 0
     d: 0
@@ -50,6 +53,7 @@ joints:
       capsule: {from: [0, 0, 0], to: [600, 1100, 0], radius: 450}
   - name: a2
     type: revolute
+    limits: {position: [-35, 5], velocity: 57, acceleration: 170}
     alpha: -90
     a: 600
     d: 1100
@@ -61,6 +65,7 @@ joints:
       capsule: {from: [0, 0, -100], to: [0, 0, 1500], radius: 300}
   - name: a3
     type: revolute
+    limits: {position: [-5, 45], velocity: 57, acceleration: 170}
     alpha: 0
     a: 0
     d: 1400
@@ -72,6 +77,7 @@ joints:
       capsule: {from: [-100, 0, 0], to: [165, 0, 0], radius: 350}
   - name: a4
     type: revolute
+    limits: {position: [-60, 60], velocity: 57, acceleration: 170}
     alpha: 90
     a: 65
     d: 0
@@ -83,6 +89,7 @@ joints:
       capsule: {from: [0, 0, 0], to: [0, -1200, 0], radius: 250}
   - name: a5
     type: revolute
+    limits: {position: [-15, 75], velocity: 57, acceleration: 170}
     alpha: 90
     a: 0
     d: 1200
@@ -94,6 +101,7 @@ joints:
       capsule: {from: [0, 0, 0], to: [0, 372, 0], radius: 200}
   - name: a6
     type: revolute
+    limits: {position: [-90, 90], velocity: 57, acceleration: 170}
     alpha: -90
     a: 0
     d: 372

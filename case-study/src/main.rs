@@ -59,10 +59,14 @@ fn run() -> Result<(), String> {
         evaluation::HOUR,
     );
     report::print_carrying(&carrying);
+    // Identification of a robot further off its file, through `dh identify`'s code path.
+    let identification =
+        kuka_case_study::identification::IdentificationStudy::run(&data::kuka_model()?)?;
+    identification.print();
     report::write(
         &out,
         "summary.json",
-        &report::summary_text(&compensation, &collision, &carrying)?,
+        &report::summary_text(&compensation, &collision, &carrying, &identification)?,
     )?;
     println!("\nPlots and summary.json written to {}", out.display());
     Ok(())

@@ -213,9 +213,13 @@ pub fn summary_text(
     c: &Compensation,
     s: &CollisionStudy,
     carrying: &CarryingResults,
+    identification: &crate::identification::IdentificationStudy,
 ) -> Result<String, String> {
-    let mut text =
-        serde_json::to_string_pretty(&summary(c, s, carrying)).map_err(|e| e.to_string())?;
+    let mut value = summary(c, s, carrying);
+    if let Some(map) = value.as_object_mut() {
+        map.insert("identification".into(), identification.summary());
+    }
+    let mut text = serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?;
     let _ = writeln!(text);
     Ok(text)
 }

@@ -37,6 +37,8 @@ pub struct LogIdentification {
     pub training_after: [f64; 6],
     pub held_out_before: [f64; 6],
     pub held_out_after: [f64; 6],
+    /// The offset fitted alone with the file's model on the training part (for "before").
+    pub file_offset: Wrench,
 }
 
 /// RMS per axis of `raw - offset - base_wrench` of `robot` over rows `range` of the log.
@@ -120,5 +122,6 @@ pub fn identify_log(
         training_rows: training,
         held_out_rows: rows - training,
         identified,
+        file_offset,
     })
 }
