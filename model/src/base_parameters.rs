@@ -11,6 +11,7 @@
 use crate::chain::Chain;
 use crate::model::Robot;
 use crate::newton_euler::link_regressors;
+use crate::random::SplitMix;
 use dh_core::inertia::PARAMETERS;
 use nalgebra::{DMatrix, DVector};
 
@@ -171,21 +172,6 @@ fn preference(bodies: usize) -> Vec<usize> {
         order.extend([7, 3, 0].map(|k| PARAMETERS * body + k));
     }
     order
-}
-
-/// A small deterministic generator, so that the analysis (and the generated code) is the same
-/// on every machine and build.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn uniform(&mut self, low: f64, high: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        low + (high - low) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
 }
 
 /// The base parameters of `robot` (its chain without regrouping).

@@ -8,6 +8,7 @@
 use crate::base_parameters::{base_parameters, full_regressor};
 use crate::chain::Chain;
 use crate::model::{JointKind, JointLimits, Robot};
+use crate::random::SplitMix;
 use nalgebra::DMatrix;
 
 /// Limits assumed where the robot file gives none (documented in `docs/identification.md`):
@@ -93,19 +94,6 @@ pub struct Design {
     /// The limits used per joint: low, high, velocity, acceleration (SI).
     pub limits: Vec<(f64, f64, f64, f64)>,
     pub base_parameters: usize,
-}
-
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
 }
 
 /// The series scaled, joint by joint, to the largest amplitude within the limits (with 2 %
@@ -208,7 +196,7 @@ pub fn design(
                     (0..h)
                         .map(|l| {
                             let base = around.map_or(0.0, |a| a[part][j][l]);
-                            base + spread * random.uniform() / (l + 1) as f64
+                            base + spread * random.uniform(-1.0, 1.0) / (l + 1) as f64
                         })
                         .collect()
                 })

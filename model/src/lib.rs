@@ -21,6 +21,7 @@ mod loading;
 pub mod log;
 pub mod model;
 pub mod newton_euler;
+mod random;
 pub mod robot_file;
 mod runtime;
 pub mod scalar;

@@ -46,6 +46,18 @@ impl Inertia {
         )
     }
 
+    /// The entries of a symmetric tensor (its upper triangle).
+    pub fn from_matrix(m: &Matrix3<f64>) -> Inertia {
+        Inertia {
+            xx: m[(0, 0)],
+            yy: m[(1, 1)],
+            zz: m[(2, 2)],
+            xy: m[(0, 1)],
+            xz: m[(0, 2)],
+            yz: m[(1, 2)],
+        }
+    }
+
     pub fn is_zero(&self) -> bool {
         self.matrix().iter().all(|&v| v == 0.0)
     }

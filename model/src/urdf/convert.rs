@@ -267,14 +267,7 @@ fn link_in(body: &Body, body_in_frame: &Pose) -> Link {
     Link {
         mass,
         com,
-        inertia: Inertia {
-            xx: inertia[(0, 0)],
-            yy: inertia[(1, 1)],
-            zz: inertia[(2, 2)],
-            xy: inertia[(0, 1)],
-            xz: inertia[(0, 2)],
-            yz: inertia[(1, 2)],
-        },
+        inertia: Inertia::from_matrix(&inertia),
         capsule: None,
     }
 }
