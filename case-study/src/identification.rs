@@ -129,13 +129,13 @@ fn seed_result(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedResult, St
         let online = controller_log(cycle, &mut sensor);
         let rows = offline.t.len();
         let models = [
-            (file, &fit.file_offset, &offline),
+            (file, &fit.identified.file_offset, &offline),
             (
                 &fit.identified.robot,
                 &fit.identified.sensor_offset,
                 &offline,
             ),
-            (file, &fit.file_offset, &online),
+            (file, &fit.identified.file_offset, &online),
             (
                 &fit.identified.robot,
                 &fit.identified.sensor_offset,

@@ -100,6 +100,8 @@ pub struct Identified {
     pub robot: Robot,
     /// Constant offset of the sensor.
     pub sensor_offset: Wrench,
+    /// The offset fitted alone with the file's model (the mean residual; `rms_before` uses it).
+    pub file_offset: Wrench,
     /// RMS per axis (`[fx, fy, fz, mx, my, mz]`) of `raw - offset - base_wrench` over the
     /// samples, with the file's model (the offset fitted alone) and with the identified one.
     pub rms_before: [f64; 6],
@@ -159,14 +161,7 @@ fn link_of(
     Ok(Link {
         mass: b.mass,
         com,
-        inertia: Inertia {
-            xx: inertia[(0, 0)],
-            yy: inertia[(1, 1)],
-            zz: inertia[(2, 2)],
-            xy: inertia[(0, 1)],
-            xz: inertia[(0, 2)],
-            yz: inertia[(1, 2)],
-        },
+        inertia: Inertia::from_matrix(&inertia),
         capsule,
     })
 }
@@ -376,6 +371,7 @@ pub fn identify<'a>(
     Ok(Identified {
         robot: identified,
         sensor_offset: Wrench::from_array(core::array::from_fn(|a| solution[full + a])),
+        file_offset: Wrench::from_array(offset_alone),
         rms_before,
         rms_after,
         samples: count,

@@ -37,8 +37,6 @@ pub struct LogIdentification {
     pub training_after: [f64; 6],
     pub held_out_before: [f64; 6],
     pub held_out_after: [f64; 6],
-    /// The offset fitted alone with the file's model on the training part (for "before").
-    pub file_offset: Wrench,
 }
 
 /// RMS per axis of `raw - offset - base_wrench` of `robot` over rows `range` of the log.
@@ -96,32 +94,15 @@ pub fn identify_log(
             None => e,
         }
     })?;
-    // The file's model with the offset fitted alone on the training part.
-    let chain = Chain::new(robot);
-    let mut mean = [0.0; 6];
-    for k in 0..training {
-        let w = reference(&chain, &log.q[k], &log.qd[k], &log.qdd[k]);
-        let residual =
-            (Wrench::from_array(log.wrench[k]) - Wrench::new(w.force, w.moment)).to_array();
-        for (m, r) in mean.iter_mut().zip(residual) {
-            *m += r / training as f64;
-        }
-    }
-    let file_offset = Wrench::from_array(mean);
     let held_out = training..rows;
     Ok(LogIdentification {
-        training_before: residual_rms(robot, &file_offset, log, 0..training),
-        training_after: residual_rms(
-            &identified.robot,
-            &identified.sensor_offset,
-            log,
-            0..training,
-        ),
-        held_out_before: residual_rms(robot, &file_offset, log, held_out.clone()),
+        // The fit's own sums give the training part's residuals.
+        training_before: identified.rms_before,
+        training_after: identified.rms_after,
+        held_out_before: residual_rms(robot, &identified.file_offset, log, held_out.clone()),
         held_out_after: residual_rms(&identified.robot, &identified.sensor_offset, log, held_out),
         training_rows: training,
         held_out_rows: rows - training,
         identified,
-        file_offset,
     })
 }
