@@ -36,10 +36,30 @@ Model mismatch (--mismatch): the simulated robot's link masses are off by up to 
 centres of mass by up to 10 mm (uniform, seeded) from the file's, while the controller's
 feed-forward and the monitor keep the file's model.
 
-Output (validation/collision/): *.f32z (float32 rows, compressed losslessly: `f32z.py`) and
-index.json describing columns, trials and contacts.
+Drives (--drives, for a joint-side monitor such as a generalised-momentum observer): the same
+trajectories and contacts (the same draws), the simulated robot's joints with friction
+    tau_friction_i = -(fv_i qd_i + fc_i tanh(qd_i / 0.01 rad/s))
+(held over each step at the state it starts from, like the drive torque), and the controller
+adding the same friction's compensation at its desired velocity, fv_i qdr_i + fc_i
+tanh(qdr_i / 0.01 rad/s), to its feed-forward torque (not to what qdd_ff is computed from, so
+qdd_ff means what it means without --drives, and the tracking is that of the frictionless
+robot). fv_i x 1 rad/s is 1 % and fc_i 1.5 % of joint i's peak |drive torque| over the
+contact-free cycles without --drives (41362, 4917, 4046, 3529, 432, 6.58 N*m), rounded to two
+significant figures: fv = (410, 49, 40, 35, 4.3, 0.066) N*m*s/rad, fc = (620, 74, 61, 53, 6.5,
+0.099) N*m. Two more groups of columns: qd1..qd6, the simulated robot's joint velocity at the
+sample, and tau1..tau6, the torque the drives apply from the sample over the next step
+(feed-forward, friction compensation and PD; the friction itself not included). index.json
+also holds "drives": true, "friction" (the parameters) and "peak_drive_torque_nm" (per joint,
+max |tau| over this run's contact-free cycles, compensation included: within 3 % of the
+figures above). On those cycles the friction reaches 2-6 % of the peak drive torque (1.4 kN*m
+at joint 1), the tracking and the base wrench stay within 1e-5 deg and 0.04 N, N*m of the
+frictionless run's, and tau + tau_friction(qd) = M(q) qdd + h(q, qd) to the float32 rounding
+of qd (1.3 N*m at joint 1, 3e-5 of its peak, by differences of the logged qd).
 
-    python collision_data.py [--trials-per-case N] [--seed S] [--out DIR]
+Output (validation/collision/, --mismatch in mismatch/, --drives in drives/): *.f32z (float32
+rows, compressed losslessly: `f32z.py`) and index.json describing columns, trials and contacts.
+
+    python collision_data.py [--mismatch | --drives] [--trials-per-case N] [--seed S] [--out DIR]
 """
 
 import argparse
@@ -65,6 +85,12 @@ WINDOW = 0.5
 ONSET = 0.2
 COLUMNS = ["t"] + [f"q{i}" for i in range(1, 7)] + [f"qd_cmd{i}" for i in range(1, 7)] + \
     [f"qdd_ff{i}" for i in range(1, 7)] + ["fx", "fy", "fz", "tx", "ty", "tz", "contact_n"]
+DRIVE_COLUMNS = [f"qd{i}" for i in range(1, 7)] + [f"tau{i}" for i in range(1, 7)]
+# --drives: joint friction, from the peak drive torques of the contact-free cycles without it
+# (see the module's documentation).
+VISCOUS = [410.0, 49.0, 40.0, 35.0, 4.3, 0.066]  # N*m*s/rad
+COULOMB = [620.0, 74.0, 61.0, 53.0, 6.5, 0.099]  # N*m
+SMOOTH = 0.01  # rad/s
 
 
 def quintic(q0, q1, duration, t):
@@ -132,10 +158,28 @@ def perturbed(robot, rng):
     return robot
 
 
+class Friction:
+    """Viscous plus smoothed Coulomb friction in every joint."""
+
+    def __init__(self, viscous=VISCOUS, coulomb=COULOMB, smooth=SMOOTH):
+        self.viscous, self.coulomb, self.smooth = np.array(viscous), np.array(coulomb), smooth
+
+    def __call__(self, qd):
+        """The torque the friction exerts on the joints moving at qd (opposing the motion)."""
+        return -(self.viscous * qd + self.coulomb * np.tanh(qd / self.smooth))
+
+    def described(self):
+        return {"viscous_nm_s_per_rad": self.viscous.tolist(), "coulomb_nm": self.coulomb.tolist(),
+                "smooth_rad_s": self.smooth}
+
+
 class Simulation:
-    def __init__(self, robot, trajectory, simulated=None, payload=None):
+    def __init__(self, robot, trajectory, simulated=None, payload=None, friction=None):
         self.robot = robot
         self.trajectory = trajectory
+        # With a `Friction`, the simulated joints have it, the controller compensates it at its
+        # desired velocity, and the rows end with the joint velocity and the drive torque.
+        self.friction = friction
         # The simulated robot may differ from the model the controller uses, and may carry a
         # payload (a `robot_file.Body` in {N}; carrying_data.py varies it with `vary`).
         self.sim = MujocoRobot(simulated or robot, payload)
@@ -159,14 +203,16 @@ class Simulation:
     def control(self):
         """Torque for the next step: feed-forward of the desired motion at the middle of the
         step it is held for (so holding it costs an error of order dt^2, not dt), plus PD on
-        the tracking error now. Also returns what the controller hands the monitor: the
-        commanded velocity now and the acceleration the feed-forward gives at the measured
-        position (see the module's documentation)."""
+        the tracking error now; with friction, plus its compensation at the commanded velocity.
+        Also returns what the controller hands the monitor: the commanded velocity now and the
+        acceleration the (rigid-body) feed-forward gives at the measured position (see the
+        module's documentation)."""
         d = self.sim.data
         qr, qdr, _ = self.trajectory(d.time)
         middle = self.trajectory(d.time + DT / 2)
         _, _, ff = self.planner.dynamics(*middle)
-        return self.torque(ff, qr - d.qpos, qdr - d.qvel), qdr, self.planner.forward(d.qpos, qdr, ff)
+        drive = ff if self.friction is None else ff - self.friction(qdr)
+        return self.torque(drive, qr - d.qpos, qdr - d.qvel), qdr, self.planner.forward(d.qpos, qdr, ff)
 
     def torque(self, ff, error, rate):
         """Feed-forward plus PD: a position loop per joint."""
@@ -177,9 +223,15 @@ class Simulation:
         middle of each step before the step, and with the new time before the logged instant.
         Nothing here (carrying_data.py: the payload and the controller's model of it)."""
 
+    def applied(self, tau):
+        """The generalised force on the joints under the drive torque tau: with friction, at the
+        joint velocity now (held over the step, as tau is)."""
+        return tau if self.friction is None else tau + self.friction(self.sim.data.qvel)
+
     def step(self, contact=None):
         """One 1 ms step; contact = (link index, point in the link frame, force in the link
-        frame) held over the step. Returns the row logged at the new time."""
+        frame) held over the step. Returns the row logged at the new time (with friction,
+        followed by the joint velocity and the drive torque from the new time on)."""
         m, d = self.sim.model, self.sim.data
         d.xfrc_applied[:] = 0
         if contact is not None:
@@ -192,16 +244,17 @@ class Simulation:
             d.xfrc_applied[body, 3:] = np.cross(world_point - d.xipos[body], world_force)
         self.vary(d.time + DT / 2)
         tau, _, _ = self.control()
-        d.qfrc_applied[:] = tau
+        d.qfrc_applied[:] = self.applied(tau)
         mujoco.mj_step(m, d)
         # The sensor at the new instant, under the torque the controller applies there.
         self.vary(d.time)
         tau, qdr, qdd_ff = self.control()
-        d.qfrc_applied[:] = tau
+        d.qfrc_applied[:] = self.applied(tau)
         mujoco.mj_forward(m, d)
         force, torque = self.sim.sensor_reading()
         magnitude = float(np.linalg.norm(force_on(contact))) if contact is not None else 0.0
-        return [d.time, *d.qpos, *qdr, *qdd_ff, *(-force), *(-torque), magnitude]
+        row = [d.time, *d.qpos, *qdr, *qdd_ff, *(-force), *(-torque), magnitude]
+        return row if self.friction is None else row + [*d.qvel, *tau]
 
 
 def force_on(contact):
@@ -274,31 +327,43 @@ def random_contact(robot, rng):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--trials-per-case", type=int, default=16)
-    parser.add_argument("--mismatch", action="store_true", help="simulate a robot that differs from the model")
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--mismatch", action="store_true", help="simulate a robot that differs from the model")
+    mode.add_argument("--drives", action="store_true", help="joint friction; log joint velocities and drive torques")
     parser.add_argument("--seed", type=int, default=7)
     parser.add_argument("--out", type=pathlib.Path, default=ROOT / "validation" / "collision")
     args = parser.parse_args()
     robot = robot_file.load(ROOT / "robots" / "kuka_kr1000.yaml")
     rng = np.random.default_rng(args.seed)
     simulated = perturbed(robot, np.random.default_rng(args.seed + 1000)) if args.mismatch else None
-    if args.mismatch and args.out == ROOT / "validation" / "collision":
-        args.out = args.out / "mismatch"
+    friction = Friction() if args.drives else None
+    if args.out == ROOT / "validation" / "collision" and (args.mismatch or args.drives):
+        args.out = args.out / ("mismatch" if args.mismatch else "drives")
     args.out.mkdir(parents=True, exist_ok=True)
-    index = {"mismatch": bool(args.mismatch), "columns": COLUMNS, "dt": DT, "window_s": WINDOW, "onset_s": ONSET, "free": [], "trials": []}
+    columns = COLUMNS + DRIVE_COLUMNS if args.drives else COLUMNS
+    index = {"mismatch": bool(args.mismatch), "columns": columns, "dt": DT, "window_s": WINDOW, "onset_s": ONSET, "free": [], "trials": []}
+    if args.drives:
+        index.update({"drives": True, "friction": friction.described()})
+    peak_drive = np.zeros(robot.dof)
 
     for name, (trajectory, period) in TRAJECTORIES.items():
-        sim = Simulation(robot, trajectory, simulated)
+        sim = Simulation(robot, trajectory, simulated, friction=friction)
         # The second cycle: the first starts with the controller's transient (with mismatch,
         # the start state is not the simulated robot's steady tracking state), and the
         # evaluation replays cycles back to back.
         for _ in range(int(round(period / DT))):
             sim.step()
         rows = [sim.step() for _ in range(int(round(period / DT)))]
+        if args.drives:
+            peak_drive = np.maximum(peak_drive, np.max(np.abs(np.array(rows)[:, -robot.dof:]), axis=0))
         f32z.write(args.out / f"free_{name}.f32z", rows)
         index["free"].append({"trajectory": name, "file": f"free_{name}.f32z", "rows": len(rows), "seconds": period})
 
+    if args.drives:
+        index["peak_drive_torque_nm"] = peak_drive.tolist()
+
     # Contact-free, for identifying the model (not part of the evaluation's contact-free hour).
-    sim = Simulation(robot, excitation, simulated)
+    sim = Simulation(robot, excitation, simulated, friction=friction)
     for _ in range(int(round(1.0 / DT))):
         sim.step()
     rows = [sim.step() for _ in range(int(round(IDENTIFICATION_SECONDS / DT)))]
@@ -314,7 +379,7 @@ def main():
     all_rows = []
     for k, (peak, kind, name, start) in enumerate(trials):
         trajectory, _ = TRAJECTORIES[name]
-        sim = Simulation(robot, trajectory, simulated)
+        sim = Simulation(robot, trajectory, simulated, friction=friction)
         for _ in range(int(round(start / DT))):
             sim.step()
         # Run to the onset, then draw a contact a pusher can reach at that pose.
@@ -337,6 +402,8 @@ def main():
     index["trials_file"] = "trials.f32z"
     (args.out / "index.json").write_text(json.dumps(index, indent=1) + "\n")
     print(f"{len(trials)} contact trials, {len(index['free'])} contact-free cycles -> {args.out}")
+    if args.drives:
+        print(f"peak drive torques (contact-free cycles): {', '.join(f'{x:.1f}' for x in peak_drive)} N*m")
 
 
 if __name__ == "__main__":
