@@ -21,7 +21,8 @@
 //! chain is converted exactly to modified D-H (`docs/urdf.md`).
 //!
 //! With `default-features = false` the crate is `#![no_std]`: generated code, [`Wrench`],
-//! [`RobotDynamics`], the [`CollisionMonitor`] and localisation, with `libm` for trigonometry.
+//! [`RobotDynamics`], the [`CollisionMonitor`], the [`JointMonitor`] on the drives' torques and
+//! localisation, with `libm` for trigonometry.
 //! The `std` feature (default) adds the runtime model of `dh-model` ([`Robot`],
 //! [`RuntimeRobot`], identification, the robot-file writer).
 
@@ -31,6 +32,7 @@
 extern crate std;
 
 pub mod collision;
+pub mod joint_monitor;
 pub mod localisation;
 mod surface;
 
@@ -42,10 +44,16 @@ pub use collision::{
 /// users' code names the same versions.
 pub use dh_core::nalgebra;
 pub use dh_core::{
-    Axis, Capsule, EstimatorConfig, EstimatorError, Payload, PayloadError, PayloadEstimate,
-    PayloadEstimator, PayloadRegressor, RobotDynamics, Wrench,
+    Axis, Capsule, EstimatorConfig, EstimatorError, FrictionError, FrictionEstimator,
+    JointFriction, Payload, PayloadError, PayloadEstimate, PayloadEstimator, PayloadRegressor,
+    RobotDynamics, Wrench,
 };
-pub use localisation::{fit_contact, locate_contact, ContactEstimate, ContactFit, LineOfAction};
+pub use joint_monitor::{
+    identify_friction, DriveSample, JointEvent, JointMonitor, JointMonitorConfig, JointStatus,
+};
+pub use localisation::{
+    fit_contact, fit_contact_on, locate_contact, ContactEstimate, ContactFit, LineOfAction,
+};
 
 /// The runtime model: robot files read at run time, the f64 recursion, kinematics,
 /// identification and the robot-file writer.

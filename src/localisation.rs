@@ -156,10 +156,22 @@ pub fn fit_contact<const L: usize>(
     capsules: &[Option<Capsule>; L],
     min_force: f64,
 ) -> Option<ContactFit> {
+    fit_contact_on(wrench, capsules, &[true; L], min_force)
+}
+
+/// [`fit_contact`] with the contact on one of the links marked in `candidates` (every capsule
+/// still blocks a pusher's path): for when another signal, such as the joint residual
+/// ([`crate::JointMonitor::isolated_link`]), tells which link was touched.
+pub fn fit_contact_on<const L: usize>(
+    wrench: &Wrench,
+    capsules: &[Option<Capsule>; L],
+    candidates: &[bool; L],
+    min_force: f64,
+) -> Option<ContactFit> {
     let (w, scale) = well_scaled(wrench)?;
     if scale != 1.0 {
         // Fitted at unit scale: the fit is linear in the wrench.
-        let mut fit = fit_contact(&w, capsules, min_force / scale)?;
+        let mut fit = fit_contact_on(&w, capsules, candidates, min_force / scale)?;
         fit.force *= scale;
         fit.misfit *= scale;
         return (fit.force.iter().all(|v| v.is_finite()) && fit.misfit.is_finite()).then_some(fit);
@@ -207,7 +219,9 @@ pub fn fit_contact<const L: usize>(
     let mut best: Option<(ContactFit, f64, f64)> = None;
     let mut best_per_link: [Option<(ContactFit, f64, f64)>; L] = [None; L];
     for (link, sheet) in sheets.iter().enumerate() {
-        let Some(sheet) = sheet else { continue };
+        let Some(sheet) = sheet.as_ref().filter(|_| candidates[link]) else {
+            continue;
+        };
         let mut link_best = None;
         let arounds: [Vector3<f64>; AROUND] = core::array::from_fn(|j| {
             sheet.around(core::f64::consts::TAU * j as f64 / AROUND as f64)

@@ -1,5 +1,6 @@
 //! The value types and the trait that generated robot types, runtime models, the collision
 //! monitor and identification share: [`Wrench`], [`Axis`], [`Capsule`], [`Payload`],
+//! [`JointFriction`],
 //! [`RobotDynamics`], the physical-possibility rule for inertia, and
 //! the few float functions that `no_std` code needs from `libm`.
 //!
@@ -13,6 +14,7 @@ extern crate std;
 
 mod capsule;
 mod dynamics;
+mod friction;
 pub mod inertia;
 pub mod math;
 mod payload;
@@ -24,6 +26,7 @@ pub use nalgebra;
 
 pub use capsule::{nearest_on_segment, point_segment_distance, segment_distance, Capsule};
 pub use dynamics::{PayloadRegressor, RobotDynamics};
+pub use friction::{FrictionError, FrictionEstimator, JointFriction};
 pub use inertia::{check_inertia, InertiaProblem};
 pub use payload::{Payload, PayloadError};
 pub use payload_estimation::{EstimatorConfig, EstimatorError, PayloadEstimate, PayloadEstimator};

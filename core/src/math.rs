@@ -20,6 +20,10 @@ mod imp {
     pub fn cos(x: f64) -> f64 {
         x.cos()
     }
+    #[inline(always)]
+    pub fn tanh(x: f64) -> f64 {
+        x.tanh()
+    }
 }
 
 #[cfg(not(feature = "std"))]
@@ -40,9 +44,13 @@ mod imp {
     pub fn cos(x: f64) -> f64 {
         libm::cos(x)
     }
+    #[inline(always)]
+    pub fn tanh(x: f64) -> f64 {
+        libm::tanh(x)
+    }
 }
 
-pub use imp::{cos, sin, sin_cos, sqrt};
+pub use imp::{cos, sin, sin_cos, sqrt, tanh};
 
 #[cfg(test)]
 mod tests {
@@ -56,5 +64,9 @@ mod tests {
             assert!((super::sin(x) - s).abs() <= 1e-15 && (super::cos(x) - c).abs() <= 1e-15);
         }
         assert_eq!(super::sqrt(2.25), 1.5);
+        for k in -50..50 {
+            let x = f64::from(k) * 0.137;
+            assert!((super::tanh(x) - libm::tanh(x)).abs() <= 1e-15, "{x}");
+        }
     }
 }

@@ -8,6 +8,8 @@ pub enum Input {
     Position,
     Velocity,
     Acceleration,
+    /// The drive torque ([`crate::JointMonitor`]).
+    Torque,
 }
 
 /// Which of the monitor's intermediate results was not a finite number.
@@ -23,6 +25,8 @@ pub enum Stage {
     Bias,
     /// A contact's impulse or pose.
     Impulse,
+    /// The joint monitor's mass matrix, bias torques or residual.
+    Observer,
 }
 
 /// Why a sample or a setting was refused. A refused sample changes no state, with one

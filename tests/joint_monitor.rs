@@ -1,0 +1,221 @@
+//! The joint monitor (generalised-momentum observer) and friction identification on motions
+//! integrated by hand (a turntable: M = I_zz + m r^2, no gravity or velocity terms) and on the
+//! KUKA driven by its own forward dynamics with an external joint torque. The MuJoCo contacts
+//! are in the case study (`collision_fused` in summary.json).
+
+use dh_dynamics::collision::Input;
+use dh_dynamics::{
+    identify_friction, DriveSample, JointFriction, JointMonitor, JointMonitorConfig, MonitorError,
+    Payload, RobotDynamics, RuntimeRobot,
+};
+
+const TURNTABLE: &str = "name: turntable\nconvention: modified\nunits: {length: m, angle: rad, inertia: kg*m^2}\njoints:\n  - type: revolute\n    alpha: 0\n    a: 0\n    d: 0\n    theta: 0\n    link:\n      mass: 2.0\n      com: [0.5, 0, 0]\n      inertia: {xx: 0.1, yy: 0.2, zz: 0.3}\n";
+const INERTIA: f64 = 0.3 + 2.0 * 0.25;
+
+fn turntable() -> RuntimeRobot<1> {
+    RuntimeRobot::new(TURNTABLE.parse::<dh_dynamics::Robot>().unwrap()).unwrap()
+}
+
+/// (t, q, qd, tau) at 1 kHz of the turntable under the drive torque `drive(t)`, friction and
+/// the external torque `external(t)`: I qdd = tau + ext - fv qd - fc tanh(qd / 0.01), by RK4
+/// at 0.1 ms with each torque held over its 1 ms sample step.
+fn simulate_turntable(
+    seconds: f64,
+    friction: (f64, f64),
+    drive: impl Fn(f64) -> f64,
+    external: impl Fn(f64) -> f64,
+) -> Vec<(f64, f64, f64, f64)> {
+    let (fv, fc) = friction;
+    let (mut q, mut qd) = (0.0f64, 0.0f64);
+    let mut rows = Vec::new();
+    let steps = (seconds * 1000.0).round() as usize;
+    for k in 0..=steps {
+        let t = k as f64 * 1e-3;
+        let (tau, ext) = (drive(t), external(t));
+        rows.push((t, q, qd, tau));
+        let accel = |v: f64| (tau + ext - fv * v - fc * (v / 0.01).tanh()) / INERTIA;
+        for _ in 0..10 {
+            let h = 1e-4;
+            let (k1q, k1v) = (qd, accel(qd));
+            let (k2q, k2v) = (qd + 0.5 * h * k1v, accel(qd + 0.5 * h * k1v));
+            let (k3q, k3v) = (qd + 0.5 * h * k2v, accel(qd + 0.5 * h * k2v));
+            let (k4q, k4v) = (qd + h * k3v, accel(qd + h * k3v));
+            q += h / 6.0 * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
+            qd += h / 6.0 * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
+        }
+    }
+    rows
+}
+
+fn drive(t: f64) -> f64 {
+    // Back and forth at several speeds, through rest.
+    2.0 * (3.0 * t).sin() + 0.8 * (7.3 * t).cos()
+}
+
+#[test]
+fn the_residual_follows_an_external_torque_with_the_observer_time_constant() {
+    let friction = (0.5, 0.2);
+    let onset = 1.0;
+    let rows = simulate_turntable(1.2, friction, drive, |t| if t >= onset { 0.4 } else { 0.0 });
+    let config = JointMonitorConfig {
+        gain: 50.0,
+        threshold: [0.2],
+        torque_fraction: 0.0,
+        debounce_samples: 1,
+        ..JointMonitorConfig::default()
+    };
+    let model = JointFriction::new([friction.0], [friction.1], 0.01).unwrap();
+    let mut monitor = JointMonitor::new(turntable(), config, model).unwrap();
+    let mut raised = None;
+    for &(t, q, qd, tau) in &rows {
+        let status = monitor.update(t, &[q], &[qd], &[tau]).unwrap();
+        if t < onset {
+            // Exact model: nothing unexplained but the trapezoidal rule's error where the
+            // Coulomb part reverses steeply (over 0.01 rad/s): 0.5 % of the contact's torque.
+            assert!(
+                status.residual[0].abs() < 2e-3,
+                "{t}: {:?}",
+                status.residual
+            );
+        }
+        if let Some(e) = status.event {
+            raised.get_or_insert(e);
+        }
+        if (t - (onset + 0.1)).abs() < 1e-9 {
+            // r' = K (ext - r): 0.4 (1 - exp(-5)) after 0.1 s, within the discretisation.
+            let expected = 0.4 * (1.0 - (-5.0f64).exp());
+            assert!((status.residual[0] - expected).abs() < 0.01 * expected);
+        }
+    }
+    // Half the torque is reached after ln 2 / K = 13.9 ms (the torque enters the step after
+    // the sample at the onset).
+    let e = raised.expect("the contact is raised");
+    assert!((e.time - onset - 0.0149).abs() <= 0.0021, "{}", e.time);
+    assert_eq!((e.joint, monitor.isolated_link()), (0, Some(0)));
+}
+
+#[test]
+fn friction_is_recovered_from_contact_free_motion() {
+    let truth = (0.5, 0.2);
+    let rows = simulate_turntable(20.0, truth, drive, |_| 0.0);
+    let samples = rows.iter().map(|(t, q, qd, tau)| DriveSample {
+        t: *t,
+        q: std::slice::from_ref(q).try_into().unwrap(),
+        qd: std::slice::from_ref(qd).try_into().unwrap(),
+        tau: std::slice::from_ref(tau).try_into().unwrap(),
+    });
+    let f = identify_friction(&turntable(), &Payload::NONE, samples, 0.01, 50, 0.002).unwrap();
+    assert!((f.viscous[0] - truth.0).abs() < 1e-3 * truth.0, "{f:?}");
+    assert!((f.coulomb[0] - truth.1).abs() < 1e-3 * truth.1, "{f:?}");
+}
+
+dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
+
+/// The KUKA under its own forward dynamics (RK4 at 1 ms, torques held over each step): a
+/// contact on link 3 gives joint torques on joints 1 to 3 only, and the monitor names link 3.
+#[test]
+fn a_contact_on_link_3_is_isolated_to_link_3() {
+    let robot = KukaKr1000Titan;
+    let dt = 1e-3;
+    let (mut q, mut qd) = ([0.1, -0.4, 0.6, 0.2, 0.5, 0.0], [0.0; 6]);
+    let external = [350.0, -420.0, 260.0, 0.0, 0.0, 0.0];
+    let mut monitor = JointMonitor::new(
+        robot,
+        JointMonitorConfig {
+            threshold: [100.0; 6],
+            torque_fraction: 0.0,
+            ..JointMonitorConfig::default()
+        },
+        JointFriction::NONE,
+    )
+    .unwrap();
+    let mut raised = None;
+    for k in 0..400 {
+        let t = k as f64 * dt;
+        // Gravity compensation plus a slow swing of joint 1.
+        let mut tau = robot.gravity_torques(&q);
+        tau[0] += 2000.0 * (2.0 * t).sin();
+        let status = monitor.update(t, &q, &qd, &tau).unwrap();
+        if t < 0.2 {
+            assert!(status.residual.iter().all(|r| r.abs() < 1.0), "{t}");
+        }
+        raised = raised.or(status.event);
+        let ext = if t >= 0.2 { external } else { [0.0; 6] };
+        let f = |q: &[f64; 6], qd: &[f64; 6]| {
+            robot.forward_dynamics(q, qd, &std::array::from_fn(|i| tau[i] + ext[i]))
+        };
+        // RK4 with the torque held.
+        let add = |a: &[f64; 6], b: &[f64; 6], s: f64| -> [f64; 6] {
+            std::array::from_fn(|i| a[i] + s * b[i])
+        };
+        let k1 = (qd, f(&q, &qd));
+        let k2 = (
+            add(&qd, &k1.1, dt / 2.0),
+            f(&add(&q, &k1.0, dt / 2.0), &add(&qd, &k1.1, dt / 2.0)),
+        );
+        let k3 = (
+            add(&qd, &k2.1, dt / 2.0),
+            f(&add(&q, &k2.0, dt / 2.0), &add(&qd, &k2.1, dt / 2.0)),
+        );
+        let k4 = (
+            add(&qd, &k3.1, dt),
+            f(&add(&q, &k3.0, dt), &add(&qd, &k3.1, dt)),
+        );
+        for i in 0..6 {
+            q[i] += dt / 6.0 * (k1.0[i] + 2.0 * k2.0[i] + 2.0 * k3.0[i] + k4.0[i]);
+            qd[i] += dt / 6.0 * (k1.1[i] + 2.0 * k2.1[i] + 2.0 * k3.1[i] + k4.1[i]);
+        }
+    }
+    let e = raised.expect("raised");
+    assert!(e.time > 0.2 && e.time < 0.215, "{}", e.time);
+    assert_eq!(monitor.isolated_link(), Some(2));
+    // After 0.2 s (ten time constants) the residual is the external torque.
+    let r = monitor.residual();
+    for i in 0..6 {
+        assert!((r[i] - external[i]).abs() < 0.01 * 420.0, "{r:?}");
+    }
+}
+
+#[test]
+fn bad_samples_are_refused_and_change_nothing() {
+    let mut monitor = JointMonitor::new(
+        turntable(),
+        JointMonitorConfig::default(),
+        JointFriction::NONE,
+    )
+    .unwrap();
+    monitor.update(0.0, &[0.0], &[1.0], &[0.5]).unwrap();
+    let before = monitor.clone();
+    assert_eq!(
+        monitor.update(0.001, &[0.0], &[1.0], &[f64::NAN]),
+        Err(MonitorError::NonFinite(Input::Torque))
+    );
+    assert_eq!(
+        monitor.update(0.0, &[0.0], &[1.0], &[0.5]),
+        Err(MonitorError::NotNewer {
+            last: 0.0,
+            now: 0.0
+        })
+    );
+    assert!(matches!(
+        monitor.update(0.001, &[0.0], &[1e9], &[0.5]),
+        Err(MonitorError::Implausible {
+            input: Input::Velocity,
+            ..
+        })
+    ));
+    assert_eq!(format!("{:?}", monitor), format!("{:?}", before));
+    assert!(matches!(
+        monitor.update(1.0, &[0.0], &[1.0], &[0.5]),
+        Err(MonitorError::Gap { .. })
+    ));
+    assert!(JointMonitor::new(
+        turntable(),
+        JointMonitorConfig {
+            gain: 0.0,
+            ..JointMonitorConfig::default()
+        },
+        JointFriction::NONE
+    )
+    .is_err());
+}
