@@ -113,7 +113,27 @@ pub struct Row {
     pub qd: [f64; N],
     pub qdd: [f64; N],
     pub wrench: Wrench,
+    /// In the drives dataset (`collision_data.py --drives`): the joint velocity and the drive
+    /// torque applied from this instant over the next step.
+    pub drive: Option<Drive>,
 }
+
+/// What the drives' side of a row holds (clean, before the measurement model).
+#[derive(Clone, Copy)]
+pub struct Drive {
+    pub qd: [f64; N],
+    pub tau: [f64; N],
+}
+
+/// Columns of a collision dataset without and with the drives' side.
+pub const COLUMNS: usize = 26;
+pub const DRIVE_COLUMNS: usize = COLUMNS + 2 * N;
+
+/// The simulated contacts with joint friction and the drives' torques logged.
+pub const COLLISION_DRIVES: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../validation/collision/drives"
+);
 
 /// One simulated contact.
 pub struct Trial {
@@ -152,6 +172,10 @@ pub(crate) fn rows_from(bytes: &[u8], name: &str, columns: usize) -> Result<Vec<
             qd: std::array::from_fn(|i| r[7 + i]),
             qdd: std::array::from_fn(|i| r[13 + i]),
             wrench: Wrench::from_array(std::array::from_fn(|i| r[19 + i])),
+            drive: (columns >= DRIVE_COLUMNS).then(|| Drive {
+                qd: std::array::from_fn(|i| r[COLUMNS + i]),
+                tau: std::array::from_fn(|i| r[COLUMNS + N + i]),
+            }),
         })
         .collect())
 }
@@ -164,9 +188,9 @@ pub fn load_collision(dir: &str) -> Result<Dataset, String> {
     let index: serde_json::Value = serde_json::from_slice(&read("index.json")?)
         .map_err(|e| format!("{dir}/index.json: {e}"))?;
     let columns = index["columns"].as_array().map_or(0, Vec::len);
-    if columns != 26 {
+    if columns != COLUMNS && columns != DRIVE_COLUMNS {
         return Err(format!(
-            "{dir}/index.json: expected 26 columns, found {columns}"
+            "{dir}/index.json: expected {COLUMNS} or {DRIVE_COLUMNS} columns, found {columns}"
         ));
     }
     let mut free = Vec::new();

@@ -15,6 +15,7 @@ pub mod carrying;
 pub mod data;
 pub mod evaluation;
 pub mod f32z;
+pub mod fused;
 pub mod identification;
 pub mod measurement;
 pub mod plots;

@@ -63,10 +63,23 @@ fn run() -> Result<(), String> {
     let identification =
         kuka_case_study::identification::IdentificationStudy::run(&data::kuka_model()?)?;
     identification.print();
+    // Detection fusing the base sensor with the drives' torques (joint friction simulated).
+    let fused = kuka_case_study::fused::FusedStudy::run(
+        &data::kuka_model()?,
+        kuka_case_study::fused::FUSED_REPEATS,
+        evaluation::HOUR,
+    )?;
+    fused.print();
     report::write(
         &out,
         "summary.json",
-        &report::summary_text(&compensation, &collision, &carrying, &identification)?,
+        &report::summary_text(
+            &compensation,
+            &collision,
+            &carrying,
+            &identification,
+            &fused,
+        )?,
     )?;
     println!("\nPlots and summary.json written to {}", out.display());
     Ok(())

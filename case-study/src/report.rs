@@ -214,10 +214,12 @@ pub fn summary_text(
     s: &CollisionStudy,
     carrying: &CarryingResults,
     identification: &crate::identification::IdentificationStudy,
+    fused: &crate::fused::FusedStudy,
 ) -> Result<String, String> {
     let mut value = summary(c, s, carrying);
     if let Some(map) = value.as_object_mut() {
         map.insert("identification".into(), identification.summary());
+        map.insert("collision_fused".into(), fused.summary());
     }
     let mut text = serde_json::to_string_pretty(&value).map_err(|e| e.to_string())?;
     let _ = writeln!(text);

@@ -1,0 +1,19 @@
+//! Issue 12's evaluation alone (the full case study runs it too): `cargo run --release -p
+//! kuka-case-study --example fused [-- SECONDS REPEATS]`.
+
+use kuka_case_study::{data, fused};
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let seconds: f64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(3600.0);
+    let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(4);
+    let run = || -> Result<(), String> {
+        let study = fused::FusedStudy::run(&data::kuka_model()?, repeats, seconds)?;
+        study.print();
+        Ok(())
+    };
+    if let Err(e) = run() {
+        eprintln!("{e}");
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,459 @@
+//! Detection that fuses the base sensor with the drives' torques (issue 12): the simulated
+//! contacts of `validation/collision/drives/` (the same trajectories and contacts as the
+//! base-only evaluation, joint friction in the simulated robot, the drive torques logged),
+//! under the base sensor's measurement model and a drive model:
+//!
+//! - drive torque: white noise of 0.5 % of the joint's peak torque per sample, then a 16-bit
+//!   converter over twice the peak each way;
+//! - joint velocity: the drive's, from its motor encoder (2^20 counts per motor turn behind a
+//!   gear of [`GEAR_RATIO`]) by the second-order backward difference.
+//!
+//! Friction is identified first from the dataset's contact-free excitation, as measured. The
+//! base monitor ([`crate::evaluation::exact_model_config`]) and the [`JointMonitor`] then run
+//! side by side on every sample: a contact is detected when either raises it; the joint
+//! residual isolates the touched link to the last responding joint or beyond, and the base
+//! impulse's fit on those links' capsules gives the link and the point.
+
+use crate::data::{Dataset, Row, Trial};
+use crate::evaluation::{exact_model_config, percentile, true_contact};
+use crate::measurement::Measurement;
+use crate::{Robot, N};
+use dh_dynamics::{
+    fit_contact_on, identify_friction, CollisionMonitor, DriveSample, JointFriction, JointMonitor,
+    JointMonitorConfig, MonitorConfig, Payload,
+};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// How often the case study replays each trial with fresh noise here.
+pub const FUSED_REPEATS: usize = 2;
+/// The drives' gear ratio assumed for every joint (motor turns per joint turn).
+pub const GEAR_RATIO: f64 = 150.0;
+/// The drive torque's noise, as a fraction of each joint's peak torque.
+pub const TORQUE_NOISE: f64 = 0.005;
+
+/// The drives of one run: torque noise and quantisation, motor-encoder velocities.
+pub struct DriveMeasurement {
+    rng: ChaCha8Rng,
+    sigma: [f64; N],
+    step: [f64; N],
+    /// The last two quantised positions, for the backward difference.
+    history: Option<([f64; N], Option<[f64; N]>)>,
+}
+
+impl DriveMeasurement {
+    pub fn new(seed: u64, peak: &[f64; N]) -> Self {
+        DriveMeasurement {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            sigma: peak.map(|p| TORQUE_NOISE * p),
+            step: peak.map(|p| 4.0 * p / 65536.0),
+            history: None,
+        }
+    }
+
+    fn gaussian(&mut self) -> f64 {
+        let u1: f64 = self.rng.random_range(f64::MIN_POSITIVE..1.0);
+        let u2: f64 = self.rng.random();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    /// The torque the drives report.
+    pub fn torque(&mut self, tau: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|i| {
+            let v = tau[i] + self.sigma[i] * self.gaussian();
+            (v / self.step[i]).round() * self.step[i]
+        })
+    }
+
+    /// The joint velocity the drives report at this sample (position `q`, samples `dt` apart):
+    /// the true one until two earlier positions are known.
+    pub fn velocity(&mut self, q: &[f64; N], qd: &[f64; N], dt: f64) -> [f64; N] {
+        let step = std::f64::consts::TAU / 1_048_576.0 / GEAR_RATIO;
+        let now = q.map(|x| (x / step).round() * step);
+        let v = match self.history {
+            Some((last, Some(before))) => {
+                std::array::from_fn(|i| (3.0 * now[i] - 4.0 * last[i] + before[i]) / (2.0 * dt))
+            }
+            _ => *qd,
+        };
+        self.history = Some((now, self.history.map(|h| h.0)));
+        v
+    }
+}
+
+/// The joint monitor's settings for these drives: thresholds of 7 times the residual's noise
+/// (the torque noise through the observer's first-order filter, a = K dt / (1 + K dt):
+/// sigma sqrt(a / (2 - a))) plus 0.1 % of the drive torque for the friction's and the model's
+/// errors; a joint responds to a contact when its residual reaches its threshold.
+pub fn joint_config(peak: &[f64; N]) -> JointMonitorConfig<N> {
+    let gain = 50.0;
+    let a = gain * 1e-3 / (1.0 + gain * 1e-3);
+    JointMonitorConfig {
+        gain,
+        threshold: peak.map(|p| 7.0 * TORQUE_NOISE * p * (a / (2.0 - a)).sqrt()),
+        torque_fraction: 0.001,
+        debounce_samples: 2,
+        isolation_ratio: 1.0,
+        ..JointMonitorConfig::default()
+    }
+}
+
+/// Friction identified from the dataset's contact-free excitation as the drives measure it.
+pub fn identify(data: &Dataset, peak: &[f64; N], seed: u64) -> Result<JointFriction<N>, String> {
+    let rows = data
+        .identification
+        .as_ref()
+        .ok_or("the dataset has no identification run")?;
+    let mut drives = DriveMeasurement::new(seed, peak);
+    // (t, q, qd, tau) as measured.
+    type Measured = (f64, [f64; N], [f64; N], [f64; N]);
+    let measured: Vec<Measured> = rows
+        .iter()
+        .map(|r| {
+            let d = r.drive.as_ref().ok_or("a row without drive columns")?;
+            let q = Measurement::encoder(&r.q);
+            Ok((
+                r.t,
+                q,
+                drives.velocity(&r.q, &d.qd, 1e-3),
+                drives.torque(&d.tau),
+            ))
+        })
+        .collect::<Result<_, String>>()?;
+    identify_friction(
+        &Robot,
+        &Payload::NONE,
+        measured
+            .iter()
+            .map(|(t, q, qd, tau)| DriveSample { t: *t, q, qd, tau }),
+        0.01,
+        100,
+        0.002,
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// How long after the detection the joint residuals are watched for isolating the link, s.
+pub const ISOLATION_WINDOW: f64 = 0.1;
+
+/// What the fused evaluation measured.
+#[derive(Default)]
+pub struct FusedResults {
+    /// (detected, trials) of the 100 N contacts, fused and by the joint residual alone.
+    pub detected_100n: (usize, usize),
+    pub detected_100n_joint_only: usize,
+    /// Delays of the detected 100 N contacts, ms: fused (ramps and impacts together).
+    pub delays_100n: Vec<f64>,
+    pub false_positives: usize,
+    pub collision_free_seconds: f64,
+    /// Localisation errors of every detected contact with a base impulse, mm.
+    pub localisation_errors: Vec<f64>,
+    /// Isolated links: (right, isolated).
+    pub right_link: (usize, usize),
+    pub trial_false_alarms: usize,
+}
+
+impl FusedResults {
+    pub fn detection_rate_100n(&self) -> f64 {
+        self.detected_100n.0 as f64 / self.detected_100n.1.max(1) as f64
+    }
+    pub fn delay_ms_p95(&self) -> Option<f64> {
+        percentile(&mut self.delays_100n.clone(), 95.0)
+    }
+    pub fn localisation_error_mm_median(&self) -> Option<f64> {
+        percentile(&mut self.localisation_errors.clone(), 50.0)
+    }
+    pub fn right_link_fraction(&self) -> f64 {
+        self.right_link.0 as f64 / self.right_link.1.max(1) as f64
+    }
+}
+
+/// Both monitors of one run, tared on the first cycle's rest.
+struct Monitors {
+    base: CollisionMonitor<Robot, N>,
+    joint: JointMonitor<Robot, N>,
+    sensor: Measurement,
+    drives: DriveMeasurement,
+}
+
+impl Monitors {
+    fn new(seed: u64, peak: &[f64; N], friction: JointFriction<N>, rest: &[Row]) -> Self {
+        let mut sensor = Measurement::new(seed);
+        let mut base = CollisionMonitor::new(Robot, base_config()).expect("valid settings");
+        let samples: Vec<_> = rest
+            .iter()
+            .map(|r| (sensor.sensor(&r.wrench, 0.0), Measurement::encoder(&r.q)))
+            .collect();
+        base.tare(samples.iter().map(|(w, q)| (w, q)))
+            .expect("finite tare samples");
+        Monitors {
+            base,
+            joint: JointMonitor::new(Robot, joint_config(peak), friction).expect("valid settings"),
+            sensor,
+            drives: DriveMeasurement::new(seed ^ 0x5eed, peak),
+        }
+    }
+
+    /// The recorded cycles are not continuous with each other: the observer and the velocity
+    /// estimate start again at each (the base monitor carries on).
+    fn new_recording(&mut self) {
+        self.joint.reset();
+        self.drives.history = None;
+    }
+
+    /// One sample at time t: whether either monitor raised a contact, and each joint's
+    /// |residual| / threshold.
+    fn update(&mut self, t: f64, row: &Row) -> (bool, bool, [f64; N]) {
+        let d = row.drive.expect("the drives dataset");
+        let raw = self.sensor.sensor(&row.wrench, t);
+        let q = Measurement::encoder(&row.q);
+        let qd = self.drives.velocity(&row.q, &d.qd, 1e-3);
+        let tau = self.drives.torque(&d.tau);
+        let base = self
+            .base
+            .update(t, &raw, &q, &row.qd, &row.qdd)
+            .is_ok_and(|s| s.event.is_some());
+        let (joint, ratios) = match self.joint.update(t, &q, &qd, &tau) {
+            Ok(s) => (
+                s.event.is_some(),
+                std::array::from_fn(|i| s.residual[i].abs() / s.threshold[i]),
+            ),
+            Err(_) => (false, [0.0; N]),
+        };
+        (base, joint, ratios)
+    }
+}
+
+fn base_config() -> MonitorConfig {
+    exact_model_config()
+}
+
+/// Every trial `repeats` times with fresh noise, and the contact-free cycles for
+/// `free_seconds`.
+pub fn evaluate_fused(
+    data: &Dataset,
+    robot: &dh_dynamics::Robot,
+    peak: &[f64; N],
+    friction: JointFriction<N>,
+    seed: u64,
+    repeats: usize,
+    free_seconds: f64,
+) -> FusedResults {
+    let rest = &data.free[0][..200.min(data.free[0].len())];
+    let mut r = FusedResults::default();
+    for (k, trial) in data.trials.iter().enumerate() {
+        for repeat in 0..repeats {
+            let run_seed =
+                seed ^ ((k * repeats + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+            let mut m = Monitors::new(run_seed, peak, friction, rest);
+            run_trial(&mut m, trial, robot, &mut r);
+        }
+    }
+    let mut m = Monitors::new(seed ^ 0xf00d, peak, friction, rest);
+    let mut t = 0.0;
+    'hour: loop {
+        for cycle in &data.free {
+            m.new_recording();
+            for row in cycle {
+                t += 1e-3;
+                let (base, joint, _) = m.update(t, row);
+                r.false_positives += usize::from(base || joint);
+            }
+            if t >= free_seconds {
+                break 'hour;
+            }
+        }
+    }
+    r.collision_free_seconds = t;
+    r
+}
+
+fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mut FusedResults) {
+    let (mut fused, mut joint_only) = (None, None);
+    let mut impulse = None;
+    // Per joint, the largest |residual| / threshold within ISOLATION_WINDOW of the detection.
+    let mut peak = [0.0f64; N];
+    for row in &trial.rows {
+        let (base, joint, ratios) = m.update(row.t, row);
+        if fused.is_some_and(|d: f64| row.t - trial.onset <= d + ISOLATION_WINDOW) {
+            for (p, r) in peak.iter_mut().zip(ratios) {
+                *p = p.max(r);
+            }
+        }
+        if (base || joint) && row.t + 1e-9 < trial.onset {
+            r.trial_false_alarms += 1;
+        } else if base || joint {
+            fused.get_or_insert(row.t - trial.onset);
+            if joint {
+                joint_only.get_or_insert(row.t - trial.onset);
+            }
+        }
+        if fused.is_some() && impulse.is_none() && !m.base.in_contact() {
+            impulse = m.base.contact_impulse();
+        }
+    }
+    if trial.peak_n == 100.0 {
+        r.detected_100n.1 += 1;
+        r.detected_100n.0 += usize::from(fused.is_some());
+        r.detected_100n_joint_only += usize::from(joint_only.is_some());
+        if let Some(delay) = fused {
+            r.delays_100n.push(delay * 1e3);
+        }
+    }
+    if fused.is_none() {
+        return;
+    }
+    // The last joint whose residual responded: a contact on link i moves joints 1..i only, so
+    // the touched link is that one or a later one (a force through or along a joint's axis
+    // gives it no torque); the base impulse's fit chooses among them.
+    let isolation = m.joint.config().isolation_ratio;
+    let responding = peak.iter().rposition(|&p| p >= isolation).unwrap_or(0);
+    let Some(contact) = impulse.or_else(|| m.base.contact_impulse()) else {
+        return;
+    };
+    let candidates: [bool; N] = std::array::from_fn(|i| i >= responding);
+    let (truth, _) = true_contact(robot, &contact.pose, trial);
+    if let Some(fit) = fit_contact_on(
+        &contact.impulse,
+        &Robot::capsules(&contact.pose),
+        &candidates,
+        0.0,
+    ) {
+        r.right_link.1 += 1;
+        r.right_link.0 += usize::from(fit.link + 1 == trial.link);
+        r.localisation_errors.push((fit.point - truth).norm() * 1e3);
+    }
+}
+
+/// The whole fused evaluation: friction identified, then the trials and the contact-free run.
+pub struct FusedStudy {
+    pub peak: [f64; N],
+    /// The simulated robot's friction (index.json) and the identified one.
+    pub true_friction: JointFriction<N>,
+    pub friction: JointFriction<N>,
+    pub results: FusedResults,
+    pub repeats: usize,
+}
+
+fn numbers<const K: usize>(value: &serde_json::Value, what: &str) -> Result<[f64; K], String> {
+    let list: Vec<f64> = value
+        .as_array()
+        .ok_or(format!("drives/index.json: no {what}"))?
+        .iter()
+        .filter_map(serde_json::Value::as_f64)
+        .collect();
+    list.try_into()
+        .map_err(|_| format!("drives/index.json: {what} is not {K} numbers"))
+}
+
+impl FusedStudy {
+    /// Friction identified, then every trial `repeats` times and `free_seconds` contact-free.
+    pub fn run(
+        robot: &dh_dynamics::Robot,
+        repeats: usize,
+        free_seconds: f64,
+    ) -> Result<Self, String> {
+        let dir = crate::data::COLLISION_DRIVES;
+        let index: serde_json::Value = serde_json::from_slice(
+            &std::fs::read(format!("{dir}/index.json")).map_err(|e| format!("{dir}: {e}"))?,
+        )
+        .map_err(|e| format!("{dir}/index.json: {e}"))?;
+        let peak = numbers(&index["peak_drive_torque_nm"], "peak_drive_torque_nm")?;
+        let f = &index["friction"];
+        let true_friction = JointFriction::new(
+            numbers(&f["viscous_nm_s_per_rad"], "friction.viscous_nm_s_per_rad")?,
+            numbers(&f["coulomb_nm"], "friction.coulomb_nm")?,
+            f["smooth_rad_s"]
+                .as_f64()
+                .ok_or("drives/index.json: no smooth_rad_s")?,
+        )
+        .map_err(|e| e.to_string())?;
+        let data = crate::data::load_collision(dir)?;
+        let friction = identify(&data, &peak, 2041)?;
+        let results = evaluate_fused(&data, robot, &peak, friction, 2042, repeats, free_seconds);
+        Ok(FusedStudy {
+            peak,
+            true_friction,
+            friction,
+            results,
+            repeats,
+        })
+    }
+
+    /// The largest relative error of the identified friction, viscous and Coulomb.
+    pub fn friction_error(&self) -> (f64, f64) {
+        let worst = |a: &[f64; N], b: &[f64; N]| {
+            (0..N)
+                .map(|i| (a[i] - b[i]).abs() / b[i].abs())
+                .fold(0.0, f64::max)
+        };
+        (
+            worst(&self.friction.viscous, &self.true_friction.viscous),
+            worst(&self.friction.coulomb, &self.true_friction.coulomb),
+        )
+    }
+
+    pub fn print(&self) {
+        let r = &self.results;
+        println!(
+            "\nFused detection (base sensor + drive torques), {} noise draws per trial",
+            self.repeats
+        );
+        let (v, c) = self.friction_error();
+        println!(
+            "  friction identified: viscous {:?} N*m*s/rad, Coulomb {:?} N*m (worst errors {:.1} %, {:.1} %)",
+            self.friction.viscous.map(|x| (x * 1000.0).round() / 1000.0),
+            self.friction.coulomb.map(|x| (x * 1000.0).round() / 1000.0),
+            100.0 * v,
+            100.0 * c
+        );
+        println!(
+            "  100 N detected {:.1} % (joint residual alone {:.1} %), delay p95 {:.1} ms",
+            100.0 * r.detection_rate_100n(),
+            100.0 * r.detected_100n_joint_only as f64 / r.detected_100n.1.max(1) as f64,
+            r.delay_ms_p95().unwrap_or(f64::NAN)
+        );
+        println!(
+            "  false positives {} in {:.0} s, before onset in trials {}",
+            r.false_positives, r.collision_free_seconds, r.trial_false_alarms
+        );
+        println!(
+            "  right link {:.1} % of {}, localisation median {:.1} mm",
+            100.0 * r.right_link_fraction(),
+            r.right_link.1,
+            r.localisation_error_mm_median().unwrap_or(f64::NAN)
+        );
+    }
+}
+
+impl FusedStudy {
+    /// `summary.json`'s `collision_fused`: the keys of `collision`'s figures plus `right_link`.
+    pub fn summary(&self) -> serde_json::Value {
+        let r = &self.results;
+        let (v, c) = self.friction_error();
+        serde_json::json!({
+            "detection_rate_100n": r.detection_rate_100n(),
+            "detection_rate_100n_joint_residual_alone":
+                r.detected_100n_joint_only as f64 / r.detected_100n.1.max(1) as f64,
+            "delay_ms_p95": r.delay_ms_p95(),
+            "false_positives": r.false_positives,
+            "collision_free_seconds": r.collision_free_seconds,
+            "false_alarms_before_onset_in_trials": r.trial_false_alarms,
+            "localisation_error_mm_median": r.localisation_error_mm_median(),
+            "right_link": r.right_link_fraction(),
+            "localised_contacts": r.localisation_errors.len(),
+            "noise_repeats": self.repeats,
+            "friction_identified": {
+                "viscous_nm_s_per_rad": self.friction.viscous.to_vec(),
+                "coulomb_nm": self.friction.coulomb.to_vec(),
+                "worst_error_viscous": v,
+                "worst_error_coulomb": c,
+            },
+            "drives": {
+                "torque_noise_of_peak": TORQUE_NOISE,
+                "peak_torque_nm": self.peak.to_vec(),
+                "gear_ratio": GEAR_RATIO,
+            },
+        })
+    }
+}
