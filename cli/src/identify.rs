@@ -33,6 +33,7 @@ pub fn run(
     held_out: f64,
     sigma: f64,
     cutoff: f64,
+    plots: Option<&Path>,
 ) -> Result<String, String> {
     let spinner = ProgressBar::new_spinner();
     spinner.set_message(format!("reading {}", log_path.display()));
@@ -57,7 +58,12 @@ pub fn run(
     let name = format!("{}_identified", loaded.robot.name);
     std::fs::write(out, to_yaml(robot, &name, &description))
         .map_err(|e| format!("{}: {e}", out.display()))?;
-    Ok(report(&result, &log, out))
+    let mut text = report(&result, &log, out);
+    if let Some(dir) = plots {
+        let written = crate::identify_plots::write_figures(dir, &loaded.robot, &result, &log)?;
+        let _ = writeln!(text, "Figures: {}", written.join(", "));
+    }
+    Ok(text)
 }
 
 fn report(result: &LogIdentification, log: &Log, out: &Path) -> String {

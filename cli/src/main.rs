@@ -6,6 +6,7 @@ mod check;
 mod convert;
 mod excite;
 mod identify;
+mod identify_plots;
 mod payload;
 
 use clap::{Parser, Subcommand};
@@ -74,6 +75,10 @@ enum Command {
         /// Cut-off of the zero-phase filter when qd or qdd are estimated, Hz.
         #[arg(long, default_value_t = 20.0)]
         cutoff: f64,
+        /// Also write figures (SVG and PNG) into this folder: the held-out residuals over time
+        /// and the RMS per axis, before and after.
+        #[arg(long)]
+        plots: Option<PathBuf>,
     },
     /// Estimate the payload (ten parameters about {N}, with uncertainties) from a log of the
     /// robot moving with it.
@@ -143,8 +148,18 @@ fn main() -> ExitCode {
             held_out,
             sigma,
             cutoff,
-        } => load(&robot, &UrdfOptions::default())
-            .and_then(|loaded| identify::run(&loaded, &log, &out, held_out, sigma, cutoff)),
+            plots,
+        } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
+            identify::run(
+                &loaded,
+                &log,
+                &out,
+                held_out,
+                sigma,
+                cutoff,
+                plots.as_deref(),
+            )
+        }),
         Command::Payload {
             robot,
             log,

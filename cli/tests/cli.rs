@@ -242,8 +242,27 @@ fn excite_identify_and_payload_from_logs() {
         identified.to_str().unwrap(),
         "--sigma",
         "2",
+        "--plots",
+        dir.join("figures").to_str().unwrap(),
     ]);
     assert!(ok, "{errors}");
+    // The figures: the held-out residuals of both models per axis, and the RMS per axis.
+    for name in ["identification_residuals", "identification_rms"] {
+        let svg = std::fs::read_to_string(dir.join("figures").join(format!("{name}.svg"))).unwrap();
+        assert!(
+            svg.contains("identified") && svg.contains("file model"),
+            "{name}"
+        );
+        assert!(
+            dir.join("figures")
+                .join(format!("{name}.png"))
+                .metadata()
+                .unwrap()
+                .len()
+                > 1000
+        );
+    }
+    assert!(report.contains("Figures: "), "{report}");
     let after = report
         .lines()
         .find(|l| l.contains("held out, identified"))

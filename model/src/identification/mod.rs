@@ -14,7 +14,9 @@
 mod constrained;
 pub mod workflow;
 
-pub use workflow::{identify_log, residual_rms, LogIdentification, LogIdentificationConfig};
+pub use workflow::{
+    identify_log, residual_rms, residuals, LogIdentification, LogIdentificationConfig,
+};
 
 use crate::base_parameters::{base_parameters, full_name, full_parameters, full_regressor};
 use crate::chain::{link_to_step_frame, BodyInertia, Chain};

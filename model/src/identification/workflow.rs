@@ -39,21 +39,36 @@ pub struct LogIdentification {
     pub held_out_after: [f64; 6],
 }
 
-/// RMS per axis of `raw - offset - base_wrench` of `robot` over rows `range` of the log.
+/// `raw - offset - base_wrench` of `robot` at rows `range` of the log, `[fx, fy, fz, mx, my,
+/// mz]` per row.
+pub fn residuals(
+    robot: &Robot,
+    offset: &Wrench,
+    log: &Log,
+    range: std::ops::Range<usize>,
+) -> Vec<[f64; 6]> {
+    let chain = Chain::new(robot);
+    range
+        .map(|k| {
+            let w = reference(&chain, &log.q[k], &log.qd[k], &log.qdd[k]);
+            let predicted = Wrench::new(w.force, w.moment) + *offset;
+            (Wrench::from_array(log.wrench[k]) - predicted).to_array()
+        })
+        .collect()
+}
+
+/// RMS per axis of [`residuals`].
 pub fn residual_rms(
     robot: &Robot,
     offset: &Wrench,
     log: &Log,
     range: std::ops::Range<usize>,
 ) -> [f64; 6] {
-    let chain = Chain::new(robot);
+    let rows = residuals(robot, offset, log, range);
+    let count = rows.len().max(1) as f64;
     let mut sum = [0.0; 6];
-    let count = range.len().max(1) as f64;
-    for k in range {
-        let w = reference(&chain, &log.q[k], &log.qd[k], &log.qdd[k]);
-        let predicted = Wrench::new(w.force, w.moment) + *offset;
-        let residual = Wrench::from_array(log.wrench[k]) - predicted;
-        for (s, e) in sum.iter_mut().zip(residual.to_array()) {
+    for row in &rows {
+        for (s, e) in sum.iter_mut().zip(row) {
             *s += e * e;
         }
     }
