@@ -20,6 +20,7 @@ fn turntable() -> RuntimeRobot<1> {
 /// the external torque `external(t)`: I qdd = tau + ext - fv qd - fc tanh(qd / 0.01), by RK4
 /// at 0.1 ms with each torque held over its 1 ms sample step.
 fn simulate_turntable(
+    inertia: f64,
     seconds: f64,
     friction: (f64, f64),
     drive: impl Fn(f64) -> f64,
@@ -33,7 +34,7 @@ fn simulate_turntable(
         let t = k as f64 * 1e-3;
         let (tau, ext) = (drive(t), external(t));
         rows.push((t, q, qd, tau));
-        let accel = |v: f64| (tau + ext - fv * v - fc * (v / 0.01).tanh()) / INERTIA;
+        let accel = |v: f64| (tau + ext - fv * v - fc * (v / 0.01).tanh()) / inertia;
         for _ in 0..10 {
             let h = 1e-4;
             let (k1q, k1v) = (qd, accel(qd));
@@ -56,7 +57,13 @@ fn drive(t: f64) -> f64 {
 fn the_residual_follows_an_external_torque_with_the_observer_time_constant() {
     let friction = (0.5, 0.2);
     let onset = 1.0;
-    let rows = simulate_turntable(1.2, friction, drive, |t| if t >= onset { 0.4 } else { 0.0 });
+    let rows = simulate_turntable(INERTIA, 1.2, friction, drive, |t| {
+        if t >= onset {
+            0.4
+        } else {
+            0.0
+        }
+    });
     let config = JointMonitorConfig {
         gain: 50.0,
         threshold: [0.2],
@@ -97,7 +104,7 @@ fn the_residual_follows_an_external_torque_with_the_observer_time_constant() {
 #[test]
 fn friction_is_recovered_from_contact_free_motion() {
     let truth = (0.5, 0.2);
-    let rows = simulate_turntable(20.0, truth, drive, |_| 0.0);
+    let rows = simulate_turntable(INERTIA, 20.0, truth, drive, |_| 0.0);
     let samples = rows.iter().map(|(t, q, qd, tau)| DriveSample {
         t: *t,
         q: std::slice::from_ref(q).try_into().unwrap(),
@@ -107,6 +114,31 @@ fn friction_is_recovered_from_contact_free_motion() {
     let f = identify_friction(&turntable(), &Payload::NONE, samples, 0.01, 50, 0.002).unwrap();
     assert!((f.viscous[0] - truth.0).abs() < 1e-3 * truth.0, "{f:?}");
     assert!((f.coulomb[0] - truth.1).abs() < 1e-3 * truth.1, "{f:?}");
+}
+
+/// A payload's inertia enters the momentum: 1.5 kg at 0.4 m on the turntable adds 0.24 kg*m^2,
+/// which the monitor explains once told of it and takes for a contact otherwise.
+#[test]
+fn the_payload_enters_the_momentum() {
+    let payload = Payload::new(1.5, [0.4, 0.0, 0.0], [0.0; 6]).unwrap();
+    let rows = simulate_turntable(INERTIA + 1.5 * 0.16, 2.0, (0.0, 0.0), drive, |_| 0.0);
+    let largest = |with_payload: bool| {
+        let mut m = JointMonitor::new(
+            turntable(),
+            JointMonitorConfig::default(),
+            JointFriction::NONE,
+        )
+        .unwrap();
+        if with_payload {
+            m.set_payload(payload);
+        }
+        rows.iter()
+            .map(|&(t, q, qd, tau)| m.update(t, &[q], &[qd], &[tau]).unwrap().residual[0].abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(largest(true) < 1e-6, "{}", largest(true));
+    // Unexplained: the payload's share of the drive torque, 0.24 / 1.04 of it at most.
+    assert!(largest(false) > 0.3, "{}", largest(false));
 }
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");

@@ -3,10 +3,8 @@
 //! base-only evaluation, joint friction in the simulated robot, the drive torques logged),
 //! under the base sensor's measurement model and a drive model:
 //!
-//! - drive torque: white noise of 0.5 % of the joint's peak torque per sample, then a 16-bit
-//!   converter over twice the peak each way;
-//! - joint velocity: the drive's, from its motor encoder (2^20 counts per motor turn behind a
-//!   gear of [`GEAR_RATIO`]) by the second-order backward difference.
+//! [`DriveMeasurement`] (torque noise of 0.5 % of each joint's peak, 16-bit converters,
+//! velocities from motor encoders).
 //!
 //! Friction is identified first from the dataset's contact-free excitation, as measured. The
 //! base monitor ([`crate::evaluation::exact_model_config`]) and the [`JointMonitor`] then run
@@ -16,71 +14,15 @@
 
 use crate::data::{Dataset, Row, Trial};
 use crate::evaluation::{exact_model_config, percentile, true_contact};
-use crate::measurement::Measurement;
+use crate::measurement::{DriveMeasurement, Measurement, GEAR_RATIO, TORQUE_NOISE};
 use crate::{Robot, N};
 use dh_dynamics::{
     fit_contact_on, identify_friction, CollisionMonitor, DriveSample, JointFriction, JointMonitor,
     JointMonitorConfig, MonitorConfig, Payload,
 };
-use rand::{Rng, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 
 /// How often the case study replays each trial with fresh noise here.
 pub const FUSED_REPEATS: usize = 2;
-/// The drives' gear ratio assumed for every joint (motor turns per joint turn).
-pub const GEAR_RATIO: f64 = 150.0;
-/// The drive torque's noise, as a fraction of each joint's peak torque.
-pub const TORQUE_NOISE: f64 = 0.005;
-
-/// The drives of one run: torque noise and quantisation, motor-encoder velocities.
-pub struct DriveMeasurement {
-    rng: ChaCha8Rng,
-    sigma: [f64; N],
-    step: [f64; N],
-    /// The last two quantised positions, for the backward difference.
-    history: Option<([f64; N], Option<[f64; N]>)>,
-}
-
-impl DriveMeasurement {
-    pub fn new(seed: u64, peak: &[f64; N]) -> Self {
-        DriveMeasurement {
-            rng: ChaCha8Rng::seed_from_u64(seed),
-            sigma: peak.map(|p| TORQUE_NOISE * p),
-            step: peak.map(|p| 4.0 * p / 65536.0),
-            history: None,
-        }
-    }
-
-    fn gaussian(&mut self) -> f64 {
-        let u1: f64 = self.rng.random_range(f64::MIN_POSITIVE..1.0);
-        let u2: f64 = self.rng.random();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-
-    /// The torque the drives report.
-    pub fn torque(&mut self, tau: &[f64; N]) -> [f64; N] {
-        std::array::from_fn(|i| {
-            let v = tau[i] + self.sigma[i] * self.gaussian();
-            (v / self.step[i]).round() * self.step[i]
-        })
-    }
-
-    /// The joint velocity the drives report at this sample (position `q`, samples `dt` apart):
-    /// the true one until two earlier positions are known.
-    pub fn velocity(&mut self, q: &[f64; N], qd: &[f64; N], dt: f64) -> [f64; N] {
-        let step = std::f64::consts::TAU / 1_048_576.0 / GEAR_RATIO;
-        let now = q.map(|x| (x / step).round() * step);
-        let v = match self.history {
-            Some((last, Some(before))) => {
-                std::array::from_fn(|i| (3.0 * now[i] - 4.0 * last[i] + before[i]) / (2.0 * dt))
-            }
-            _ => *qd,
-        };
-        self.history = Some((now, self.history.map(|h| h.0)));
-        v
-    }
-}
-
 /// The joint monitor's settings for these drives: thresholds of 7 times the residual's noise
 /// (the torque noise through the observer's first-order filter, a = K dt / (1 + K dt):
 /// sigma sqrt(a / (2 - a))) plus 0.1 % of the drive torque for the friction's and the model's
@@ -198,7 +140,7 @@ impl Monitors {
     /// estimate start again at each (the base monitor carries on).
     fn new_recording(&mut self) {
         self.joint.reset();
-        self.drives.history = None;
+        self.drives.restart();
     }
 
     /// One sample at time t: whether either monitor raised a contact, and each joint's
@@ -226,6 +168,48 @@ impl Monitors {
 
 fn base_config() -> MonitorConfig {
     exact_model_config()
+}
+
+/// What the base compensation is left with on the contact-free cycles (clean sensor, RMS per
+/// axis) with the accelerations the controller hands it (`qdd_ff`, at `qd_cmd`), and with the
+/// accelerations the measured drive torques give at the drives' velocities,
+/// `forward_dynamics(q, qd, tau - friction(qd) + r)` (r: the joint residual, the contact's
+/// torque), which would show the base a contact's whole wrench once the observer has
+/// converged, instead of after the servo's response.
+pub fn applied_acceleration_residuals(
+    data: &Dataset,
+    peak: &[f64; N],
+    friction: JointFriction<N>,
+    seed: u64,
+) -> ([f64; 6], [f64; 6]) {
+    let mut joint = JointMonitor::new(Robot, joint_config(peak), friction).expect("valid settings");
+    let mut drives = DriveMeasurement::new(seed, peak);
+    let (mut commanded, mut applied, mut count) = ([0.0; 6], [0.0; 6], 0.0f64);
+    for cycle in &data.free {
+        joint.reset();
+        drives.restart();
+        for row in cycle {
+            let d = row.drive.expect("the drives dataset");
+            let q = Measurement::encoder(&row.q);
+            let qd = drives.velocity(&row.q, &d.qd, 1e-3);
+            let tau = drives.torque(&d.tau);
+            let Ok(status) = joint.update(row.t, &q, &qd, &tau) else {
+                continue;
+            };
+            let f = friction.torque(&qd);
+            let net: [f64; N] = std::array::from_fn(|i| tau[i] - f[i] + status.residual[i]);
+            let qdd = Robot::forward_dynamics(&q, &qd, &net);
+            let with_applied = row.wrench - Robot::base_wrench(&q, &qd, &qdd);
+            let with_commanded = row.wrench - Robot::base_wrench(&q, &row.qd, &row.qdd);
+            for k in 0..6 {
+                applied[k] += with_applied.to_array()[k].powi(2);
+                commanded[k] += with_commanded.to_array()[k].powi(2);
+            }
+            count += 1.0;
+        }
+    }
+    let rms = |s: [f64; 6]| s.map(|v| (v / count.max(1.0)).sqrt());
+    (rms(commanded), rms(applied))
 }
 
 /// Every trial `repeats` times with fresh noise, and the contact-free cycles for
@@ -333,6 +317,9 @@ pub struct FusedStudy {
     pub friction: JointFriction<N>,
     pub results: FusedResults,
     pub repeats: usize,
+    /// [`applied_acceleration_residuals`]: commanded, applied.
+    pub residual_commanded: [f64; 6],
+    pub residual_applied: [f64; 6],
 }
 
 fn numbers<const K: usize>(value: &serde_json::Value, what: &str) -> Result<[f64; K], String> {
@@ -371,12 +358,16 @@ impl FusedStudy {
         let data = crate::data::load_collision(dir)?;
         let friction = identify(&data, &peak, 2041)?;
         let results = evaluate_fused(&data, robot, &peak, friction, 2042, repeats, free_seconds);
+        let (residual_commanded, residual_applied) =
+            applied_acceleration_residuals(&data, &peak, friction, 2043);
         Ok(FusedStudy {
             peak,
             true_friction,
             friction,
             results,
             repeats,
+            residual_commanded,
+            residual_applied,
         })
     }
 
@@ -417,6 +408,12 @@ impl FusedStudy {
             "  false positives {} in {:.0} s, before onset in trials {}",
             r.false_positives, r.collision_free_seconds, r.trial_false_alarms
         );
+        let show = |v: &[f64; 6]| v.map(|x| format!("{x:.1}")).join(" ");
+        println!(
+            "  base residual RMS contact-free (clean sensor), commanded qdd: {}\n    with the applied torques' qdd: {}",
+            show(&self.residual_commanded),
+            show(&self.residual_applied)
+        );
         println!(
             "  right link {:.1} % of {}, localisation median {:.1} mm",
             100.0 * r.right_link_fraction(),
@@ -442,6 +439,10 @@ impl FusedStudy {
             "localisation_error_mm_median": r.localisation_error_mm_median(),
             "right_link": r.right_link_fraction(),
             "localised_contacts": r.localisation_errors.len(),
+            "base_residual_rms_contact_free": {
+                "commanded_acceleration": self.residual_commanded.to_vec(),
+                "applied_torque_acceleration": self.residual_applied.to_vec(),
+            },
             "noise_repeats": self.repeats,
             "friction_identified": {
                 "viscous_nm_s_per_rad": self.friction.viscous.to_vec(),

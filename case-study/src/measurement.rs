@@ -4,6 +4,10 @@
 //!   +-100 kN*m (2 N and 3 N*m steps), an offset of up to 50 N / 20 N*m taken out by a tare at
 //!   rest, then a linear drift of up to 0.1 N/min and 0.1 N*m/min per axis;
 //! - encoders: positions quantised to 2^-20 turn;
+//! - drives (the fused runs, [`DriveMeasurement`]): torque with white noise of 0.5 % of the
+//!   joint's peak torque per sample, then a 16-bit converter over twice the peak each way;
+//!   joint velocity from the motor encoder (2^20 counts per motor turn behind a gear of
+//!   [`GEAR_RATIO`]) by the second-order backward difference;
 //! - velocities and accelerations: in the collision runs, what the controller commands (its
 //!   velocity now and the acceleration of the torque it holds for the next step); estimating
 //!   accelerations from quantised positions at 1 kHz would be far noisier. [`estimate`] is
@@ -13,6 +17,13 @@ use crate::N;
 use dh_dynamics::Wrench;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+
+/// A standard normal draw (Box-Muller).
+fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+    let u2: f64 = rng.random();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
 
 /// The sensor and encoders of one run.
 pub struct Measurement {
@@ -42,13 +53,6 @@ impl Measurement {
         }
     }
 
-    fn gaussian(&mut self) -> f64 {
-        // Box-Muller.
-        let u1: f64 = self.rng.random_range(f64::MIN_POSITIVE..1.0);
-        let u2: f64 = self.rng.random();
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-
     /// What the sensor reads at `since_tare` seconds after the tare.
     pub fn sensor(&mut self, clean: &Wrench, since_tare: f64) -> Wrench {
         let clean = clean.to_array();
@@ -56,7 +60,7 @@ impl Measurement {
             let v = clean[k]
                 + self.offset[k]
                 + self.drift_per_s[k] * since_tare
-                + Self::SIGMA[k] * self.gaussian();
+                + Self::SIGMA[k] * gaussian(&mut self.rng);
             (v / Self::STEP[k]).round() * Self::STEP[k]
         }))
     }
@@ -64,6 +68,59 @@ impl Measurement {
     /// What the encoders read.
     pub fn encoder(q: &[f64; N]) -> [f64; N] {
         q.map(|x| (x / Self::ENCODER_STEP).round() * Self::ENCODER_STEP)
+    }
+}
+
+/// The drives' gear ratio assumed for every joint (motor turns per joint turn).
+pub const GEAR_RATIO: f64 = 150.0;
+/// The drive torque's noise, as a fraction of each joint's peak torque.
+pub const TORQUE_NOISE: f64 = 0.005;
+
+/// The drives of one run: torque noise and quantisation, motor-encoder velocities.
+pub struct DriveMeasurement {
+    rng: ChaCha8Rng,
+    sigma: [f64; N],
+    step: [f64; N],
+    /// The last two quantised positions, for the backward difference.
+    history: Option<([f64; N], Option<[f64; N]>)>,
+}
+
+impl DriveMeasurement {
+    pub fn new(seed: u64, peak: &[f64; N]) -> Self {
+        DriveMeasurement {
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            sigma: peak.map(|p| TORQUE_NOISE * p),
+            step: peak.map(|p| 4.0 * p / 65536.0),
+            history: None,
+        }
+    }
+
+    /// The torque the drives report.
+    pub fn torque(&mut self, tau: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|i| {
+            let v = tau[i] + self.sigma[i] * gaussian(&mut self.rng);
+            (v / self.step[i]).round() * self.step[i]
+        })
+    }
+
+    /// Forgets the positions: the next recording is not continuous with the last.
+    pub fn restart(&mut self) {
+        self.history = None;
+    }
+
+    /// The joint velocity the drives report at this sample (position `q`, samples `dt` apart):
+    /// the true one until two earlier positions are known.
+    pub fn velocity(&mut self, q: &[f64; N], qd: &[f64; N], dt: f64) -> [f64; N] {
+        let step = std::f64::consts::TAU / 1_048_576.0 / GEAR_RATIO;
+        let now = q.map(|x| (x / step).round() * step);
+        let v = match self.history {
+            Some((last, Some(before))) => {
+                std::array::from_fn(|i| (3.0 * now[i] - 4.0 * last[i] + before[i]) / (2.0 * dt))
+            }
+            _ => *qd,
+        };
+        self.history = Some((now, self.history.map(|h| h.0)));
+        v
     }
 }
 
