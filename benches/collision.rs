@@ -1,8 +1,11 @@
-//! The collision monitor's cost per control cycle, and one contact fit, on the KUKA: what a
-//! 1 kHz loop (1 ms per cycle) spends on them.
+//! The collision monitor's and the joint monitor's cost per control cycle, and one contact fit,
+//! on the KUKA: what a 1 kHz loop (1 ms per cycle) spends on them.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use dh_dynamics::{fit_contact, CollisionMonitor, MonitorConfig, Wrench};
+use dh_dynamics::{
+    fit_contact, CollisionMonitor, JointFriction, JointMonitor, JointMonitorConfig, MonitorConfig,
+    Wrench,
+};
 use std::hint::black_box;
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
@@ -29,6 +32,21 @@ fn monitor(c: &mut Criterion) {
             t += 1e-3;
             black_box(
                 m.update(t, black_box(&raw), black_box(&q), &qd, &qdd)
+                    .unwrap(),
+            )
+        })
+    });
+    // The momentum observer: mass matrix, bias torques and friction per sample.
+    let friction = JointFriction::new([40.0; 6], [60.0; 6], 0.01).unwrap();
+    let mut joint = JointMonitor::new(Kuka, JointMonitorConfig::default(), friction).unwrap();
+    let tau = Kuka::joint_torques(&q, &qd, &qdd);
+    let mut tj = 0.0;
+    group.bench_function("joint_monitor_update", |b| {
+        b.iter(|| {
+            tj += 1e-3;
+            black_box(
+                joint
+                    .update(tj, black_box(&q), black_box(&qd), black_box(&tau))
                     .unwrap(),
             )
         })

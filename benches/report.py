@@ -134,10 +134,12 @@ def criterion_ns(group, name):
 
 
 update, fit = criterion_ns("collision", "monitor_update"), criterion_ns("collision", "fit_contact")
+joint_update = criterion_ns("collision", "joint_monitor_update")
 out.append("## Collision monitor (KUKA, `benches/collision.rs`)\n")
 out.append("| | time | share of a 1 kHz cycle |")
 out.append("| --- | --- | --- |")
 out.append(f"| `CollisionMonitor::update` (compensation, filter, thresholds, impulse) | {fmt(update)} ns | {fmt(update / 1e4 if update else None, 3)} % |")
+out.append(f"| `JointMonitor::update` (mass matrix, bias torques, friction, observer, thresholds) | {fmt(joint_update)} ns | {fmt(joint_update / 1e4 if joint_update else None, 3)} % |")
 out.append(f"| `fit_contact` (once per contact) | {fmt(fit / 1e3 if fit else None)} us | {fmt(fit / 1e4 if fit else None, 1)} % |\n")
 plain = criterion_ns("payload", "base_wrench_and_joint_torques")
 carrying = criterion_ns("payload", "base_wrench_and_joint_torques_with_payload")
