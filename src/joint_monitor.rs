@@ -21,7 +21,7 @@
 //! one whose results are not finite, is an error that changes nothing (a gap restarts the
 //! observer).
 
-use crate::collision::{Input, MonitorError, Stage};
+use crate::collision::{check_input, validate_debounce, Input, MonitorError, Stage};
 use crate::{FrictionError, FrictionEstimator, JointFriction, Payload, RobotDynamics};
 
 /// Settings of a [`JointMonitor`].
@@ -85,16 +85,11 @@ impl<const N: usize> JointMonitorConfig<N> {
         if !(self.torque_fraction.is_finite() && self.torque_fraction >= 0.0) {
             return Err(MonitorError::InvalidConfig("torque_fraction must be >= 0"));
         }
-        if self.debounce_samples == 0 || self.release_samples == 0 {
-            return Err(MonitorError::InvalidConfig(
-                "debounce_samples and release_samples must be >= 1",
-            ));
-        }
-        if !(self.release_ratio > 0.0 && self.release_ratio <= 1.0) {
-            return Err(MonitorError::InvalidConfig(
-                "release_ratio must be in (0, 1]",
-            ));
-        }
+        validate_debounce(
+            self.debounce_samples,
+            self.release_samples,
+            self.release_ratio,
+        )?;
         if !(self.isolation_ratio > 0.0 && self.isolation_ratio <= 1.0) {
             return Err(MonitorError::InvalidConfig(
                 "isolation_ratio must be in (0, 1]",
@@ -268,15 +263,13 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
         tau: &[f64; N],
     ) -> Result<JointStatus<N>, MonitorError> {
         let c = &self.config;
-        check(t, Input::Time, c.max_time)?;
+        check_input(&[t], Input::Time, c.max_time)?;
         for (values, input, limit) in [
             (q, Input::Position, c.max_position),
             (qd, Input::Velocity, c.max_velocity),
             (tau, Input::Torque, c.max_torque),
         ] {
-            for &v in values {
-                check(v, input, limit)?;
-            }
+            check_input(values, input, limit)?;
         }
         let dt = match self.state.previous {
             Some(p) if t <= p.t && p.t - t <= c.max_sample_gap => {
@@ -383,20 +376,6 @@ impl<const N: usize> State<N> {
             ratio,
         })
     }
-}
-
-fn check(v: f64, input: Input, limit: f64) -> Result<(), MonitorError> {
-    if !v.is_finite() {
-        return Err(MonitorError::NonFinite(input));
-    }
-    if v.abs() > limit {
-        return Err(MonitorError::Implausible {
-            input,
-            value: v,
-            limit,
-        });
-    }
-    Ok(())
 }
 
 /// One contact-free sample for [`identify_friction`]: time, joint positions and velocities,

@@ -122,16 +122,11 @@ impl MonitorConfig {
                 "filter_time_constant must be >= 0",
             ));
         }
-        if config.debounce_samples == 0 || config.release_samples == 0 {
-            return Err(MonitorError::InvalidConfig(
-                "debounce_samples and release_samples must be >= 1",
-            ));
-        }
-        if !(config.release_ratio > 0.0 && config.release_ratio <= 1.0) {
-            return Err(MonitorError::InvalidConfig(
-                "release_ratio must be in (0, 1]",
-            ));
-        }
+        validate_debounce(
+            config.debounce_samples,
+            config.release_samples,
+            config.release_ratio,
+        )?;
         if !positive(config.max_sample_gap) {
             return Err(MonitorError::InvalidConfig("max_sample_gap must be > 0"));
         }
@@ -196,4 +191,24 @@ impl MonitorConfig {
         }
         Ok(())
     }
+}
+
+/// The debounce and hysteresis settings that both monitors have: at least one sample each way,
+/// and a release ratio in (0, 1].
+pub(crate) fn validate_debounce(
+    debounce_samples: u32,
+    release_samples: u32,
+    release_ratio: f64,
+) -> Result<(), MonitorError> {
+    if debounce_samples == 0 || release_samples == 0 {
+        return Err(MonitorError::InvalidConfig(
+            "debounce_samples and release_samples must be >= 1",
+        ));
+    }
+    if !(release_ratio > 0.0 && release_ratio <= 1.0) {
+        return Err(MonitorError::InvalidConfig(
+            "release_ratio must be in (0, 1]",
+        ));
+    }
+    Ok(())
 }

@@ -18,6 +18,7 @@ mod config;
 mod error;
 mod payload_change;
 
+pub(crate) use config::validate_debounce;
 pub use config::{Limits, MonitorConfig};
 pub use error::{Input, MonitorError, Stage};
 pub use payload_change::{PayloadChangeConfig, PayloadPhase};
@@ -143,6 +144,21 @@ struct State<const N: usize> {
 
 fn all_finite(values: &[f64]) -> bool {
     values.iter().all(|v| v.is_finite())
+}
+
+/// One input of a sample: every value finite, then every value within `limit` in magnitude.
+pub(crate) fn check_input(values: &[f64], input: Input, limit: f64) -> Result<(), MonitorError> {
+    if !all_finite(values) {
+        return Err(MonitorError::NonFinite(input));
+    }
+    if let Some(&value) = values.iter().find(|v| v.abs() > limit) {
+        return Err(MonitorError::Implausible {
+            input,
+            value,
+            limit,
+        });
+    }
+    Ok(())
 }
 
 impl<const N: usize> State<N> {
@@ -491,16 +507,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             }
         }
         for &(values, input, limit) in joints {
-            if !all_finite(values) {
-                return Err(MonitorError::NonFinite(input));
-            }
-            if let Some(&value) = values.iter().find(|v| v.abs() > limit) {
-                return Err(MonitorError::Implausible {
-                    input,
-                    value,
-                    limit,
-                });
-            }
+            check_input(values, input, limit)?;
         }
         Ok(())
     }
