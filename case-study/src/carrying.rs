@@ -11,7 +11,7 @@
 //! cycle with its own load.
 
 use crate::data::{rows_from, Row};
-use crate::evaluation::{exact_model_config, percentile};
+use crate::evaluation::{exact_model_config, percentile, trial_seed};
 use crate::measurement::Measurement;
 use crate::{Robot, N};
 use dh_dynamics::{CollisionMonitor, MonitorConfig, Payload, Wrench};
@@ -305,9 +305,7 @@ pub fn evaluate_carrying(
     let mut results = CarryingResults::default();
     for (k, trial) in data.trials.iter().enumerate() {
         for repeat in 0..repeats {
-            let mut sensor = Measurement::new(
-                seed ^ ((k * repeats + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
-            );
+            let mut sensor = Measurement::new(trial_seed(seed, k, repeats, repeat));
             let mut monitor = tared(config, &trial.segment, &mut sensor);
             let mut detected = None;
             let mut early = 0;

@@ -94,7 +94,8 @@ pub fn identified_model_config() -> MonitorConfig {
     }
 }
 
-fn monitor<R: RobotDynamics<N>>(
+/// A monitor of `robot` tared on the `rest` samples as `sensor` reads them.
+pub(crate) fn monitor<R: RobotDynamics<N>>(
     robot: R,
     config: MonitorConfig,
     rest: &[Row],
@@ -108,6 +109,11 @@ fn monitor<R: RobotDynamics<N>>(
     m.tare(samples.iter().map(|(w, q)| (w, q)))
         .expect("finite tare samples");
     m
+}
+
+/// The seed of noise draw `repeat` of trial `k`: distinct for every pair, spread over the bits.
+pub fn trial_seed(seed: u64, k: usize, repeats: usize, repeat: usize) -> u64 {
+    seed ^ ((k * repeats + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)
 }
 
 pub fn percentile(values: &mut [f64], p: f64) -> Option<f64> {
@@ -268,9 +274,7 @@ pub fn evaluate<R: RobotDynamics<N> + Clone>(
         (0usize, 0usize, 0usize, 0usize);
     for (k, trial) in data.trials.iter().enumerate() {
         for repeat in 0..repeats {
-            let mut sensor = Measurement::new(
-                seed ^ ((k * repeats + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15),
-            );
+            let mut sensor = Measurement::new(trial_seed(seed, k, repeats, repeat));
             let mut m = monitor(model.clone(), config, rest, &mut sensor);
             let mut detected = None;
             let mut impulse = None;

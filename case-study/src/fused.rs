@@ -13,12 +13,12 @@
 //! impulse's fit on those links' capsules gives the link and the point.
 
 use crate::data::{Dataset, Row, Trial};
-use crate::evaluation::{exact_model_config, percentile, true_contact};
+use crate::evaluation::{exact_model_config, monitor, percentile, trial_seed, true_contact};
 use crate::measurement::{DriveMeasurement, Measurement, GEAR_RATIO, TORQUE_NOISE};
 use crate::{Robot, N};
 use dh_dynamics::{
     fit_contact_on, identify_friction, CollisionMonitor, DriveSample, JointFriction, JointMonitor,
-    JointMonitorConfig, MonitorConfig, Payload,
+    JointMonitorConfig, Payload,
 };
 
 /// How often the case study replays each trial with fresh noise here.
@@ -121,13 +121,7 @@ struct Monitors {
 impl Monitors {
     fn new(seed: u64, peak: &[f64; N], friction: JointFriction<N>, rest: &[Row]) -> Self {
         let mut sensor = Measurement::new(seed);
-        let mut base = CollisionMonitor::new(Robot, base_config()).expect("valid settings");
-        let samples: Vec<_> = rest
-            .iter()
-            .map(|r| (sensor.sensor(&r.wrench, 0.0), Measurement::encoder(&r.q)))
-            .collect();
-        base.tare(samples.iter().map(|(w, q)| (w, q)))
-            .expect("finite tare samples");
+        let base = monitor(Robot, exact_model_config(), rest, &mut sensor);
         Monitors {
             base,
             joint: JointMonitor::new(Robot, joint_config(peak), friction).expect("valid settings"),
@@ -164,10 +158,6 @@ impl Monitors {
         };
         (base, joint, ratios)
     }
-}
-
-fn base_config() -> MonitorConfig {
-    exact_model_config()
 }
 
 /// What the base compensation is left with on the contact-free cycles (clean sensor, RMS per
@@ -227,9 +217,7 @@ pub fn evaluate_fused(
     let mut r = FusedResults::default();
     for (k, trial) in data.trials.iter().enumerate() {
         for repeat in 0..repeats {
-            let run_seed =
-                seed ^ ((k * repeats + repeat) as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15);
-            let mut m = Monitors::new(run_seed, peak, friction, rest);
+            let mut m = Monitors::new(trial_seed(seed, k, repeats, repeat), peak, friction, rest);
             run_trial(&mut m, trial, robot, &mut r);
         }
     }
