@@ -4,17 +4,17 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use dh_dynamics::model::{reference, Chain, Robot};
-use dh_dynamics::RobotDynamics;
+use dh_dynamics::{Lanes, RobotDynamics};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::hint::black_box;
 
-dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
-dh_dynamics::dh_robot!("robots/franka_panda.yaml");
-dh_dynamics::dh_robot!("robots/stanford_arm.yaml");
-dh_dynamics::dh_robot!("benches/robots/chain_2.yaml");
-dh_dynamics::dh_robot!("benches/robots/chain_6.yaml");
-dh_dynamics::dh_robot!("benches/robots/chain_12.yaml");
+dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml", f32, batch);
+dh_dynamics::dh_robot!("robots/franka_panda.yaml", f32, batch);
+dh_dynamics::dh_robot!("robots/stanford_arm.yaml", f32, batch);
+dh_dynamics::dh_robot!("benches/robots/chain_2.yaml", f32, batch);
+dh_dynamics::dh_robot!("benches/robots/chain_6.yaml", f32, batch);
+dh_dynamics::dh_robot!("benches/robots/chain_12.yaml", f32, batch);
 dh_dynamics::dh_robot!("benches/robots/chain_24.yaml");
 dh_dynamics::dh_robot!("benches/robots/chain_48.yaml");
 
@@ -141,16 +141,83 @@ fn bench_robot<R: RobotDynamics<N> + Default, const N: usize>(
     group.finish();
 }
 
+/// The one pass in f32 and on batches of 4 and 8 states (`dh_robot!(path, f32, batch)`), in
+/// the robot's group: `base_wrench_and_joint_torques/f32`, `/batch4`, `/batch8` (ns per call;
+/// report.py divides a batch's time by its states).
+macro_rules! bench_variants {
+    ($c:expr, $label:expr, $robot:ident, $n:literal) => {{
+        let states = States::<$n>::new();
+        let to_f32 = |v: &Vec<[f64; $n]>| -> Vec<[f32; $n]> {
+            v.iter().map(|s| s.map(|x| x as f32)).collect()
+        };
+        let (q32, qd32, qdd32) = (to_f32(&states.q), to_f32(&states.qd), to_f32(&states.qdd));
+        fn lanes<const L: usize>(v: &[[f64; $n]]) -> Vec<[Lanes<L>; $n]> {
+            v.chunks(L)
+                .map(|chunk| Lanes::gather(&<[[f64; $n]; L]>::try_from(chunk).unwrap()))
+                .collect()
+        }
+        let (q4, qd4, qdd4) = (
+            lanes::<4>(&states.q),
+            lanes::<4>(&states.qd),
+            lanes::<4>(&states.qdd),
+        );
+        let (q8, qd8, qdd8) = (
+            lanes::<8>(&states.q),
+            lanes::<8>(&states.qd),
+            lanes::<8>(&states.qdd),
+        );
+        let mut group = $c.benchmark_group($label);
+        let mut k = 0usize;
+        group.bench_function("base_wrench_and_joint_torques/f32", |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                $robot::base_wrench_and_joint_torques_f32(
+                    black_box(&q32[k]),
+                    black_box(&qd32[k]),
+                    black_box(&qdd32[k]),
+                )
+            })
+        });
+        group.bench_function("base_wrench_and_joint_torques/batch4", |b| {
+            b.iter(|| {
+                k = (k + 1) & 15;
+                $robot::base_wrench_and_joint_torques_batch(
+                    black_box(&q4[k]),
+                    black_box(&qd4[k]),
+                    black_box(&qdd4[k]),
+                )
+            })
+        });
+        group.bench_function("base_wrench_and_joint_torques/batch8", |b| {
+            b.iter(|| {
+                k = (k + 1) & 7;
+                $robot::base_wrench_and_joint_torques_batch(
+                    black_box(&q8[k]),
+                    black_box(&qd8[k]),
+                    black_box(&qdd8[k]),
+                )
+            })
+        });
+        group.finish();
+    }};
+}
+
 fn robots(c: &mut Criterion) {
     bench_robot::<KukaKr1000Titan, 6>(c, "kuka_kr1000", "robots/kuka_kr1000.yaml", true);
+    bench_variants!(c, "kuka_kr1000", KukaKr1000Titan, 6);
     bench_robot::<FrankaPanda, 7>(c, "franka_panda", "robots/franka_panda.yaml", true);
+    bench_variants!(c, "franka_panda", FrankaPanda, 7);
     bench_robot::<StanfordArm, 6>(c, "stanford_arm", "robots/stanford_arm.yaml", true);
+    bench_variants!(c, "stanford_arm", StanfordArm, 6);
 }
 
 fn chains(c: &mut Criterion) {
     bench_robot::<Chain2, 2>(c, "chain_2", "benches/robots/chain_2.yaml", false);
+    bench_variants!(c, "chain_2", Chain2, 2);
     bench_robot::<Chain6, 6>(c, "chain_6", "benches/robots/chain_6.yaml", false);
+    bench_variants!(c, "chain_6", Chain6, 6);
     bench_robot::<Chain12, 12>(c, "chain_12", "benches/robots/chain_12.yaml", false);
+    bench_variants!(c, "chain_12", Chain12, 12);
     bench_robot::<Chain24, 24>(c, "chain_24", "benches/robots/chain_24.yaml", false);
     bench_robot::<Chain48, 48>(c, "chain_48", "benches/robots/chain_48.yaml", false);
 }

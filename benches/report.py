@@ -80,6 +80,53 @@ for stem in ("kuka_kr1000", "franka_panda", "stanford_arm"):
     p = pinocchio.get(stem)
     out.append(f"| {stem} | {counts[stem]['dof']} | {fmt(g)} | {fmt(r)} | {fmt(r / g if g and r else None)}x | {fmt(p)} | {fmt(p / g if g and p else None)}x "
                f"| {fmt(ns(stem, 'base_wrench', 'generated'))} | {fmt(ns(stem, 'joint_torques', 'generated'))} | {fmt(ns(stem, 'gravity_wrench', 'generated'))} |")
+accuracy = [json.loads(l) for l in (results / "accuracy.jsonl").read_text().splitlines()] if (results / "accuracy.jsonl").exists() else []
+trig_accuracy = next((a["trig"] for a in accuracy if "trig" in a), None)
+f32_accuracy = {a["robot"]: a for a in accuracy if "robot" in a}
+out.append("\n## Variants: f32 and batches of states\n")
+out.append("`dh_robot!(path, f32, batch)`: the one pass in single precision "
+           "(`base_wrench_and_joint_torques_f32`) and on `Lanes<4>` / `Lanes<8>`, four or eight states per call "
+           "(`base_wrench_and_joint_torques_batch`), each lane bit for bit the f64 one pass. Batches take an "
+           "AVX2 path when the CPU has it (detected at run time; this machine has it), the baseline build's "
+           "SSE2 otherwise. Throughput is the f64 one pass's time over the batch's time per state, in the "
+           "same run. f32 error: the largest error of force, moment and joint torques against the f64 one "
+           "pass on 10 000 random states, relative to that quantity's largest magnitude.\n")
+out.append("| robot | f64 one pass | f32 one pass | batch of 4, per state | throughput | batch of 8, per state | throughput | f32 error (force / moment / torques) |")
+out.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
+for stem in ("kuka_kr1000", "franka_panda", "stanford_arm", "chain_2", "chain_6", "chain_12"):
+    g = ns(stem, "base_wrench_and_joint_torques", "generated")
+    f = ns(stem, "base_wrench_and_joint_torques", "f32")
+    b4, b8 = ns(stem, "base_wrench_and_joint_torques", "batch4"), ns(stem, "base_wrench_and_joint_torques", "batch8")
+    b4, b8 = (b4 / 4 if b4 else None), (b8 / 8 if b8 else None)
+    a = f32_accuracy.get(stem)
+    err = f"{a['force']:.1e} / {a['moment']:.1e} / {a['torques']:.1e}" if a else "n/a"
+    out.append(f"| {stem} | {fmt(g)} | {fmt(f)} | {fmt(b4)} | {ratio(g, b4)} | {fmt(b8)} | {ratio(g, b8)} | {err} |")
+out.append("")
+out.append("## Trigonometry\n")
+out.append("Each body's joint sines and cosines come from one call, `trig::sin_cos_array`: a branch-free "
+           "Cody-Waite reduction and fdlibm's minimax kernels over all joints at once, lanes across joints. "
+           "`scalar` is one platform `sin_cos` per joint (glibc's fused `sincos`, what the generated code "
+           "called before).\n")
+out.append("| angles | scalar calls | sin_cos_array | ratio |")
+out.append("| --- | --- | --- | --- |")
+for n in (6, 7):
+    sc, ar = ns(f"sin_cos_{n}", "scalar", ""), ns(f"sin_cos_{n}", "array", "")
+    out.append(f"| {n} | {fmt(sc)} | {fmt(ar)} | {ratio(sc, ar)} |")
+if trig_accuracy:
+    out.append(f"\nAccuracy: at most {trig_accuracy['max_ulp']} ulp from libm's `sin` and `cos` over "
+               f"{trig_accuracy['angles']:,} random angles in |x| <= {trig_accuracy['range']:g} rad (the unit test "
+               "adds multiples of pi/2, their neighbours and tiny angles). Beyond 1e5 rad and for "
+               "non-finite angles the call falls back to libm, angle by angle.\n")
+kuka_trig = ns("sin_cos_6", "array", "")
+panda_trig = ns("sin_cos_7", "array", "")
+kuka_pass = ns("kuka_kr1000", "base_wrench_and_joint_torques", "generated")
+panda_pass = ns("franka_panda", "base_wrench_and_joint_torques", "generated")
+if kuka_trig and panda_trig and kuka_pass and panda_pass:
+    out.append("Where the one pass's time goes: the trigonometry is "
+               f"{fmt(kuka_trig)} of the KUKA's {fmt(kuka_pass)} ns ({100 * kuka_trig / kuka_pass:.0f} %, 6 angles) and "
+               f"{fmt(panda_trig)} of the Panda's {fmt(panda_pass)} ns ({100 * panda_trig / panda_pass:.0f} %, 7 angles); "
+               "the rest is the arithmetic of the operation counts below and the loads and stores of the "
+               "values that do not fit in the 16 registers (instruction counts for the KUKA further down).\n")
 out.append("\n## Joint-space dynamics\n")
 out.append("Generated `mass_matrix` (the full symmetric M(q)) and `forward_dynamics` (qdd from q, qd and "
            "the torques: M's LDL^T factorisation in the same straight-line code) against Pinocchio's native "
@@ -159,10 +206,10 @@ for name, what in [
 if plain and carrying:
     out.append(f"\nCarrying a payload costs {fmt(carrying / plain, 2)} times the plain one pass, measured in the same run.\n")
 out.append("## Findings\n")
-out.append("- Every joint's sin and cos cost one glibc `sincos` call (LLVM fuses `f64::sin_cos`), about "
-           "7 ns: 6 of them are some 45 ns of the KUKA's one pass. An own inlined `sin_cos` "
-           "(Cody-Waite reduction, minimax kernels) measured 62 ns for six angles against glibc's 43 ns "
-           "and was dropped.")
+out.append("- Every joint's sin and cos used to cost one glibc `sincos` call, about 7 ns. A scalar "
+           "inlined `sin_cos` (Cody-Waite reduction, minimax kernels, branches per quadrant) was slower "
+           "than glibc; written branch-free over all joints at once, so that the compiler packs two "
+           "angles per SSE2 register, it is faster (Trigonometry above).")
 out.append("- The KUKA's count (205 multiplications for base wrench and torques together) comes from "
            "the Khalil-Kleinfinger form, exact regrouping of each revolute link's axis-symmetric "
            "inertia into its parent (the base wrench and all torques unchanged, tested), the "

@@ -14,6 +14,10 @@ cargo bench --bench dynamics >&2
 cargo bench -p dh-codegen --bench expansion >&2
 cargo bench --bench collision >&2
 cargo bench --bench payload >&2
+cargo bench --bench trig >&2
+
+echo "== accuracy: the trig kernel against libm, f32 against f64" >&2
+cargo run -q --release --example variant_accuracy > "$results/accuracy.jsonl"
 
 echo "== operation counts" >&2
 cargo run -q --release -p dh-codegen --example op_counts -- robots/*.yaml benches/robots/*.yaml > "$results/op_counts.jsonl"

@@ -43,10 +43,11 @@ pub use collision::{
 /// The linear-algebra crate of the value types (`Vector3`, `SMatrix`), re-exported so that
 /// users' code names the same versions.
 pub use dh_core::nalgebra;
+pub use dh_core::trig;
 pub use dh_core::{
     Axis, Capsule, EstimatorConfig, EstimatorError, FrictionError, FrictionEstimator,
-    JointFriction, Payload, PayloadError, PayloadEstimate, PayloadEstimator, PayloadRegressor,
-    RobotDynamics, Wrench,
+    JointFriction, Lanes, Payload, PayloadError, PayloadEstimate, PayloadEstimator,
+    PayloadRegressor, Real, RobotDynamics, Wrench,
 };
 pub use joint_monitor::{
     identify_friction, DriveSample, JointEvent, JointMonitor, JointMonitorConfig, JointStatus,
@@ -82,10 +83,12 @@ macro_rules! dh_robot {
 pub mod __private {
     pub use core::include_bytes;
     pub use core::option::Option::{self, None, Some};
-    pub use core::primitive::{f64, str, usize};
+    pub use core::primitive::{f32, f64, str, usize};
     pub use core::unreachable;
     pub use dh_core::math::{cos, sin, sin_cos};
     pub use dh_core::nalgebra::{ArrayStorage, SMatrix};
-    pub use dh_core::{Capsule, Payload, PayloadRegressor, RobotDynamics, Wrench};
+    pub use dh_core::{
+        avx2, Capsule, Lanes, Payload, PayloadRegressor, Real, RobotDynamics, Wrench,
+    };
     pub use dh_macro::dh_robot_impl;
 }

@@ -8,6 +8,7 @@
 //! production cycles are replayed back to back with fresh noise and drift until more than a
 //! simulated hour has passed (the physics of a cycle repeats, the measurement does not).
 
+use crate::batch::{base_wrenches, State};
 use crate::data::{Dataset, Row, Sample, Trial};
 use crate::measurement::{estimate, Measurement};
 use crate::{Robot, N};
@@ -454,19 +455,20 @@ impl Compensation {
     /// the encoder `positions` sampled every `dt`.
     pub fn new(samples: Vec<Sample>, dt: f64, positions: &[[f64; N]]) -> Result<Self, String> {
         let simulation: Vec<Wrench> = samples.iter().map(|s| s.sensor).collect();
-        let exact: Vec<Wrench> = samples
-            .iter()
-            .map(|s| Robot::base_wrench(&s.q, &s.qd, &s.qdd))
-            .collect();
-        let estimated: Vec<Wrench> = samples
+        let exact_states: Vec<State> = samples.iter().map(|s| (s.q, s.qd, s.qdd)).collect();
+        let estimated_states: Vec<State> = samples
             .iter()
             .map(|s| {
                 let k = (s.t / dt).round() as usize;
                 let (qd, qdd) = estimate(positions, k, dt)
                     .ok_or(format!("no encoder history at t = {}", s.t))?;
-                Ok(Robot::base_wrench(&positions[k], &qd, &qdd))
+                Ok((positions[k], qd, qdd))
             })
             .collect::<Result<_, String>>()?;
+        let (exact, estimated) = (
+            base_wrenches(&exact_states),
+            base_wrenches(&estimated_states),
+        );
         Ok(Compensation {
             exact_errors: table2(&exact, &simulation),
             estimated_errors: table2(&estimated, &simulation),

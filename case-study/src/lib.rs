@@ -11,6 +11,7 @@
 //! - [`report`]: the printed tables and `summary.json`;
 //! - [`plots`]: the figures, as SVG and PNG.
 
+pub mod batch;
 pub mod carrying;
 pub mod data;
 pub mod evaluation;
@@ -21,7 +22,7 @@ pub mod measurement;
 pub mod plots;
 pub mod report;
 
-dh_dynamics::dh_robot!("../robots/kuka_kr1000.yaml");
+dh_dynamics::dh_robot!("../robots/kuka_kr1000.yaml", batch);
 
 /// The robot of the case study, compiled from `robots/kuka_kr1000.yaml`.
 pub use KukaKr1000Titan as Robot;

@@ -32,6 +32,7 @@ fn expansion(c: &mut Criterion) {
                         origin: file,
                         track: &[],
                     },
+                    dh_codegen::variants::Variants::default(),
                     &quote::quote!(::dh_dynamics),
                 )
             })

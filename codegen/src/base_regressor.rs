@@ -3,7 +3,8 @@
 //! Its columns are those of the full regressor at the kept parameters, recorded on one graph
 //! so that the kinematics are computed once for all of them.
 
-use crate::generate::{parse, statements};
+use crate::emit::{statements, Scalar};
+use crate::generate::parse;
 use crate::record::{OpCount, Recorded, JOINT_SPACE_MAX_DOF};
 use crate::render::render;
 use crate::symbolic::{Expr, Graph, Input};
@@ -68,7 +69,7 @@ pub fn emit_base_regressor(
     let recorded = record_base_regressor(&chain, &base.kept());
     let counts = recorded.count();
     let body = render(&recorded);
-    let lets = statements(&body, krate);
+    let lets = statements(&body, krate, Scalar::F64);
     let outputs: Vec<TokenStream> = body.outputs.iter().map(|o| parse(o)).collect();
     let columns = outputs.chunks(6).map(|column| quote! { [#(#column),*] });
     let n = Literal::usize_unsuffixed(robot.dof());

@@ -7,6 +7,7 @@
 //!    with `dh-dynamics` (its `robots/` folder, shipped in the published package).
 
 use crate::generate::{generate, stub, Source};
+use crate::variants::Variants;
 use dh_model::urdf::UrdfOptions;
 use dh_model::{declared_type, load_robot, RobotFile};
 use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
@@ -100,7 +101,7 @@ fn resolve(relative: &str, manifest_dir: &Path) -> Result<Found, String> {
 
 /// Expands `[krate] "path/to/robot.yaml"` (what the facade's `dh_robot!` forwards).
 pub fn expand(input: TokenStream) -> TokenStream {
-    let (krate, literal) = match split_input(input) {
+    let (krate, literal, variants) = match split_input(input) {
         Ok(parts) => parts,
         Err(error) => return error.to_compile_error(),
     };
@@ -134,6 +135,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
                     origin: &found.origin,
                     track: &track,
                 },
+                variants,
                 &krate,
             )
         }
@@ -151,7 +153,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
             // reports nothing but the file's errors.
             let text = std::fs::read_to_string(&found.path).unwrap_or_default();
             let stub = declared_type(&text)
-                .map(|(type_name, dof)| stub(&type_name, dof, &krate, Span::call_site()));
+                .map(|(type_name, dof)| stub(&type_name, dof, variants, &krate, Span::call_site()));
             // Still depend on the files, so editing them re-runs the macro.
             let tracked = tracked_files(&found.path, &text)
                 .into_iter()
@@ -184,8 +186,9 @@ fn manifest_dir() -> Option<PathBuf> {
         .map(PathBuf::from)
 }
 
-/// `[krate] "path"` with an optional trailing comma.
-fn split_input(input: TokenStream) -> syn::Result<(TokenStream, syn::LitStr)> {
+/// `[krate] "path"`, then any of the variant options (`, f32, batch`), with an optional
+/// trailing comma.
+fn split_input(input: TokenStream) -> syn::Result<(TokenStream, syn::LitStr, Variants)> {
     let mut tokens = input.into_iter().peekable();
     let krate = match tokens.next() {
         Some(TokenTree::Group(g)) if g.delimiter() == Delimiter::Bracket => g.stream(),
@@ -197,21 +200,43 @@ fn split_input(input: TokenStream) -> syn::Result<(TokenStream, syn::LitStr)> {
         }
     };
     let rest: TokenStream = tokens.collect();
-    let parser = |stream: syn::parse::ParseStream| -> syn::Result<syn::LitStr> {
+    let parser = |stream: syn::parse::ParseStream| -> syn::Result<(syn::LitStr, Variants)> {
         let literal: syn::LitStr = stream.parse().map_err(|e| {
             syn::Error::new(
                 e.span(),
                 "expected the robot file's path as a string literal, as in `dh_robot!(\"robots/my_robot.yaml\")`",
             )
         })?;
-        if stream.peek(syn::Token![,]) {
+        let mut variants = Variants::default();
+        while stream.peek(syn::Token![,]) {
             stream.parse::<syn::Token![,]>()?;
+            if stream.is_empty() {
+                break;
+            }
+            let option: syn::Ident = syn::ext::IdentExt::parse_any(stream).map_err(|e| {
+                syn::Error::new(
+                    e.span(),
+                    format!(
+                        "expected an option after the robot file's path: {}",
+                        Variants::NAMES
+                    ),
+                )
+            })?;
+            if !variants.set(&option.to_string()) {
+                return Err(syn::Error::new(
+                    option.span(),
+                    format!(
+                        "unknown option `{option}`: after the robot file's path, dh_robot! takes {}",
+                        Variants::NAMES
+                    ),
+                ));
+            }
         }
         if !stream.is_empty() {
             return Err(stream.error("unexpected input after the robot file's path"));
         }
-        Ok(literal)
+        Ok((literal, variants))
     };
-    let literal = syn::parse::Parser::parse2(parser, rest)?;
-    Ok((krate, literal))
+    let (literal, variants) = syn::parse::Parser::parse2(parser, rest)?;
+    Ok((krate, literal, variants))
 }

@@ -4,9 +4,11 @@
 //! `__private` module, so nothing in the caller's scope can change what the code means.
 
 use crate::base_regressor::emit_base_regressor;
+use crate::emit::{statements, Scalar};
 use crate::record::{record, Function, OpCount, Recorded, JOINT_SPACE_MAX_DOF};
-use crate::render::{render, Body, Statement};
+use crate::render::{render, Body};
 use crate::symbolic::{Expr, Graph, Input};
+use crate::variants::{emit_variant, has_variants, Variants};
 use dh_model::{Chain, Robot};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote, ToTokens};
@@ -48,7 +50,12 @@ const LEGEND: &[&str] = &[
 
 /// The whole expansion of `dh_robot!` for one robot. `krate` is the path to the facade crate
 /// (`$crate` when called through the facade's macro).
-pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStream {
+pub fn generate(
+    robot: &Robot,
+    source: &Source,
+    variants: Variants,
+    krate: &TokenStream,
+) -> TokenStream {
     let chain = Chain::new(robot);
     let n = robot.dof();
     let type_name = format_ident!("{}", robot.type_name);
@@ -110,7 +117,15 @@ pub fn generate(robot: &Robot, source: &Source, krate: &TokenStream) -> TokenStr
             _ => None,
         };
         let reuse = one_pass == Some(*counts);
-        functions.push(emit_function(*function, recorded, counts, n, krate, reuse));
+        let body = render(recorded);
+        functions.push(emit_function(*function, &body, counts, n, krate, reuse));
+        if has_variants(*function) {
+            for (scalar, suffix) in variants.scalars() {
+                functions.push(emit_variant(
+                    *function, &body, n, krate, scalar, suffix, reuse,
+                ));
+            }
+        }
     }
     if let Some((tokens, counts, count)) = emit_base_regressor(robot, krate) {
         docs.push(format!(
@@ -279,94 +294,6 @@ pub(crate) fn parse(text: &str) -> TokenStream {
     text.parse().expect("emitted expressions are valid Rust")
 }
 
-/// At most this many `let`s in one block. Each `let` opens a scope nested in the previous one,
-/// and rustc's debug-info builder recurses once per level: tens of thousands of them overflow
-/// its stack in a debug build. Longer bodies are cut into blocks that hand on, as a tuple, the
-/// values later code uses, so the nesting stays near this depth plus the number of blocks.
-/// (Larger than any body of the robots in robots/, whose code keeps its plain shape.)
-const STATEMENTS_PER_BLOCK: usize = 512;
-
-/// The names a statement binds and the text of what it reads.
-fn binds_and_reads(statement: &Statement) -> (Vec<&str>, &str) {
-    match statement {
-        Statement::Let { name, value } => (vec![name.as_str()], value.as_str()),
-        Statement::SinCos { sin, cos, argument } => (vec![sin.as_str(), cos.as_str()], argument),
-        Statement::Trig { name, argument, .. } => (vec![name.as_str()], argument),
-    }
-}
-
-/// The identifiers in a piece of emitted source text.
-fn identifiers(text: &str) -> impl Iterator<Item = &str> {
-    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
-        .filter(|word| word.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_'))
-}
-
-/// One statement as tokens.
-fn statement_tokens(statement: &Statement, p: &TokenStream) -> TokenStream {
-    match statement {
-        Statement::Let { name, value } => {
-            let (name, value) = (format_ident!("{name}"), parse(value));
-            quote! { let #name = #value; }
-        }
-        Statement::SinCos { sin, cos, argument } => {
-            let (s, c, x) = (
-                format_ident!("{sin}"),
-                format_ident!("{cos}"),
-                parse(argument),
-            );
-            quote! { let (#s, #c) = #p::sin_cos(#x); }
-        }
-        Statement::Trig {
-            name,
-            cosine,
-            argument,
-        } => {
-            let (name, x) = (format_ident!("{name}"), parse(argument));
-            let f = if *cosine {
-                format_ident!("cos")
-            } else {
-                format_ident!("sin")
-            };
-            quote! { let #name = #p::#f(#x); }
-        }
-    }
-}
-
-/// The named constants and `let` statements of a body, as tokens, in blocks of at most
-/// [`STATEMENTS_PER_BLOCK`].
-pub(crate) fn statements(body: &Body, krate: &TokenStream) -> TokenStream {
-    let p = quote! { #krate::__private };
-    let constants = body.constants.iter().map(|(name, value)| {
-        let (name, value) = (format_ident!("{name}"), parse(&format!("{value:?}")));
-        quote! { const #name: #p::f64 = #value; }
-    });
-    let chunks: Vec<&[Statement]> = body.statements.chunks(STATEMENTS_PER_BLOCK).collect();
-    // Backwards: which names the code after each block reads.
-    let mut read_later: std::collections::HashSet<&str> =
-        body.outputs.iter().flat_map(|o| identifiers(o)).collect();
-    let mut blocks = Vec::with_capacity(chunks.len());
-    for (k, chunk) in chunks.iter().enumerate().rev() {
-        let lets: Vec<TokenStream> = chunk.iter().map(|s| statement_tokens(s, &p)).collect();
-        let block = if k + 1 == chunks.len() {
-            quote! { #(#lets)* }
-        } else {
-            let handed_on: Vec<proc_macro2::Ident> = chunk
-                .iter()
-                .flat_map(|s| binds_and_reads(s).0)
-                .filter(|name| read_later.contains(name))
-                .map(|name| format_ident!("{name}"))
-                .collect();
-            quote! { let (#(#handed_on,)*) = { #(#lets)* (#(#handed_on,)*) }; }
-        };
-        for statement in chunk.iter() {
-            read_later.extend(identifiers(binds_and_reads(statement).1));
-        }
-        blocks.push(block);
-    }
-    blocks.reverse();
-    quote! { #(#constants)* #(#blocks)* }
-}
-
 /// A parameter the function does not read is named `_x`, so no warning reaches users.
 fn parameter(name: &str, used: bool) -> proc_macro2::Ident {
     if used {
@@ -378,7 +305,7 @@ fn parameter(name: &str, used: bool) -> proc_macro2::Ident {
 
 fn emit_function(
     function: Function,
-    recorded: &Recorded,
+    body: &Body,
     counts: &OpCount,
     n: usize,
     krate: &TokenStream,
@@ -387,13 +314,12 @@ fn emit_function(
     let p = quote! { #krate::__private };
     let n_count = n;
     let n = Literal::usize_unsuffixed(n);
-    let body = render(recorded);
     let used = if reuse_one_pass {
         [true; 5]
     } else {
         body.inputs_used
     };
-    let lets = statements(&body, krate);
+    let lets = statements(body, krate, Scalar::F64);
     let outputs: Vec<TokenStream> = body.outputs.iter().map(|o| parse(o)).collect();
     let (q, qd, qdd) = (
         parameter("q", used[0]),
@@ -558,7 +484,7 @@ fn emit_capsules(robot: &Robot, krate: &TokenStream) -> TokenStream {
         output_names,
     };
     let body = render(&recorded);
-    let lets = statements(&body, krate);
+    let lets = statements(&body, krate, Scalar::F64);
     let mut values = body.outputs.iter().map(|o| parse(o));
     let entries = robot.joints.iter().map(|joint| match &joint.link.capsule {
         Some(capsule) => {
@@ -596,6 +522,7 @@ pub fn pretty(robot: &Robot, display_path: &str) -> String {
             origin: &origin,
             track: &[],
         },
+        Variants::default(),
         &quote! { ::dh_dynamics },
     );
     match syn::parse2::<syn::File>(tokens.clone()) {
@@ -611,6 +538,7 @@ pub fn pretty(robot: &Robot, display_path: &str) -> String {
 pub fn stub(
     type_name: &str,
     dof: Option<usize>,
+    variants: Variants,
     krate: &TokenStream,
     span: proc_macro2::Span,
 ) -> TokenStream {
@@ -651,6 +579,26 @@ pub fn stub(
         pub fn forward_dynamics #generics(_q: #state, _qd: #state, _tau: #state) -> [#p::f64; #n] { #never }
         pub fn forward_dynamics_with_payload #generics(_q: #state, _qd: #state, _tau: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
     };
+    let variant_stubs = variants.scalars().map(|(scalar, suffix)| {
+        let ty = scalar.ty(&p);
+        let state = quote! { &[#ty; #n] };
+        let lanes = match scalar {
+            Scalar::Lanes => quote! { const L: #p::usize },
+            Scalar::F64 | Scalar::F32 => quote! {},
+        };
+        let generics = match dof {
+            Some(_) => quote! { <#lanes> },
+            None => quote! { <const N: #p::usize, #lanes> },
+        };
+        let [bw, gw, jt, one] = ["base_wrench", "gravity_wrench", "joint_torques", "base_wrench_and_joint_torques"]
+            .map(|f| format_ident!("{f}_{suffix}"));
+        quote! {
+            pub fn #bw #generics(_q: #state, _qd: #state, _qdd: #state) -> [#ty; 6] { #never }
+            pub fn #gw #generics(_q: #state) -> [#ty; 6] { #never }
+            pub fn #jt #generics(_q: #state, _qd: #state, _qdd: #state) -> [#ty; #n] { #never }
+            pub fn #one #generics(_q: #state, _qd: #state, _qdd: #state) -> ([#ty; 6], [#ty; #n]) { #never }
+        }
+    });
     let constants = dof.map(|_| {
         quote! {
             pub const DOF: #p::usize = #n;
@@ -704,6 +652,7 @@ pub fn stub(
         impl #type_name {
             #constants
             #inherent
+            #(#variant_stubs)*
         }
         #trait_impl
     }

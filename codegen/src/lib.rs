@@ -4,11 +4,13 @@
 //! testable without the macro.
 
 pub mod base_regressor;
+pub mod emit;
 pub mod expand;
 pub mod generate;
 pub mod record;
 pub mod render;
 pub mod symbolic;
+pub mod variants;
 
 pub use dh_model::{parse_robot, Robot};
 pub use generate::{generate, pretty, stub, Source};

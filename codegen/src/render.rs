@@ -31,6 +31,14 @@ pub enum Statement {
         cosine: bool,
         argument: String,
     },
+    /// `let ([sines], [cosines]) = sin_cos_array([arguments]);`: the leading trigonometry of a
+    /// body in one call, so that the scalar type can evaluate it together. A name is `None`
+    /// where the body needs only the other function of that argument.
+    SinCosAll {
+        sines: Vec<Option<String>>,
+        cosines: Vec<Option<String>>,
+        arguments: Vec<String>,
+    },
 }
 
 /// A rendered function body: the named constants it uses, statements in order, then the
@@ -48,6 +56,44 @@ pub struct Body {
 /// Renders a recorded graph.
 pub fn render(recorded: &Recorded) -> Body {
     FunctionBody::build(recorded)
+}
+
+/// The run of trigonometry that opens a body, as one [`Statement::SinCosAll`] when it holds
+/// at least two angles (one angle keeps its plain call).
+fn merge_leading_trig(statements: Vec<Statement>) -> Vec<Statement> {
+    let run = statements
+        .iter()
+        .take_while(|s| matches!(s, Statement::SinCos { .. } | Statement::Trig { .. }))
+        .count();
+    if run < 2 {
+        return statements;
+    }
+    let (mut sines, mut cosines, mut arguments) = (Vec::new(), Vec::new(), Vec::new());
+    let mut rest = statements.into_iter();
+    for statement in rest.by_ref().take(run) {
+        let (sin, cos, argument) = match statement {
+            Statement::SinCos { sin, cos, argument } => (Some(sin), Some(cos), argument),
+            Statement::Trig {
+                name,
+                cosine,
+                argument,
+            } => match cosine {
+                true => (None, Some(name), argument),
+                false => (Some(name), None, argument),
+            },
+            Statement::Let { .. } | Statement::SinCosAll { .. } => unreachable!("counted above"),
+        };
+        sines.push(sin);
+        cosines.push(cos);
+        arguments.push(argument);
+    }
+    let mut merged = vec![Statement::SinCosAll {
+        sines,
+        cosines,
+        arguments,
+    }];
+    merged.extend(rest);
+    merged
 }
 
 struct FunctionBody<'g> {
@@ -194,6 +240,7 @@ impl FunctionBody<'_> {
                 }
             }
         }
+        let statements = merge_leading_trig(statements);
         let outputs = recorded
             .outputs
             .iter()

@@ -1,6 +1,6 @@
 //! What the generated code may contain: straight-line `let`s of f64, no loops, closures,
-//! macros or method calls; calls only to `__private::sin_cos` (at most once per joint and
-//! function), the `Wrench` and `Capsule` constructors, `Some`, and (from `base_wrench`, when it
+//! macros or method calls; calls only to `__private`'s `Real::sin_cos_array` or
+//! `Real::sin_cos` (at most one angle per joint and function), the `Wrench` and `Capsule` constructors, `Some`, and (from `base_wrench`, when it
 //! costs what the one pass costs) the one-pass function; every path through `__private`; and
 //! no constants the folding should have removed.
 
@@ -88,6 +88,15 @@ impl<'ast> Visit<'ast> for Shape {
             let through_private = p.path.segments.iter().any(|s| s.ident == "__private");
             match last.as_str() {
                 "sin_cos" | "sin" | "cos" if through_private => self.sin_cos_calls += 1,
+                // All of a body's leading angles in one call: count the angles.
+                "sin_cos_array" if through_private => match call.args.first() {
+                    Some(syn::Expr::Array(angles)) if angles.elems.len() >= 2 => {
+                        self.sin_cos_calls += angles.elems.len()
+                    }
+                    _ => self
+                        .problems
+                        .push("sin_cos_array without an array of angles".into()),
+                },
                 // The return values: the wrench and `Some(capsule)`.
                 "from_arrays" | "Some" | "new" if through_private => {}
                 // The regressor's value and the payload's parameters (a field read).

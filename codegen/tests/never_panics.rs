@@ -113,6 +113,10 @@ fn mutated_robot_files_never_panic() {
                         origin: "mutated.yaml",
                         track: &[],
                     },
+                    dh_codegen::variants::Variants {
+                        f32: true,
+                        batch: true,
+                    },
                     &quote::quote!(::dh_dynamics),
                 );
                 assert!(!tokens.is_empty());

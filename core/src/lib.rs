@@ -16,10 +16,13 @@ mod capsule;
 mod dynamics;
 mod friction;
 pub mod inertia;
+mod lanes;
 pub mod math;
 mod payload;
 mod payload_estimation;
 pub mod pseudo_inertia;
+mod real;
+pub mod trig;
 mod wrench;
 
 pub use nalgebra;
@@ -28,6 +31,8 @@ pub use capsule::{nearest_on_segment, point_segment_distance, segment_distance, 
 pub use dynamics::{PayloadRegressor, RobotDynamics};
 pub use friction::{FrictionError, FrictionEstimator, JointFriction};
 pub use inertia::{check_inertia, InertiaProblem};
+pub use lanes::{avx2, Lanes};
 pub use payload::{Payload, PayloadError};
 pub use payload_estimation::{EstimatorConfig, EstimatorError, PayloadEstimate, PayloadEstimator};
+pub use real::Real;
 pub use wrench::{Axis, Wrench};

@@ -383,6 +383,10 @@ pub fn run(budget: Duration, seed: u64) -> Report {
                             origin: "fuzz.yaml",
                             track: &[],
                         },
+                        dh_codegen::variants::Variants {
+                            f32: true,
+                            batch: true,
+                        },
                         &quote::quote!(::dh_dynamics),
                     );
                     if tokens.is_empty() {

@@ -8,7 +8,7 @@ use dh_dynamics::{
     Status, Wrench,
 };
 
-dh_dynamics::dh_robot!("../../robots/kuka_kr1000.yaml");
+dh_dynamics::dh_robot!("../../robots/kuka_kr1000.yaml", f32);
 
 /// One control cycle of a controller that watches the KUKA: no allocation, no std.
 pub fn watch(
@@ -36,6 +36,11 @@ pub fn locate(wrench: &Wrench, q: &[f64; 6]) -> Option<(usize, usize)> {
     let line = locate_contact(wrench, &capsules, 10.0)?;
     let fit = fit_contact(wrench, &capsules, 10.0)?;
     Some((line.link, fit.link))
+}
+
+/// The base wrench and joint torques in single precision, for an f32 FPU.
+pub fn one_pass_f32(q: &[f32; 6], qd: &[f32; 6], qdd: &[f32; 6]) -> ([f32; 6], [f32; 6]) {
+    KukaKr1000Titan::base_wrench_and_joint_torques_f32(q, qd, qdd)
 }
 
 /// What the robot carries, validated without std.

@@ -1,0 +1,160 @@
+//! A rendered body as Rust tokens for one scalar type: the constants, the `let` statements
+//! (in blocks, for long bodies) and the trigonometry through `Real`, so that the same body
+//! serves `f64`, `f32` and `Lanes`.
+
+use crate::generate::parse;
+use crate::render::{Body, Statement};
+use proc_macro2::TokenStream;
+use quote::{format_ident, quote};
+
+/// The scalar type a body is emitted for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scalar {
+    F64,
+    F32,
+    /// `Lanes<L>`, `L` the emitted function's const parameter; constants stay `f64`.
+    Lanes,
+}
+
+impl Scalar {
+    /// The type of values that depend on the state.
+    pub fn ty(self, p: &TokenStream) -> TokenStream {
+        match self {
+            Scalar::F64 => quote! { #p::f64 },
+            Scalar::F32 => quote! { #p::f32 },
+            Scalar::Lanes => quote! { #p::Lanes<L> },
+        }
+    }
+
+    /// The type of the robot's named constants.
+    fn constant(self, p: &TokenStream) -> TokenStream {
+        match self {
+            Scalar::F32 => quote! { #p::f32 },
+            Scalar::F64 | Scalar::Lanes => quote! { #p::f64 },
+        }
+    }
+}
+
+/// At most this many `let`s in one block. Each `let` opens a scope nested in the previous one,
+/// and rustc's debug-info builder recurses once per level: tens of thousands of them overflow
+/// its stack in a debug build. Longer bodies are cut into blocks that hand on, as a tuple, the
+/// values later code uses, so the nesting stays near this depth plus the number of blocks.
+/// (Larger than any body of the robots in robots/, whose code keeps its plain shape.)
+const STATEMENTS_PER_BLOCK: usize = 512;
+
+/// The names a statement binds and the texts of what it reads.
+fn binds_and_reads(statement: &Statement) -> (Vec<&str>, Vec<&str>) {
+    match statement {
+        Statement::Let { name, value } => (vec![name.as_str()], vec![value.as_str()]),
+        Statement::SinCos { sin, cos, argument } => {
+            (vec![sin.as_str(), cos.as_str()], vec![argument.as_str()])
+        }
+        Statement::Trig { name, argument, .. } => (vec![name.as_str()], vec![argument.as_str()]),
+        Statement::SinCosAll {
+            sines,
+            cosines,
+            arguments,
+        } => (
+            sines
+                .iter()
+                .chain(cosines)
+                .flatten()
+                .map(String::as_str)
+                .collect(),
+            arguments.iter().map(String::as_str).collect(),
+        ),
+    }
+}
+
+/// The identifiers in a piece of emitted source text.
+fn identifiers(text: &str) -> impl Iterator<Item = &str> {
+    text.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .filter(|word| word.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_'))
+}
+
+/// One statement as tokens; `real` is `<type as Real>`.
+fn statement_tokens(statement: &Statement, real: &TokenStream) -> TokenStream {
+    let binding = |name: &Option<String>| match name {
+        Some(name) => format_ident!("{name}"),
+        None => format_ident!("_"),
+    };
+    match statement {
+        Statement::Let { name, value } => {
+            let (name, value) = (format_ident!("{name}"), parse(value));
+            quote! { let #name = #value; }
+        }
+        Statement::SinCos { sin, cos, argument } => {
+            let (s, c, x) = (
+                format_ident!("{sin}"),
+                format_ident!("{cos}"),
+                parse(argument),
+            );
+            quote! { let (#s, #c) = #real::sin_cos(#x); }
+        }
+        Statement::Trig {
+            name,
+            cosine,
+            argument,
+        } => {
+            let (name, x) = (format_ident!("{name}"), parse(argument));
+            let f = if *cosine {
+                format_ident!("cos")
+            } else {
+                format_ident!("sin")
+            };
+            quote! { let #name = #real::#f(#x); }
+        }
+        Statement::SinCosAll {
+            sines,
+            cosines,
+            arguments,
+        } => {
+            let s = sines.iter().map(binding);
+            let c = cosines.iter().map(binding);
+            let x = arguments.iter().map(|a| parse(a));
+            quote! { let ([#(#s),*], [#(#c),*]) = #real::sin_cos_array([#(#x),*]); }
+        }
+    }
+}
+
+/// The named constants and `let` statements of a body for `scalar`, as tokens, in blocks of
+/// at most [`STATEMENTS_PER_BLOCK`].
+pub(crate) fn statements(body: &Body, krate: &TokenStream, scalar: Scalar) -> TokenStream {
+    let p = quote! { #krate::__private };
+    let (ty, constant) = (scalar.ty(&p), scalar.constant(&p));
+    let real = quote! { <#ty as #p::Real> };
+    let constants = body.constants.iter().map(|(name, value)| {
+        let (name, value) = (format_ident!("{name}"), parse(&format!("{value:?}")));
+        quote! { const #name: #constant = #value; }
+    });
+    let chunks: Vec<&[Statement]> = body.statements.chunks(STATEMENTS_PER_BLOCK).collect();
+    // Backwards: which names the code after each block reads.
+    let mut read_later: std::collections::HashSet<&str> =
+        body.outputs.iter().flat_map(|o| identifiers(o)).collect();
+    let mut blocks = Vec::with_capacity(chunks.len());
+    for (k, chunk) in chunks.iter().enumerate().rev() {
+        let lets: Vec<TokenStream> = chunk.iter().map(|s| statement_tokens(s, &real)).collect();
+        let block = if k + 1 == chunks.len() {
+            quote! { #(#lets)* }
+        } else {
+            let handed_on: Vec<proc_macro2::Ident> = chunk
+                .iter()
+                .flat_map(|s| binds_and_reads(s).0)
+                .filter(|name| read_later.contains(name))
+                .map(|name| format_ident!("{name}"))
+                .collect();
+            quote! { let (#(#handed_on,)*) = { #(#lets)* (#(#handed_on,)*) }; }
+        };
+        for statement in chunk.iter() {
+            read_later.extend(
+                binds_and_reads(statement)
+                    .1
+                    .into_iter()
+                    .flat_map(identifiers),
+            );
+        }
+        blocks.push(block);
+    }
+    blocks.reverse();
+    quote! { #(#constants)* #(#blocks)* }
+}

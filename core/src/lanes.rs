@@ -1,0 +1,160 @@
+//! [`Lanes`]: `L` values of `f64` that move together, one lane per robot state, with the
+//! arithmetic operators lane by lane. Generated batch functions evaluate the same straight-line
+//! code on `Lanes<4>` or `Lanes<8>`, and the compiler turns each operation into SIMD
+//! instructions across the states; every lane's result is bit for bit the scalar one.
+
+use crate::real::Real;
+use crate::trig;
+use core::ops::{Add, Div, Mul, Neg, Sub};
+
+/// `L` states' values of one quantity, lane `k` belonging to state `k`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(transparent)]
+pub struct Lanes<const L: usize>(pub [f64; L]);
+
+impl<const L: usize> Lanes<L> {
+    /// Every lane set to `value`.
+    #[inline(always)]
+    pub const fn splat(value: f64) -> Self {
+        Lanes([value; L])
+    }
+
+    /// `L` states of `N` joints, lane by lane: `gather(&states)[j].0[k]` is `states[k][j]`.
+    #[inline]
+    pub fn gather<const N: usize>(states: &[[f64; N]; L]) -> [Self; N] {
+        core::array::from_fn(|j| Lanes(core::array::from_fn(|k| states[k][j])))
+    }
+
+    /// The inverse of [`gather`](Self::gather): state `k`'s `N` values.
+    #[inline]
+    pub fn scatter<const N: usize>(values: &[Self; N]) -> [[f64; N]; L] {
+        core::array::from_fn(|k| core::array::from_fn(|j| values[j].0[k]))
+    }
+
+    #[inline(always)]
+    fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        Lanes(trig::map(|k| f(self.0[k])))
+    }
+
+    #[inline(always)]
+    fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+        Lanes(trig::map(|k| f(self.0[k], other.0[k])))
+    }
+}
+
+/// Whether this CPU runs AVX2 (x86-64), so that batch functions can take their 256-bit
+/// path: four lanes per instruction instead of SSE2's two. Detected once at run time with
+/// `std` (a cached flag afterwards); without `std`, whether the build targets AVX2.
+#[inline]
+pub fn avx2() -> bool {
+    #[cfg(all(feature = "std", target_arch = "x86_64"))]
+    {
+        std::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+    {
+        cfg!(target_feature = "avx2")
+    }
+}
+
+impl<const L: usize> From<f64> for Lanes<L> {
+    #[inline(always)]
+    fn from(value: f64) -> Self {
+        Self::splat(value)
+    }
+}
+
+impl<const L: usize> Default for Lanes<L> {
+    fn default() -> Self {
+        Self::splat(0.0)
+    }
+}
+
+/// `Lanes op Lanes`, `Lanes op f64` and `f64 op Lanes`: generated code mixes the states'
+/// values with the robot's constants.
+macro_rules! lane_operator {
+    ($trait:ident, $method:ident, $op:tt) => {
+        impl<const L: usize> $trait for Lanes<L> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, other: Self) -> Self {
+                self.zip(other, |a, b| a $op b)
+            }
+        }
+        impl<const L: usize> $trait<f64> for Lanes<L> {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, other: f64) -> Self {
+                self.map(|a| a $op other)
+            }
+        }
+        impl<const L: usize> $trait<Lanes<L>> for f64 {
+            type Output = Lanes<L>;
+            #[inline(always)]
+            fn $method(self, other: Lanes<L>) -> Lanes<L> {
+                other.map(|b| self $op b)
+            }
+        }
+    };
+}
+
+lane_operator!(Add, add, +);
+lane_operator!(Sub, sub, -);
+lane_operator!(Mul, mul, *);
+lane_operator!(Div, div, /);
+
+impl<const L: usize> Neg for Lanes<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        self.map(|a| -a)
+    }
+}
+
+impl<const L: usize> Real for Lanes<L> {
+    /// The branch-free kernel across the lanes, or `libm` lane by lane for a lane beyond
+    /// [`trig::REDUCTION_LIMIT`]: the same values as `f64`'s.
+    #[inline(always)]
+    fn sin_cos(self) -> (Self, Self) {
+        let (s, c) = trig::sin_cos_array(self.0);
+        (Lanes(s), Lanes(c))
+    }
+
+    #[inline(always)]
+    fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+        let mut sines = [Self::splat(0.0); N];
+        let mut cosines = sines;
+        for j in 0..N {
+            (sines[j], cosines[j]) = x[j].sin_cos();
+        }
+        (sines, cosines)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn operators_and_transposition_act_lane_by_lane() {
+        let a = Lanes([1.0, -2.0, 3.5, 0.25]);
+        let b = Lanes([4.0, 0.5, -1.0, 8.0]);
+        assert_eq!((a + b).0, [5.0, -1.5, 2.5, 8.25]);
+        assert_eq!((a - 1.0).0, [0.0, -3.0, 2.5, -0.75]);
+        assert_eq!((2.0 * a).0, [2.0, -4.0, 7.0, 0.5]);
+        assert_eq!((1.0 / b).0, [0.25, 2.0, -1.0, 0.125]);
+        assert_eq!((-(a * b)).0, [-4.0, 1.0, 3.5, -2.0]);
+        let states = [[1.0, 2.0], [3.0, 4.0], [5.0, 6.0], [7.0, 8.0]];
+        let lanes = Lanes::gather(&states);
+        assert_eq!(lanes[1].0, [2.0, 4.0, 6.0, 8.0]);
+        assert_eq!(Lanes::scatter(&lanes), states);
+        let (s, c) = Lanes([0.5, 1.0e6, -3.0, 2.0]).sin_cos();
+        for (k, x) in [0.5f64, 1.0e6, -3.0, 2.0].into_iter().enumerate() {
+            let (ls, lc) = libm::sincos(x);
+            assert!(
+                (s.0[k] - ls).abs() <= 2.0 * f64::EPSILON
+                    && (c.0[k] - lc).abs() <= 2.0 * f64::EPSILON
+            );
+        }
+    }
+}

@@ -1,0 +1,62 @@
+//! The scalar types generated code is emitted for: `f64` (the default), `f32` (embedded
+//! controllers with a single-precision FPU) and [`Lanes`](crate::Lanes) (several states per
+//! call). Generated code reaches the trigonometry through this trait, so one emitted body
+//! serves each of them; the arithmetic is the types' own operators.
+
+use crate::trig;
+
+/// Sine and cosine for a scalar type of generated code.
+pub trait Real: Copy {
+    /// (sin x, cos x).
+    fn sin_cos(self) -> (Self, Self);
+
+    /// The sines and cosines of all of a robot's joint angles in one call, so that a type
+    /// can evaluate them together (for `f64`, the branch-free SIMD kernel of [`trig`]).
+    #[inline(always)]
+    fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+        let (mut sines, mut cosines) = (x, x);
+        for j in 0..N {
+            (sines[j], cosines[j]) = x[j].sin_cos();
+        }
+        (sines, cosines)
+    }
+
+    #[inline(always)]
+    fn sin(self) -> Self {
+        self.sin_cos().0
+    }
+
+    #[inline(always)]
+    fn cos(self) -> Self {
+        self.sin_cos().1
+    }
+}
+
+/// All through the branch-free kernel, lone angles too, so that `f64` and every lane of
+/// [`Lanes`](crate::Lanes) give the same bits, with `std` or without.
+impl Real for f64 {
+    #[inline(always)]
+    fn sin_cos(self) -> (f64, f64) {
+        let (s, c) = trig::sin_cos_array([self]);
+        (s[0], c[0])
+    }
+    #[inline(always)]
+    fn sin_cos_array<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+        trig::sin_cos_array(x)
+    }
+}
+
+impl Real for f32 {
+    #[inline(always)]
+    fn sin_cos(self) -> (f32, f32) {
+        libm::sincosf(self)
+    }
+    #[inline(always)]
+    fn sin(self) -> f32 {
+        libm::sinf(self)
+    }
+    #[inline(always)]
+    fn cos(self) -> f32 {
+        libm::cosf(self)
+    }
+}
