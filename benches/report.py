@@ -57,6 +57,14 @@ pinocchio = {row[0]: float(row[1]) for row in lines("pinocchio.txt")}
 pinocchio_crba = {row[0]: number(row, 3) for row in lines("pinocchio.txt")}
 pinocchio_aba = {row[0]: number(row, 4) for row in lines("pinocchio.txt")}
 instructions = {row[0]: int(row[1]) for row in lines("instructions.txt")}
+# adjacent.txt: stem ours_ns pinocchio_ns, each pair timed seconds apart (benches/adjacent.sh).
+adjacent = {row[0]: (float(row[1]), float(row[2])) for row in lines("adjacent.txt")}
+
+
+def adjacent_ratio(stem):
+    pair = adjacent.get(stem)
+    return ratio(pair[1], pair[0]) if pair else "n/a"
+
 compile_time = {row[0]: float(row[1]) for row in lines("compile_time.txt")}
 cpu = next((l.split(":", 1)[1].strip() for l in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines() if l.startswith("Model name")), platform.processor())
 rustc = subprocess.run(["rustc", "--version"], capture_output=True, text=True).stdout.strip()
@@ -72,13 +80,17 @@ out.append("## Robots\n")
 out.append("One pass = `base_wrench_and_joint_torques` (the base wrench and the joint torques together); "
            "Pinocchio = its native C++ `rnea` plus the base wrench from the force joint 1 transmits, its "
            "results checked against the reference data before timing.\n")
-out.append("| robot | DOF | generated one pass | f64 reference | ratio | Pinocchio rnea | ratio | base_wrench | joint_torques | gravity_wrench |")
-out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+out.append("The ratios to Pinocchio that the goals use are the adjacent ones: both sides timed the same "
+           "way (best of 7 runs of 2e6 calls) seconds apart, robot by robot (`benches/adjacent.sh`), because "
+           "this shared machine's speed drifts by tens of percent over the minutes between criterion's "
+           "run and Pinocchio's; the criterion-mean ratio beside it shows the size of that drift.\n")
+out.append("| robot | DOF | generated one pass | f64 reference | ratio | Pinocchio rnea | ratio (criterion mean) | ratio (adjacent, best of 7) | base_wrench | joint_torques | gravity_wrench |")
+out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 for stem in ("kuka_kr1000", "franka_panda", "stanford_arm"):
     g = ns(stem, "base_wrench_and_joint_torques", "generated")
     r = ns(stem, "base_wrench_and_joint_torques", "reference")
     p = pinocchio.get(stem)
-    out.append(f"| {stem} | {counts[stem]['dof']} | {fmt(g)} | {fmt(r)} | {fmt(r / g if g and r else None)}x | {fmt(p)} | {fmt(p / g if g and p else None)}x "
+    out.append(f"| {stem} | {counts[stem]['dof']} | {fmt(g)} | {fmt(r)} | {fmt(r / g if g and r else None)}x | {fmt(p)} | {fmt(p / g if g and p else None)}x | {adjacent_ratio(stem)} "
                f"| {fmt(ns(stem, 'base_wrench', 'generated'))} | {fmt(ns(stem, 'joint_torques', 'generated'))} | {fmt(ns(stem, 'gravity_wrench', 'generated'))} |")
 accuracy = [json.loads(l) for l in (results / "accuracy.jsonl").read_text().splitlines()] if (results / "accuracy.jsonl").exists() else []
 trig_accuracy = next((a["trig"] for a in accuracy if "trig" in a), None)
@@ -101,6 +113,18 @@ for stem in ("kuka_kr1000", "franka_panda", "stanford_arm", "chain_2", "chain_6"
     a = f32_accuracy.get(stem)
     err = f"{a['force']:.1e} / {a['moment']:.1e} / {a['torques']:.1e}" if a else "n/a"
     out.append(f"| {stem} | {fmt(g)} | {fmt(f)} | {fmt(b4)} | {ratio(g, b4)} | {fmt(b8)} | {ratio(g, b8)} | {err} |")
+out.append("")
+out.append("The runtime model's regressor (`model::base_parameters`), which identification, the base "
+           "parameters and excitation design evaluate at every sample, runs the same way: the f64 "
+           "recursion on `Lanes` (`full_regressor_lanes`), each lane bit for bit the single state's. "
+           "Built for the baseline target (no AVX2 path), ns per state:\n")
+out.append("| robot | one state per pass | 4 per pass | throughput | 8 per pass | throughput |")
+out.append("| --- | --- | --- | --- | --- | --- |")
+for stem in ("kuka_kr1000", "franka_panda"):
+    one = ns(f"regressor_{stem}", "single", "")
+    l4, l8 = ns(f"regressor_{stem}", "lanes4", ""), ns(f"regressor_{stem}", "lanes8", "")
+    l4, l8 = (l4 / 4 if l4 else None), (l8 / 8 if l8 else None)
+    out.append(f"| {stem} | {fmt(one)} | {fmt(l4)} | {ratio(one, l4)} | {fmt(l8)} | {ratio(one, l8)} |")
 out.append("")
 out.append("## Trigonometry\n")
 out.append("Each body's joint sines and cosines come from one call, `trig::sin_cos_array`: a branch-free "
@@ -164,13 +188,13 @@ if instructions:
         out.append(f"| {f} | {n} |")
     out.append("")
 out.append("## Scaling: random chains (modified D-H, revolute, full inertia tensors)\n")
-out.append("| DOF | one pass, generated | ns per DOF | f64 reference | Pinocchio rnea | multiplications | additions | macro expansion [ms] | rustc -O of the generated code [s] |")
-out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+out.append("| DOF | one pass, generated | ns per DOF | f64 reference | Pinocchio rnea | ratio (adjacent, best of 7) | multiplications | additions | macro expansion [ms] | rustc -O of the generated code [s] |")
+out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 for n in (2, 6, 12, 24, 48):
     stem = f"chain_{n}"
     g = ns(stem, "base_wrench_and_joint_torques", "generated")
     c = counts[stem]["base_wrench_and_joint_torques"]
-    out.append(f"| {n} | {fmt(g)} | {fmt(g / n if g else None)} | {fmt(ns(stem, 'base_wrench_and_joint_torques', 'reference'))} | {fmt(pinocchio.get(stem))} "
+    out.append(f"| {n} | {fmt(g)} | {fmt(g / n if g else None)} | {fmt(ns(stem, 'base_wrench_and_joint_torques', 'reference'))} | {fmt(pinocchio.get(stem))} | {adjacent_ratio(stem)} "
                f"| {c['multiplications']} | {c['additions']} | {fmt(expansion_ms(stem), 2)} | {fmt(compile_time.get(stem), 2)} |")
 out.append("\nOperation counts, expansion and compile time grow linearly with DOF. Time per call does too "
            "while the function's machine code fits the L1 instruction cache (64 KB here): the 24-DOF "

@@ -15,6 +15,7 @@ cargo bench -p dh-codegen --bench expansion >&2
 cargo bench --bench collision >&2
 cargo bench --bench payload >&2
 cargo bench --bench trig >&2
+cargo bench --bench regressor >&2
 
 echo "== accuracy: the trig kernel against libm, f32 against f64" >&2
 cargo run -q --release --example variant_accuracy > "$results/accuracy.jsonl"
@@ -48,6 +49,9 @@ for file in robots/*.yaml benches/robots/*.yaml; do
   $py benches/pinocchio/export_model.py "$file" "$results/$stem.model"
   echo "$stem $("$bench" "$results/$stem.model" "$fixture" $only)" >> "$results/pinocchio.txt"
 done
+
+echo "== one pass against rnea, each pair timed seconds apart" >&2
+bash benches/adjacent.sh "$results" "$bench"
 
 echo "== compile time of the generated code (rustc -O, per chain)" >&2
 cargo build -q --release -p dh-dynamics

@@ -5,7 +5,7 @@
 
 use crate::real::Real;
 use crate::trig;
-use core::ops::{Add, Div, Mul, Neg, Sub};
+use core::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 
 /// `L` states' values of one quantity, lane `k` belonging to state `k`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,6 +102,45 @@ lane_operator!(Add, add, +);
 lane_operator!(Sub, sub, -);
 lane_operator!(Mul, mul, *);
 lane_operator!(Div, div, /);
+
+impl<const L: usize> AddAssign for Lanes<L> {
+    #[inline(always)]
+    fn add_assign(&mut self, other: Self) {
+        *self = *self + other;
+    }
+}
+
+impl<const L: usize> SubAssign for Lanes<L> {
+    #[inline(always)]
+    fn sub_assign(&mut self, other: Self) {
+        *self = *self - other;
+    }
+}
+
+impl<const L: usize> MulAssign for Lanes<L> {
+    #[inline(always)]
+    fn mul_assign(&mut self, other: Self) {
+        *self = *self * other;
+    }
+}
+
+/// For code generic over `num_traits` numbers (the runtime recursion's scalar).
+impl<const L: usize> num_traits::Zero for Lanes<L> {
+    #[inline(always)]
+    fn zero() -> Self {
+        Self::splat(0.0)
+    }
+    fn is_zero(&self) -> bool {
+        self.0.iter().all(|v| *v == 0.0)
+    }
+}
+
+impl<const L: usize> num_traits::One for Lanes<L> {
+    #[inline(always)]
+    fn one() -> Self {
+        Self::splat(1.0)
+    }
+}
 
 impl<const L: usize> Neg for Lanes<L> {
     type Output = Self;

@@ -160,6 +160,62 @@ pub fn full_regressor(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMat
     w
 }
 
+/// [`full_regressor`] of `L` states at once, lane k of every joint value belonging to state
+/// k: the recursion runs on [`Lanes`](dh_core::Lanes), SIMD across the states, and each
+/// matrix is bit for bit the single state's.
+pub fn full_regressor_lanes<const L: usize>(
+    chain: &Chain,
+    q: &[dh_core::Lanes<L>],
+    qd: &[dh_core::Lanes<L>],
+    qdd: &[dh_core::Lanes<L>],
+) -> [DMatrix<f64>; L] {
+    let blocks = link_regressors(chain, q, qd, qdd);
+    core::array::from_fn(|lane| {
+        let mut w = DMatrix::zeros(6, PARAMETERS * blocks.len());
+        for (body, block) in blocks.iter().enumerate() {
+            for (r, row) in block.iter().enumerate() {
+                for (k, v) in row.iter().enumerate() {
+                    w[(r, PARAMETERS * body + k)] = v.0[lane];
+                }
+            }
+        }
+        w
+    })
+}
+
+/// [`full_regressor`] of every state, in order, [`BATCH`] states per pass of the recursion
+/// ([`full_regressor_lanes`]); `state(k)` gives state k's positions, velocities and
+/// accelerations.
+pub fn full_regressors(
+    chain: &Chain,
+    count: usize,
+    mut state: impl FnMut(usize) -> [Vec<f64>; 3],
+) -> Vec<DMatrix<f64>> {
+    let n = chain.steps.len();
+    let mut out = Vec::with_capacity(count);
+    for start in (0..count).step_by(BATCH) {
+        let states: Vec<[Vec<f64>; 3]> = (start..(start + BATCH).min(count))
+            .map(&mut state)
+            .collect();
+        // Missing lanes of the last pass repeat its last state and are dropped.
+        let lanes = |part: usize| -> Vec<dh_core::Lanes<BATCH>> {
+            (0..n)
+                .map(|j| {
+                    dh_core::Lanes(core::array::from_fn(|k| {
+                        states[k.min(states.len() - 1)][part][j]
+                    }))
+                })
+                .collect()
+        };
+        let matrices = full_regressor_lanes(chain, &lanes(0), &lanes(1), &lanes(2));
+        out.extend(matrices.into_iter().take(states.len()));
+    }
+    out
+}
+
+/// States per pass of [`full_regressors`] (two SSE2 registers per value on baseline x86-64).
+pub const BATCH: usize = 4;
+
 /// The order in which columns are offered: the inertia and the first moments across the
 /// axis (XX, XY, XZ, YZ, ZZ, MX, MY) from the flange in, then YY, MZ and M from the base out,
 /// so that (as in the classical regrouping) YY joins XX, and MZ and M join the link before.
@@ -183,13 +239,14 @@ pub fn base_parameters(robot: &Robot) -> BaseParameters {
     let mut random = SplitMix(0x5eed_0013);
     let states = STATES.max(2 * columns / 6 + 8);
     let mut stacked = DMatrix::zeros(6 * states, columns);
-    for s in 0..states {
+    let regressors = full_regressors(&chain, states, |_| {
         let q: Vec<f64> = (0..n).map(|_| random.uniform(-3.1, 3.1)).collect();
         let qd: Vec<f64> = (0..n).map(|_| random.uniform(-2.0, 2.0)).collect();
         let qdd: Vec<f64> = (0..n).map(|_| random.uniform(-5.0, 5.0)).collect();
-        stacked
-            .view_mut((6 * s, 0), (6, columns))
-            .copy_from(&full_regressor(&chain, &q, &qd, &qdd));
+        [q, qd, qdd]
+    });
+    for (s, w) in regressors.iter().enumerate() {
+        stacked.view_mut((6 * s, 0), (6, columns)).copy_from(w);
     }
     let norms: Vec<f64> = (0..columns).map(|k| stacked.column(k).norm()).collect();
     let largest = norms.iter().fold(0.0f64, |m, v| m.max(*v));
@@ -317,5 +374,29 @@ mod tests {
                 base.len()
             );
         }
+    }
+
+    #[test]
+    fn batched_regressors_are_the_single_ones_bit_for_bit() {
+        let path = format!("{}/../robots/franka_panda.yaml", env!("CARGO_MANIFEST_DIR"));
+        let robot =
+            parse_robot("franka_panda.yaml", &std::fs::read_to_string(path).unwrap()).unwrap();
+        let chain = Chain::without_regrouping(&robot);
+        let n = robot.dof();
+        let mut random = SplitMix(21);
+        // 11 states: two full passes and a padded one; angles up to two turns.
+        let states: Vec<[Vec<f64>; 3]> = (0..11)
+            .map(|_| [12.0, 3.0, 8.0].map(|r| (0..n).map(|_| random.uniform(-r, r)).collect()))
+            .collect();
+        let batched = full_regressors(&chain, states.len(), |k| states[k].clone());
+        assert_eq!(batched.len(), states.len());
+        for ([q, qd, qdd], w) in states.iter().zip(&batched) {
+            let single = full_regressor(&chain, q, qd, qdd);
+            assert!(single
+                .iter()
+                .zip(w.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+        assert!(full_regressors(&chain, 0, |_| unreachable!()).is_empty());
     }
 }

@@ -5,7 +5,7 @@
 //! then a (1+1) evolution strategy around the best. Periodic, so a log of several periods
 //! can be averaged, and smooth, so that q, qd and qdd are exact functions of t.
 
-use crate::base_parameters::{base_parameters, full_regressor};
+use crate::base_parameters::{base_parameters, full_regressors};
 use crate::chain::Chain;
 use crate::model::{JointKind, JointLimits, Robot};
 use crate::random::SplitMix;
@@ -145,9 +145,10 @@ fn within_limits(
 /// Condition number of the column-scaled base regressor stacked over `states` states.
 fn condition(chain: &Chain, kept: &[usize], excitation: &Excitation, states: usize) -> f64 {
     let mut information = DMatrix::<f64>::zeros(kept.len(), kept.len());
-    for k in 0..states {
-        let [q, qd, qdd] = excitation.state(excitation.period * k as f64 / states as f64);
-        let w = full_regressor(chain, &q, &qd, &qdd);
+    let regressors = full_regressors(chain, states, |k| {
+        excitation.state(excitation.period * k as f64 / states as f64)
+    });
+    for w in &regressors {
         let w_b = DMatrix::from_fn(6, kept.len(), |r, c| w[(r, kept[c])]);
         information += w_b.transpose() * &w_b;
     }

@@ -41,6 +41,8 @@ pub trait Scalar:
     }
 }
 
+/// Trigonometry through `dh_core::Real`: the generated code's kernel, so that the reference,
+/// the generated functions and the batches below use the same sines and cosines.
 impl Scalar for f64 {
     #[inline]
     fn constant(value: f64) -> Self {
@@ -49,7 +51,21 @@ impl Scalar for f64 {
 
     #[inline]
     fn sin_cos(&self) -> (Self, Self) {
-        f64::sin_cos(*self)
+        dh_core::Real::sin_cos(*self)
+    }
+}
+
+/// `L` states at once, SIMD across them: each lane is bit for bit the f64 recursion of its
+/// state (identification's and excitation design's regressors, in batches).
+impl<const L: usize> Scalar for dh_core::Lanes<L> {
+    #[inline]
+    fn constant(value: f64) -> Self {
+        Self::splat(value)
+    }
+
+    #[inline]
+    fn sin_cos(&self) -> (Self, Self) {
+        dh_core::Real::sin_cos(*self)
     }
 }
 

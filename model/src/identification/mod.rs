@@ -18,7 +18,7 @@ pub use workflow::{
     identify_log, residual_rms, residuals, LogIdentification, LogIdentificationConfig,
 };
 
-use crate::base_parameters::{base_parameters, full_name, full_parameters, full_regressor};
+use crate::base_parameters::{base_parameters, full_name, full_parameters, full_regressors, BATCH};
 use crate::chain::{link_to_step_frame, BodyInertia, Chain};
 use crate::model::{Inertia, Link, Robot};
 use dh_core::inertia::{from_inertial_parameters, PARAMETERS};
@@ -209,6 +209,27 @@ pub fn identify<'a>(
         .collect();
     let mut count = 0usize;
     let mut column = DVector::<f64>::zeros(unknowns);
+    let mut row = DMatrix::<f64>::zeros(6, unknowns);
+    for a in 0..6 {
+        row[(a, full + a)] = 1.0;
+    }
+    // The regressors of BATCH samples at a time (one pass of the recursion on lanes), then
+    // each sample's rank-one updates in place: the sums cost no allocation per sample.
+    let mut pending: Vec<([Vec<f64>; 3], [f64; 6])> = Vec::with_capacity(BATCH);
+    let mut accumulate = |pending: &mut Vec<([Vec<f64>; 3], [f64; 6])>| {
+        let regressors = full_regressors(&chain, pending.len(), |k| pending[k].0.clone());
+        for (w, (_, wrench)) in regressors.iter().zip(pending.iter()) {
+            row.view_mut((0, 0), (6, full)).copy_from(w);
+            for (a, (axis_normal, axis_rhs, axis_square)) in per_axis.iter_mut().enumerate() {
+                column.copy_from(&row.row(a).transpose());
+                axis_normal.ger(1.0, &column, &column, 1.0);
+                axis_rhs.axpy(wrench[a], &column, 1.0);
+                *axis_square += wrench[a] * wrench[a];
+            }
+        }
+        count += pending.len();
+        pending.clear();
+    };
     for (index, sample) in samples.into_iter().enumerate() {
         if sample.q.len() != n || sample.qd.len() != n || sample.qdd.len() != n {
             return Err(format!("sample {index} has not {n} joint values"));
@@ -227,21 +248,15 @@ pub fn identify<'a>(
                 ));
             }
         }
-        let mut row = DMatrix::<f64>::zeros(6, unknowns);
-        row.view_mut((0, 0), (6, full))
-            .copy_from(&full_regressor(&chain, sample.q, sample.qd, sample.qdd));
-        for a in 0..6 {
-            row[(a, full + a)] = 1.0;
+        pending.push((
+            [sample.q.to_vec(), sample.qd.to_vec(), sample.qdd.to_vec()],
+            wrench,
+        ));
+        if pending.len() == BATCH {
+            accumulate(&mut pending);
         }
-        // Rank-one updates in place: the sums cost no allocation per sample.
-        for (a, (axis_normal, axis_rhs, axis_square)) in per_axis.iter_mut().enumerate() {
-            column.copy_from(&row.row(a).transpose());
-            axis_normal.ger(1.0, &column, &column, 1.0);
-            axis_rhs.axpy(wrench[a], &column, 1.0);
-            *axis_square += wrench[a] * wrench[a];
-        }
-        count += 1;
     }
+    accumulate(&mut pending);
     if count == 0 {
         return Err("no samples".into());
     }
