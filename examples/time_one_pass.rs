@@ -30,21 +30,19 @@ fn best_of_seven<R: RobotDynamics<N>, const N: usize>(robot: R) -> f64 {
     let (q, qd, qdd) = (states(3.0), states(2.0), states(5.0));
     let calls = 2_000_000;
     let mut best = f64::INFINITY;
-    let mut sink = 0.0;
     for _ in 0..7 {
         let start = Instant::now();
         for i in 0..calls {
             let k = i & 63;
-            let (w, tau) = robot.base_wrench_and_joint_torques(
+            // The whole result is observed, so nothing of the pass is dead code.
+            black_box(robot.base_wrench_and_joint_torques(
                 black_box(&q[k]),
                 black_box(&qd[k]),
                 black_box(&qdd[k]),
-            );
-            sink += w.force.x + tau[N - 1];
+            ));
         }
         best = best.min(start.elapsed().as_nanos() as f64 / calls as f64);
     }
-    black_box(sink);
     best
 }
 
