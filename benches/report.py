@@ -83,7 +83,8 @@ out.append("One pass = `base_wrench_and_joint_torques` (the base wrench and the 
 out.append("The ratios to Pinocchio that the goals use are the adjacent ones: both sides timed the same "
            "way (best of 7 runs of 2e6 calls) seconds apart, robot by robot (`benches/adjacent.sh`), because "
            "this shared machine's speed drifts by tens of percent over the minutes between criterion's "
-           "run and Pinocchio's; the criterion-mean ratio beside it shows the size of that drift.\n")
+           "run and Pinocchio's. The criterion-mean ratio beside it differs by that drift and by method "
+           "(a mean with criterion's per-iteration overhead against a best of 7).\n")
 out.append("| robot | DOF | generated one pass | f64 reference | ratio | Pinocchio rnea | ratio (criterion mean) | ratio (adjacent, best of 7) | base_wrench | joint_torques | gravity_wrench |")
 out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 for stem in ("kuka_kr1000", "franka_panda", "stanford_arm"):
@@ -99,7 +100,8 @@ out.append("\n## Variants: f32 and batches of states\n")
 out.append("`dh_robot!(path, f32, batch)`: the one pass in single precision "
            "(`base_wrench_and_joint_torques_f32`) and on `Lanes<4>` / `Lanes<8>`, four or eight states per call "
            "(`base_wrench_and_joint_torques_batch`), each lane bit for bit the f64 one pass. Batches take an "
-           "AVX2 path when the CPU has it (detected at run time; this machine has it), the baseline build's "
+           "AVX2 path when the CPU has it (detected at run time; this machine "
+           f"{'has it' if 'avx2' in pathlib.Path('/proc/cpuinfo').read_text() else 'does not'}), the baseline build's "
            "SSE2 otherwise. Throughput is the f64 one pass's time over the batch's time per state, in the "
            "same run. f32 error: the largest error of force, moment and joint torques against the f64 one "
            "pass on 10 000 random states, relative to that quantity's largest magnitude.\n")
@@ -146,7 +148,7 @@ panda_trig = ns("sin_cos_7", "array", "")
 kuka_pass = ns("kuka_kr1000", "base_wrench_and_joint_torques", "generated")
 panda_pass = ns("franka_panda", "base_wrench_and_joint_torques", "generated")
 if kuka_trig and panda_trig and kuka_pass and panda_pass:
-    out.append("Where the one pass's time goes: the trigonometry is "
+    out.append("Where the one pass's time goes, from the microbenchmark above: the trigonometry is "
                f"{fmt(kuka_trig)} of the KUKA's {fmt(kuka_pass)} ns ({100 * kuka_trig / kuka_pass:.0f} %, 6 angles) and "
                f"{fmt(panda_trig)} of the Panda's {fmt(panda_pass)} ns ({100 * panda_trig / panda_pass:.0f} %, 7 angles); "
                "the rest is the arithmetic of the operation counts below and the loads and stores of the "
@@ -172,7 +174,7 @@ for stem in sorted(robot_stems, key=lambda s: (order.index(s) if s in order else
     out.append(f"| {stem} | {c.get('dof', 'n/a')} | {fmt(m)} | {fmt(pc)} | {ratio(pc, m)} | {fmt(f)} | {fmt(pa)} | {ratio(pa, f)} "
                f"| {ops(c.get('mass_matrix'))} | {ops(c.get('forward_dynamics'))} |")
 out.append("\n## Operation counts (deterministic)\n")
-out.append("multiplications / additions (with subtractions) / negations / sin_cos calls per call.\n")
+out.append("multiplications / additions (with subtractions) / negations / angles whose sine and cosine are taken, per call.\n")
 out.append("| robot | base_wrench | joint_torques | gravity_wrench | one pass |")
 out.append("| --- | --- | --- | --- | --- |")
 for stem, c in counts.items():
@@ -240,7 +242,8 @@ out.append("- The KUKA's count (205 multiplications for base wrench and torques 
            "rotational terms grouped by tensor entry over shared velocity products, and constant folding.")
 out.append("- Robots whose links all carry full inertia tensors and first moments (the Panda's identified "
            "parameters, the random chains) need about twice the multiplications per joint and reach "
-           "5-6x Pinocchio, not 7x: 383 multiplications and 7 sincos for the Panda.")
-out.append("- Calling the trig functions before any arithmetic (nothing live to spill around the calls) "
-           "took the KUKA from about 100 to about 92 ns.\n")
+           "fewer times Pinocchio than the KUKA: 347 multiplications and 7 angles for the Panda's one pass.")
+out.append("- Taking the trigonometry before any arithmetic, so that nothing live was spilled around "
+           "the library calls, took the KUKA from about 100 to about 92 ns (measured before the kernel); "
+           "the kernel's one call keeps that place.\n")
 print("\n".join(out))

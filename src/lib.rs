@@ -66,7 +66,8 @@ pub use dh_model::{FileError, Robot, RuntimeRobot};
 /// Generates a unit struct named after the robot file's `name` (UpperCamelCase) with `DOF`,
 /// `base_wrench`, `gravity_wrench`, `joint_torques`, `base_wrench_and_joint_torques`, each
 /// also `_with_payload` (a [`Payload`] on the last link), `payload_regressor` and `capsules`,
-/// and implements [`RobotDynamics`] for it.
+/// and implements [`RobotDynamics`] for it. After the path, the options `f32` and `batch`
+/// add single-precision and batch variants of the Newton-Euler functions (`docs/variants.md`).
 /// The path may name a robot file (`docs/robot-file.md`), a URDF or a robot file that refers
 /// to one (`docs/urdf.md`). Any problem in the file is a compile error that names the file, the
 /// key or element, and the line.

@@ -1,6 +1,6 @@
 //! The f32 and batch variants (`dh_robot!(path, f32, batch)`): batches bit for bit the f64
-//! functions on every lane, f32 against Pinocchio and MuJoCo's values within single
-//! precision, on the robots of robots/ and the random robots (every convention, unit and
+//! functions on every lane (the path this CPU takes, and the baseline and AVX2 bodies
+//! directly), f32 against Pinocchio's values within single precision, on the robots of robots/ and the random robots (every convention, unit and
 //! joint type).
 
 mod support;
@@ -22,7 +22,6 @@ dh_dynamics::dh_robot!("tests/robots/random_robot_6.yaml", f32, batch);
 
 /// The variants of one generated type, so the checks can be written once.
 trait Variants<const N: usize>: RobotDynamics<N> + Default {
-    type Wide;
     fn one_pass_f32(q: &[f32; N], qd: &[f32; N], qdd: &[f32; N]) -> ([f32; 6], [f32; N]);
     fn gravity_f32(q: &[f32; N]) -> [f32; 6];
     fn one_pass_4(
@@ -38,12 +37,19 @@ trait Variants<const N: usize>: RobotDynamics<N> + Default {
         qd: &[Lanes<8>; N],
         qdd: &[Lanes<8>; N],
     ) -> ([Lanes<8>; 6], [Lanes<8>; N]);
+    /// The two compiled bodies behind `one_pass_4`, called directly: the build's target and,
+    /// where the CPU has it, AVX2.
+    #[allow(clippy::type_complexity)]
+    fn one_pass_4_paths(
+        q: &[Lanes<4>; N],
+        qd: &[Lanes<4>; N],
+        qdd: &[Lanes<4>; N],
+    ) -> Vec<([Lanes<4>; 6], [Lanes<4>; N])>;
 }
 
 macro_rules! variants {
     ($($robot:ident: $n:literal),*) => {$(
         impl Variants<$n> for $robot {
-            type Wide = ();
             fn one_pass_f32(q: &[f32; $n], qd: &[f32; $n], qdd: &[f32; $n]) -> ([f32; 6], [f32; $n]) {
                 $robot::base_wrench_and_joint_torques_f32(q, qd, qdd)
             }
@@ -66,6 +72,18 @@ macro_rules! variants {
             fn one_pass_8(q: &[Lanes<8>; $n], qd: &[Lanes<8>; $n], qdd: &[Lanes<8>; $n])
                 -> ([Lanes<8>; 6], [Lanes<8>; $n]) {
                 $robot::base_wrench_and_joint_torques_batch(q, qd, qdd)
+            }
+            fn one_pass_4_paths(q: &[Lanes<4>; $n], qd: &[Lanes<4>; $n], qdd: &[Lanes<4>; $n])
+                -> Vec<([Lanes<4>; 6], [Lanes<4>; $n])> {
+                let mut results = vec![$robot::__base_wrench_and_joint_torques_batch(q, qd, qdd)];
+                #[cfg(target_arch = "x86_64")]
+                if std::is_x86_feature_detected!("avx2") {
+                    // SAFETY: the CPU has AVX2, checked just now.
+                    results.push(unsafe {
+                        $robot::__base_wrench_and_joint_torques_batch_avx2(q, qd, qdd)
+                    });
+                }
+                results
             }
         }
     )*};
@@ -93,8 +111,12 @@ fn batches_match<R: Variants<N>, const N: usize>() {
     let mut state = |r: f64| -> [[f64; N]; 8] {
         std::array::from_fn(|_| std::array::from_fn(|_| rng.random_range(-r..r)))
     };
-    for _ in 0..50 {
-        let (q, qd, qdd) = (state(7.0), state(2.0), state(5.0));
+    for round in 0..50 {
+        let (mut q, qd, qdd) = (state(7.0), state(2.0), state(5.0));
+        // Now and then a lane beyond the kernel's range, which falls back to libm.
+        if round % 5 == 0 {
+            q[round % 4][0] = 2.5e5;
+        }
         let (q4, qd4, qdd4) = (
             Lanes::gather(&q[..4].try_into().unwrap()),
             Lanes::gather(&qd[..4].try_into().unwrap()),
@@ -111,6 +133,12 @@ fn batches_match<R: Variants<N>, const N: usize>() {
             &Lanes::gather(&qd),
             &Lanes::gather(&qdd),
         );
+        let paths = R::one_pass_4_paths(&q4, &qd4, &qdd4);
+        #[cfg(target_arch = "x86_64")]
+        let avx2 = std::is_x86_feature_detected!("avx2");
+        #[cfg(not(target_arch = "x86_64"))]
+        let avx2 = false;
+        assert_eq!(paths.len(), if avx2 { 2 } else { 1 });
         for k in 0..8 {
             let (wrench, tau) = robot.base_wrench_and_joint_torques(&q[k], &qd[k], &qdd[k]);
             let wrench = wrench_array(&wrench);
@@ -122,6 +150,10 @@ fn batches_match<R: Variants<N>, const N: usize>() {
             );
             assert_eq!(bits(&Lanes::scatter(&tau8)[k]), bits(&tau));
             if k < 4 {
+                for (w, tau_path) in &paths {
+                    assert_eq!(bits(&Lanes::scatter(w)[k]), bits(&wrench));
+                    assert_eq!(bits(&Lanes::scatter(tau_path)[k]), bits(&tau));
+                }
                 assert_eq!(bits(&Lanes::scatter(&w4)[k]), bits(&wrench));
                 assert_eq!(bits(&Lanes::scatter(&tau4)[k]), bits(&tau));
                 assert_eq!(bits(&Lanes::scatter(&base4)[k]), bits(&wrench));

@@ -1,6 +1,6 @@
-//! Float functions that `core` lacks: std's where the `std` feature is on (glibc's fused
-//! `sincos` is the fastest available), `libm`'s otherwise. Generated code calls these through
-//! the facade's `__private` path, so one robot compiles for both.
+//! Float functions that `core` lacks: std's where the `std` feature is on, `libm`'s
+//! otherwise, for the monitors and the joint-space code. Generated code takes its sines and
+//! cosines from [`Real`](crate::Real) instead (the kernel of [`trig`](crate::trig)).
 
 #[cfg(feature = "std")]
 mod imp {

@@ -5,9 +5,9 @@
 //! The reduction subtracts n * pi/2 in three parts of 33 bits (each product exact while
 //! |n| < 2^20), the kernels are the classic fdlibm minimax polynomials on [-pi/4, pi/4] with
 //! the reduction's tail as a correction term. Within [`REDUCTION_LIMIT`] the results are
-//! within 1 ulp of a correctly rounded sine and cosine (measured against `libm` in the tests
-//! and in `benches/trig.rs`); outside it, and for non-finite angles, the whole array falls back
-//! to `libm`'s scalar functions, so every input gets the right answer.
+//! within 1 ulp of `libm`'s sine and cosine (measured in the tests and by
+//! `examples/variant_accuracy.rs`); beyond it, and for non-finite angles, those angles fall back
+//! to `libm`'s scalar functions.
 
 /// Largest |angle| (rad) the branch-free reduction handles; beyond it [`sin_cos_array`]
 /// falls back to the scalar functions. Well inside the three-part reduction's exact range.
@@ -140,7 +140,7 @@ mod tests {
     }
 
     #[test]
-    fn within_one_ulp_of_libm_up_to_ten_thousand_radians() {
+    fn within_one_ulp_of_libm_up_to_the_reduction_limit() {
         // A deterministic sweep: a Weyl sequence over [-1e4, 1e4], plus the points where the
         // reduction is hardest (multiples of pi/2) and tiny angles.
         let mut worst = 0;
@@ -153,6 +153,8 @@ mod tests {
         for _ in 0..200_000 {
             u = (u + 0.618_033_988_749_894_8) % 1.0;
             check((2.0 * u - 1.0) * 1.0e4);
+            // And up to the reduction's limit, where the kernel still runs.
+            check((2.0 * u - 1.0) * REDUCTION_LIMIT);
         }
         for k in -6366i32..=6366 {
             let x = f64::from(k) * core::f64::consts::FRAC_PI_2;

@@ -10,15 +10,25 @@ type Option<T> = Result<T, ()>;
 type f64 = f32;
 type usize = u8;
 type str = [u8];
+struct Lanes;
 fn sin_cos(_: f32) {}
+fn sin_cos_array() {}
+fn avx2() -> bool {
+    false
+}
 mod core {}
 
-dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
+dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml", f32, batch);
 
 fn main() {
     let w = KukaKr1000Titan::base_wrench(&[0.1; 6], &[0.2; 6], &[0.3; 6]);
     let caps = KukaKr1000Titan::capsules(&[0.0; 6]);
     assert!(w.force.z < 0.0 && caps[0].is_some());
     let _: Option<u8> = Ok(1);
-    let _ = (Some, None, sin_cos(1.0));
+    let _ = (Some, None, sin_cos(1.0), sin_cos_array(), avx2(), Lanes);
+    let (w32, _) =
+        KukaKr1000Titan::base_wrench_and_joint_torques_f32(&[0.1; 6], &[0.2; 6], &[0.3; 6]);
+    let lanes = [dh_dynamics::Lanes::<4>::splat(0.1); 6];
+    let (w4, _) = KukaKr1000Titan::base_wrench_and_joint_torques_batch(&lanes, &lanes, &lanes);
+    assert!(w32[2] < 0.0 && w4[2].0[3] < 0.0);
 }

@@ -2,7 +2,7 @@
 //!
 //! The base wrench is linear in every body's mass m, first moment MS = m c and inertia J about
 //! its frame's origin (the form the recursion uses): W(q, qd, qdd) pi, with W the full
-//! regressor (`base_parameters::full_regressor`). Contact-free samples of the sensor and the
+//! regressor (`base_parameters::full_regressor`, evaluated in batches by `full_regressors`). Contact-free samples of the sensor and the
 //! joint state give a linear least-squares problem in pi and the sensor's offset. Only the
 //! base parameters show at the base (`base_parameters`), and a short trajectory excites some
 //! weakly: a prior keeps each parameter near the file's value unless the data say otherwise,
@@ -214,7 +214,7 @@ pub fn identify<'a>(
         row[(a, full + a)] = 1.0;
     }
     // The regressors of BATCH samples at a time (one pass of the recursion on lanes), then
-    // each sample's rank-one updates in place: the sums cost no allocation per sample.
+    // each sample's rank-one updates of the sums in place.
     let mut pending: Vec<([Vec<f64>; 3], [f64; 6])> = Vec::with_capacity(BATCH);
     let mut accumulate = |pending: &mut Vec<([Vec<f64>; 3], [f64; 6])>| {
         let regressors = full_regressors(&chain, pending.len(), |k| pending[k].0.clone());
