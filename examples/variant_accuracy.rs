@@ -5,25 +5,13 @@
 //!   largest error of each quantity (force, moment, joint torques) relative to that quantity's
 //!   largest magnitude over the states.
 
-use dh_dynamics::trig::sin_cos_array;
+use dh_dynamics::trig::{sin_cos_array, ulp_distance as ulps};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml", f32);
 dh_dynamics::dh_robot!("robots/franka_panda.yaml", f32);
 dh_dynamics::dh_robot!("robots/stanford_arm.yaml", f32);
-
-fn ulps(a: f64, b: f64) -> u64 {
-    let key = |v: f64| {
-        let bits = v.to_bits() as i64;
-        if bits < 0 {
-            i64::MIN - bits
-        } else {
-            bits
-        }
-    };
-    key(a).abs_diff(key(b))
-}
 
 macro_rules! f32_error {
     ($robot:ident, $n:literal, $stem:literal) => {{

@@ -295,7 +295,7 @@ pub(crate) fn parse(text: &str) -> TokenStream {
 }
 
 /// A parameter the function does not read is named `_x`, so no warning reaches users.
-fn parameter(name: &str, used: bool) -> proc_macro2::Ident {
+pub(crate) fn parameter(name: &str, used: bool) -> proc_macro2::Ident {
     if used {
         format_ident!("{name}")
     } else {

@@ -5,7 +5,7 @@
 //! the states.
 
 use crate::emit::{statements, Scalar};
-use crate::generate::parse;
+use crate::generate::{parameter, parse};
 use crate::record::Function;
 use crate::render::Body;
 use proc_macro2::{Literal, TokenStream};
@@ -82,14 +82,10 @@ pub fn emit_variant(
     } else {
         body.inputs_used
     };
-    let argument = |name: &str, used: bool| match used {
-        true => format_ident!("{name}"),
-        false => format_ident!("_{name}"),
-    };
     let (q, qd, qdd) = (
-        argument("q", used[0]),
-        argument("qd", used[1]),
-        argument("qdd", used[2]),
+        parameter("q", used[0]),
+        parameter("qd", used[1]),
+        parameter("qdd", used[2]),
     );
     // A constant output is an f64 literal or constant: as a lane value it is splat.
     let outputs: Vec<TokenStream> = body

@@ -158,16 +158,6 @@ impl<const L: usize> Real for Lanes<L> {
         let (s, c) = trig::sin_cos_array(self.0);
         (Lanes(s), Lanes(c))
     }
-
-    #[inline(always)]
-    fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
-        let mut sines = [Self::splat(0.0); N];
-        let mut cosines = sines;
-        for j in 0..N {
-            (sines[j], cosines[j]) = x[j].sin_cos();
-        }
-        (sines, cosines)
-    }
 }
 
 #[cfg(test)]

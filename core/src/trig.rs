@@ -114,30 +114,35 @@ pub fn sin_cos_array<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
     if in_range {
         sin_cos_lanes(x)
     } else {
-        let one = |v: f64| match v.abs() <= REDUCTION_LIMIT {
-            true => sin_cos_reduced(v),
-            false => libm::sincos(v),
-        };
-        (map(|i| one(x[i]).0), map(|i| one(x[i]).1))
+        let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
+        for (i, v) in x.iter().enumerate() {
+            (sin[i], cos[i]) = match v.abs() <= REDUCTION_LIMIT {
+                true => sin_cos_reduced(*v),
+                false => libm::sincos(*v),
+            };
+        }
+        (sin, cos)
     }
+}
+
+/// The distance of two finite values in units in the last place (the number of doubles
+/// between them; +0 and -0 are the same), for accuracy measurements.
+pub fn ulp_distance(a: f64, b: f64) -> u64 {
+    let key = |v: f64| {
+        let bits = v.to_bits() as i64;
+        if bits < 0 {
+            i64::MIN - bits
+        } else {
+            bits
+        }
+    };
+    key(a).abs_diff(key(b))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Distance in units in the last place, for finite values of the same sign or near zero.
-    fn ulps(a: f64, b: f64) -> u64 {
-        let key = |v: f64| {
-            let bits = v.to_bits() as i64;
-            if bits < 0 {
-                i64::MIN - bits
-            } else {
-                bits
-            }
-        };
-        key(a).abs_diff(key(b))
-    }
+    use ulp_distance as ulps;
 
     #[test]
     fn within_one_ulp_of_libm_up_to_the_reduction_limit() {

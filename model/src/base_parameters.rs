@@ -148,12 +148,16 @@ pub fn full_parameters(chain: &Chain) -> Vec<f64> {
 
 /// The full base-wrench regressor at one state: 6 rows, 10 * (N + 1) columns.
 pub fn full_regressor(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
-    let blocks = link_regressors(chain, q, qd, qdd);
+    regressor_matrix(&link_regressors(chain, q, qd, qdd), |v| *v)
+}
+
+/// The 6 x 10 (N + 1) matrix of every body's regressor block, `value` reading one entry.
+fn regressor_matrix<S>(blocks: &[[[S; PARAMETERS]; 6]], value: impl Fn(&S) -> f64) -> DMatrix<f64> {
     let mut w = DMatrix::zeros(6, PARAMETERS * blocks.len());
     for (body, block) in blocks.iter().enumerate() {
         for (r, row) in block.iter().enumerate() {
             for (k, v) in row.iter().enumerate() {
-                w[(r, PARAMETERS * body + k)] = *v;
+                w[(r, PARAMETERS * body + k)] = value(v);
             }
         }
     }
@@ -170,17 +174,7 @@ pub fn full_regressor_lanes<const L: usize>(
     qdd: &[dh_core::Lanes<L>],
 ) -> [DMatrix<f64>; L] {
     let blocks = link_regressors(chain, q, qd, qdd);
-    core::array::from_fn(|lane| {
-        let mut w = DMatrix::zeros(6, PARAMETERS * blocks.len());
-        for (body, block) in blocks.iter().enumerate() {
-            for (r, row) in block.iter().enumerate() {
-                for (k, v) in row.iter().enumerate() {
-                    w[(r, PARAMETERS * body + k)] = v.0[lane];
-                }
-            }
-        }
-        w
-    })
+    core::array::from_fn(|lane| regressor_matrix(&blocks, |v| v.0[lane]))
 }
 
 /// [`full_regressor`] of every state, in order, [`BATCH`] states per pass of the recursion
