@@ -190,17 +190,12 @@ class Carrying(Simulation):
             axes[:, 2] *= -1
         self.moments, self.axes = moments, quaternion(axes)
         self.bare, self.carrying = self.planner, MujocoRobot(robot, nominal)
-        self.share, self.last = None, (None, None)
+        self.share = None
         self.set_share(0.0)
 
-    def control(self):
-        """`Simulation.step` asks twice at each instant, after the step to it and before the
-        step from it; the answer is the same unless the share or the nominal changed between."""
-        d = self.sim.data
-        key = (d.time, d.qpos.tobytes(), d.qvel.tobytes(), id(self.planner), self.share)
-        if key != self.last[0]:
-            self.last = key, super().control()
-        return self.last[1]
+    def control_key(self):
+        """The answer also changes when the share or the nominal changed between the asks."""
+        return (*super().control_key(), id(self.planner), self.share)
 
     def set_share(self, s):
         if s == self.share:

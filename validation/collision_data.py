@@ -199,8 +199,22 @@ class Simulation:
         self.kp = inertia * SERVO_RAD_S**2
         self.kd = inertia * 2 * SERVO_RAD_S
         self.bodies = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, j.name) for j in robot.joints]
+        self.last_control = (None, None)
+
+    def control_key(self):
+        """What `control` depends on: the time and the measured state (the planner is stateless)."""
+        d = self.sim.data
+        return d.time, d.qpos.tobytes(), d.qvel.tobytes()
 
     def control(self):
+        """`step` asks twice at each instant, after the step to it and before the step from it:
+        the second time, the first answer is handed back (the same bits, computed once)."""
+        key = self.control_key()
+        if key != self.last_control[0]:
+            self.last_control = key, self.new_control()
+        return self.last_control[1]
+
+    def new_control(self):
         """Torque for the next step: feed-forward of the desired motion at the middle of the
         step it is held for (so holding it costs an error of order dt^2, not dt), plus PD on
         the tracking error now; with friction, plus its compensation at the commanded velocity.
@@ -213,6 +227,15 @@ class Simulation:
         _, _, ff = self.planner.dynamics(*middle)
         drive = ff if self.friction is None else ff - self.friction(qdr)
         return self.torque(drive, qr - d.qpos, qdr - d.qvel), qdr, self.planner.forward(d.qpos, qdr, ff)
+
+    def snapshot(self):
+        """A copy of the simulated robot's whole state (MuJoCo's data)."""
+        return copy.copy(self.sim.data)
+
+    def resume(self, snapshot):
+        """Continue from a `snapshot` of a simulation built with the same arguments: every later
+        step gives the same bits as that simulation's would have."""
+        mujoco.mj_copyData(self.sim.data, self.sim.model, snapshot)
 
     def torque(self, ff, error, rate):
         """Feed-forward plus PD: a position loop per joint."""
@@ -255,6 +278,62 @@ class Simulation:
         magnitude = float(np.linalg.norm(force_on(contact))) if contact is not None else 0.0
         row = [d.time, *d.qpos, *qdr, *qdd_ff, *(-force), *(-torque), magnitude]
         return row if self.friction is None else row + [*d.qvel, *tau]
+
+
+def run_cycles(sim, period, starts):
+    """Two cycles from the trajectory's start; returns the second one's rows and snapshots of
+    the state after each step count in `starts` (run further if one is later). The trials'
+    lead-ins are the same contact-free run from the start, so one run serves them all: a trial
+    resumes its snapshot instead of simulating its lead-in again."""
+    cycle = int(round(period / DT))
+    wanted = set(starts)
+    steps = max([2 * cycle, *wanted])
+    snapshots, rows = {}, []
+    for k in range(steps + 1):
+        if k in wanted:
+            snapshots[k] = sim.snapshot()
+        if k == steps:
+            break
+        row = sim.step()
+        if cycle <= k < 2 * cycle:
+            rows.append(row)
+    return rows, snapshots
+
+
+def draw_trials(rng, forces, trials_per_case):
+    """(peak, profile, trajectory, start s) of each trial, drawn in this order."""
+    names = list(TRAJECTORIES)
+    return [(peak, kind, names[int(rng.integers(len(names)))], float(rng.uniform(2.0, 12.0)))
+            for peak in forces for kind in PROFILES for _ in range(trials_per_case)]
+
+
+def lead_steps(start):
+    return int(round(start / DT))
+
+
+def run_trials(make_simulation, robot, trials, snapshots, rng, index):
+    """Each trial resumes its trajectory's snapshot at its start, runs to the onset, draws a
+    contact a pusher can reach at that pose and applies it over the rest of the window.
+    Appends each trial's entry to index["trials"]; returns all rows."""
+    all_rows = []
+    for peak, kind, name, start in trials:
+        sim = make_simulation(TRAJECTORIES[name][0])
+        sim.resume(snapshots[name][lead_steps(start)])
+        lead = [sim.step() for _ in range(int(round(ONSET / DT)))]
+        for _ in range(200):
+            link, point, direction = random_contact(robot, rng)
+            if reachable(sim, robot, link, point, direction):
+                break
+        t0 = sim.sim.data.time
+        rows = lead
+        for _ in range(int(round((WINDOW - ONSET) / DT))):
+            magnitude = profile(kind, peak, sim.sim.data.time - t0)
+            rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))
+        all_rows.extend(rows)
+        index["trials"].append({"peak_n": peak, "profile": kind, "trajectory": name, "start_s": start,
+                                "onset_s": t0, "link": link + 1, "point_link_frame": point.tolist(),
+                                "direction_link_frame": direction.tolist(), "rows": len(rows)})
+    return all_rows
 
 
 def force_on(contact):
@@ -346,14 +425,17 @@ def main():
         index.update({"drives": True, "friction": friction.described()})
     peak_drive = np.zeros(robot.dof)
 
+    # The trials are drawn first (the contact-free runs draw nothing from rng): their starts
+    # say where the contact-free runs keep snapshots.
+    trials = draw_trials(rng, FORCES, args.trials_per_case)
+    snapshots = {}
     for name, (trajectory, period) in TRAJECTORIES.items():
         sim = Simulation(robot, trajectory, simulated, friction=friction)
         # The second cycle: the first starts with the controller's transient (with mismatch,
         # the start state is not the simulated robot's steady tracking state), and the
         # evaluation replays cycles back to back.
-        for _ in range(int(round(period / DT))):
-            sim.step()
-        rows = [sim.step() for _ in range(int(round(period / DT)))]
+        starts = [lead_steps(start) for _, _, trial, start in trials if trial == name]
+        rows, snapshots[name] = run_cycles(sim, period, starts)
         if args.drives:
             peak_drive = np.maximum(peak_drive, np.max(np.abs(np.array(rows)[:, -robot.dof:]), axis=0))
         f32z.write(args.out / f"free_{name}.f32z", rows)
@@ -370,34 +452,8 @@ def main():
     f32z.write(args.out / "identification.f32z", rows)
     index["identification"] = {"file": "identification.f32z", "rows": len(rows), "seconds": IDENTIFICATION_SECONDS}
 
-    trials = []
-    names = list(TRAJECTORIES)
-    for peak in FORCES:
-        for kind in PROFILES:
-            for _ in range(args.trials_per_case):
-                trials.append((peak, kind, names[int(rng.integers(len(names)))], float(rng.uniform(2.0, 12.0))))
-    all_rows = []
-    for k, (peak, kind, name, start) in enumerate(trials):
-        trajectory, _ = TRAJECTORIES[name]
-        sim = Simulation(robot, trajectory, simulated, friction=friction)
-        for _ in range(int(round(start / DT))):
-            sim.step()
-        # Run to the onset, then draw a contact a pusher can reach at that pose.
-        lead = [sim.step() for _ in range(int(round(ONSET / DT)))]
-        for _ in range(200):
-            link, point, direction = random_contact(robot, rng)
-            if reachable(sim, robot, link, point, direction):
-                break
-        t0 = sim.sim.data.time
-        rows = lead
-        for _ in range(int(round((WINDOW - ONSET) / DT))):
-            now = sim.sim.data.time
-            magnitude = profile(kind, peak, now - t0)
-            rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))
-        all_rows.extend(rows)
-        index["trials"].append({"peak_n": peak, "profile": kind, "trajectory": name, "start_s": start,
-                                "onset_s": t0, "link": link + 1, "point_link_frame": point.tolist(),
-                                "direction_link_frame": direction.tolist(), "rows": len(rows)})
+    all_rows = run_trials(lambda trajectory: Simulation(robot, trajectory, simulated, friction=friction),
+                          robot, trials, snapshots, rng, index)
     f32z.write(args.out / "trials.f32z", all_rows)
     index["trials_file"] = "trials.f32z"
     (args.out / "index.json").write_text(json.dumps(index, indent=1) + "\n")

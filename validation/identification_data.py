@@ -86,11 +86,14 @@ def dataset(robot, simulated, excitation, out, rng, trials_per_case):
     out.mkdir(parents=True, exist_ok=True)
     index = {"mismatch": True, "columns": cd.COLUMNS, "dt": cd.DT, "window_s": cd.WINDOW,
              "onset_s": cd.ONSET, "free": [], "trials": []}
+    # The trials first (nothing else draws from rng): the contact-free runs keep snapshots at
+    # their starts (collision_data.py's run_cycles).
+    trials = cd.draw_trials(rng, [100.0], trials_per_case)
+    snapshots = {}
     for name, (trajectory, period) in cd.TRAJECTORIES.items():
         sim = cd.Simulation(robot, trajectory, simulated)
-        for _ in range(int(round(period / cd.DT))):
-            sim.step()
-        rows = [sim.step() for _ in range(int(round(period / cd.DT)))]
+        starts = [cd.lead_steps(start) for _, _, trial, start in trials if trial == name]
+        rows, snapshots[name] = cd.run_cycles(sim, period, starts)
         f32z.write(out / f"free_{name}.f32z", rows)
         index["free"].append({"trajectory": name, "file": f"free_{name}.f32z", "rows": len(rows), "seconds": period})
     sim = cd.Simulation(robot, excitation, simulated)
@@ -99,29 +102,8 @@ def dataset(robot, simulated, excitation, out, rng, trials_per_case):
     rows = [sim.step() for _ in range(int(round(EXCITATION_SECONDS / cd.DT)))]
     f32z.write(out / "identification.f32z", rows)
     index["identification"] = {"file": "identification.f32z", "rows": len(rows), "seconds": EXCITATION_SECONDS}
-    names = list(cd.TRAJECTORIES)
-    trials = [(100.0, kind, names[int(rng.integers(len(names)))], float(rng.uniform(2.0, 12.0)))
-              for kind in cd.PROFILES for _ in range(trials_per_case)]
-    all_rows = []
-    for peak, kind, name, start in trials:
-        trajectory, _ = cd.TRAJECTORIES[name]
-        sim = cd.Simulation(robot, trajectory, simulated)
-        for _ in range(int(round(start / cd.DT))):
-            sim.step()
-        lead = [sim.step() for _ in range(int(round(cd.ONSET / cd.DT)))]
-        for _ in range(200):
-            link, point, direction = cd.random_contact(robot, rng)
-            if cd.reachable(sim, robot, link, point, direction):
-                break
-        t0 = sim.sim.data.time
-        rows = lead
-        for _ in range(int(round((cd.WINDOW - cd.ONSET) / cd.DT))):
-            magnitude = cd.profile(kind, peak, sim.sim.data.time - t0)
-            rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))
-        all_rows.extend(rows)
-        index["trials"].append({"peak_n": peak, "profile": kind, "trajectory": name, "start_s": start,
-                                "onset_s": t0, "link": link + 1, "point_link_frame": point.tolist(),
-                                "direction_link_frame": direction.tolist(), "rows": len(rows)})
+    all_rows = cd.run_trials(lambda trajectory: cd.Simulation(robot, trajectory, simulated),
+                             robot, trials, snapshots, rng, index)
     f32z.write(out / "trials.f32z", all_rows)
     index["trials_file"] = "trials.f32z"
     index["simulated_robot"] = [{"mass": j.link.mass, "com": j.link.com.tolist(), "inertia": j.link.inertia.tolist()}

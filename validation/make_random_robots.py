@@ -3,9 +3,10 @@ prismatic joints, every unit, random sensor poses, gravity and base links, and r
 physically valid inertias with products of inertia. The Rust tests compile them with
 dh_robot! and compare with Pinocchio and MuJoCo (make_fixtures.py --out ... tests/robots/*).
 
-    python make_random_robots.py
+    python make_random_robots.py [--out DIR]
 """
 
+import argparse
 import pathlib
 
 import numpy as np
@@ -31,10 +32,14 @@ CHAINS = [2, 6, 12, 24, 48]  # benches/robots/chain_<dof>.yaml, for the scaling 
 
 
 def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", type=pathlib.Path, default=ROOT,
+                        help="write DIR/tests/robots and DIR/benches/robots (default: the repository's)")
+    out = parser.parse_args().out
     rng = np.random.default_rng(424242)
-    write_robots(rng, ROOT / "tests" / "robots", [(f"random_robot_{k}", *case) for k, case in enumerate(CASES, start=1)])
+    write_robots(rng, out / "tests" / "robots", [(f"random_robot_{k}", *case) for k, case in enumerate(CASES, start=1)])
     # Industrial-style chains: revolute joints, quarter-turn twists, modified D-H, metres.
-    write_robots(np.random.default_rng(4848), ROOT / "benches" / "robots",
+    write_robots(np.random.default_rng(4848), out / "benches" / "robots",
                  [(f"chain_{n}", n, "modified", "m", "rad", "kg*m^2") for n in CHAINS], chain=True)
 
 
@@ -80,7 +85,7 @@ def write_robots(rng, out, cases, chain=False):
                 f"xy: {num(i[0, 1])}, xz: {num(i[0, 2])}, yz: {num(i[1, 2])}}}",
             ]
         (out / f"{name}.yaml").write_text("\n".join(lines) + "\n")
-        print(f"{(out / name).relative_to(ROOT)}.yaml: {dof} DOF, {convention}")
+        print(f"{out / name}.yaml: {dof} DOF, {convention}")
 
 
 if __name__ == "__main__":
