@@ -12,6 +12,8 @@
 //! file and `summary.json` to DIR (default `target/kuka_case_study` in the workspace).
 
 use kuka_case_study::evaluation::{self, CollisionStudy, Compensation};
+use kuka_case_study::fused::{self, FusedStudy};
+use kuka_case_study::identification::IdentificationStudy;
 use kuka_case_study::{carrying, data, plots, report};
 use std::path::PathBuf;
 
@@ -41,8 +43,37 @@ fn run() -> Result<(), String> {
     report::print_compensation(&compensation);
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
 
-    // Collision detection on simulated contacts, with the exact model and with mismatch.
-    let collision = CollisionStudy::run()?;
+    // The four studies share nothing: two run on another thread while this one runs the
+    // others (CI has two cores); each is printed in this order once done.
+    let (drives, sensor) = std::thread::scope(|scope| {
+        let drives = scope.spawn(|| -> Result<_, String> {
+            let model = data::kuka_model()?;
+            // Identification of a robot further off its file, through `dh identify`'s code path.
+            let identification = IdentificationStudy::run(&model)?;
+            // Detection fusing the base sensor with the drives' torques (joint friction simulated).
+            let fused = FusedStudy::run(&model, fused::FUSED_REPEATS, evaluation::HOUR)?;
+            Ok((identification, fused))
+        });
+        let sensor = (|| -> Result<_, String> {
+            // Collision detection on simulated contacts, with the exact model and with mismatch.
+            let collision = CollisionStudy::run()?;
+            // Carrying loads: grasps and releases announced, payloads estimated, contacts meanwhile.
+            let carrying = carrying::evaluate_carrying(
+                &carrying::load_carrying(carrying::CARRYING)?,
+                carrying::carrying_config(),
+                2031,
+                carrying::CARRYING_REPEATS,
+                evaluation::HOUR,
+            );
+            Ok((collision, carrying))
+        })();
+        let drives = drives
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (drives, sensor)
+    });
+    let (collision, carrying) = sensor?;
+    let (identification, fused) = drives?;
     report::print_collision_study(&collision);
     report::write(
         &out,
@@ -50,25 +81,8 @@ fn run() -> Result<(), String> {
         &report::identified_yaml(&collision),
     )?;
     plots::write_all(&out, &compensation, &collision)?;
-    // Carrying loads: grasps and releases announced, payloads estimated, contacts meanwhile.
-    let carrying = carrying::evaluate_carrying(
-        &carrying::load_carrying(carrying::CARRYING)?,
-        carrying::carrying_config(),
-        2031,
-        carrying::CARRYING_REPEATS,
-        evaluation::HOUR,
-    );
     report::print_carrying(&carrying);
-    // Identification of a robot further off its file, through `dh identify`'s code path.
-    let identification =
-        kuka_case_study::identification::IdentificationStudy::run(&data::kuka_model()?)?;
     identification.print();
-    // Detection fusing the base sensor with the drives' torques (joint friction simulated).
-    let fused = kuka_case_study::fused::FusedStudy::run(
-        &data::kuka_model()?,
-        kuka_case_study::fused::FUSED_REPEATS,
-        evaluation::HOUR,
-    )?;
     fused.print();
     report::write(
         &out,

@@ -93,6 +93,53 @@ fn mutate(text: &str, rng: &mut ChaCha8Rng) -> String {
     chars.into_iter().collect()
 }
 
+/// Generates code for a mutated file or checks its problems are located and worded; true when
+/// the file was accepted. Every fourth accepted file also generates the f32 and batch variants
+/// (they emit the same statements through the same code, at three times the cost).
+fn accepted(text: &str, variants: bool) -> bool {
+    match parse_robot("mutated.yaml", text) {
+        Ok(robot) => {
+            let tokens = generate(
+                &robot,
+                &Source {
+                    display_path: "mutated.yaml",
+                    origin: "mutated.yaml",
+                    track: &[],
+                },
+                dh_codegen::variants::Variants {
+                    f32: variants,
+                    batch: variants,
+                },
+                &quote::quote!(::dh_dynamics),
+            );
+            assert!(!tokens.is_empty());
+            true
+        }
+        Err(error) => {
+            assert!(!error.problems.is_empty());
+            assert!(error.problems.iter().all(|p| !p.message.is_empty()));
+            false
+        }
+    }
+}
+
+/// (accepted, rejected) over `count` mutations drawn from `seed`; panics with the file that
+/// made the macro's work panic.
+fn mutations(originals: &[String], seed: u64, count: usize) -> (usize, usize) {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let (mut accepted_count, mut rejected) = (0, 0);
+    for i in 0..count {
+        let text = mutate(&originals[i % originals.len()], &mut rng);
+        let variants = accepted_count % 4 == 0;
+        match std::panic::catch_unwind(|| accepted(&text, variants)) {
+            Ok(true) => accepted_count += 1,
+            Ok(false) => rejected += 1,
+            Err(_) => panic!("panicked on this file:\n{text}"),
+        }
+    }
+    (accepted_count, rejected)
+}
+
 #[test]
 fn mutated_robot_files_never_panic() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots");
@@ -100,40 +147,13 @@ fn mutated_robot_files_never_panic() {
         .unwrap()
         .map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap())
         .collect();
-    let mut rng = ChaCha8Rng::seed_from_u64(2026);
-    let (mut accepted, mut rejected) = (0, 0);
-    for i in 0..3000 {
-        let text = mutate(&originals[i % originals.len()], &mut rng);
-        let outcome = std::panic::catch_unwind(|| match parse_robot("mutated.yaml", &text) {
-            Ok(robot) => {
-                let tokens = generate(
-                    &robot,
-                    &Source {
-                        display_path: "mutated.yaml",
-                        origin: "mutated.yaml",
-                        track: &[],
-                    },
-                    dh_codegen::variants::Variants {
-                        f32: true,
-                        batch: true,
-                    },
-                    &quote::quote!(::dh_dynamics),
-                );
-                assert!(!tokens.is_empty());
-                true
-            }
-            Err(error) => {
-                assert!(!error.problems.is_empty());
-                assert!(error.problems.iter().all(|p| !p.message.is_empty()));
-                false
-            }
-        });
-        match outcome {
-            Ok(true) => accepted += 1,
-            Ok(false) => rejected += 1,
-            Err(_) => panic!("panicked on this file:\n{text}"),
-        }
-    }
+    // Two halves of 1500 on two threads (CI has two cores).
+    let (a, b) = std::thread::scope(|scope| {
+        let first = scope.spawn(|| mutations(&originals, 2026, 1500));
+        let second = mutations(&originals, 2027, 1500);
+        (first.join().unwrap(), second)
+    });
+    let (accepted, rejected) = (a.0 + b.0, a.1 + b.1);
     // The mutations must exercise both paths.
     assert!(
         accepted > 100 && rejected > 1000,

@@ -24,7 +24,7 @@ use std::time::{Duration, Instant};
 #[derive(Parser)]
 #[command(about = "Bounded-time fuzzing of robot files and monitor sample streams")]
 struct Args {
-    /// Seconds for each of the three fuzzers.
+    /// Seconds for each of the three fuzzers (they run at once, each on its own thread).
     #[arg(long, default_value_t = 30.0)]
     seconds: f64,
     /// Seed of the random mutations (the run is reproducible for a seed and a count).
@@ -35,7 +35,23 @@ struct Args {
 fn main() {
     let args = Args::parse();
     let budget = Duration::from_secs_f64(args.seconds.max(0.0));
-    let files = robot_files::run(budget, args.seed);
+    // The three fuzzers at once, each for the budget (CI has two cores, and the time is wall time).
+    let (files, urdfs, (streams, streams_elapsed)) = std::thread::scope(|scope| {
+        let files = scope.spawn(|| robot_files::run(budget, args.seed));
+        let urdfs = scope.spawn(|| urdf_files::run(budget, args.seed));
+        let started = Instant::now();
+        let streams = monitor_streams::run(budget, args.seed);
+        let streams = (streams, started.elapsed());
+        (
+            files
+                .join()
+                .unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            urdfs
+                .join()
+                .unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            streams,
+        )
+    });
     println!(
         "robot files: {} inputs in {:.1} s ({} accepted, {} refused), slowest {:.0} ms, {} findings",
         files.inputs,
@@ -45,7 +61,6 @@ fn main() {
         files.slowest.as_secs_f64() * 1e3,
         files.findings.len()
     );
-    let urdfs = urdf_files::run(budget, args.seed);
     println!(
         "URDFs: {} inputs in {:.1} s ({} converted), {} findings",
         urdfs.inputs,
@@ -53,13 +68,11 @@ fn main() {
         urdfs.accepted,
         urdfs.findings.len()
     );
-    let started = Instant::now();
-    let streams = monitor_streams::run(budget, args.seed);
     println!(
         "monitor streams: {} sequences ({} samples) in {:.1} s, {} findings",
         streams.sequences,
         streams.samples,
-        started.elapsed().as_secs_f64(),
+        streams_elapsed.as_secs_f64(),
         streams.findings.len()
     );
     let findings: Vec<String> = files
