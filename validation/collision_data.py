@@ -211,7 +211,10 @@ class Simulation:
         the second time, the first answer is handed back (the same bits, computed once)."""
         key = self.control_key()
         if key != self.last_control[0]:
-            self.last_control = key, self.new_control()
+            answer = self.new_control()
+            for array in answer:
+                array.setflags(write=False)  # handed out twice: nobody may change it
+            self.last_control = key, answer
         return self.last_control[1]
 
     def new_control(self):
@@ -234,7 +237,9 @@ class Simulation:
 
     def resume(self, snapshot):
         """Continue from a `snapshot` of a simulation built with the same arguments: every later
-        step gives the same bits as that simulation's would have."""
+        step gives the same bits as that simulation's would have. The snapshot holds MuJoCo's
+        data, not its model: not for simulations that change the model as they run (as
+        carrying_data.py's `Carrying` does)."""
         mujoco.mj_copyData(self.sim.data, self.sim.model, snapshot)
 
     def torque(self, ff, error, rate):

@@ -93,10 +93,9 @@ fn mutate(text: &str, rng: &mut ChaCha8Rng) -> String {
     chars.into_iter().collect()
 }
 
-/// Generates code for a mutated file or checks its problems are located and worded; true when
-/// the file was accepted. Every fourth accepted file also generates the f32 and batch variants
-/// (they emit the same statements through the same code, at three times the cost).
-fn accepted(text: &str, variants: bool) -> bool {
+/// Generates code for a mutated file, with the f32 and batch variants (their own emitters), or
+/// checks its problems are located and worded; true when the file was accepted.
+fn accepted(text: &str) -> bool {
     match parse_robot("mutated.yaml", text) {
         Ok(robot) => {
             let tokens = generate(
@@ -107,8 +106,8 @@ fn accepted(text: &str, variants: bool) -> bool {
                     track: &[],
                 },
                 dh_codegen::variants::Variants {
-                    f32: variants,
-                    batch: variants,
+                    f32: true,
+                    batch: true,
                 },
                 &quote::quote!(::dh_dynamics),
             );
@@ -130,8 +129,7 @@ fn mutations(originals: &[String], seed: u64, count: usize) -> (usize, usize) {
     let (mut accepted_count, mut rejected) = (0, 0);
     for i in 0..count {
         let text = mutate(&originals[i % originals.len()], &mut rng);
-        let variants = accepted_count % 4 == 0;
-        match std::panic::catch_unwind(|| accepted(&text, variants)) {
+        match std::panic::catch_unwind(|| accepted(&text)) {
             Ok(true) => accepted_count += 1,
             Ok(false) => rejected += 1,
             Err(_) => panic!("panicked on this file:\n{text}"),
@@ -151,7 +149,10 @@ fn mutated_robot_files_never_panic() {
     let (a, b) = std::thread::scope(|scope| {
         let first = scope.spawn(|| mutations(&originals, 2026, 1500));
         let second = mutations(&originals, 2027, 1500);
-        (first.join().unwrap(), second)
+        let first = first
+            .join()
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+        (first, second)
     });
     let (accepted, rejected) = (a.0 + b.0, a.1 + b.1);
     // The mutations must exercise both paths.

@@ -2,8 +2,8 @@
 //! file, the key path and the line, and says what was expected (`tests/ui/*.stderr`).
 //!
 //! The cases are in this crate's `tests/ui` (`tests/ui_pass`: code that must compile); the robot
-//! files they name live in the repository's `tests/ui/robots` (the CLI's tests read them too), so
-//! the macro resolves their paths from the repository's root.
+//! files they name live in the repository's `tests/ui/robots` and `tests/ui_pass` (the CLI's
+//! tests read some of them too), so the macro resolves their paths from the repository's root.
 
 #[test]
 fn bad_robot_files_are_compile_errors() {
