@@ -36,7 +36,7 @@ fn main() {
     let args = Args::parse();
     let budget = Duration::from_secs_f64(args.seconds.max(0.0));
     // The three fuzzers at once, each for the budget of wall time: on two cores, each gets about
-    // two thirds of a core (CI gives them 45 s, the CPU time of 30 s one after another).
+    // two thirds of a core (CI gives them 55 s, as many inputs as 30 s one after another).
     let (files, urdfs, (streams, streams_elapsed)) = std::thread::scope(|scope| {
         let files = scope.spawn(|| robot_files::run(budget, args.seed));
         let urdfs = scope.spawn(|| urdf_files::run(budget, args.seed));
