@@ -1,8 +1,8 @@
 """Simulated data for evaluating payload estimation and collision detection while the KUKA
 (robots/kuka_kr1000.yaml) carries loads of 100 to 1000 kg (issue 10 §5).
 
-Physics only, as collision_data.py (whose simulation this reuses: `Simulation`, `profile`,
-`random_contact`, `reachable`, the logged columns): MuJoCo, RK4 at 1 ms, computed-torque
+Physics only, as collision_data.py (whose simulation this reuses: `Simulation`, `push` (a
+contact drawn where a pusher can reach it, then applied), the logged columns): MuJoCo, RK4 at 1 ms, computed-torque
 feed-forward at the middle of each 1 ms hold plus PD; the measurement model is the Rust
 evaluation's. The logged qd_cmd, qdd_ff are what the controller hands the monitor (see
 collision_data.py): the commanded velocity, and the acceleration its feed-forward gives by its
@@ -83,8 +83,7 @@ import numpy as np
 
 import f32z
 import robot_file
-from collision_data import (COLUMNS, DEG, DT, PROFILES, SERVO_RAD_S, Simulation, profile, quintic, random_contact,
-                            reachable)
+from collision_data import COLUMNS, DEG, DT, PROFILES, SERVO_RAD_S, Simulation, push, quintic
 from engines import MujocoRobot, PinocchioRobot, quaternion
 from make_fixtures import random_rotation
 from robot_file import Body
@@ -329,14 +328,7 @@ def main():
     for peak, kind, load, nominal, onset in trials:
         sim = Carrying(robot, load, nominal)
         rows = [sim.step() for _ in range(int(round(onset / DT)))]
-        for _ in range(200):
-            link, point, direction = random_contact(robot, rng)
-            if reachable(sim, robot, link, point, direction):
-                break
-        t0 = sim.sim.data.time
-        for _ in range(int(round(AFTER_ONSET / DT))):
-            magnitude = profile(kind, peak, sim.sim.data.time - t0)
-            rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))
+        link, point, direction, t0 = push(sim, robot, rng, kind, peak, AFTER_ONSET, rows)
         all_rows.extend(sim.finished(rows))
         index["trials"].append({
             "rows": len(rows), "load": {"true": described(load), "nominal": described(nominal)},

@@ -324,21 +324,28 @@ def run_trials(make_simulation, robot, trials, snapshots, rng, index):
     for peak, kind, name, start in trials:
         sim = make_simulation(TRAJECTORIES[name][0])
         sim.resume(snapshots[name][lead_steps(start)])
-        lead = [sim.step() for _ in range(int(round(ONSET / DT)))]
-        for _ in range(200):
-            link, point, direction = random_contact(robot, rng)
-            if reachable(sim, robot, link, point, direction):
-                break
-        t0 = sim.sim.data.time
-        rows = lead
-        for _ in range(int(round((WINDOW - ONSET) / DT))):
-            magnitude = profile(kind, peak, sim.sim.data.time - t0)
-            rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))
+        rows = [sim.step() for _ in range(int(round(ONSET / DT)))]
+        link, point, direction, t0 = push(sim, robot, rng, kind, peak, WINDOW - ONSET, rows)
         all_rows.extend(rows)
         index["trials"].append({"peak_n": peak, "profile": kind, "trajectory": name, "start_s": start,
                                 "onset_s": t0, "link": link + 1, "point_link_frame": point.tolist(),
                                 "direction_link_frame": direction.tolist(), "rows": len(rows)})
     return all_rows
+
+
+def push(sim, robot, rng, kind, peak, seconds, rows):
+    """From the pose now: draws a contact a pusher can reach (up to 200 draws) and applies it
+    with the profile for `seconds`, appending the steps' rows. Returns (link, point,
+    direction, onset time)."""
+    for _ in range(200):
+        link, point, direction = random_contact(robot, rng)
+        if reachable(sim, robot, link, point, direction):
+            break
+    t0 = sim.sim.data.time
+    for _ in range(int(round(seconds / DT))):
+        magnitude = profile(kind, peak, sim.sim.data.time - t0)
+        rows.append(sim.step((link, point, direction * magnitude) if magnitude > 0 else None))
+    return link, point, direction, t0
 
 
 def force_on(contact):
