@@ -9,7 +9,7 @@
 
 use crate::N;
 use dh_dynamics::Wrench;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// The recorded simulation of the article's trajectory.
 pub const CASE_STUDY: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../validation/case_study");
@@ -153,6 +153,48 @@ pub struct Dataset {
     pub trials: Vec<Trial>,
     /// Contact-free excitation for identifying the model, if the dataset has it.
     pub identification: Option<Vec<Row>>,
+    /// The simulated robot's links, where it differs from the file and the dataset says how
+    /// (`validation/identification_data.py`): the evaluation's ground truth.
+    pub simulated_links: Option<Vec<SimulatedLink>>,
+}
+
+/// A simulated link's inertial parameters, in the robot file's link frame.
+#[derive(Clone, Copy, Debug)]
+pub struct SimulatedLink {
+    pub mass: f64,
+    pub com: Vector3<f64>,
+    /// About the centre of mass.
+    pub inertia: Matrix3<f64>,
+}
+
+impl SimulatedLink {
+    fn from_json(link: &serde_json::Value) -> Option<Self> {
+        let number = |v: &serde_json::Value| v.as_f64();
+        let com: Vec<f64> = link["com"].as_array()?.iter().filter_map(number).collect();
+        let rows = link["inertia"].as_array()?;
+        let inertia: Vec<f64> = rows
+            .iter()
+            .filter_map(serde_json::Value::as_array)
+            .flatten()
+            .filter_map(number)
+            .collect();
+        (com.len() == 3 && inertia.len() == 9).then(|| SimulatedLink {
+            mass: link["mass"].as_f64().unwrap_or(f64::NAN),
+            com: Vector3::new(com[0], com[1], com[2]),
+            inertia: Matrix3::from_row_slice(&inertia),
+        })
+    }
+}
+
+/// The file's robot with the simulated links' inertial parameters.
+pub fn with_links(file: &dh_dynamics::Robot, links: &[SimulatedLink]) -> dh_dynamics::Robot {
+    let mut robot = file.clone();
+    for (joint, link) in robot.joints.iter_mut().zip(links) {
+        joint.link.mass = link.mass;
+        joint.link.com = link.com;
+        joint.link.inertia = dh_dynamics::model::model::Inertia::from_matrix(&link.inertia);
+    }
+    robot
 }
 
 pub(crate) fn rows_from(bytes: &[u8], name: &str, columns: usize) -> Result<Vec<Row>, String> {
@@ -238,9 +280,20 @@ pub fn load_collision(dir: &str) -> Result<Dataset, String> {
         Some(file) => Some(rows_from(&read(file)?, file, columns)?),
         None => None,
     };
+    let simulated_links = match index["simulated_robot"].as_array() {
+        Some(links) => Some(
+            links
+                .iter()
+                .map(SimulatedLink::from_json)
+                .collect::<Option<Vec<_>>>()
+                .ok_or(format!("{dir}/index.json: a simulated_robot link is not mass, com (3), inertia (3 x 3)"))?,
+        ),
+        None => None,
+    };
     Ok(Dataset {
         free,
         trials,
         identification,
+        simulated_links,
     })
 }

@@ -158,6 +158,9 @@ pub struct Results {
     pub delay_ms_p95_100n: Option<f64>,
     pub delay_ms_median_100n: Option<f64>,
     pub false_positives: usize,
+    /// Of the contact-free run, the time with a contact raised: a residual that stays above
+    /// its threshold is one long false alarm, one that hovers near it many short ones.
+    pub seconds_in_alarm: f64,
     pub collision_free_seconds: f64,
     pub trial_false_alarms: usize,
     pub localisation_error_mm_median: Option<f64>,
@@ -356,7 +359,7 @@ pub fn evaluate<R: RobotDynamics<N> + Clone>(
     // A simulated hour and more without contact: the production cycles back to back.
     let mut sensor = Measurement::new(seed ^ 0xf00d);
     let mut m = monitor(model.clone(), config, rest, &mut sensor);
-    let (mut t, mut false_positives) = (0.0, 0usize);
+    let (mut t, mut false_positives, mut seconds_in_alarm) = (0.0, 0usize, 0.0);
     let dt = 1e-3;
     'hour: loop {
         for cycle in &data.free {
@@ -366,6 +369,9 @@ pub fn evaluate<R: RobotDynamics<N> + Clone>(
                 let q = Measurement::encoder(&row.q);
                 if let Ok(status) = m.update(t, &raw, &q, &row.qd, &row.qdd) {
                     false_positives += usize::from(status.event.is_some());
+                    if status.in_contact {
+                        seconds_in_alarm += dt;
+                    }
                 }
             }
             if t >= free_seconds {
@@ -391,6 +397,7 @@ pub fn evaluate<R: RobotDynamics<N> + Clone>(
         delay_ms_p95_100n: percentile(&mut delays_100, 95.0),
         delay_ms_median_100n: percentile(&mut delays_all, 50.0),
         false_positives,
+        seconds_in_alarm,
         collision_free_seconds: t,
         trial_false_alarms,
         localisation_error_mm_median: percentile(&mut errors.clone(), 50.0),

@@ -1,59 +1,130 @@
 //! Issue 11's evaluation: the simulated KUKA differs from its file by masses +-5 %, centres of
 //! mass +-20 mm and inertias +-20 % (three seeds, `validation/identification_data.py`). Its
 //! 60 s excitation, read as the controller logs it (encoder positions, the raw sensor with
-//! noise, offset, drift and quantisation; no velocities or accelerations), goes through the
-//! code path of `dh identify` (the log read from CSV text, qd and qdd estimated offline, the
-//! constrained fit). The production cycles, which the fit never saw, are held out: their
-//! residual RMS before (the file's model) and after (the identified one), read the same way.
-//! Then collision detection with the identified model and the exact-model thresholds.
+//! noise, offset, drift and quantisation), goes through the code path of `dh identify` (the
+//! log read from CSV text, the constrained fit) twice: from a log of positions alone (qd and
+//! qdd estimated offline) and from one that also carries the controller's commanded velocity
+//! and feed-forward acceleration (what the monitor is handed online). The production cycles,
+//! which the fits never saw, are held out and read both ways; the simulated robot's true
+//! parameters go through the same path, as the floor any identification can reach. Then
+//! collision detection with the identified models and the exact-model thresholds.
 
-use crate::data::{load_collision, Dataset, Row};
-use crate::evaluation::{evaluate, exact_model_config, Results, HOUR, NOISE_REPEATS};
+use crate::data::{load_collision, with_links, Dataset, Row};
+use crate::evaluation::{
+    evaluate, exact_model_config, identified_model_config, Results, HOUR, NOISE_REPEATS,
+};
 use crate::measurement::Measurement;
 use crate::N;
 use dh_dynamics::model::identification::{
-    identify_log, residual_rms, LogIdentification, LogIdentificationConfig, Prior,
+    identify_log, residual_rms, residuals, LogIdentification, LogIdentificationConfig, Prior,
 };
 use dh_dynamics::model::log::{read_log, DerivativeFilter, Log};
-use dh_dynamics::{Robot, RuntimeRobot};
+use dh_dynamics::{Robot, RuntimeRobot, Wrench};
 use std::fmt::Write as _;
 
 pub const IDENTIFICATION: &str =
     concat!(env!("CARGO_MANIFEST_DIR"), "/../validation/identification");
 pub const SEEDS: [u64; 3] = [1, 2, 3];
 
+/// Where a log's joint velocities and accelerations come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LoggedState {
+    /// Encoder positions only: `dh identify` estimates qd and qdd (zero-phase filter).
+    Encoders,
+    /// The controller's commanded velocity and feed-forward acceleration logged beside the
+    /// positions (`qd1..qd6`, `qdd1..qdd6`): what the collision monitor is handed online.
+    Controller,
+}
+
+pub const LOGGED_STATES: [LoggedState; 2] = [LoggedState::Controller, LoggedState::Encoders];
+
+/// Held-out residual RMS per axis, as read from each kind of log.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Views {
+    pub controller: [f64; 6],
+    pub encoders: [f64; 6],
+}
+
+impl Views {
+    pub fn get(&self, state: LoggedState) -> &[f64; 6] {
+        match state {
+            LoggedState::Controller => &self.controller,
+            LoggedState::Encoders => &self.encoders,
+        }
+    }
+
+    fn get_mut(&mut self, state: LoggedState) -> &mut [f64; 6] {
+        match state {
+            LoggedState::Controller => &mut self.controller,
+            LoggedState::Encoders => &mut self.encoders,
+        }
+    }
+}
+
+/// The held-out residuals of every model the study compares.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct HeldOut {
+    /// The file's model, with the offset fitted alone to the same kind of training log.
+    pub file: Views,
+    pub identified_from_controller: Views,
+    pub identified_from_encoders: Views,
+    /// The simulated robot's own parameters, the offset fitted alone: the floor.
+    pub true_parameters: Views,
+}
+
+impl HeldOut {
+    fn each_mut(&mut self) -> [&mut Views; 4] {
+        [
+            &mut self.file,
+            &mut self.identified_from_controller,
+            &mut self.identified_from_encoders,
+            &mut self.true_parameters,
+        ]
+    }
+}
+
+/// One simulated robot's two identifications and their held-out residuals.
+pub struct SeedFits {
+    /// From the log with the controller's qd and qdd.
+    pub fit: LogIdentification,
+    /// From the log of positions alone.
+    pub fit_from_encoders: LogIdentification,
+    /// The simulated robot: the file with the dataset's true inertial parameters.
+    pub truth: Robot,
+    pub held_out: HeldOut,
+    pub held_out_rows: usize,
+}
+
 /// One simulated robot's identification and evaluation.
 pub struct SeedResult {
     pub seed: u64,
-    pub fit: LogIdentification,
-    /// Over the production cycles (held out), per axis.
-    pub held_out_before: [f64; 6],
-    pub held_out_after: [f64; 6],
-    /// The same with the controller's commanded qd and feed-forward qdd (the monitor's view).
-    pub held_out_before_online: [f64; 6],
-    pub held_out_after_online: [f64; 6],
-    pub held_out_rows: usize,
-    pub file_model: Results,
-    pub identified_model: Results,
+    pub fits: SeedFits,
+    /// Collision detection, in the order of [`Detection::ALL`].
+    pub detection: Vec<Results>,
 }
 
 pub struct IdentificationStudy {
     pub seeds: Vec<SeedResult>,
     /// RMS over every seed's held-out rows.
-    pub rms_before: [f64; 6],
-    pub rms_after: [f64; 6],
-    pub rms_before_online: [f64; 6],
-    pub rms_after_online: [f64; 6],
+    pub held_out: HeldOut,
 }
 
-/// The rows as the controller's log: `t, q1..q6` (encoders), `fx..mz` (the raw sensor).
-fn log_text(rows: &[Row], sensor: &mut Measurement) -> String {
-    let mut text = String::from("t,q1,q2,q3,q4,q5,q6,fx,fy,fz,mx,my,mz\n");
-    for r in rows {
-        let q = Measurement::encoder(&r.q);
-        let w = sensor.sensor(&r.wrench, r.t);
+/// The rows as the controller's log: `t, q1..q6` (encoders), with `Controller` its `qd1..qd6,
+/// qdd1..qdd6`, and `fx..mz` (the raw sensor's `readings`).
+fn log_text(rows: &[Row], readings: &[Wrench], state: LoggedState) -> String {
+    let mut text = String::from("t,q1,q2,q3,q4,q5,q6,");
+    if state == LoggedState::Controller {
+        text += "qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,";
+    }
+    text += "fx,fy,fz,mx,my,mz\n";
+    for (r, w) in rows.iter().zip(readings) {
+        let rates = match state {
+            LoggedState::Controller => [r.qd, r.qdd].concat(),
+            LoggedState::Encoders => Vec::new(),
+        };
         let values: Vec<String> = std::iter::once(r.t)
-            .chain(q)
+            .chain(Measurement::encoder(&r.q))
+            .chain(rates)
             .chain(w.to_array())
             .map(|v| v.to_string())
             .collect();
@@ -70,42 +141,49 @@ pub const EXCITATION_CUTOFF_HZ: f64 = 5.0;
 /// For the production cycles, whose point-to-point moves reach further up: the default.
 pub const PRODUCTION_CUTOFF_HZ: f64 = 20.0;
 
-fn read(name: &str, text: &str, cutoff_hz: f64) -> Result<Log, String> {
-    read_log(name, text, N, &DerivativeFilter { cutoff_hz }).map_err(|e| e.to_string())
+/// Both logs of `rows` (in the order of [`LOGGED_STATES`]), read by `dh identify`'s reader,
+/// from one set of sensor readings.
+fn logs(
+    name: &str,
+    rows: &[Row],
+    sensor: &mut Measurement,
+    cutoff_hz: f64,
+) -> Result<[Log; 2], String> {
+    let readings: Vec<Wrench> = rows.iter().map(|r| sensor.sensor(&r.wrench, r.t)).collect();
+    let filter = DerivativeFilter { cutoff_hz };
+    let [controller, encoders] = LOGGED_STATES.map(|state| {
+        read_log(name, &log_text(rows, &readings, state), N, &filter).map_err(|e| e.to_string())
+    });
+    Ok([controller?, encoders?])
 }
 
-/// The rows with the controller's commanded velocity and feed-forward acceleration as qd
-/// and qdd: what the monitor is handed online.
-fn controller_log(rows: &[Row], sensor: &mut Measurement) -> Log {
-    let mut log = Log {
-        t: Vec::new(),
-        q: Vec::new(),
-        qd: Vec::new(),
-        qdd: Vec::new(),
-        wrench: Vec::new(),
-        lines: Vec::new(),
-        estimated: dh_dynamics::model::log::Derivatives::Logged,
-    };
-    for (k, r) in rows.iter().enumerate() {
-        log.t.push(r.t);
-        log.q.push(Measurement::encoder(&r.q).to_vec());
-        log.qd.push(r.qd.to_vec());
-        log.qdd.push(r.qdd.to_vec());
-        log.wrench.push(sensor.sensor(&r.wrench, r.t).to_array());
-        log.lines.push(k + 2);
-    }
-    log
+/// The offset fitted alone: the mean of what `robot` leaves in the log.
+fn offset_alone(robot: &Robot, log: &Log) -> Wrench {
+    let rows = residuals(robot, &Wrench::from_array([0.0; 6]), log, 0..log.t.len());
+    let count = rows.len().max(1) as f64;
+    Wrench::from_array(std::array::from_fn(|a| {
+        rows.iter().map(|r| r[a]).sum::<f64>() / count
+    }))
 }
 
-fn seed_result(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedResult, String> {
+/// Identifies the simulated robot of `data` (seed `seed` of the sensor's noise) from both kinds
+/// of log of its excitation, and reads the held-out cycles both ways.
+pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, String> {
     let excitation = data
         .identification
         .as_ref()
         .ok_or("the dataset has no excitation run")?;
+    let truth = with_links(
+        file,
+        data.simulated_links
+            .as_deref()
+            .ok_or("the dataset does not say how the simulated robot differs from its file")?,
+    );
     let mut sensor = Measurement::new(3000 + seed);
-    let log = read(
+    let training = logs(
         "identification.csv",
-        &log_text(excitation, &mut sensor),
+        excitation,
+        &mut sensor,
         EXCITATION_CUTOFF_HZ,
     )?;
     let config = LogIdentificationConfig {
@@ -115,76 +193,143 @@ fn seed_result(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedResult, St
             ..Prior::default()
         },
     };
-    let fit = identify_log(file, &log, &config)?;
-    // The held-out production cycles, measured by the same sensor later on: offline (qd, qdd
-    // from the encoders) and as the monitor sees them (the controller's qd and qdd).
-    let mut sums = [[0.0; 6]; 4];
+    let [fit, fit_from_encoders] =
+        [&training[0], &training[1]].map(|log| identify_log(file, log, &config));
+    let (fit, fit_from_encoders) = (fit?, fit_from_encoders?);
+    let true_offsets = [
+        offset_alone(&truth, &training[0]),
+        offset_alone(&truth, &training[1]),
+    ];
+    // The held-out production cycles, measured by the same sensor later on, read both ways.
+    let mut sums = HeldOut::default();
     let mut count = 0usize;
     for (k, cycle) in data.free.iter().enumerate() {
-        let offline = read(
+        let held = logs(
             &format!("production_{k}.csv"),
-            &log_text(cycle, &mut sensor),
+            cycle,
+            &mut sensor,
             PRODUCTION_CUTOFF_HZ,
         )?;
-        let online = controller_log(cycle, &mut sensor);
-        let rows = offline.t.len();
-        let models = [
-            (file, &fit.identified.file_offset, &offline),
-            (
-                &fit.identified.robot,
-                &fit.identified.sensor_offset,
-                &offline,
-            ),
-            (file, &fit.identified.file_offset, &online),
-            (
-                &fit.identified.robot,
-                &fit.identified.sensor_offset,
-                &online,
-            ),
-        ];
-        for (sum, (robot, offset, log)) in sums.iter_mut().zip(models) {
-            for (s, r) in sum
-                .iter_mut()
-                .zip(residual_rms(robot, offset, log, 0..rows))
-            {
-                *s += r * r * rows as f64;
+        let rows = cycle.len();
+        for (v, (state, log)) in LOGGED_STATES.into_iter().zip(&held).enumerate() {
+            let file_fit = if v == 0 { &fit } else { &fit_from_encoders };
+            let models = [
+                (file, &file_fit.identified.file_offset),
+                (&fit.identified.robot, &fit.identified.sensor_offset),
+                (
+                    &fit_from_encoders.identified.robot,
+                    &fit_from_encoders.identified.sensor_offset,
+                ),
+                (&truth, &true_offsets[v]),
+            ];
+            for (views, (robot, offset)) in sums.each_mut().into_iter().zip(models) {
+                let rms = residual_rms(robot, offset, log, 0..rows);
+                for (s, r) in views.get_mut(state).iter_mut().zip(rms) {
+                    *s += r * r * rows as f64;
+                }
             }
         }
         count += rows;
     }
-    let [before, after, before_online, after_online] =
-        sums.map(|sum| sum.map(|s| (s / count.max(1) as f64).sqrt()));
-    let identified =
-        RuntimeRobot::<N>::new(fit.identified.robot.clone()).map_err(|e| e.to_string())?;
-    let config = exact_model_config();
-    let file_runtime = RuntimeRobot::<N>::new(file.clone()).map_err(|e| e.to_string())?;
+    let mut held_out = sums;
+    for views in held_out.each_mut() {
+        for state in LOGGED_STATES {
+            let v = views.get_mut(state);
+            *v = v.map(|s| (s / count.max(1) as f64).sqrt());
+        }
+    }
+    Ok(SeedFits {
+        fit,
+        fit_from_encoders,
+        truth,
+        held_out,
+        held_out_rows: count,
+    })
+}
+
+fn seed_result(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedResult, String> {
+    let fits = fit_seed(seed, data, file)?;
+    let detection = Detection::ALL
+        .iter()
+        .enumerate()
+        .map(|(k, which)| {
+            let (robot, config) = match which {
+                Detection::File => (file, exact_model_config()),
+                Detection::Identified => (&fits.fit.identified.robot, exact_model_config()),
+                Detection::IdentifiedFromEncoders => (
+                    &fits.fit_from_encoders.identified.robot,
+                    exact_model_config(),
+                ),
+                Detection::TrueParameters => (&fits.truth, exact_model_config()),
+                Detection::IdentifiedRaised => {
+                    (&fits.fit.identified.robot, identified_model_config())
+                }
+            };
+            let model = RuntimeRobot::<N>::new(robot.clone()).map_err(|e| e.to_string())?;
+            let noise_seed = 4000 + 100 * k as u64 + seed;
+            Ok(evaluate(
+                &model,
+                data,
+                file,
+                config,
+                noise_seed,
+                NOISE_REPEATS,
+                HOUR,
+            ))
+        })
+        .collect::<Result<Vec<_>, String>>()?;
     Ok(SeedResult {
         seed,
-        held_out_before: before,
-        held_out_after: after,
-        held_out_before_online: before_online,
-        held_out_after_online: after_online,
-        held_out_rows: count,
-        file_model: evaluate(
-            &file_runtime,
-            data,
-            file,
-            config,
-            4000 + seed,
-            NOISE_REPEATS,
-            HOUR,
-        ),
-        identified_model: evaluate(
-            &identified,
-            data,
-            file,
-            config,
-            4100 + seed,
-            NOISE_REPEATS,
-            HOUR,
-        ),
-        fit,
+        fits,
+        detection,
     })
+}
+
+/// A model and thresholds the monitor runs with, on every seed's contacts and hour.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Detection {
+    /// The file's model, the exact-model thresholds.
+    File,
+    /// Identified from the controller's logs, the exact-model thresholds (the goal).
+    Identified,
+    /// Identified from positions alone, the exact-model thresholds.
+    IdentifiedFromEncoders,
+    /// The simulated robot's own parameters, the exact-model thresholds: the bound.
+    TrueParameters,
+    /// Identified from the controller's logs, the thresholds for the residual the controller
+    /// itself leaves ([`identified_model_config`]).
+    IdentifiedRaised,
+}
+
+impl Detection {
+    pub const ALL: [Detection; 5] = [
+        Detection::File,
+        Detection::Identified,
+        Detection::IdentifiedFromEncoders,
+        Detection::TrueParameters,
+        Detection::IdentifiedRaised,
+    ];
+
+    fn describe(self) -> &'static str {
+        match self {
+            Detection::File => "file model, exact-model thresholds",
+            Detection::Identified => "identified (controller's state), exact-model thresholds",
+            Detection::IdentifiedFromEncoders => {
+                "identified (positions alone), exact-model thresholds"
+            }
+            Detection::TrueParameters => "true parameters, exact-model thresholds",
+            Detection::IdentifiedRaised => {
+                "identified (controller's state), thresholds 32 N / 55 N*m + 0.005"
+            }
+        }
+    }
+}
+
+impl SeedResult {
+    pub fn results(&self, which: Detection) -> &Results {
+        let k = Detection::ALL.iter().position(|&d| d == which).unwrap_or(0);
+        &self.detection[k]
+    }
 }
 
 impl IdentificationStudy {
@@ -194,33 +339,35 @@ impl IdentificationStudy {
             let data = load_collision(&format!("{IDENTIFICATION}/seed{seed}"))?;
             seeds.push(seed_result(seed, &data, file)?);
         }
-        let total: usize = seeds.iter().map(|s| s.held_out_rows).sum();
-        let pool = |pick: fn(&SeedResult) -> [f64; 6]| -> [f64; 6] {
-            std::array::from_fn(|a| {
-                let sum: f64 = seeds
-                    .iter()
-                    .map(|s| pick(s)[a].powi(2) * s.held_out_rows as f64)
-                    .sum();
-                (sum / total.max(1) as f64).sqrt()
-            })
-        };
-        Ok(IdentificationStudy {
-            rms_before: pool(|s| s.held_out_before),
-            rms_after: pool(|s| s.held_out_after),
-            rms_before_online: pool(|s| s.held_out_before_online),
-            rms_after_online: pool(|s| s.held_out_after_online),
-            seeds,
-        })
+        let total: usize = seeds.iter().map(|s| s.fits.held_out_rows).sum();
+        let mut held_out = HeldOut::default();
+        let picks: [fn(&HeldOut) -> &Views; 4] = [
+            |h| &h.file,
+            |h| &h.identified_from_controller,
+            |h| &h.identified_from_encoders,
+            |h| &h.true_parameters,
+        ];
+        for (pooled, pick) in held_out.each_mut().into_iter().zip(picks) {
+            for state in LOGGED_STATES {
+                *pooled.get_mut(state) = std::array::from_fn(|a| {
+                    let sum: f64 = seeds
+                        .iter()
+                        .map(|s| {
+                            pick(&s.fits.held_out).get(state)[a].powi(2)
+                                * s.fits.held_out_rows as f64
+                        })
+                        .sum();
+                    (sum / total.max(1) as f64).sqrt()
+                });
+            }
+        }
+        Ok(IdentificationStudy { seeds, held_out })
     }
 
-    /// Contacts of 100 N detected with the identified models, over every seed.
-    pub fn detection_rate_100n(&self, identified: bool) -> f64 {
+    /// Contacts of 100 N detected with `model`, over every seed.
+    pub fn detection_rate_100n(&self, which: Detection) -> f64 {
         let (hit, all) = self.seeds.iter().fold((0.0, 0.0), |(h, a), s| {
-            let r = if identified {
-                &s.identified_model
-            } else {
-                &s.file_model
-            };
+            let r = s.results(which);
             let trials: usize = r
                 .by_force
                 .iter()
@@ -235,83 +382,153 @@ impl IdentificationStudy {
         hit / all.max(1.0)
     }
 
-    pub fn false_positives(&self, identified: bool) -> usize {
+    pub fn false_positives(&self, which: Detection) -> usize {
         self.seeds
             .iter()
-            .map(|s| {
-                if identified {
-                    s.identified_model.false_positives
-                } else {
-                    s.file_model.false_positives
-                }
-            })
+            .map(|s| s.results(which).false_positives)
+            .sum()
+    }
+
+    pub fn seconds_in_alarm(&self, which: Detection) -> f64 {
+        self.seeds
+            .iter()
+            .map(|s| s.results(which).seconds_in_alarm)
             .sum()
     }
 
     pub fn collision_free_seconds(&self) -> f64 {
         self.seeds
             .iter()
-            .map(|s| s.identified_model.collision_free_seconds)
+            .map(|s| s.results(Detection::Identified).collision_free_seconds)
             .sum()
     }
 
-    pub fn summary(&self) -> serde_json::Value {
-        let noise = Measurement::SIGMA;
+    fn detection_json(&self, which: Detection) -> serde_json::Value {
         serde_json::json!({
+            "detection_rate_100n": self.detection_rate_100n(which),
+            "false_positives": self.false_positives(which),
+            "seconds_in_alarm": self.seconds_in_alarm(which),
+            "collision_free_seconds": self.collision_free_seconds(),
+        })
+    }
+
+    fn residuals_json(&self, state: LoggedState) -> serde_json::Value {
+        let noise = Measurement::SIGMA;
+        let h = &self.held_out;
+        let (before, after) = match state {
+            LoggedState::Controller => (h.file.get(state), h.identified_from_controller.get(state)),
+            LoggedState::Encoders => (h.file.get(state), h.identified_from_encoders.get(state)),
+        };
+        serde_json::json!({
+            "residual_rms_before": before,
+            "residual_rms_after": after,
+            "residual_rms_true_parameters": h.true_parameters.get(state),
+            "after_over_noise": std::array::from_fn::<f64, 6, _>(|a| after[a] / noise[a]),
+            "true_parameters_over_noise": std::array::from_fn::<f64, 6, _>(|a| h.true_parameters.get(state)[a] / noise[a]),
+        })
+    }
+
+    pub fn summary(&self) -> serde_json::Value {
+        let mut summary = serde_json::json!({
             "simulated_errors": "per link: mass +-5 %, centre of mass +-20 mm, principal moments +-20 %; sensor offset, noise 5 N / 5 N*m, drift, quantisation",
             "seeds": SEEDS,
             "excitation_seconds": 60.0,
             "held_out": "one cycle of each production trajectory per seed, never seen by the fit",
-            "residual_rms_before": self.rms_before,
-            "residual_rms_after": self.rms_after,
-            "residual_state": "qd and qdd estimated offline from the quantised encoders (zero-phase filter, 20 Hz); the excitation's at 5 Hz",
-            "residual_rms_before_controller_state": self.rms_before_online,
-            "residual_rms_after_controller_state": self.rms_after_online,
-            "sensor_noise": noise,
-            "after_over_noise": std::array::from_fn::<f64, 6, _>(|a| self.rms_after[a] / noise[a]),
+            "logged_state": "the controller's commanded qd and feed-forward qdd logged beside the encoder positions, in the excitation's log and the held-out cycles' (what the monitor is handed)",
+            "sensor_noise": Measurement::SIGMA,
             "goal_after_over_noise": 1.2,
-            "condition_number": self.seeds.iter().map(|s| s.fit.identified.condition_number).collect::<Vec<_>>(),
-            "base_parameters": self.seeds.first().map(|s| s.fit.identified.base.len()),
-            "constrained_solve": self.seeds.iter().map(|s| s.fit.identified.constrained.is_some()).collect::<Vec<_>>(),
-            "identified_model_exact_thresholds": {
-                "detection_rate_100n": self.detection_rate_100n(true),
-                "false_positives": self.false_positives(true),
-                "collision_free_seconds": self.collision_free_seconds(),
-            },
-            "file_model_exact_thresholds": {
-                "detection_rate_100n": self.detection_rate_100n(false),
-                "false_positives": self.false_positives(false),
+            "condition_number": self.seeds.iter().map(|s| s.fits.fit.identified.condition_number).collect::<Vec<_>>(),
+            "base_parameters": self.seeds.first().map(|s| s.fits.fit.identified.base.len()),
+            "constrained_solve": self.seeds.iter().map(|s| s.fits.fit.identified.constrained.is_some()).collect::<Vec<_>>(),
+            "identified_model_exact_thresholds": self.detection_json(Detection::Identified),
+            "file_model_exact_thresholds": self.detection_json(Detection::File),
+            "true_parameters_exact_thresholds": self.detection_json(Detection::TrueParameters),
+            "identified_model_controller_thresholds": self.detection_json(Detection::IdentifiedRaised),
+            "encoders_only": {
+                "logged_state": "encoder positions alone; qd and qdd estimated by dh identify's zero-phase filter (5 Hz for the excitation, 20 Hz for the production cycles)",
+                "identified_model_exact_thresholds": self.detection_json(Detection::IdentifiedFromEncoders),
             },
             "per_seed": self.seeds.iter().map(|s| serde_json::json!({
                 "seed": s.seed,
-                "residual_rms_before": s.held_out_before,
-                "residual_rms_after": s.held_out_after,
-                "training_rms_before": s.fit.training_before,
-                "training_rms_after": s.fit.training_after,
-                "sensor_offset": s.fit.identified.sensor_offset.to_array(),
-                "detection_rate_100n": s.identified_model.detection_rate(100.0),
-                "false_positives": s.identified_model.false_positives,
-                "file_model_false_positives": s.file_model.false_positives,
+                "residual_rms_before": s.fits.held_out.file.controller,
+                "residual_rms_after": s.fits.held_out.identified_from_controller.controller,
+                "residual_rms_true_parameters": s.fits.held_out.true_parameters.controller,
+                "training_rms_before": s.fits.fit.training_before,
+                "training_rms_after": s.fits.fit.training_after,
+                "training_rms_after_encoders_only": s.fits.fit_from_encoders.training_after,
+                "sensor_offset": s.fits.fit.identified.sensor_offset.to_array(),
+                "detection_rate_100n": s.results(Detection::Identified).detection_rate(100.0),
+                "false_positives": s.results(Detection::Identified).false_positives,
+                "file_model_false_positives": s.results(Detection::File).false_positives,
             })).collect::<Vec<_>>(),
-        })
+        });
+        for (key, value) in [
+            (None, self.residuals_json(LoggedState::Controller)),
+            (
+                Some("encoders_only"),
+                self.residuals_json(LoggedState::Encoders),
+            ),
+        ] {
+            let target = match key {
+                Some(k) => &mut summary[k],
+                None => &mut summary,
+            };
+            if let (Some(target), serde_json::Value::Object(fields)) =
+                (target.as_object_mut(), value)
+            {
+                target.extend(fields);
+            }
+        }
+        summary
     }
 
     pub fn print(&self) {
         let axes = |v: &[f64; 6]| v.map(|x| format!("{x:8.2}")).join(" ");
+        let h = &self.held_out;
         println!("\n== Identification (issue 11): KUKA 5 % / 20 mm / 20 % off its file, 3 seeds, 60 s excitation");
-        println!("held-out residual RMS        fx       fy       fz       mx       my       mz");
-        println!("  file model            {}", axes(&self.rms_before));
-        println!("  identified            {}", axes(&self.rms_after));
-        println!("  with the controller's qd, qdd (the monitor's view):");
-        println!("  file model            {}", axes(&self.rms_before_online));
-        println!("  identified            {}", axes(&self.rms_after_online));
-        println!(
-            "exact-model thresholds: identified {:.1} % of 100 N contacts, {} false alarms in {:.0} s; file model {:.1} %, {} false alarms",
-            100.0 * self.detection_rate_100n(true),
-            self.false_positives(true),
-            self.collision_free_seconds(),
-            100.0 * self.detection_rate_100n(false),
-            self.false_positives(false)
-        );
+        for (state, title) in [
+            (
+                LoggedState::Controller,
+                "logs with the controller's qd, qdd (the monitor's view)",
+            ),
+            (
+                LoggedState::Encoders,
+                "logs of positions alone (qd, qdd estimated offline)",
+            ),
+        ] {
+            println!("held-out residual RMS, {title}");
+            println!(
+                "                                  fx       fy       fz       mx       my       mz"
+            );
+            println!("  file model               {}", axes(h.file.get(state)));
+            println!(
+                "  identified, such logs    {}",
+                axes(match state {
+                    LoggedState::Controller => h.identified_from_controller.get(state),
+                    LoggedState::Encoders => h.identified_from_encoders.get(state),
+                })
+            );
+            println!(
+                "  identified, other logs   {}",
+                axes(match state {
+                    LoggedState::Controller => h.identified_from_encoders.get(state),
+                    LoggedState::Encoders => h.identified_from_controller.get(state),
+                })
+            );
+            println!(
+                "  true parameters          {}",
+                axes(h.true_parameters.get(state))
+            );
+        }
+        for which in Detection::ALL {
+            println!(
+                "{}: {:.1} % of 100 N contacts, {} false alarms ({:.1} s in alarm) in {:.0} s",
+                which.describe(),
+                100.0 * self.detection_rate_100n(which),
+                self.false_positives(which),
+                self.seconds_in_alarm(which),
+                self.collision_free_seconds(),
+            );
+        }
     }
 }
