@@ -11,9 +11,12 @@ half-step jump of the base wrench that separates the two readings.
 
     python sensor_timing.py [--seconds 4] [--check]
 
---check fails unless the second difference matches the mean of the two accelerations to
-1e-4 rad/s^2 RMS and misses the one after the step by more than 1e-3 on some joint of every
-trajectory: the case study's bound for identification from positions alone rests on it.
+--check fails unless, on every trajectory, the second difference matches the mean of the two
+accelerations to 1e-4 rad/s^2 RMS on every joint, and half the wrench's jump at the torque
+update exceeds the sensor's noise (5 N, 5 N*m RMS) on some axis: the case study's bound for
+identification from positions alone rests on both. It covers the first seconds of each
+trajectory's first cycle, not the held-out second cycle, and not the derivative filter's
+share of that bound.
 """
 
 import argparse
@@ -29,6 +32,7 @@ import robot_file
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 SETTLE_STEPS = 1000
+SENSOR_NOISE = 5.0  # N and N*m per sample, the case study's measurement model
 
 
 def measure(robot, simulated, trajectory, steps):
@@ -77,12 +81,12 @@ def main():
         to_after = rms((second - after[1:-1])[keep])
         print(f"{name}: second difference of q, RMS per joint [rad/s^2]")
         print(f"  minus the mean of the accelerations before and after: {np.array2string(to_mean, precision=1, formatter={'float': lambda v: f'{v:.1e}'})}")
-        print(f"  minus the acceleration after the step (logged):       {np.array2string(to_after, formatter={'float': lambda v: f'{v:.1e}'})}")
+        print(f"  minus the one after, under which the wrench is logged: {np.array2string(to_after, formatter={'float': lambda v: f'{v:.1e}'})}")
         print(f"  half-step jump of the base wrench, RMS {rms(jump[SETTLE_STEPS:])}, max {np.abs(jump[SETTLE_STEPS:]).max(axis=0)} (N, N*m)")
         if to_mean.max() > 1e-4:
             failures.append(f"{name}: the second difference misses the mean by {to_mean.max():.2e}")
-        if to_after.max() < 1e-3:
-            failures.append(f"{name}: the acceleration after the step is within {to_after.max():.2e}")
+        if rms(jump[SETTLE_STEPS:]).max() < SENSOR_NOISE:
+            failures.append(f"{name}: half the wrench's jump is at most {rms(jump[SETTLE_STEPS:]).max():.2f} RMS, below the noise")
     if args.check and failures:
         print("\n".join(failures), file=sys.stderr)
         sys.exit(1)

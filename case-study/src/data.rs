@@ -178,23 +178,34 @@ impl SimulatedLink {
             .flatten()
             .filter_map(number)
             .collect();
+        let mass = link["mass"].as_f64()?;
         (com.len() == 3 && inertia.len() == 9).then(|| SimulatedLink {
-            mass: link["mass"].as_f64().unwrap_or(f64::NAN),
+            mass,
             com: Vector3::new(com[0], com[1], com[2]),
             inertia: Matrix3::from_row_slice(&inertia),
         })
     }
 }
 
-/// The file's robot with the simulated links' inertial parameters.
-pub fn with_links(file: &dh_dynamics::Robot, links: &[SimulatedLink]) -> dh_dynamics::Robot {
+/// The file's robot with the simulated links' inertial parameters, one per joint.
+pub fn with_links(
+    file: &dh_dynamics::Robot,
+    links: &[SimulatedLink],
+) -> Result<dh_dynamics::Robot, String> {
+    if links.len() != file.joints.len() {
+        return Err(format!(
+            "{} simulated links for a robot of {} joints",
+            links.len(),
+            file.joints.len()
+        ));
+    }
     let mut robot = file.clone();
     for (joint, link) in robot.joints.iter_mut().zip(links) {
         joint.link.mass = link.mass;
         joint.link.com = link.com;
         joint.link.inertia = dh_dynamics::model::model::Inertia::from_matrix(&link.inertia);
     }
-    robot
+    Ok(robot)
 }
 
 pub(crate) fn rows_from(bytes: &[u8], name: &str, columns: usize) -> Result<Vec<Row>, String> {

@@ -6,7 +6,8 @@
 //! qdd estimated offline) and from one that also carries the controller's commanded velocity
 //! and feed-forward acceleration (what the monitor is handed online). The production cycles,
 //! which the fits never saw, are held out and read both ways; the simulated robot's true
-//! parameters go through the same path, as the floor any identification can reach. Then
+//! parameters go through the same path, as the reference for what the parameters can do (the
+//! rest is the state the log hands over, which no parameters fix). Then
 //! collision detection with the identified models and the exact-model thresholds.
 
 use crate::data::{load_collision, with_links, Dataset, Row};
@@ -68,7 +69,9 @@ pub struct HeldOut {
     pub file: Views,
     pub identified_from_controller: Views,
     pub identified_from_encoders: Views,
-    /// The simulated robot's own parameters, the offset fitted alone: the floor.
+    /// The simulated robot's own parameters, the offset fitted alone. Not quite a floor: the
+    /// controller's logged qdd is not the robot's acceleration, so a fit to those logs can
+    /// land a little below it.
     pub true_parameters: Views,
 }
 
@@ -178,7 +181,7 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
         data.simulated_links
             .as_deref()
             .ok_or("the dataset does not say how the simulated robot differs from its file")?,
-    );
+    )?;
     let mut sensor = Measurement::new(3000 + seed);
     let training = logs(
         "identification.csv",
@@ -200,7 +203,8 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
         offset_alone(&truth, &training[0]),
         offset_alone(&truth, &training[1]),
     ];
-    // The held-out production cycles, measured by the same sensor later on, read both ways.
+    // The held-out production cycles, measured by the same sensor (its noise draws go on; its
+    // drift is at each cycle's own time), read both ways.
     let mut sums = HeldOut::default();
     let mut count = 0usize;
     for (k, cycle) in data.free.iter().enumerate() {

@@ -13,18 +13,18 @@ fn identified_from_the_controllers_logs_predicts_held_out_cycles_as_the_true_par
     let noise = Measurement::SIGMA;
     let h = &fits.held_out;
     let state = LoggedState::Controller;
-    let (before, after, floor) = (
+    let (before, after, true_parameters) = (
         h.file.get(state),
         h.identified_from_controller.get(state),
         h.true_parameters.get(state),
     );
     for a in 0..6 {
-        // The file's model is far off on the moments; the identified one is at the floor the
-        // true parameters leave (noise, and the controller's acceleration not being the
-        // robot's), within 0.6 N or N*m (the most, 0.5, about y on this seed).
+        // The file's model is far off on the moments; the identified one leaves what the true
+        // parameters leave (noise, and the controller's acceleration not being the robot's),
+        // within 0.6 N or N*m (the most, 0.5, about y on this seed).
         assert!(
-            after[a] <= floor[a] + 0.6,
-            "axis {a}: {after:?} against {floor:?}"
+            after[a] <= true_parameters[a] + 0.6,
+            "axis {a}: {after:?} against {true_parameters:?}"
         );
         assert!(
             after[a] >= 0.98 * noise[a],
@@ -53,22 +53,55 @@ fn from_positions_alone_the_state_estimate_is_the_bound_not_the_parameters() {
     let fits = fit_seed(1, &data, &file).unwrap();
     let h = &fits.held_out;
     let state = LoggedState::Encoders;
-    let (after, floor) = (
+    let (after, true_parameters) = (
         h.identified_from_encoders.get(state),
         h.true_parameters.get(state),
     );
-    // Even the true parameters leave tens of N and over a hundred N*m about z: the simulated
-    // sensor reads the wrench at the instant the drive torque steps, positions give the
-    // step's mean acceleration. The identified model is within 15 % of that floor.
-    assert!(floor[5] > 100.0 && floor[0] > 40.0, "{floor:?}");
+    // Even the true parameters leave tens of N and over a hundred N*m about z: the state
+    // estimated from positions is not the one the sensor's readings belong to (they are taken
+    // as the drive torque steps, positions give each step's mean acceleration; the filter
+    // rounds off the point-to-point moves and the cycles' ends). The identified model is
+    // within 15 % of what the true parameters leave.
+    assert!(
+        true_parameters[5] > 100.0 && true_parameters[0] > 40.0,
+        "{true_parameters:?}"
+    );
     for a in 0..6 {
         assert!(
-            after[a] <= 1.15 * floor[a],
-            "axis {a}: {after:?} against {floor:?}"
+            after[a] <= 1.15 * true_parameters[a],
+            "axis {a}: {after:?} against {true_parameters:?}"
         );
     }
-    // The true parameters through the same reader agree with the simulated robot's file.
-    let truth = with_links(&file, data.simulated_links.as_deref().unwrap());
-    assert_eq!(truth.joints[1].link.mass, fits.truth.joints[1].link.mass);
-    assert_ne!(truth.joints[1].link.mass, file.joints[1].link.mass);
+}
+
+#[test]
+fn the_true_parameters_reproduce_the_clean_simulation() {
+    // Independent of the fits: on the clean (noise-free) wrench of the slow seam-following
+    // cycle, with the controller's state, the simulated robot's parameters leave about a
+    // newton (the controller's acceleration is not quite the robot's) where the file's leave
+    // its weight error (hundreds of N in fz). A wrong frame or inertia convention in
+    // `with_links` would not.
+    use dh_dynamics::model::identification::residual_rms;
+    use dh_dynamics::model::log::{Derivatives, Log};
+    let file = kuka_model().unwrap();
+    let data = load_collision(&format!("{IDENTIFICATION}/seed1")).unwrap();
+    let truth = with_links(&file, data.simulated_links.as_deref().unwrap()).unwrap();
+    let seam = data.free.last().unwrap();
+    let log = Log {
+        t: seam.iter().map(|r| r.t).collect(),
+        q: seam.iter().map(|r| r.q.to_vec()).collect(),
+        qd: seam.iter().map(|r| r.qd.to_vec()).collect(),
+        qdd: seam.iter().map(|r| r.qdd.to_vec()).collect(),
+        wrench: seam.iter().map(|r| r.wrench.to_array()).collect(),
+        lines: (0..seam.len()).collect(),
+        estimated: Derivatives::Logged,
+    };
+    let zero = dh_dynamics::Wrench::from_array([0.0; 6]);
+    let with_truth = residual_rms(&truth, &zero, &log, 0..seam.len());
+    let with_file = residual_rms(&file, &zero, &log, 0..seam.len());
+    assert!(with_truth.iter().all(|&r| r < 2.0), "{with_truth:?}");
+    assert!(with_file[2] > 100.0, "{with_file:?}");
+    // And a dataset that names the wrong number of links is an error, not a shorter robot.
+    let links = data.simulated_links.as_deref().unwrap();
+    assert!(with_links(&file, &links[..5]).is_err());
 }
