@@ -58,7 +58,10 @@ pinocchio_crba = {row[0]: number(row, 3) for row in lines("pinocchio.txt")}
 pinocchio_aba = {row[0]: number(row, 4) for row in lines("pinocchio.txt")}
 instructions = {row[0]: int(row[1]) for row in lines("instructions.txt")}
 # adjacent.txt: stem ours_ns pinocchio_ns, each pair timed seconds apart (benches/adjacent.sh).
+# For robots/ also: mass_matrix_ns crba_ns forward_dynamics_ns aba_ns ("-" elsewhere).
 adjacent = {row[0]: (float(row[1]), float(row[2])) for row in lines("adjacent.txt")}
+adjacent_joint_space = {row[0]: (number(row, 3), number(row, 4), number(row, 5), number(row, 6))
+                        for row in lines("adjacent.txt") if len(row) >= 7}
 
 
 def adjacent_ratio(stem):
@@ -162,16 +165,21 @@ out.append("Generated `mass_matrix` (the full symmetric M(q)) and `forward_dynam
            "triangle of `data.M`, and copying it to the lower one is not in its time. Both sides' forward "
            "dynamics get the torques of random states' accelerations, tau = rnea(q, qd, qdd) (gravity "
            "included), computed once before timing. Ratios are Pinocchio's time over ours; operation "
-           "counts are multiplications / additions (with subtractions), divisions not counted.\n")
-out.append("| robot | DOF | generated mass_matrix | Pinocchio crba | ratio | generated forward_dynamics | Pinocchio aba | ratio | mass_matrix ops | forward_dynamics ops |")
-out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+           "counts are multiplications / additions (with subtractions), divisions not counted. As for the "
+           "one pass, the goal's ratios are the adjacent ones (best of 7 runs of 2e6 calls, both sides "
+           "seconds apart, `benches/adjacent.sh`); the criterion means beside them were taken minutes "
+           "apart.\n")
+out.append("| robot | DOF | generated mass_matrix | Pinocchio crba | ratio (criterion mean) | mass_matrix / crba, adjacent [ns] | ratio (adjacent) | generated forward_dynamics | Pinocchio aba | ratio (criterion mean) | forward_dynamics / aba, adjacent [ns] | ratio (adjacent) | mass_matrix ops | forward_dynamics ops |")
+out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 order = ("kuka_kr1000", "franka_panda", "stanford_arm")
 robot_stems = [f.stem for f in pathlib.Path("robots").glob("*.yaml")]
 for stem in sorted(robot_stems, key=lambda s: (order.index(s) if s in order else len(order), s)):
     c = counts.get(stem, {})
     m, f = ns(stem, "mass_matrix", "generated"), ns(stem, "forward_dynamics", "generated")
     pc, pa = pinocchio_crba.get(stem), pinocchio_aba.get(stem)
-    out.append(f"| {stem} | {c.get('dof', 'n/a')} | {fmt(m)} | {fmt(pc)} | {ratio(pc, m)} | {fmt(f)} | {fmt(pa)} | {ratio(pa, f)} "
+    am, ac, af, aa = adjacent_joint_space.get(stem, (None, None, None, None))
+    out.append(f"| {stem} | {c.get('dof', 'n/a')} | {fmt(m)} | {fmt(pc)} | {ratio(pc, m)} | {fmt(am)} / {fmt(ac)} | {ratio(ac, am)} "
+               f"| {fmt(f)} | {fmt(pa)} | {ratio(pa, f)} | {fmt(af)} / {fmt(aa)} | {ratio(aa, af)} "
                f"| {ops(c.get('mass_matrix'))} | {ops(c.get('forward_dynamics'))} |")
 out.append("\n## Operation counts (deterministic)\n")
 out.append("multiplications / additions (with subtractions) / negations / angles whose sine and cosine are taken, per call.\n")
@@ -243,6 +251,21 @@ out.append("- The KUKA's count (205 multiplications for base wrench and torques 
 out.append("- Robots whose links all carry full inertia tensors and first moments (the Panda's identified "
            "parameters, the random chains) need about twice the multiplications per joint and reach "
            "fewer times Pinocchio than the KUKA: 347 multiplications and 7 angles for the Panda's one pass.")
+panda_mm = adjacent_joint_space.get("franka_panda", (None, None, None, None))
+six_angles = ns("sin_cos_6", "array", "")
+if panda_mm[0] and panda_mm[1] and six_angles:
+    goal_ns = panda_mm[1] / 5
+    share = (goal_ns - six_angles) / (panda_mm[0] - six_angles)
+    mm = counts["franka_panda"]["mass_matrix"]
+    out.append(f"- The Panda's `mass_matrix` is the one joint-space goal missed: 5x its adjacent `crba` means "
+               f"{goal_ns:.0f} ns, against {panda_mm[0]:.0f} ns. Its {mm['multiplications']} multiplications and "
+               f"{mm['additions']} additions (full inertia tensors on every link; M's columns are the torques of "
+               f"unit accelerations, so each column's links are recomputed) come after 6 angles' sines and "
+               f"cosines ({six_angles:.0f} ns, Trigonometry above). At the rate the rest runs now, the goal "
+               f"leaves room for {100 * share:.0f} % of its operations. A composite-rigid-body formulation "
+               "shares each subtree's inertia between columns, but Featherstone's count for it, about "
+               "10 n^2 + 22 n - 32 = 612 multiplications for 7 revolute joints before constant folding, "
+               f"would have to fold to {share * mm['multiplications']:.0f} to get there.")
 out.append("- Taking the trigonometry before any arithmetic, so that nothing live was spilled around "
            "the library calls, took the KUKA from about 100 to about 92 ns (measured before the kernel); "
            "the kernel's one call keeps that place.\n")

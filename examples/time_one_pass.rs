@@ -3,7 +3,9 @@
 //! calls over 64 states, ns per call. `benches/run.sh` runs the two in turn, robot by robot,
 //! so that each ratio compares timings taken seconds apart on a machine whose speed drifts.
 //!
-//! `time_one_pass <stem>`, stem one of the robots in robots/ or benches/robots/.
+//! `time_one_pass <stem> [--joint-space]`, stem one of the robots in robots/ or
+//! benches/robots/: prints the one pass's ns, and with `--joint-space` those of `mass_matrix`
+//! and `forward_dynamics` after it, timed the same way as Pinocchio's `crba` and `aba`.
 
 use dh_dynamics::RobotDynamics;
 use rand::{Rng, SeedableRng};
@@ -20,7 +22,24 @@ dh_dynamics::dh_robot!("benches/robots/chain_12.yaml");
 dh_dynamics::dh_robot!("benches/robots/chain_24.yaml");
 dh_dynamics::dh_robot!("benches/robots/chain_48.yaml");
 
-fn best_of_seven<R: RobotDynamics<N>, const N: usize>(robot: R) -> f64 {
+/// Best of 7 runs of 2e6 calls of `call` over 64 states, ns per call.
+fn best_of_seven<T>(mut call: impl FnMut(usize) -> T) -> f64 {
+    let calls = 2_000_000;
+    let mut best = f64::INFINITY;
+    for _ in 0..7 {
+        let start = Instant::now();
+        for i in 0..calls {
+            // The whole result is observed, so nothing of the call is dead code.
+            black_box(call(i & 63));
+        }
+        best = best.min(start.elapsed().as_nanos() as f64 / calls as f64);
+    }
+    best
+}
+
+/// The one pass, and with `joint_space` also `mass_matrix` and `forward_dynamics` (the latter
+/// on the torques of the states' accelerations, as the Pinocchio side's `aba`).
+fn time<R: RobotDynamics<N>, const N: usize>(robot: R, joint_space: bool) -> Vec<f64> {
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     let mut states = |r: f64| -> Vec<[f64; N]> {
         (0..64)
@@ -28,39 +47,38 @@ fn best_of_seven<R: RobotDynamics<N>, const N: usize>(robot: R) -> f64 {
             .collect()
     };
     let (q, qd, qdd) = (states(3.0), states(2.0), states(5.0));
-    let calls = 2_000_000;
-    let mut best = f64::INFINITY;
-    for _ in 0..7 {
-        let start = Instant::now();
-        for i in 0..calls {
-            let k = i & 63;
-            // The whole result is observed, so nothing of the pass is dead code.
-            black_box(robot.base_wrench_and_joint_torques(
-                black_box(&q[k]),
-                black_box(&qd[k]),
-                black_box(&qdd[k]),
-            ));
-        }
-        best = best.min(start.elapsed().as_nanos() as f64 / calls as f64);
+    let mut ns = vec![best_of_seven(|k| {
+        robot.base_wrench_and_joint_torques(black_box(&q[k]), black_box(&qd[k]), black_box(&qdd[k]))
+    })];
+    if joint_space {
+        let tau: Vec<[f64; N]> = (0..64)
+            .map(|k| robot.joint_torques(&q[k], &qd[k], &qdd[k]))
+            .collect();
+        ns.push(best_of_seven(|k| robot.mass_matrix(black_box(&q[k]))));
+        ns.push(best_of_seven(|k| {
+            robot.forward_dynamics(black_box(&q[k]), black_box(&qd[k]), black_box(&tau[k]))
+        }));
     }
-    best
+    ns
 }
 
 fn main() {
     let stem = std::env::args().nth(1).unwrap_or_default();
+    let joint_space = std::env::args().nth(2).as_deref() == Some("--joint-space");
     let ns = match stem.as_str() {
-        "kuka_kr1000" => best_of_seven(KukaKr1000Titan),
-        "franka_panda" => best_of_seven(FrankaPanda),
-        "stanford_arm" => best_of_seven(StanfordArm),
-        "chain_2" => best_of_seven(Chain2),
-        "chain_6" => best_of_seven(Chain6),
-        "chain_12" => best_of_seven(Chain12),
-        "chain_24" => best_of_seven(Chain24),
-        "chain_48" => best_of_seven(Chain48),
+        "kuka_kr1000" => time(KukaKr1000Titan, joint_space),
+        "franka_panda" => time(FrankaPanda, joint_space),
+        "stanford_arm" => time(StanfordArm, joint_space),
+        "chain_2" => time(Chain2, joint_space),
+        "chain_6" => time(Chain6, joint_space),
+        "chain_12" => time(Chain12, joint_space),
+        "chain_24" => time(Chain24, joint_space),
+        "chain_48" => time(Chain48, joint_space),
         _ => {
-            eprintln!("usage: time_one_pass <robot stem>; unknown: {stem:?}");
+            eprintln!("usage: time_one_pass <robot stem> [--joint-space]; unknown: {stem:?}");
             std::process::exit(2);
         }
     };
-    println!("{ns:.2}");
+    let ns: Vec<String> = ns.iter().map(|t| format!("{t:.2}")).collect();
+    println!("{}", ns.join(" "));
 }
