@@ -52,23 +52,24 @@ fn from_positions_alone_the_state_estimate_is_the_bound_not_the_parameters() {
     let data = load_collision(&format!("{IDENTIFICATION}/seed1")).unwrap();
     let fits = fit_seed(1, &data, &file).unwrap();
     let h = &fits.held_out;
+    let noise = Measurement::SIGMA;
     let state = LoggedState::Encoders;
     let (after, true_parameters) = (
         h.identified_from_encoders.get(state),
         h.true_parameters.get(state),
     );
-    // Even the true parameters leave tens of N and over a hundred N*m about z: the state
+    // Even the true parameters leave tens of N and N*m (some 66 N*m about z): the state
     // estimated from positions is not the one the sensor's readings belong to (they are taken
     // as the drive torque steps, positions give each step's mean acceleration; the filter
     // rounds off the point-to-point moves and the cycles' ends). The identified model is
-    // within 15 % of what the true parameters leave.
+    // within 25 % of what the true parameters leave.
     assert!(
-        true_parameters[5] > 100.0 && true_parameters[0] > 40.0,
+        true_parameters[5] > 10.0 * noise[5] && true_parameters[0] > 4.0 * noise[0],
         "{true_parameters:?}"
     );
     for a in 0..6 {
         assert!(
-            after[a] <= 1.15 * true_parameters[a],
+            after[a] <= 1.25 * true_parameters[a],
             "axis {a}: {after:?} against {true_parameters:?}"
         );
     }

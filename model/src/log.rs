@@ -274,20 +274,52 @@ fn differentiate(
     (first, other)
 }
 
+/// Half the second derivative at the first sample, per sample^2, of a cubic fitted by least
+/// squares to the first `len` samples of `x` (a cubic, so that the jerk over the fit does not
+/// bias the curvature at the end).
+fn start_curvature(x: &[f64], len: usize) -> f64 {
+    let len = len.min(x.len());
+    if len < 4 {
+        return 0.0;
+    }
+    // In units of the fit's length, so that the normal equations stay well scaled.
+    let scale = (len - 1) as f64;
+    let mut normal = nalgebra::Matrix4::<f64>::zeros();
+    let mut right = nalgebra::Vector4::<f64>::zeros();
+    for (k, &v) in x[..len].iter().enumerate() {
+        let u = k as f64 / scale;
+        let basis = nalgebra::Vector4::new(1.0, u, u * u, u * u * u);
+        normal += basis * basis.transpose();
+        right += basis * (v - x[0]);
+    }
+    normal
+        .lu()
+        .solve(&right)
+        .map_or(0.0, |c| c[2] / (scale * scale))
+}
+
+/// One end's extension, `pad` samples beyond `x[0]` (nearest first): the odd reflection
+/// about the end point, which keeps the value and the slope there, plus the curvature the
+/// signal has near its end, which the reflection alone would flip (and so the filtered
+/// signal's acceleration would fall to zero at the ends of a log that starts moving).
+fn extension(x: &[f64], pad: usize) -> Vec<f64> {
+    let a = start_curvature(x, pad.max(4));
+    (1..=pad)
+        .map(|k| 2.0 * x[0] - x[k] + 2.0 * a * (k * k) as f64)
+        .collect()
+}
+
 /// A second-order Butterworth low-pass (bilinear transform) run forwards, then backwards,
-/// over the signal extended at both ends by its odd reflection (so that the ends do not
-/// start from rest): no phase lag, twice the attenuation.
+/// over the signal extended at both ends ([`extension`]: so that the ends neither start from
+/// rest nor lose their acceleration): no phase lag, twice the attenuation.
 pub fn zero_phase_low_pass(x: &[f64], dt: f64, cutoff: f64) -> Vec<f64> {
     let n = x.len();
     let pad = (n - 1).min(3 * ((1.0 / (cutoff * dt)).ceil() as usize).max(6));
+    let reversed: Vec<f64> = x.iter().rev().copied().collect();
     let mut extended = Vec::with_capacity(n + 2 * pad);
-    for k in (1..=pad).rev() {
-        extended.push(2.0 * x[0] - x[k]);
-    }
+    extended.extend(extension(x, pad).into_iter().rev());
     extended.extend_from_slice(x);
-    for k in 1..=pad {
-        extended.push(2.0 * x[n - 1] - x[n - 1 - k]);
-    }
+    extended.extend(extension(&reversed, pad));
     let k = (std::f64::consts::PI * cutoff * dt).tan();
     let norm = 1.0 / (1.0 + std::f64::consts::SQRT_2 * k + k * k);
     let b = [k * k * norm, 2.0 * k * k * norm, k * k * norm];
@@ -360,6 +392,50 @@ mod tests {
             );
         }
         assert_eq!(log.lines[0], 2);
+    }
+
+    /// A log that starts and ends moving and accelerating, q = sin(pi t + 0.7) over 4.3 s: the
+    /// ends' acceleration is kept (an odd reflection alone pulled it towards zero there, an
+    /// error of 91 % of the amplitude at the first row), and the interior is as before.
+    #[test]
+    fn derivatives_keep_the_ends_acceleration() {
+        let pi = std::f64::consts::PI;
+        let rows = 4300;
+        let mut text = String::from("t,q1,fx,fy,fz,mx,my,mz\n");
+        for k in 0..rows {
+            let t = k as f64 / 1000.0;
+            text += &format!("{t},{},0,0,0,0,0,0\n", (pi * t + 0.7).sin());
+        }
+        let log = read_log("ends.csv", &text, 1, &DerivativeFilter::default()).unwrap();
+        let qdd = |t: f64| -pi * pi * (pi * t + 0.7).sin();
+        let qd = |t: f64| pi * (pi * t + 0.7).cos();
+        let worst = |range: std::ops::Range<usize>, f: &dyn Fn(usize) -> f64| {
+            range.map(f).fold(0.0f64, f64::max)
+        };
+        let ends = |f: &dyn Fn(usize) -> f64, samples: std::ops::Range<usize>| {
+            let (from, to) = (samples.start, samples.end);
+            worst(from..to, f).max(worst(rows - to..rows - from, f))
+        };
+        let qdd_error = |k: usize| (log.qdd[k][0] - qdd(log.t[k])).abs() / (pi * pi);
+        let qd_error = |k: usize| (log.qd[k][0] - qd(log.t[k])).abs() / pi;
+        // The first and last rows: 2 % (the reflection alone: 91 %), within 2e-3 from the
+        // 20th row in.
+        assert!(
+            ends(&qdd_error, 0..20) < 0.025,
+            "{}",
+            ends(&qdd_error, 0..20)
+        );
+        assert!(
+            ends(&qdd_error, 20..150) < 2e-3,
+            "{}",
+            ends(&qdd_error, 20..150)
+        );
+        assert!(
+            ends(&qd_error, 0..150) < 5e-4,
+            "{}",
+            ends(&qd_error, 0..150)
+        );
+        assert!(worst(150..rows - 150, &qdd_error) < 1e-3);
     }
 
     /// The text with field `field` of file line `line` (1-based) set to `value`.
