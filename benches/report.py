@@ -166,9 +166,10 @@ out.append("Generated `mass_matrix` (the full symmetric M(q)) and `forward_dynam
            "dynamics get the torques of random states' accelerations, tau = rnea(q, qd, qdd) (gravity "
            "included), computed once before timing. Ratios are Pinocchio's time over ours; operation "
            "counts are multiplications / additions (with subtractions), divisions not counted. As for the "
-           "one pass, the goal's ratios are the adjacent ones (best of 7 runs of 2e6 calls, both sides "
-           "seconds apart, `benches/adjacent.sh`); the criterion means beside them were taken minutes "
-           "apart.\n")
+           "one pass, the goal's ratios are the adjacent ones (best of 7 runs of 2e6 calls, the same loop "
+           "on both sides, `benches/adjacent.sh`: our three functions, then Pinocchio's three, within "
+           "about half a minute); the criterion means beside them differ by the drift over the minutes "
+           "between them and by method (a mean with criterion's harness around each call).\n")
 out.append("| robot | DOF | generated mass_matrix | Pinocchio crba | ratio (criterion mean) | mass_matrix / crba, adjacent [ns] | ratio (adjacent) | generated forward_dynamics | Pinocchio aba | ratio (criterion mean) | forward_dynamics / aba, adjacent [ns] | ratio (adjacent) | mass_matrix ops | forward_dynamics ops |")
 out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 order = ("kuka_kr1000", "franka_panda", "stanford_arm")
@@ -253,16 +254,18 @@ out.append("- Robots whose links all carry full inertia tensors and first moment
            "fewer times Pinocchio than the KUKA: 347 multiplications and 7 angles for the Panda's one pass.")
 panda_mm = adjacent_joint_space.get("franka_panda", (None, None, None, None))
 six_angles = ns("sin_cos_6", "array", "")
-if panda_mm[0] and panda_mm[1] and six_angles:
+mm = counts.get("franka_panda", {}).get("mass_matrix")
+if panda_mm[0] and panda_mm[1] and six_angles and mm:
     goal_ns = panda_mm[1] / 5
     share = (goal_ns - six_angles) / (panda_mm[0] - six_angles)
-    mm = counts["franka_panda"]["mass_matrix"]
-    out.append(f"- The Panda's `mass_matrix` is the one joint-space goal missed: 5x its adjacent `crba` means "
-               f"{goal_ns:.0f} ns, against {panda_mm[0]:.0f} ns. Its {mm['multiplications']} multiplications and "
-               f"{mm['additions']} additions (full inertia tensors on every link; M's columns are the torques of "
-               f"unit accelerations, so each column's links are recomputed) come after 6 angles' sines and "
-               f"cosines ({six_angles:.0f} ns, Trigonometry above). At the rate the rest runs now, the goal "
-               f"leaves room for {100 * share:.0f} % of its operations. A composite-rigid-body formulation "
+    out.append(f"- The Panda's `mass_matrix` is the one joint-space goal of issue 12 (5x Pinocchio) missed in "
+               f"the adjacent timings: 5x its `crba` means {goal_ns:.0f} ns, against {panda_mm[0]:.0f} ns. Its "
+               f"{mm['multiplications']} multiplications and {mm['additions']} additions (full inertia tensors on "
+               f"every link; M's columns are the torques of unit accelerations, so each column's links are "
+               f"recomputed) come after 6 angles' sines and cosines, {six_angles:.0f} ns in criterion's timing "
+               f"(Trigonometry above; a different method, so what follows is an estimate). If the rest's time "
+               f"scales with its operations, the goal leaves room for {100 * share:.0f} % of them. A "
+               "composite-rigid-body formulation "
                "shares each subtree's inertia between columns, but Featherstone's count for it, about "
                "10 n^2 + 22 n - 32 = 612 multiplications for 7 revolute joints before constant folding, "
                f"would have to fold to {share * mm['multiplications']:.0f} to get there.")

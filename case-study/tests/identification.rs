@@ -61,7 +61,7 @@ fn from_positions_alone_the_state_estimate_is_the_bound_not_the_parameters() {
     // Even the true parameters leave tens of N and N*m (some 66 N*m about z): the state
     // estimated from positions is not the one the sensor's readings belong to (they are taken
     // as the drive torque steps, positions give each step's mean acceleration; the filter
-    // rounds off the point-to-point moves and the cycles' ends). The identified model is
+    // rounds off the point-to-point moves' jerk). The identified model is
     // within 25 % of what the true parameters leave.
     assert!(
         true_parameters[5] > 10.0 * noise[5] && true_parameters[0] > 4.0 * noise[0],

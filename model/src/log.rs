@@ -310,7 +310,7 @@ fn extension(x: &[f64], pad: usize) -> Vec<f64> {
 }
 
 /// A second-order Butterworth low-pass (bilinear transform) run forwards, then backwards,
-/// over the signal extended at both ends ([`extension`]: so that the ends neither start from
+/// over the signal extended at both ends (see `extension`: so that the ends neither start from
 /// rest nor lose their acceleration): no phase lag, twice the attenuation.
 pub fn zero_phase_low_pass(x: &[f64], dt: f64, cutoff: f64) -> Vec<f64> {
     let n = x.len();
