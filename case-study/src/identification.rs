@@ -37,6 +37,16 @@ pub enum LoggedState {
     Controller,
 }
 
+impl LoggedState {
+    /// The other kind of log.
+    pub fn other(self) -> LoggedState {
+        match self {
+            LoggedState::Controller => LoggedState::Encoders,
+            LoggedState::Encoders => LoggedState::Controller,
+        }
+    }
+}
+
 pub const LOGGED_STATES: [LoggedState; 2] = [LoggedState::Controller, LoggedState::Encoders];
 
 /// Held-out residual RMS per axis, as read from each kind of log.
@@ -76,6 +86,24 @@ pub struct HeldOut {
 }
 
 impl HeldOut {
+    /// The model identified from `source`'s kind of log.
+    pub fn identified_from(&self, source: LoggedState) -> &Views {
+        match source {
+            LoggedState::Controller => &self.identified_from_controller,
+            LoggedState::Encoders => &self.identified_from_encoders,
+        }
+    }
+
+    /// Every model's views, in the order of [`HeldOut::each_mut`].
+    fn each(&self) -> [&Views; 4] {
+        [
+            &self.file,
+            &self.identified_from_controller,
+            &self.identified_from_encoders,
+            &self.true_parameters,
+        ]
+    }
+
     fn each_mut(&mut self) -> [&mut Views; 4] {
         [
             &mut self.file,
@@ -196,13 +224,13 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
             ..Prior::default()
         },
     };
-    let [fit, fit_from_encoders] =
-        [&training[0], &training[1]].map(|log| identify_log(file, log, &config));
+    let [fit, fit_from_encoders] = training
+        .each_ref()
+        .map(|log| identify_log(file, log, &config));
     let (fit, fit_from_encoders) = (fit?, fit_from_encoders?);
-    let true_offsets = [
-        offset_alone(&truth, &training[0]),
-        offset_alone(&truth, &training[1]),
-    ];
+    // Per kind of log, in the order of LOGGED_STATES.
+    let fits = [&fit, &fit_from_encoders];
+    let true_offsets = training.each_ref().map(|log| offset_alone(&truth, log));
     // The held-out production cycles, measured by the same sensor (its noise draws go on; its
     // drift is at each cycle's own time), read both ways.
     let mut sums = HeldOut::default();
@@ -216,9 +244,8 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
         )?;
         let rows = cycle.len();
         for (v, (state, log)) in LOGGED_STATES.into_iter().zip(&held).enumerate() {
-            let file_fit = if v == 0 { &fit } else { &fit_from_encoders };
             let models = [
-                (file, &file_fit.identified.file_offset),
+                (file, &fits[v].identified.file_offset),
                 (&fit.identified.robot, &fit.identified.sensor_offset),
                 (
                     &fit_from_encoders.identified.robot,
@@ -345,19 +372,13 @@ impl IdentificationStudy {
         }
         let total: usize = seeds.iter().map(|s| s.fits.held_out_rows).sum();
         let mut held_out = HeldOut::default();
-        let picks: [fn(&HeldOut) -> &Views; 4] = [
-            |h| &h.file,
-            |h| &h.identified_from_controller,
-            |h| &h.identified_from_encoders,
-            |h| &h.true_parameters,
-        ];
-        for (pooled, pick) in held_out.each_mut().into_iter().zip(picks) {
+        for (m, pooled) in held_out.each_mut().into_iter().enumerate() {
             for state in LOGGED_STATES {
                 *pooled.get_mut(state) = std::array::from_fn(|a| {
                     let sum: f64 = seeds
                         .iter()
                         .map(|s| {
-                            pick(&s.fits.held_out).get(state)[a].powi(2)
+                            s.fits.held_out.each()[m].get(state)[a].powi(2)
                                 * s.fits.held_out_rows as f64
                         })
                         .sum();
@@ -419,10 +440,7 @@ impl IdentificationStudy {
     fn residuals_json(&self, state: LoggedState) -> serde_json::Value {
         let noise = Measurement::SIGMA;
         let h = &self.held_out;
-        let (before, after) = match state {
-            LoggedState::Controller => (h.file.get(state), h.identified_from_controller.get(state)),
-            LoggedState::Encoders => (h.file.get(state), h.identified_from_encoders.get(state)),
-        };
+        let (before, after) = (h.file.get(state), h.identified_from(state).get(state));
         serde_json::json!({
             "residual_rms_before": before,
             "residual_rms_after": after,
@@ -507,17 +525,11 @@ impl IdentificationStudy {
             println!("  file model               {}", axes(h.file.get(state)));
             println!(
                 "  identified, such logs    {}",
-                axes(match state {
-                    LoggedState::Controller => h.identified_from_controller.get(state),
-                    LoggedState::Encoders => h.identified_from_encoders.get(state),
-                })
+                axes(h.identified_from(state).get(state))
             );
             println!(
                 "  identified, other logs   {}",
-                axes(match state {
-                    LoggedState::Controller => h.identified_from_encoders.get(state),
-                    LoggedState::Encoders => h.identified_from_controller.get(state),
-                })
+                axes(h.identified_from(state.other()).get(state))
             );
             println!(
                 "  true parameters          {}",
