@@ -195,9 +195,9 @@ pub fn fit_contact_on<const L: usize>(
         let approach = point - force.normalize() * APPROACH_LENGTH;
         let reachable = sheets.iter().enumerate().all(|(i, other)| {
             i == link
-                || other.as_ref().map_or(true, |o| {
-                    segment_distance(&point, &approach, &o.a, &o.b) >= o.radius
-                })
+                || other
+                    .as_ref()
+                    .is_none_or(|o| segment_distance(&point, &approach, &o.a, &o.b) >= o.radius)
         });
         reachable.then_some(ContactFit {
             link,

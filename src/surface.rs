@@ -12,7 +12,7 @@ pub(crate) fn entry(p: &Vector3<f64>, u: &Vector3<f64>, capsule: &Capsule) -> Op
     let length2 = d.norm_squared();
     let mut best: Option<f64> = None;
     let mut consider = |s: f64| {
-        if s.is_finite() && best.map_or(true, |b| s < b) {
+        if s.is_finite() && best.is_none_or(|b| s < b) {
             best = Some(s);
         }
     };

@@ -244,7 +244,7 @@ fn reachable(q: &[f64; N], link: usize, point: &Vector3<f64>, push: &Vector3<f64
             .iter()
             .enumerate()
             .filter(|(i, _)| i + 1 != link)
-            .all(|(_, c)| c.map_or(true, |c| c.signed_distance(&x) > 0.0))
+            .all(|(_, c)| c.is_none_or(|c| c.signed_distance(&x) > 0.0))
     })
 }
 

@@ -230,7 +230,7 @@ fn mutate(tree: &mut Tree, rng: &mut ChaCha8Rng) -> String {
                         let most = if rng.random_bool(0.1) { 300 } else { 8 };
                         let copies = rng.random_range(1..most);
                         let pattern = joints[rng.random_range(0..joints.len())].clone();
-                        joints.extend(std::iter::repeat(pattern).take(copies));
+                        joints.extend(std::iter::repeat_n(pattern, copies));
                     }
                 }
             }
@@ -267,7 +267,7 @@ fn mutate(tree: &mut Tree, rng: &mut ChaCha8Rng) -> String {
                 let width = rng.random_range(2..3000);
                 let inner = Tree::Seq(vec![Tree::Scalar("1".into()); width]);
                 let mut items = vec![Tree::Anchored("a".into(), Box::new(inner))];
-                items.extend(std::iter::repeat(Tree::Alias("a".into())).take(width));
+                items.extend(std::iter::repeat_n(Tree::Alias("a".into()), width));
                 *tree.at(&path) = Tree::Seq(items);
             }
             7 => {
