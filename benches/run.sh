@@ -53,6 +53,13 @@ done
 echo "== one pass against rnea, each pair timed seconds apart" >&2
 bash benches/adjacent.sh "$results" "$bench"
 
+echo "== the one pass's two compiled copies (baseline target, AVX2), one after the other" >&2
+: > "$results/copies.txt"
+for file in robots/*.yaml benches/robots/*.yaml; do
+  stem=$(basename "$file" .yaml)
+  echo "$stem $(target/release/examples/time_one_pass "$stem" --copies)" >> "$results/copies.txt"
+done
+
 echo "== compile time of the generated code (rustc -O, per chain)" >&2
 cargo build -q --release -p dh-dynamics
 : > "$results/compile_time.txt"

@@ -1,8 +1,11 @@
 //! The sines and cosines of a robot's joints: `N` scalar calls of the platform's `sin_cos`
 //! (what generated code used before) against the branch-free kernel over all `N` angles at
-//! once (`dh_core::trig::sin_cos_array`), for 6 and 7 joints. `benches/run.sh` reports both.
+//! once (`dh_core::trig::sin_cos_array`), for 6 and 7 joints, and the kernel's AVX2 copy (what
+//! generated code runs on a CPU with AVX2, `dh_dynamics::dispatch`). `benches/run.sh` reports
+//! them.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use dh_dynamics::dispatch::{self, Compiled};
 use dh_dynamics::trig::sin_cos_array;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -13,6 +16,17 @@ fn angles<const N: usize>() -> Vec<[f64; N]> {
     (0..64)
         .map(|_| std::array::from_fn(|_| rng.random_range(-3.5..3.5)))
         .collect()
+}
+
+/// The kernel as a body of generated code, so that its AVX2 copy can be timed.
+struct Kernel<const N: usize>;
+
+impl<const N: usize> Compiled<([f64; N],)> for Kernel<N> {
+    type Output = ([f64; N], [f64; N]);
+    #[inline(always)]
+    fn run((x,): ([f64; N],)) -> Self::Output {
+        sin_cos_array(x)
+    }
 }
 
 fn bench<const N: usize>(c: &mut Criterion) {
@@ -36,6 +50,16 @@ fn bench<const N: usize>(c: &mut Criterion) {
             black_box(sin_cos_array(*black_box(&states[k])))
         })
     });
+    if dispatch::avx2_copy::<Kernel<N>, _>((states[0],)).is_some() {
+        group.bench_function("array_avx2", |b| {
+            b.iter(|| {
+                k = (k + 1) % states.len();
+                black_box(dispatch::avx2_copy::<Kernel<N>, _>((*black_box(
+                    &states[k],
+                ),)))
+            })
+        });
+    }
     group.finish();
 }
 

@@ -40,6 +40,8 @@ pub use collision::{
     CollisionEvent, CollisionMonitor, ContactImpulse, Health, Limits, MonitorConfig, MonitorError,
     PayloadChangeConfig, PayloadPhase, Status,
 };
+/// How generated functions take their AVX2 copy (`docs/variants.md`).
+pub use dh_core::dispatch;
 /// The linear-algebra crate of the value types (`Vector3`, `SMatrix`), re-exported so that
 /// users' code names the same versions.
 pub use dh_core::nalgebra;
@@ -86,10 +88,9 @@ pub mod __private {
     pub use core::option::Option::{self, None, Some};
     pub use core::primitive::{f32, f64, str, usize};
     pub use core::unreachable;
+    pub use dh_core::dispatch::{fastest, fastest_lanes, Compiled};
     pub use dh_core::math::{cos, sin, sin_cos};
     pub use dh_core::nalgebra::{ArrayStorage, SMatrix};
-    pub use dh_core::{
-        avx2, Capsule, Lanes, Payload, PayloadRegressor, Real, RobotDynamics, Wrench,
-    };
+    pub use dh_core::{Capsule, Lanes, Payload, PayloadRegressor, Real, RobotDynamics, Wrench};
     pub use dh_macro::dh_robot_impl;
 }

@@ -6,7 +6,7 @@
 mod support;
 use support::Fixture;
 
-use dh_dynamics::{Lanes, RobotDynamics};
+use dh_dynamics::{dispatch, Lanes, RobotDynamics};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -45,10 +45,38 @@ trait Variants<const N: usize>: RobotDynamics<N> + Default {
         qd: &[Lanes<4>; N],
         qdd: &[Lanes<4>; N],
     ) -> Vec<([Lanes<4>; 6], [Lanes<4>; N])>;
+    /// The two compiled bodies behind each f64 Newton-Euler function (the build's target and,
+    /// where the CPU has it, AVX2), called directly: per path, every output of the one pass,
+    /// the joint torques, the gravity wrench and the payload one pass in turn. (`base_wrench`
+    /// is the one pass's wrench on robots where that costs nothing more, so it has no bodies
+    /// of its own to call.)
+    fn f64_paths(
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+        payload: &dh_dynamics::Payload,
+    ) -> Vec<Vec<f64>>;
+}
+
+/// Every output of the f64 Newton-Euler functions, in the order of `Variants::f64_paths`.
+fn f64_outputs<const N: usize>(
+    one_pass: (dh_dynamics::Wrench, [f64; N]),
+    torques: [f64; N],
+    gravity: dh_dynamics::Wrench,
+    carrying: (dh_dynamics::Wrench, [f64; N]),
+) -> Vec<f64> {
+    let mut all = Vec::new();
+    for (wrench, tau) in [one_pass, carrying] {
+        all.extend(wrench_array(&wrench));
+        all.extend(tau);
+    }
+    all.extend(torques);
+    all.extend(wrench_array(&gravity));
+    all
 }
 
 macro_rules! variants {
-    ($($robot:ident: $n:literal),*) => {$(
+    ($($robot:ident: $n:literal, $bodies:ident),*) => {$(
         impl Variants<$n> for $robot {
             fn one_pass_f32(q: &[f32; $n], qd: &[f32; $n], qdd: &[f32; $n]) -> ([f32; 6], [f32; $n]) {
                 $robot::base_wrench_and_joint_torques_f32(q, qd, qdd)
@@ -75,14 +103,30 @@ macro_rules! variants {
             }
             fn one_pass_4_paths(q: &[Lanes<4>; $n], qd: &[Lanes<4>; $n], qdd: &[Lanes<4>; $n])
                 -> Vec<([Lanes<4>; 6], [Lanes<4>; $n])> {
-                let mut results = vec![$robot::__base_wrench_and_joint_torques_batch(q, qd, qdd)];
-                #[cfg(target_arch = "x86_64")]
-                if std::is_x86_feature_detected!("avx2") {
-                    // SAFETY: the CPU has AVX2, checked just now.
-                    results.push(unsafe {
-                        $robot::__base_wrench_and_joint_torques_batch_avx2(q, qd, qdd)
-                    });
-                }
+                type Body = $bodies::BaseWrenchAndJointTorquesBatch<4>;
+                let mut results = vec![dispatch::baseline_copy::<Body, _>((q, qd, qdd))];
+                results.extend(dispatch::avx2_copy::<Body, _>((q, qd, qdd)));
+                results
+            }
+            fn f64_paths(q: &[f64; $n], qd: &[f64; $n], qdd: &[f64; $n], p: &dh_dynamics::Payload)
+                -> Vec<Vec<f64>> {
+                use $bodies::*;
+                let baseline = f64_outputs(
+                    dispatch::baseline_copy::<BaseWrenchAndJointTorques, _>((q, qd, qdd)),
+                    dispatch::baseline_copy::<JointTorques, _>((q, qd, qdd)),
+                    dispatch::baseline_copy::<GravityWrench, _>((q,)),
+                    dispatch::baseline_copy::<BaseWrenchAndJointTorquesWithPayload, _>((q, qd, qdd, p)),
+                );
+                let wide = (|| {
+                    Some(f64_outputs(
+                        dispatch::avx2_copy::<BaseWrenchAndJointTorques, _>((q, qd, qdd))?,
+                        dispatch::avx2_copy::<JointTorques, _>((q, qd, qdd))?,
+                        dispatch::avx2_copy::<GravityWrench, _>((q,))?,
+                        dispatch::avx2_copy::<BaseWrenchAndJointTorquesWithPayload, _>((q, qd, qdd, p))?,
+                    ))
+                })();
+                let mut results = vec![baseline];
+                results.extend(wide);
                 results
             }
         }
@@ -90,9 +134,77 @@ macro_rules! variants {
 }
 
 variants!(
-    KukaKr1000Titan: 6, FrankaPanda: 7, StanfordArm: 6, RandomRobot1: 1, RandomRobot2: 2,
-    RandomRobot3: 3, RandomRobot4: 5, RandomRobot5: 8, RandomRobot6: 12
+    KukaKr1000Titan: 6, kuka, FrankaPanda: 7, panda, StanfordArm: 6, stanford,
+    RandomRobot1: 1, random_1, RandomRobot2: 2, random_2, RandomRobot3: 3, random_3,
+    RandomRobot4: 5, random_4, RandomRobot5: 8, random_5, RandomRobot6: 12, random_6
 );
+
+/// Each robot's bodies compiled twice (`dh_dynamics::dispatch`), under short names: the
+/// generated types are `__<Robot><Function>`.
+macro_rules! bodies {
+    ($($module:ident: $($long:ident as $short:ident),*;)*) => {$(
+        mod $module {
+            pub(super) use super::{$($long as $short),*};
+        }
+    )*};
+}
+
+bodies! {
+    kuka:
+        __KukaKr1000TitanBaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
+        __KukaKr1000TitanJointTorques as JointTorques,
+        __KukaKr1000TitanGravityWrench as GravityWrench,
+        __KukaKr1000TitanBaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
+        __KukaKr1000TitanBaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+    panda:
+        __FrankaPandaBaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
+        __FrankaPandaJointTorques as JointTorques,
+        __FrankaPandaGravityWrench as GravityWrench,
+        __FrankaPandaBaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
+        __FrankaPandaBaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+    stanford:
+        __StanfordArmBaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
+        __StanfordArmJointTorques as JointTorques,
+        __StanfordArmGravityWrench as GravityWrench,
+        __StanfordArmBaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
+        __StanfordArmBaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+    random_1:
+        __RandomRobot1BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
+        __RandomRobot1JointTorques as JointTorques,
+        __RandomRobot1GravityWrench as GravityWrench,
+        __RandomRobot1BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
+        __RandomRobot1BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+    random_2:
+        __RandomRobot2BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
+        __RandomRobot2JointTorques as JointTorques,
+        __RandomRobot2GravityWrench as GravityWrench,
+        __RandomRobot2BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
+        __RandomRobot2BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+    random_3:
+        __RandomRobot3BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
+        __RandomRobot3JointTorques as JointTorques,
+        __RandomRobot3GravityWrench as GravityWrench,
+        __RandomRobot3BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
+        __RandomRobot3BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+    random_4:
+        __RandomRobot4BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
+        __RandomRobot4JointTorques as JointTorques,
+        __RandomRobot4GravityWrench as GravityWrench,
+        __RandomRobot4BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
+        __RandomRobot4BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+    random_5:
+        __RandomRobot5BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
+        __RandomRobot5JointTorques as JointTorques,
+        __RandomRobot5GravityWrench as GravityWrench,
+        __RandomRobot5BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
+        __RandomRobot5BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+    random_6:
+        __RandomRobot6BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
+        __RandomRobot6JointTorques as JointTorques,
+        __RandomRobot6GravityWrench as GravityWrench,
+        __RandomRobot6BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
+        __RandomRobot6BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+}
 
 fn wrench_array(w: &dh_dynamics::Wrench) -> [f64; 6] {
     [
@@ -181,6 +293,60 @@ fn batches_are_bit_for_bit_the_f64_functions() {
     batches_match::<RandomRobot4, 5>();
     batches_match::<RandomRobot5, 8>();
     batches_match::<RandomRobot6, 12>();
+}
+
+/// The f64 functions' AVX2 bodies against their baseline bodies, bit for bit, on random
+/// states (angles beyond one turn, and now and then beyond the trigonometry kernel's range)
+/// with a payload; and the path this CPU takes (the public function) against both.
+fn f64_paths_match<R: Variants<N>, const N: usize>() {
+    let robot = R::default();
+    let mut rng = ChaCha8Rng::seed_from_u64(0xf64a);
+    let payload = dh_dynamics::Payload::new(
+        12.0,
+        [0.02, -0.01, 0.08],
+        [0.3, 0.25, 0.2, 0.01, 0.0, -0.02],
+    )
+    .expect("a physically possible payload");
+    for round in 0..200 {
+        let mut state = |r: f64| -> [f64; N] { std::array::from_fn(|_| rng.random_range(-r..r)) };
+        let (mut q, qd, qdd) = (state(7.0), state(2.0), state(5.0));
+        if round % 7 == 0 {
+            q[N - 1] = -3.0e5;
+        }
+        let paths = R::f64_paths(&q, &qd, &qdd, &payload);
+        #[cfg(target_arch = "x86_64")]
+        let expected = if std::is_x86_feature_detected!("avx2") {
+            2
+        } else {
+            1
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let expected = 1;
+        assert_eq!(paths.len(), expected);
+        let public = f64_outputs(
+            robot.base_wrench_and_joint_torques(&q, &qd, &qdd),
+            robot.joint_torques(&q, &qd, &qdd),
+            robot.gravity_wrench(&q),
+            robot.base_wrench_and_joint_torques_with_payload(&q, &qd, &qdd, &payload),
+        );
+        for path in &paths {
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(path), bits(&public), "{} round {round}", robot.name());
+        }
+    }
+}
+
+#[test]
+fn f64_avx2_bodies_are_bit_for_bit_the_baseline_ones() {
+    f64_paths_match::<KukaKr1000Titan, 6>();
+    f64_paths_match::<FrankaPanda, 7>();
+    f64_paths_match::<StanfordArm, 6>();
+    f64_paths_match::<RandomRobot1, 1>();
+    f64_paths_match::<RandomRobot2, 2>();
+    f64_paths_match::<RandomRobot3, 3>();
+    f64_paths_match::<RandomRobot4, 5>();
+    f64_paths_match::<RandomRobot5, 8>();
+    f64_paths_match::<RandomRobot6, 12>();
 }
 
 /// The f32 one pass on a fixture's states against Pinocchio's values: the largest error of

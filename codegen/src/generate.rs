@@ -8,6 +8,7 @@ use crate::emit::{statements, Scalar};
 use crate::record::{record, Function, OpCount, Recorded, JOINT_SPACE_MAX_DOF};
 use crate::render::{render, Body};
 use crate::symbolic::{Expr, Graph, Input};
+use crate::twice::Twice;
 use crate::variants::{emit_variant, has_variants, Variants};
 use dh_model::{Chain, Robot};
 use proc_macro2::{Literal, TokenStream};
@@ -94,6 +95,8 @@ pub fn generate(
             .map(|(.., counts)| *counts)
     };
     let mut functions = Vec::new();
+    // The bodies compiled twice (`twice`), items beside the robot's type.
+    let mut bodies = Vec::new();
     for (function, recorded, counts) in &recorded {
         let extra = match function.with_payload() {
             true => counts_of(function.without_payload())
@@ -118,11 +121,28 @@ pub fn generate(
         };
         let reuse = one_pass == Some(*counts);
         let body = render(recorded);
-        functions.push(emit_function(*function, &body, counts, n, krate, reuse));
+        functions.push(emit_function(
+            *function,
+            &body,
+            counts,
+            n,
+            krate,
+            reuse,
+            &robot.type_name,
+            &mut bodies,
+        ));
         if has_variants(*function) {
             for (scalar, suffix) in variants.scalars() {
                 functions.push(emit_variant(
-                    *function, &body, n, krate, scalar, suffix, reuse,
+                    *function,
+                    &body,
+                    n,
+                    krate,
+                    scalar,
+                    suffix,
+                    reuse,
+                    &robot.type_name,
+                    &mut bodies,
                 ));
             }
         }
@@ -205,6 +225,8 @@ pub fn generate(
             pub const TOTAL_MASS: #p::f64 = #total_mass;
             #(#functions)*
         }
+
+        #(#bodies)*
 
         impl #p::RobotDynamics<#n> for #type_name {
             #[inline]
@@ -303,6 +325,8 @@ pub(crate) fn parameter(name: &str, used: bool) -> proc_macro2::Ident {
     }
 }
 
+/// A generated f64 function, for the robot's `impl`; a body compiled twice goes to `bodies`.
+#[allow(clippy::too_many_arguments)]
 fn emit_function(
     function: Function,
     body: &Body,
@@ -310,6 +334,8 @@ fn emit_function(
     n: usize,
     krate: &TokenStream,
     reuse_one_pass: bool,
+    type_name: &str,
+    bodies: &mut Vec<TokenStream>,
 ) -> TokenStream {
     let p = quote! { #krate::__private };
     let n_count = n;
@@ -447,16 +473,56 @@ fn emit_function(
     } else {
         quote! { #read_payload #lets #value }
     };
-    quote! {
-        #[doc = #doc]
-        ///
-        #[doc = #cost]
-        #[inline]
-        #[must_use]
-        pub fn #name(#arguments) -> #returns {
-            #body
-        }
+    if reuse_one_pass {
+        return quote! {
+            #[doc = #doc]
+            ///
+            #[doc = #cost]
+            #[inline]
+            #[must_use]
+            pub fn #name(#arguments) -> #returns {
+                #body
+            }
+        };
     }
+    // One body, compiled twice: for the build's target (SSE2 on baseline x86-64) and for
+    // AVX2, taken when the CPU has it (`dh_core::dispatch`).
+    let mut call = match function.without_payload() {
+        Function::GravityWrench | Function::MassMatrix | Function::GravityTorques => vec![q],
+        Function::BiasTorques => vec![q, qd],
+        Function::ForwardDynamics => vec![q, qd, tau],
+        _ => vec![q, qd, qdd],
+    };
+    if function.with_payload() {
+        call.push(payload.clone());
+    }
+    let state = quote! { &'a [#p::f64; #n] };
+    let mut types = vec![state; call.len()];
+    if function.with_payload() {
+        *types.last_mut().expect("the payload") = quote! { &'a #p::Payload };
+    }
+    let (function, body) = Twice {
+        p: &p,
+        type_name,
+        function: function.name(),
+        signature: quote! {
+            #[doc = #doc]
+            ///
+            #[doc = #cost]
+            #[inline]
+            #[must_use]
+            pub fn #name(#arguments) -> #returns
+        },
+        pass: quote! { #(#call),* },
+        pattern: quote! { #(#call),* },
+        types: quote! { #(#types),* },
+        returns,
+        lanes: false,
+        body,
+    }
+    .emit();
+    bodies.push(body);
+    function
 }
 
 /// `capsules(q)`: each link's capsule in {S} at joint positions q, from straight-line

@@ -10,6 +10,7 @@ pub mod generate;
 pub mod record;
 pub mod render;
 pub mod symbolic;
+mod twice;
 pub mod variants;
 
 pub use dh_model::{parse_robot, Robot};

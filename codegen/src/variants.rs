@@ -8,6 +8,7 @@ use crate::emit::{statements, Scalar};
 use crate::generate::{parameter, parse};
 use crate::record::Function;
 use crate::render::Body;
+use crate::twice::Twice;
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -59,6 +60,7 @@ pub fn has_variants(function: Function) -> bool {
 
 /// `<function>_<suffix>` for `scalar`. `reuse_one_pass`: the base wrench is the one pass's
 /// first part (as for f64). Wrenches are `[fx, fy, fz, mx, my, mz]` in {S}.
+#[allow(clippy::too_many_arguments)]
 pub fn emit_variant(
     function: Function,
     body: &Body,
@@ -67,6 +69,8 @@ pub fn emit_variant(
     scalar: Scalar,
     suffix: &str,
     reuse_one_pass: bool,
+    type_name: &str,
+    bodies: &mut Vec<TokenStream>,
 ) -> TokenStream {
     let p = quote! { #krate::__private };
     let ty = scalar.ty(&p);
@@ -139,43 +143,43 @@ pub fn emit_variant(
     match scalar {
         Scalar::Lanes if !reuse_one_pass => {
             // One body, compiled twice: for the build's target (SSE2 on baseline x86-64) and
-            // for AVX2, taken when the CPU has it. Without contraction into FMA the two give
-            // the same bits.
-            let inner = format_ident!("__{}_{suffix}", function.name());
-            let wide = format_ident!("__{}_{suffix}_avx2", function.name());
-            let (parameters, pass) = match function {
-                Function::GravityWrench => (quote! { q: #state }, quote! { q }),
+            // for AVX2, taken when the CPU has it (`dh_core::dispatch`).
+            let state_plain = &state;
+            let state = quote! { &'a [#ty; #n] };
+            let (parameters, pass, pattern, types) = match function {
+                Function::GravityWrench => (
+                    quote! { q: #state_plain },
+                    quote! { q },
+                    quote! { #q },
+                    quote! { #state },
+                ),
                 _ => (
-                    quote! { q: #state, qd: #state, qdd: #state },
+                    quote! { q: #state_plain, qd: #state_plain, qdd: #state_plain },
                     quote! { q, qd, qdd },
+                    quote! { #q, #qd, #qdd },
+                    quote! { #state, #state, #state },
                 ),
             };
-            quote! {
-                #[doc = #doc]
-                #[inline]
-                #[must_use]
-                pub fn #name #generics(#parameters) -> #returns {
-                    #[cfg(target_arch = "x86_64")]
-                    {
-                        if #p::avx2() {
-                            // SAFETY: the CPU has AVX2, checked at run time just now.
-                            return unsafe { Self::#wide(#pass) };
-                        }
-                    }
-                    Self::#inner(#pass)
-                }
-                #[doc(hidden)]
-                #[cfg(target_arch = "x86_64")]
-                #[target_feature(enable = "avx2")]
-                unsafe fn #wide #generics(#parameters) -> #returns {
-                    Self::#inner(#pass)
-                }
-                #[doc(hidden)]
-                #[inline(always)]
-                fn #inner #generics(#arguments) -> #returns {
-                    #body
-                }
+            let (function, body) = Twice {
+                p: &p,
+                type_name,
+                function: &format!("{}_{suffix}", function.name()),
+                signature: quote! {
+                    #[doc = #doc]
+                    #[inline]
+                    #[must_use]
+                    pub fn #name #generics(#parameters) -> #returns
+                },
+                pass,
+                pattern,
+                types,
+                returns,
+                lanes: true,
+                body,
             }
+            .emit();
+            bodies.push(body);
+            function
         }
         _ => quote! {
             #[doc = #doc]

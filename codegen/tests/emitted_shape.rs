@@ -2,7 +2,9 @@
 //! macros or method calls; calls only to `__private`'s `Real::sin_cos_array` or
 //! `Real::sin_cos` (at most one angle per joint and function), the `Wrench` and `Capsule` constructors, `Some`, and (from `base_wrench`, when it
 //! costs what the one pass costs) the one-pass function; every path through `__private`; and
-//! no constants the folding should have removed.
+//! no constants the folding should have removed. A function compiled twice (baseline and AVX2)
+//! hands its arguments to `__private::fastest`, with its body: the `Compiled` impl of a type
+//! named `__<Robot><Function>`.
 
 use dh_codegen::{parse_robot, pretty};
 use syn::visit::Visit;
@@ -13,6 +15,31 @@ struct Shape {
     sin_cos_calls: usize,
     one_pass_calls: usize,
     functions: Vec<(String, usize, usize)>,
+    /// Inside a body's `Compiled` impl: the function's name.
+    body: Option<String>,
+    /// The robot's type name.
+    robot: String,
+    fastest_calls: usize,
+    /// Functions whose body is a `Compiled` impl, and public functions that hand their
+    /// arguments to the dispatcher.
+    bodies: Vec<String>,
+    dispatchers: Vec<String>,
+}
+
+/// `KukaKr1000TitanJointTorques` -> `kuka_kr1000_titan_joint_torques`.
+fn snake_case(camel: &str) -> String {
+    let mut out = String::new();
+    for (i, c) in camel.chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if i > 0 {
+                out.push('_');
+            }
+            out.push(c.to_ascii_lowercase());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 fn literal_value(expr: &syn::Expr) -> Option<f64> {
@@ -32,21 +59,46 @@ fn literal_value(expr: &syn::Expr) -> Option<f64> {
 
 impl<'ast> Visit<'ast> for Shape {
     fn visit_item_impl(&mut self, item: &'ast syn::ItemImpl) {
-        // The trait impl only forwards to the inherent functions.
-        if item.trait_.is_none() {
-            syn::visit::visit_item_impl(self, item);
+        // The `RobotDynamics` impl only forwards to the inherent functions; a `Compiled` impl
+        // is the body of the function its type is named after.
+        let compiled = item.trait_.as_ref().and_then(|(path, _)| {
+            let last = path.segments.last()?;
+            (last.ident == "Compiled").then_some(())
+        });
+        match (&item.trait_, compiled) {
+            (None, _) => syn::visit::visit_item_impl(self, item),
+            (Some(_), Some(())) => {
+                let syn::Type::Path(ty) = &*item.self_ty else {
+                    return self.problems.push("a body on an unnamed type".into());
+                };
+                let camel = ty.path.segments.last().map(|s| s.ident.to_string());
+                let robot = format!("{}_", snake_case(&self.robot));
+                self.body = camel.map(|c| {
+                    let long = snake_case(c.trim_start_matches("__"));
+                    long.strip_prefix(&robot).unwrap_or(&long).to_string()
+                });
+                syn::visit::visit_item_impl(self, item);
+                self.body = None;
+            }
+            (Some(_), None) => {}
         }
     }
     fn visit_impl_item_fn(&mut self, f: &'ast syn::ImplItemFn) {
         let (before, reused) = (self.sin_cos_calls, self.one_pass_calls);
+        let fastest = self.fastest_calls;
         syn::visit::visit_impl_item_fn(self, f);
-        let name = f.sig.ident.to_string();
+        let name = self.body.clone().unwrap_or_else(|| f.sig.ident.to_string());
         if self.one_pass_calls > reused
             && !name.starts_with("base_wrench_with")
             && name != "base_wrench"
         {
             self.problems
                 .push(format!("{name} calls the one-pass function"));
+        }
+        match self.body.is_some() {
+            true => self.bodies.push(name.clone()),
+            false if self.fastest_calls > fastest => self.dispatchers.push(name.clone()),
+            false => {}
         }
         self.functions.push((
             name,
@@ -87,6 +139,8 @@ impl<'ast> Visit<'ast> for Shape {
                 .unwrap_or_default();
             let through_private = p.path.segments.iter().any(|s| s.ident == "__private");
             match last.as_str() {
+                // A function compiled twice hands its body to the dispatcher.
+                "fastest" | "fastest_lanes" if through_private => self.fastest_calls += 1,
                 "sin_cos" | "sin" | "cos" if through_private => self.sin_cos_calls += 1,
                 // All of a body's leading angles in one call: count the angles.
                 "sin_cos_array" if through_private => match call.args.first() {
@@ -148,7 +202,10 @@ fn generated_code_is_straight_line_and_folded() {
         let robot = parse_robot(file, &std::fs::read_to_string(dir.join(file)).unwrap()).unwrap();
         let code = pretty(&robot, file);
         let parsed = syn::parse_file(&code).unwrap();
-        let mut shape = Shape::default();
+        let mut shape = Shape {
+            robot: robot.type_name.clone(),
+            ..Shape::default()
+        };
         shape.visit_file(&parsed);
         assert!(shape.problems.is_empty(), "{file}: {:?}", shape.problems);
         let generated: Vec<_> = shape
@@ -179,6 +236,30 @@ fn generated_code_is_straight_line_and_folded() {
             9,
             "{file}: {generated:?}"
         );
+        // Every body compiled twice has its public function, which holds nothing but the call
+        // of the dispatcher; and every function with a body of its own is compiled twice.
+        let mut bodies = shape.bodies.clone();
+        let mut dispatchers = shape.dispatchers.clone();
+        bodies.sort();
+        dispatchers.sort();
+        assert_eq!(bodies, dispatchers, "{file}");
+        for (name, calls, reuses) in &generated {
+            assert!(
+                bodies.contains(name) || (*calls == 0 && *reuses == 1),
+                "{file}: {name} has a body of its own that is not compiled twice"
+            );
+        }
+        for joint_space in [
+            "mass_matrix",
+            "bias_torques",
+            "gravity_torques",
+            "forward_dynamics",
+        ] {
+            assert!(
+                bodies.iter().any(|b| b == joint_space),
+                "{file}: no body for {joint_space}"
+            );
+        }
         for (name, calls, _) in &shape.functions {
             assert!(
                 *calls <= robot.dof(),

@@ -42,21 +42,6 @@ impl<const L: usize> Lanes<L> {
     }
 }
 
-/// Whether this CPU runs AVX2 (x86-64), so that batch functions can take their 256-bit
-/// path: four lanes per instruction instead of SSE2's two. Detected once at run time with
-/// `std` (a cached flag afterwards); without `std`, whether the build targets AVX2.
-#[inline]
-pub fn avx2() -> bool {
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    {
-        std::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
-    {
-        cfg!(target_feature = "avx2")
-    }
-}
-
 impl<const L: usize> From<f64> for Lanes<L> {
     #[inline(always)]
     fn from(value: f64) -> Self {

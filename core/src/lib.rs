@@ -13,6 +13,7 @@
 extern crate std;
 
 mod capsule;
+pub mod dispatch;
 mod dynamics;
 mod friction;
 pub mod inertia;
@@ -31,7 +32,7 @@ pub use capsule::{nearest_on_segment, point_segment_distance, segment_distance, 
 pub use dynamics::{PayloadRegressor, RobotDynamics};
 pub use friction::{FrictionError, FrictionEstimator, JointFriction};
 pub use inertia::{check_inertia, InertiaProblem};
-pub use lanes::{avx2, Lanes};
+pub use lanes::Lanes;
 pub use payload::{Payload, PayloadError};
 pub use payload_estimation::{EstimatorConfig, EstimatorError, PayloadEstimate, PayloadEstimator};
 pub use real::Real;

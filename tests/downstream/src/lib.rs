@@ -1,9 +1,13 @@
-//! A user crate: two robots generated in one module, reached through a renamed dependency.
+//! A user crate: two robots generated in one module, reached through a renamed dependency,
+//! in a crate that forbids unsafe code (generated code holds none: the AVX2 copies are taken
+//! in `dh_dynamics::dispatch`).
+
+#![forbid(unsafe_code)]
 
 robot_dynamics::dh_robot!("robots/pendulum.yaml");
 robot_dynamics::dh_robot!("robots/slider.yaml");
 // No such file in this crate: the robot file bundled with dh-dynamics, by name.
-robot_dynamics::dh_robot!("kuka_kr1000.yaml");
+robot_dynamics::dh_robot!("kuka_kr1000.yaml", f32, batch);
 
 /// Generic code over any generated robot, through the trait the macro implements.
 pub fn compensate<R: robot_dynamics::RobotDynamics<N>, const N: usize>(

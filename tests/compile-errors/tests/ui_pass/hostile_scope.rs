@@ -16,6 +16,9 @@ fn sin_cos_array() {}
 fn avx2() -> bool {
     false
 }
+fn fastest() {}
+fn fastest_lanes() {}
+trait Compiled {}
 mod core {}
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml", f32, batch);
@@ -26,9 +29,13 @@ fn main() {
     assert!(w.force.z < 0.0 && caps[0].is_some());
     let _: Option<u8> = Ok(1);
     let _ = (Some, None, sin_cos(1.0), sin_cos_array(), avx2(), Lanes);
+    let _ = (fastest(), fastest_lanes());
     let (w32, _) =
         KukaKr1000Titan::base_wrench_and_joint_torques_f32(&[0.1; 6], &[0.2; 6], &[0.3; 6]);
     let lanes = [dh_dynamics::Lanes::<4>::splat(0.1); 6];
     let (w4, _) = KukaKr1000Titan::base_wrench_and_joint_torques_batch(&lanes, &lanes, &lanes);
-    assert!(w32[2] < 0.0 && w4[2].0[3] < 0.0);
+    let wide = [dh_dynamics::Lanes::<8>::splat(0.1); 6];
+    let (w8, _) = KukaKr1000Titan::base_wrench_and_joint_torques_batch(&wide, &wide, &wide);
+    let m = dh_dynamics::RobotDynamics::mass_matrix(&KukaKr1000Titan, &[0.1; 6]);
+    assert!(w32[2] < 0.0 && w4[2].0[3] < 0.0 && w8[2].0[7] < 0.0 && m[0][0] > 0.0);
 }
