@@ -1,6 +1,9 @@
 """Compares freshly generated reference data with the committed fixtures, so a fixture can
-never go stale: same columns, same inputs (joint states, torques, payloads), and outputs equal
-to 1e-12 of their scale.
+never go stale: same columns, the same inputs (joint states, torques, payloads) to 1e-14 of
+each input column's scale, and outputs equal to 1e-12 of their scale. The inputs are not held
+to the last bit: the random payloads are drawn through matrix products and norms, whose last
+bits depend on the CPU's BLAS kernels (an AVX-512 machine's differ from an AVX2 one's by an
+ulp or two).
 
     python compare_fixtures.py COMMITTED_DIR FRESH_DIR
     python compare_fixtures.py --plain COMMITTED.csv FRESH.csv   (every column, 1e-9 of its scale)
@@ -16,6 +19,7 @@ import numpy as np
 import f32z
 
 TOLERANCE = 1e-12
+INPUT_TOLERANCE = 1e-14
 
 
 def read(path):
@@ -75,8 +79,11 @@ def main():
         # The inputs lead: the joint state, (joint-space fixtures) the torques, then (payload and
         # joint-space fixtures) the payload's pl_ columns.
         n_inputs = sum(1 for h in h1 if h.startswith(("q", "tau", "pl_")))
-        if not np.array_equal(a[:, :n_inputs], b[:, :n_inputs]):
-            sys.exit(f"{name}: the joint states, torques or payloads changed; regenerate with validation/make_fixtures.py")
+        inputs_a, inputs_b = a[:, :n_inputs], b[:, :n_inputs]
+        input_scale = np.maximum(np.max(np.abs(inputs_a), axis=0), 1e-300)
+        moved = float(np.max(np.abs(inputs_a - inputs_b) / input_scale)) if n_inputs else 0.0
+        if moved > INPUT_TOLERANCE:
+            sys.exit(f"{name}: the joint states, torques or payloads changed (by {moved:.1e} of a column's scale); regenerate with validation/make_fixtures.py")
         s = np.maximum(np.max(np.abs(a[:, n_inputs:]), axis=1, keepdims=True), 1e-9)
         err = float(np.max(np.abs(a[:, n_inputs:] - b[:, n_inputs:]) / s))
         if err > TOLERANCE:
