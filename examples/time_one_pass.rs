@@ -39,16 +39,22 @@ fn best_of_seven<T>(mut call: impl FnMut(usize) -> T) -> f64 {
     best
 }
 
-/// The one pass, and with `joint_space` also `mass_matrix` and `forward_dynamics` (the latter
-/// on the torques of the states' accelerations, as the Pinocchio side's `aba`).
-fn time<R: RobotDynamics<N>, const N: usize>(robot: R, joint_space: bool) -> Vec<f64> {
+/// 64 random states (q, qd, qdd), the same for every function timed.
+#[allow(clippy::type_complexity)]
+fn random_states<const N: usize>() -> (Vec<[f64; N]>, Vec<[f64; N]>, Vec<[f64; N]>) {
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     let mut states = |r: f64| -> Vec<[f64; N]> {
         (0..64)
             .map(|_| std::array::from_fn(|_| rng.random_range(-r..r)))
             .collect()
     };
-    let (q, qd, qdd) = (states(3.0), states(2.0), states(5.0));
+    (states(3.0), states(2.0), states(5.0))
+}
+
+/// The one pass, and with `joint_space` also `mass_matrix` and `forward_dynamics` (the latter
+/// on the torques of the states' accelerations, as the Pinocchio side's `aba`).
+fn time<R: RobotDynamics<N>, const N: usize>(robot: R, joint_space: bool) -> Vec<f64> {
+    let (q, qd, qdd) = random_states::<N>();
     let mut ns = vec![best_of_seven(|k| {
         robot.base_wrench_and_joint_torques(black_box(&q[k]), black_box(&qd[k]), black_box(&qdd[k]))
     })];
@@ -69,13 +75,7 @@ fn time_copies<B, const N: usize>() -> (f64, Option<f64>)
 where
     B: for<'a> dispatch::Compiled<(&'a [f64; N], &'a [f64; N], &'a [f64; N])>,
 {
-    let mut rng = ChaCha8Rng::seed_from_u64(99);
-    let mut states = |r: f64| -> Vec<[f64; N]> {
-        (0..64)
-            .map(|_| std::array::from_fn(|_| rng.random_range(-r..r)))
-            .collect()
-    };
-    let (q, qd, qdd) = (states(3.0), states(2.0), states(5.0));
+    let (q, qd, qdd) = random_states::<N>();
     let args = |k: usize| (black_box(&q[k]), black_box(&qd[k]), black_box(&qdd[k]));
     let baseline = best_of_seven(|k| dispatch::baseline_copy::<B, _>(args(k)));
     let avx2 = dispatch::avx2_copy::<B, _>(args(0))
