@@ -11,6 +11,7 @@ ulp or two).
 """
 
 import csv
+import json
 import pathlib
 import sys
 
@@ -26,6 +27,25 @@ def read(path):
     with open(path) as f:
         rows = list(csv.reader(f))
     return rows[0], np.array(rows[1:], dtype=float)
+
+
+def json_close(a, b, path="index.json"):
+    """None if two JSON documents are equal but for floats within 1e-12 of their magnitude
+    (numpy's BLAS rounds the last bits by CPU), else where they first differ."""
+    if isinstance(a, float) or isinstance(b, float):
+        numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (a, b))
+        if numbers and abs(a - b) <= 1e-12 * max(abs(a), abs(b)) + 1e-15:
+            return None
+        return f"{path}: {a!r} against {b!r}"
+    if isinstance(a, dict) and isinstance(b, dict):
+        if a.keys() != b.keys():
+            return f"{path}: keys {sorted(a)} against {sorted(b)}"
+        return next((d for k in a if (d := json_close(a[k], b[k], f"{path}.{k}"))), None)
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return f"{path}: {len(a)} items against {len(b)}"
+        return next((d for i, (x, y) in enumerate(zip(a, b)) if (d := json_close(x, y, f"{path}[{i}]"))), None)
+    return None if a == b else f"{path}: {a!r} against {b!r}"
 
 
 def compare_plain(committed, fresh, tolerance=1e-9):
@@ -44,7 +64,8 @@ def compare_plain(committed, fresh, tolerance=1e-9):
 def compare_f32(committed, fresh):
     """The collision datasets are float32: regenerated with the pinned engines they must match
     to the last bit, or to 1e-6 of each column's scale where a library rounds differently.
-    A folder's tables and index.json (collision_data.py's, or carrying_data.py's in carrying/)."""
+    A folder's tables and index.json (collision_data.py's, or carrying_data.py's in carrying/),
+    its floats to 1e-12 of their magnitude (`json_close`)."""
     committed, fresh = pathlib.Path(committed), pathlib.Path(fresh)
     script = "validation/carrying_data.py" if committed.name == "carrying" else "validation/collision_data.py"
     for path in sorted(committed.glob("*.f32z")):
@@ -56,8 +77,10 @@ def compare_f32(committed, fresh):
         if err > 1e-6:
             sys.exit(f"{path}: moved by {err:.2e} of a column's scale; rerun {script}")
         print(f"{path.name}: up to date ({a.shape[0]} rows, largest change {err:.1e} of scale)")
-    if (committed / "index.json").read_text() != (fresh / "index.json").read_text():
-        sys.exit(f"{committed}/index.json changed; rerun {script}")
+    difference = json_close(json.loads((committed / "index.json").read_text()),
+                            json.loads((fresh / "index.json").read_text()))
+    if difference:
+        sys.exit(f"{committed}/index.json changed ({difference}); rerun {script}")
 
 
 def main():
