@@ -47,7 +47,8 @@ trait Variants<const N: usize>: RobotDynamics<N> + Default {
     ) -> Vec<([Lanes<4>; 6], [Lanes<4>; N])>;
     /// The two compiled bodies behind each f64 Newton-Euler function (the build's target and,
     /// where the CPU has it, AVX2), called directly: per path, every output of the one pass,
-    /// the joint torques, the gravity wrench and the payload one pass in turn. (`base_wrench`
+    /// the joint torques, the gravity wrench, the payload one pass, the mass matrix, the bias
+    /// torques and the forward dynamics in turn. (`base_wrench`
     /// is the one pass's wrench on robots where that costs nothing more, so it has no bodies
     /// of its own to call.)
     fn f64_paths(
@@ -58,14 +59,18 @@ trait Variants<const N: usize>: RobotDynamics<N> + Default {
     ) -> Vec<Vec<f64>>;
 }
 
-/// Every output of the f64 Newton-Euler functions, in the order of `Variants::f64_paths`.
+/// Every output of the f64 functions compared, in the order of `Variants::f64_paths`.
 fn f64_outputs<const N: usize>(
     one_pass: (dh_dynamics::Wrench, [f64; N]),
     torques: [f64; N],
     gravity: dh_dynamics::Wrench,
     carrying: (dh_dynamics::Wrench, [f64; N]),
+    joint_space: ([[f64; N]; N], [f64; N], [f64; N]),
 ) -> Vec<f64> {
-    let mut all = Vec::new();
+    let (mass_matrix, bias, accelerations) = joint_space;
+    let mut all: Vec<f64> = mass_matrix.iter().flatten().copied().collect();
+    all.extend(bias);
+    all.extend(accelerations);
     for (wrench, tau) in [one_pass, carrying] {
         all.extend(wrench_array(&wrench));
         all.extend(tau);
@@ -116,6 +121,12 @@ macro_rules! variants {
                     dispatch::baseline_copy::<JointTorques, _>((q, qd, qdd)),
                     dispatch::baseline_copy::<GravityWrench, _>((q,)),
                     dispatch::baseline_copy::<BaseWrenchAndJointTorquesWithPayload, _>((q, qd, qdd, p)),
+                    (
+                        dispatch::baseline_copy::<MassMatrix, _>((q,)),
+                        dispatch::baseline_copy::<BiasTorques, _>((q, qd)),
+                        // Any torques do: the joint accelerations' values stand in for them.
+                        dispatch::baseline_copy::<ForwardDynamics, _>((q, qd, qdd)),
+                    ),
                 );
                 let wide = (|| {
                     Some(f64_outputs(
@@ -123,6 +134,11 @@ macro_rules! variants {
                         dispatch::avx2_copy::<JointTorques, _>((q, qd, qdd))?,
                         dispatch::avx2_copy::<GravityWrench, _>((q,))?,
                         dispatch::avx2_copy::<BaseWrenchAndJointTorquesWithPayload, _>((q, qd, qdd, p))?,
+                        (
+                            dispatch::avx2_copy::<MassMatrix, _>((q,))?,
+                            dispatch::avx2_copy::<BiasTorques, _>((q, qd))?,
+                            dispatch::avx2_copy::<ForwardDynamics, _>((q, qd, qdd))?,
+                        ),
                     ))
                 })();
                 let mut results = vec![baseline];
@@ -155,55 +171,82 @@ bodies! {
         __KukaKr1000TitanJointTorques as JointTorques,
         __KukaKr1000TitanGravityWrench as GravityWrench,
         __KukaKr1000TitanBaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
-        __KukaKr1000TitanBaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+        __KukaKr1000TitanBaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch,
+        __KukaKr1000TitanMassMatrix as MassMatrix,
+        __KukaKr1000TitanBiasTorques as BiasTorques,
+        __KukaKr1000TitanForwardDynamics as ForwardDynamics;
     panda:
         __FrankaPandaBaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
         __FrankaPandaJointTorques as JointTorques,
         __FrankaPandaGravityWrench as GravityWrench,
         __FrankaPandaBaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
-        __FrankaPandaBaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+        __FrankaPandaBaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch,
+        __FrankaPandaMassMatrix as MassMatrix,
+        __FrankaPandaBiasTorques as BiasTorques,
+        __FrankaPandaForwardDynamics as ForwardDynamics;
     stanford:
         __StanfordArmBaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
         __StanfordArmJointTorques as JointTorques,
         __StanfordArmGravityWrench as GravityWrench,
         __StanfordArmBaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
-        __StanfordArmBaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+        __StanfordArmBaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch,
+        __StanfordArmMassMatrix as MassMatrix,
+        __StanfordArmBiasTorques as BiasTorques,
+        __StanfordArmForwardDynamics as ForwardDynamics;
     random_1:
         __RandomRobot1BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
         __RandomRobot1JointTorques as JointTorques,
         __RandomRobot1GravityWrench as GravityWrench,
         __RandomRobot1BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
-        __RandomRobot1BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+        __RandomRobot1BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch,
+        __RandomRobot1MassMatrix as MassMatrix,
+        __RandomRobot1BiasTorques as BiasTorques,
+        __RandomRobot1ForwardDynamics as ForwardDynamics;
     random_2:
         __RandomRobot2BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
         __RandomRobot2JointTorques as JointTorques,
         __RandomRobot2GravityWrench as GravityWrench,
         __RandomRobot2BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
-        __RandomRobot2BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+        __RandomRobot2BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch,
+        __RandomRobot2MassMatrix as MassMatrix,
+        __RandomRobot2BiasTorques as BiasTorques,
+        __RandomRobot2ForwardDynamics as ForwardDynamics;
     random_3:
         __RandomRobot3BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
         __RandomRobot3JointTorques as JointTorques,
         __RandomRobot3GravityWrench as GravityWrench,
         __RandomRobot3BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
-        __RandomRobot3BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+        __RandomRobot3BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch,
+        __RandomRobot3MassMatrix as MassMatrix,
+        __RandomRobot3BiasTorques as BiasTorques,
+        __RandomRobot3ForwardDynamics as ForwardDynamics;
     random_4:
         __RandomRobot4BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
         __RandomRobot4JointTorques as JointTorques,
         __RandomRobot4GravityWrench as GravityWrench,
         __RandomRobot4BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
-        __RandomRobot4BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+        __RandomRobot4BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch,
+        __RandomRobot4MassMatrix as MassMatrix,
+        __RandomRobot4BiasTorques as BiasTorques,
+        __RandomRobot4ForwardDynamics as ForwardDynamics;
     random_5:
         __RandomRobot5BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
         __RandomRobot5JointTorques as JointTorques,
         __RandomRobot5GravityWrench as GravityWrench,
         __RandomRobot5BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
-        __RandomRobot5BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+        __RandomRobot5BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch,
+        __RandomRobot5MassMatrix as MassMatrix,
+        __RandomRobot5BiasTorques as BiasTorques,
+        __RandomRobot5ForwardDynamics as ForwardDynamics;
     random_6:
         __RandomRobot6BaseWrenchAndJointTorques as BaseWrenchAndJointTorques,
         __RandomRobot6JointTorques as JointTorques,
         __RandomRobot6GravityWrench as GravityWrench,
         __RandomRobot6BaseWrenchAndJointTorquesWithPayload as BaseWrenchAndJointTorquesWithPayload,
-        __RandomRobot6BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch;
+        __RandomRobot6BaseWrenchAndJointTorquesBatch as BaseWrenchAndJointTorquesBatch,
+        __RandomRobot6MassMatrix as MassMatrix,
+        __RandomRobot6BiasTorques as BiasTorques,
+        __RandomRobot6ForwardDynamics as ForwardDynamics;
 }
 
 fn wrench_array(w: &dh_dynamics::Wrench) -> [f64; 6] {
@@ -328,6 +371,11 @@ fn f64_paths_match<R: Variants<N>, const N: usize>() {
             robot.joint_torques(&q, &qd, &qdd),
             robot.gravity_wrench(&q),
             robot.base_wrench_and_joint_torques_with_payload(&q, &qd, &qdd, &payload),
+            (
+                robot.mass_matrix(&q),
+                robot.bias_torques(&q, &qd),
+                robot.forward_dynamics(&q, &qd, &qdd),
+            ),
         );
         for path in &paths {
             let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
