@@ -362,14 +362,11 @@ fn emit_function(
         quote! { #p::Wrench::from_arrays([#(#f),*], [#(#m),*]) }
     };
     let cost = format!(" Cost: {counts}.");
-    let state = quote! { &[#p::f64; #n] };
     let name = format_ident!("{}", function.name());
-    // Arguments, return type, value and documentation of each function.
-    let motion = quote! { #q: #state, #qd: #state, #qdd: #state };
-    let carried = quote! { #payload: &#p::Payload };
+    // Inputs, return type, value and documentation of each function.
     let with = " with `payload` fixed to the last link (its ten parameters are inputs of the \
                 same recursion, not a second pass)";
-    let (arguments, returns, value, doc) = match function.without_payload() {
+    let (inputs, returns, value, doc) = match function.without_payload() {
         Function::BaseWrench => {
             let value = match (reuse_one_pass, function.with_payload()) {
                 (true, false) => quote! { Self::base_wrench_and_joint_torques(#q, #qd, #qdd).0 },
@@ -379,7 +376,7 @@ fn emit_function(
                 (false, _) => wrench(&outputs),
             };
             (
-                motion,
+                vec![q.clone(), qd.clone(), qdd.clone()],
                 quote! { #p::Wrench },
                 value,
                 "Wrench that the robot exerts on the sensor, in {S}, moment about the origin of \
@@ -388,13 +385,13 @@ fn emit_function(
             )
         }
         Function::GravityWrench => (
-            quote! { #q: #state },
+            vec![q.clone()],
             quote! { #p::Wrench },
             wrench(&outputs),
             "The base wrench with `qd = qdd = 0`: the static (gravity) load on the sensor",
         ),
         Function::JointTorques => (
-            motion,
+            vec![q.clone(), qd.clone(), qdd.clone()],
             quote! { [#p::f64; #n] },
             quote! { [#(#outputs),*] },
             "Joint torques (N*m; forces in N for prismatic joints) that produce this motion, \
@@ -403,7 +400,7 @@ fn emit_function(
         Function::BaseWrenchAndJointTorques => {
             let (w, torques) = (wrench(&outputs[..6]), &outputs[6..]);
             (
-                motion,
+                vec![q.clone(), qd.clone(), qdd.clone()],
                 quote! { (#p::Wrench, [#p::f64; #n]) },
                 quote! { (#w, [#(#torques),*]) },
                 "`base_wrench` and `joint_torques` from one pass of the recursion, for callers \
@@ -415,7 +412,7 @@ fn emit_function(
                 .chunks(outputs.len() / n_joints.max(1))
                 .map(|row| quote! { [#(#row),*] });
             (
-                quote! { #q: #state },
+                vec![q.clone()],
                 quote! { [[#p::f64; #n]; #n] },
                 quote! { [#(#rows),*] },
                 "The joint-space mass matrix M(q), symmetric positive definite: the joint torques \
@@ -423,19 +420,19 @@ fn emit_function(
             )
         }
         Function::BiasTorques => (
-            quote! { #q: #state, #qd: #state },
+            vec![q.clone(), qd.clone()],
             quote! { [#p::f64; #n] },
             quote! { [#(#outputs),*] },
             "Coriolis, centrifugal and gravity torques: `joint_torques(q, qd, 0)`",
         ),
         Function::GravityTorques => (
-            quote! { #q: #state },
+            vec![q.clone()],
             quote! { [#p::f64; #n] },
             quote! { [#(#outputs),*] },
             "The torques that hold the robot still against gravity: `joint_torques(q, 0, 0)`",
         ),
         Function::ForwardDynamics => (
-            quote! { #q: #state, #qd: #state, #tau: #state },
+            vec![q.clone(), qd.clone(), tau.clone()],
             quote! { [#p::f64; #n] },
             quote! { [#(#outputs),*] },
             "The joint accelerations that torques `tau` give (no friction): M(q)^-1 (tau - \
@@ -448,7 +445,7 @@ fn emit_function(
                 quote! { [#(#column),*] }
             });
             (
-                motion,
+                vec![q.clone(), qd.clone(), qdd.clone()],
                 quote! { #p::PayloadRegressor },
                 quote! { #p::PayloadRegressor::from_array_storage(#p::ArrayStorage([#(#columns),*])) },
                 "What a payload adds to `base_wrench` per unit of each of its ten parameters: \
@@ -457,11 +454,14 @@ fn emit_function(
             )
         }
     };
-    let arguments = if function.with_payload() {
-        quote! { #arguments, #carried }
-    } else {
-        arguments
-    };
+    // The inputs by name, each a joint vector, and the payload last where there is one.
+    let mut inputs = inputs;
+    let mut types = vec![quote! { [#p::f64; #n] }; inputs.len()];
+    if function.with_payload() {
+        inputs.push(payload.clone());
+        types.push(quote! { #p::Payload });
+    }
+    let arguments = quote! { #(#inputs: &#types),* };
     let doc = if function.with_payload() {
         let plain = doc.split_once(". ").map_or(doc, |(first, _)| first);
         format!(" `{}`{with}: {plain}.", function.without_payload().name())
@@ -473,49 +473,27 @@ fn emit_function(
     } else {
         quote! { #read_payload #lets #value }
     };
+    let signature = quote! {
+        #[doc = #doc]
+        ///
+        #[doc = #cost]
+        #[inline]
+        #[must_use]
+        pub fn #name(#arguments) -> #returns
+    };
     if reuse_one_pass {
-        return quote! {
-            #[doc = #doc]
-            ///
-            #[doc = #cost]
-            #[inline]
-            #[must_use]
-            pub fn #name(#arguments) -> #returns {
-                #body
-            }
-        };
+        return quote! { #signature { #body } };
     }
     // One body, compiled twice: for the build's target (SSE2 on baseline x86-64) and for
     // AVX2, taken when the CPU has it (`dh_core::dispatch`).
-    let mut call = match function.without_payload() {
-        Function::GravityWrench | Function::MassMatrix | Function::GravityTorques => vec![q],
-        Function::BiasTorques => vec![q, qd],
-        Function::ForwardDynamics => vec![q, qd, tau],
-        _ => vec![q, qd, qdd],
-    };
-    if function.with_payload() {
-        call.push(payload.clone());
-    }
-    let state = quote! { &'a [#p::f64; #n] };
-    let mut types = vec![state; call.len()];
-    if function.with_payload() {
-        *types.last_mut().expect("the payload") = quote! { &'a #p::Payload };
-    }
     let (function, body) = Twice {
         p: &p,
         type_name,
         function: function.name(),
-        signature: quote! {
-            #[doc = #doc]
-            ///
-            #[doc = #cost]
-            #[inline]
-            #[must_use]
-            pub fn #name(#arguments) -> #returns
-        },
-        pass: quote! { #(#call),* },
-        pattern: quote! { #(#call),* },
-        types: quote! { #(#types),* },
+        signature,
+        pass: quote! { #(#inputs),* },
+        pattern: quote! { #(#inputs),* },
+        types: quote! { #(&'a #types),* },
         returns,
         lanes: false,
         body,

@@ -42,25 +42,25 @@ impl Twice<'_> {
             ..
         } = &self;
         let body_type = self.body_type();
-        let (declare, apply, impl_generics) = match self.lanes {
+        // Batches are generic over the lane count and choose among three copies.
+        let (declare, apply, impl_generics, dispatch) = match self.lanes {
             true => (
                 quote! { <const L: #p::usize> },
                 quote! { <L> },
                 quote! { <'a, const L: #p::usize> },
+                quote! { #p::fastest_lanes::<#body_type<L>, _, L> },
             ),
-            false => (quote! {}, quote! {}, quote! { <'a> }),
+            false => (
+                quote! {},
+                quote! {},
+                quote! { <'a> },
+                quote! { #p::fastest::<#body_type, _> },
+            ),
         };
-        let function = match self.lanes {
-            true => quote! {
-                #signature {
-                    #p::fastest_lanes::<#body_type #apply, _, L>((#pass,))
-                }
-            },
-            false => quote! {
-                #signature {
-                    #p::fastest::<#body_type #apply, _>((#pass,))
-                }
-            },
+        let function = quote! {
+            #signature {
+                #dispatch((#pass,))
+            }
         };
         let body = quote! {
             #[doc(hidden)]
