@@ -289,11 +289,7 @@ fn batches_match<R: Variants<N>, const N: usize>() {
             &Lanes::gather(&qdd),
         );
         let paths = R::one_pass_4_paths(&q4, &qd4, &qdd4);
-        #[cfg(target_arch = "x86_64")]
-        let avx2 = std::is_x86_feature_detected!("avx2");
-        #[cfg(not(target_arch = "x86_64"))]
-        let avx2 = false;
-        assert_eq!(paths.len(), if avx2 { 2 } else { 1 });
+        assert_eq!(paths.len(), if dispatch::avx2() { 2 } else { 1 });
         for k in 0..8 {
             let (wrench, tau) = robot.base_wrench_and_joint_torques(&q[k], &qd[k], &qdd[k]);
             let wrench = wrench_array(&wrench);
@@ -325,17 +321,24 @@ fn batches_match<R: Variants<N>, const N: usize>() {
     }
 }
 
+/// `check::<Robot, DOF>()` for every robot this file generates.
+macro_rules! on_every_robot {
+    ($check:ident) => {
+        $check::<KukaKr1000Titan, 6>();
+        $check::<FrankaPanda, 7>();
+        $check::<StanfordArm, 6>();
+        $check::<RandomRobot1, 1>();
+        $check::<RandomRobot2, 2>();
+        $check::<RandomRobot3, 3>();
+        $check::<RandomRobot4, 5>();
+        $check::<RandomRobot5, 8>();
+        $check::<RandomRobot6, 12>();
+    };
+}
+
 #[test]
 fn batches_are_bit_for_bit_the_f64_functions() {
-    batches_match::<KukaKr1000Titan, 6>();
-    batches_match::<FrankaPanda, 7>();
-    batches_match::<StanfordArm, 6>();
-    batches_match::<RandomRobot1, 1>();
-    batches_match::<RandomRobot2, 2>();
-    batches_match::<RandomRobot3, 3>();
-    batches_match::<RandomRobot4, 5>();
-    batches_match::<RandomRobot5, 8>();
-    batches_match::<RandomRobot6, 12>();
+    on_every_robot!(batches_match);
 }
 
 /// The f64 functions' AVX2 bodies against their baseline bodies, bit for bit, on random
@@ -357,15 +360,7 @@ fn f64_paths_match<R: Variants<N>, const N: usize>() {
             q[N - 1] = -3.0e5;
         }
         let paths = R::f64_paths(&q, &qd, &qdd, &payload);
-        #[cfg(target_arch = "x86_64")]
-        let expected = if std::is_x86_feature_detected!("avx2") {
-            2
-        } else {
-            1
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let expected = 1;
-        assert_eq!(paths.len(), expected);
+        assert_eq!(paths.len(), if dispatch::avx2() { 2 } else { 1 });
         let public = f64_outputs(
             robot.base_wrench_and_joint_torques(&q, &qd, &qdd),
             robot.joint_torques(&q, &qd, &qdd),
@@ -386,15 +381,7 @@ fn f64_paths_match<R: Variants<N>, const N: usize>() {
 
 #[test]
 fn f64_avx2_bodies_are_bit_for_bit_the_baseline_ones() {
-    f64_paths_match::<KukaKr1000Titan, 6>();
-    f64_paths_match::<FrankaPanda, 7>();
-    f64_paths_match::<StanfordArm, 6>();
-    f64_paths_match::<RandomRobot1, 1>();
-    f64_paths_match::<RandomRobot2, 2>();
-    f64_paths_match::<RandomRobot3, 3>();
-    f64_paths_match::<RandomRobot4, 5>();
-    f64_paths_match::<RandomRobot5, 8>();
-    f64_paths_match::<RandomRobot6, 12>();
+    on_every_robot!(f64_paths_match);
 }
 
 /// The f32 one pass on a fixture's states against Pinocchio's values: the largest error of

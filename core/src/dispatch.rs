@@ -8,32 +8,33 @@
 //! implies the FMA feature, but nothing here or in generated code asks for a fused
 //! `mul_add`), and each operation is IEEE-rounded alike at any width.
 
+/// Whether the CPU has the x86 feature `$feature`: detected once at run time with `std` (a
+/// cached flag afterwards); without `std`, whether the build targets it.
+macro_rules! cpu_has {
+    ($feature:tt) => {{
+        #[cfg(all(feature = "std", target_arch = "x86_64"))]
+        {
+            std::is_x86_feature_detected!($feature)
+        }
+        #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
+        {
+            cfg!(target_feature = $feature)
+        }
+    }};
+}
+
 /// Whether this CPU runs AVX2 (x86-64). Detected once at run time with `std` (a cached flag
 /// afterwards); without `std`, whether the build targets AVX2.
 #[inline]
 pub fn avx2() -> bool {
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    {
-        std::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
-    {
-        cfg!(target_feature = "avx2")
-    }
+    cpu_has!("avx2")
 }
 
 /// Whether this CPU runs AVX-512F (x86-64), for batches of eight states or more: one
 /// 512-bit register per value, and 32 of them. Detected as [`avx2`] is.
 #[inline]
 pub fn avx512() -> bool {
-    #[cfg(all(feature = "std", target_arch = "x86_64"))]
-    {
-        std::is_x86_feature_detected!("avx512f")
-    }
-    #[cfg(not(all(feature = "std", target_arch = "x86_64")))]
-    {
-        cfg!(target_feature = "avx512f")
-    }
+    cpu_has!("avx512f")
 }
 
 /// A body of generated code: a type with one function, so that [`fastest`] can call it
