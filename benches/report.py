@@ -71,8 +71,8 @@ def adjacent_ratio(stem):
 # copies.txt: stem baseline_ns avx2_ns ("-" without AVX2): the one pass's two compiled copies.
 copies = {row[0]: (number(row, 1), number(row, 2)) for row in lines("copies.txt")}
 compile_time = {row[0]: float(row[1]) for row in lines("compile_time.txt")}
-has_avx2 = 'avx2' in pathlib.Path('/proc/cpuinfo').read_text()
-has_avx512 = 'avx512f' in pathlib.Path('/proc/cpuinfo').read_text()
+cpu_flags = pathlib.Path('/proc/cpuinfo').read_text()
+has_avx2, has_avx512 = 'avx2' in cpu_flags, 'avx512f' in cpu_flags
 cpu = next((l.split(":", 1)[1].strip() for l in subprocess.run(["lscpu"], capture_output=True, text=True).stdout.splitlines() if l.startswith("Model name")), platform.processor())
 rustc = subprocess.run(["rustc", "--version"], capture_output=True, text=True).stdout.strip()
 

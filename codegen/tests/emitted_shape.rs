@@ -61,13 +61,9 @@ impl<'ast> Visit<'ast> for Shape {
     fn visit_item_impl(&mut self, item: &'ast syn::ItemImpl) {
         // The `RobotDynamics` impl only forwards to the inherent functions; a `Compiled` impl
         // is the body of the function its type is named after.
-        let compiled = item.trait_.as_ref().and_then(|(path, _)| {
-            let last = path.segments.last()?;
-            (last.ident == "Compiled").then_some(())
-        });
-        match (&item.trait_, compiled) {
-            (None, _) => syn::visit::visit_item_impl(self, item),
-            (Some(_), Some(())) => {
+        match &item.trait_ {
+            None => syn::visit::visit_item_impl(self, item),
+            Some((path, _)) if path.segments.last().is_some_and(|s| s.ident == "Compiled") => {
                 let syn::Type::Path(ty) = &*item.self_ty else {
                     return self.problems.push("a body on an unnamed type".into());
                 };
@@ -80,7 +76,7 @@ impl<'ast> Visit<'ast> for Shape {
                 syn::visit::visit_item_impl(self, item);
                 self.body = None;
             }
-            (Some(_), None) => {}
+            Some(_) => {}
         }
     }
     fn visit_impl_item_fn(&mut self, f: &'ast syn::ImplItemFn) {
@@ -236,10 +232,9 @@ fn generated_code_is_straight_line_and_folded() {
             9,
             "{file}: {generated:?}"
         );
-        // Every body compiled twice has its public function, which holds nothing but the call
-        // of the dispatcher; and every function with a body of its own is compiled twice.
-        let mut bodies = shape.bodies.clone();
-        let mut dispatchers = shape.dispatchers.clone();
+        // Every body compiled twice has its public function, which calls the dispatcher; and
+        // every function with a body of its own is compiled twice.
+        let (mut bodies, mut dispatchers) = (shape.bodies, shape.dispatchers);
         bodies.sort();
         dispatchers.sort();
         assert_eq!(bodies, dispatchers, "{file}");
