@@ -134,6 +134,14 @@ pub struct JointStatus<const N: usize> {
     pub in_contact: bool,
     /// Set on the sample that raises a contact.
     pub event: Option<JointEvent>,
+    /// The external torque's impulse since the observer started, N*m*s (N*s): the sum of its
+    /// per-step estimates, unfiltered. Over a contact it is what the joints saw of
+    /// `J^T (the contact's impulse)`; [`ImpulseHistory`](crate::ImpulseHistory) takes it over
+    /// a base contact's interval.
+    pub impulse: [f64; N],
+    /// When the observer started (its first sample after creation, a reset, a gap or a payload
+    /// change), s: `impulse` counts from there.
+    pub impulse_since: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -156,6 +164,8 @@ struct State<const N: usize> {
     onset: f64,
     /// Per joint, the largest |residual| / threshold since the onset of the last contact.
     peak_ratio: [f64; N],
+    impulse: [f64; N],
+    impulse_since: f64,
 }
 
 impl<const N: usize> State<N> {
@@ -166,6 +176,8 @@ impl<const N: usize> State<N> {
         in_contact: false,
         onset: 0.0,
         peak_ratio: [0.0; N],
+        impulse: [0.0; N],
+        impulse_since: 0.0,
     };
 }
 
@@ -295,12 +307,19 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
         if let Some(before) = &self.state.previous {
             let impulse = external_impulse(before, &mass, qd, &load, dt);
             let a = c.gain * dt / (1.0 + c.gain * dt);
-            for (r, i) in next.residual.iter_mut().zip(impulse) {
+            for ((r, sum), i) in next.residual.iter_mut().zip(&mut next.impulse).zip(impulse) {
                 *r += a * (i / dt - *r);
+                *sum += i;
             }
+        } else {
+            (next.impulse, next.impulse_since) = ([0.0; N], t);
         }
         let event = next.detect(t, &threshold, c);
-        let finite = next.residual.iter().all(|v| v.is_finite())
+        let finite = next
+            .residual
+            .iter()
+            .chain(&next.impulse)
+            .all(|v| v.is_finite())
             && mass.iter().flatten().chain(&load).all(|v| v.is_finite());
         if !finite {
             return Err(MonitorError::NonFiniteResult(Stage::Observer));
@@ -318,6 +337,8 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
             threshold,
             in_contact: next.in_contact,
             event,
+            impulse: next.impulse,
+            impulse_since: next.impulse_since,
         })
     }
 }

@@ -32,6 +32,7 @@
 extern crate std;
 
 pub mod collision;
+mod impulse_history;
 pub mod joint_monitor;
 pub mod localisation;
 mod surface;
@@ -47,15 +48,17 @@ pub use dh_core::dispatch;
 pub use dh_core::nalgebra;
 pub use dh_core::trig;
 pub use dh_core::{
-    Axis, Capsule, EstimatorConfig, EstimatorError, FrictionError, FrictionEstimator,
+    Axis, Capsule, EstimatorConfig, EstimatorError, FrictionError, FrictionEstimator, JointAxis,
     JointFriction, Lanes, Payload, PayloadError, PayloadEstimate, PayloadEstimator,
     PayloadRegressor, Real, RobotDynamics, Wrench,
 };
+pub use impulse_history::ImpulseHistory;
 pub use joint_monitor::{
     identify_friction, DriveSample, JointEvent, JointMonitor, JointMonitorConfig, JointStatus,
 };
 pub use localisation::{
-    fit_contact, fit_contact_on, locate_contact, ContactEstimate, ContactFit, LineOfAction,
+    fit_contact, fit_contact_on, fit_contact_with_joints, locate_contact, ContactEstimate,
+    ContactFit, JointImpulse, LineOfAction,
 };
 
 /// The runtime model: robot files read at run time, the f64 recursion, kinematics,
@@ -91,6 +94,8 @@ pub mod __private {
     pub use dh_core::dispatch::{fastest, fastest_lanes, Compiled};
     pub use dh_core::math::{cos, sin, sin_cos};
     pub use dh_core::nalgebra::{ArrayStorage, SMatrix};
-    pub use dh_core::{Capsule, Lanes, Payload, PayloadRegressor, Real, RobotDynamics, Wrench};
+    pub use dh_core::{
+        Capsule, JointAxis, Lanes, Payload, PayloadRegressor, Real, RobotDynamics, Wrench,
+    };
     pub use dh_macro::dh_robot_impl;
 }

@@ -3,10 +3,10 @@
 //! point of the robot's surface it passes through.
 
 use crate::surface::{entry, nearest, Sheet};
-use crate::{Capsule, Wrench};
+use crate::{Capsule, JointAxis, Wrench};
 use dh_core::math::sqrt;
 use dh_core::segment_distance;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// The line a single force acts along.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -125,20 +125,68 @@ pub struct ContactFit {
     pub normal: Vector3<f64>,
     /// The force at `point` that fits best (in the wrench's units: N, or N*s for an impulse).
     pub force: Vector3<f64>,
-    /// What that force leaves unexplained: |[F; p x F] - wrench|, force and moment alike.
+    /// What that force leaves unexplained: |[F; p x F] - wrench|, force and moment alike
+    /// (with [`fit_contact_with_joints`], the joints' weighted misses too).
     pub misfit: f64,
 }
 
 /// How far back along the force a pusher's path is checked for other links, m.
 const APPROACH_LENGTH: f64 = 3.0;
 
+/// What the drives saw of a contact, for a fit that explains it as well as the base wrench:
+/// the joints' external torque (the generalised-momentum observer's, [`crate::JointMonitor`]),
+/// integrated over the same interval as the wrench (or at the same instant, for a wrench
+/// rather than an impulse).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct JointImpulse<const L: usize> {
+    /// Each joint's axis at the contact's pose; joint i moves capsule i and the later ones.
+    pub axes: [JointAxis; L],
+    /// Each joint's external torque (N*m, N for a prismatic joint), or its impulse (N*m*s).
+    pub impulse: [f64; L],
+    /// How much each joint's row weighs against a wrench component: the wrench's noise over
+    /// the joint's (a joint measured ten times better than the sensor weighs 10). Zero leaves
+    /// a joint out.
+    pub weight: [f64; L],
+}
+
 /// The force F at p that best explains the wrench (f, m): least squares of
 /// |F - f|^2 + |p x F - m|^2, whose normal matrix (1 + |p|^2) I - p p^T has the inverse
-/// (I + p p^T) / (1 + |p|^2).
-fn best_force(p: &Vector3<f64>, f: &Vector3<f64>, m: &Vector3<f64>) -> (Vector3<f64>, f64) {
+/// (I + p p^T) / (1 + |p|^2). With joint torques, their rows join it: a force on capsule
+/// `link` gives joints up to `link` the torque g_i . F and the later ones none.
+fn best_force<const L: usize>(
+    p: &Vector3<f64>,
+    f: &Vector3<f64>,
+    m: &Vector3<f64>,
+    link: usize,
+    joints: Option<&JointImpulse<L>>,
+) -> (Vector3<f64>, f64) {
     let rhs = f + m.cross(p);
-    let force = (rhs + p * p.dot(&rhs)) / (1.0 + p.norm_squared());
-    let misfit = sqrt((force - f).norm_squared() + (p.cross(&force) - m).norm_squared());
+    let Some(joints) = joints else {
+        let force = (rhs + p * p.dot(&rhs)) / (1.0 + p.norm_squared());
+        let misfit = sqrt((force - f).norm_squared() + (p.cross(&force) - m).norm_squared());
+        return (force, misfit);
+    };
+    let mut normal = Matrix3::identity() * (1.0 + p.norm_squared()) - p * p.transpose();
+    let mut rhs = rhs;
+    let mut levers = [Vector3::zeros(); L];
+    for (i, lever) in levers.iter_mut().enumerate().take(link + 1) {
+        let w2 = joints.weight[i] * joints.weight[i];
+        *lever = joints.axes[i].lever(p);
+        normal += *lever * lever.transpose() * w2;
+        rhs += *lever * (joints.impulse[i] * w2);
+    }
+    // Positive definite: the identity's part alone is.
+    let force = normal
+        .cholesky()
+        .map_or(Vector3::zeros(), |c| c.solve(&rhs));
+    let joint_misfit: f64 = (0..L)
+        .map(|i| {
+            let miss = joints.weight[i] * (levers[i].dot(&force) - joints.impulse[i]);
+            miss * miss
+        })
+        .sum();
+    let misfit =
+        sqrt((force - f).norm_squared() + (p.cross(&force) - m).norm_squared() + joint_misfit);
     (force, misfit)
 }
 
@@ -168,10 +216,54 @@ pub fn fit_contact_on<const L: usize>(
     candidates: &[bool; L],
     min_force: f64,
 ) -> Option<ContactFit> {
+    fit(wrench, capsules, candidates, min_force, None)
+}
+
+/// [`fit_contact_on`] with the joints' torques: the single force on the candidate links'
+/// capsules that explains the base wrench and the joints' external torques together
+/// ([`JointImpulse`], each joint weighed by its noise against the sensor's). Where a joint is
+/// measured better than the sensor, its row holds the point where the wrench's noise would
+/// move it; and a later joint's torque counts against the earlier links, which cannot give it
+/// any. `None` as for [`fit_contact_on`], or if a joint's values are not finite.
+pub fn fit_contact_with_joints<const L: usize>(
+    wrench: &Wrench,
+    joints: &JointImpulse<L>,
+    capsules: &[Option<Capsule>; L],
+    candidates: &[bool; L],
+    min_force: f64,
+) -> Option<ContactFit> {
+    let finite = joints
+        .impulse
+        .iter()
+        .chain(&joints.weight)
+        .all(|v| v.is_finite())
+        && joints.axes.iter().all(|a| {
+            a.point
+                .iter()
+                .chain(a.direction.iter())
+                .all(|v| v.is_finite())
+        });
+    if !finite {
+        return None;
+    }
+    fit(wrench, capsules, candidates, min_force, Some(joints))
+}
+
+fn fit<const L: usize>(
+    wrench: &Wrench,
+    capsules: &[Option<Capsule>; L],
+    candidates: &[bool; L],
+    min_force: f64,
+    joints: Option<&JointImpulse<L>>,
+) -> Option<ContactFit> {
     let (w, scale) = well_scaled(wrench)?;
     if scale != 1.0 {
-        // Fitted at unit scale: the fit is linear in the wrench.
-        let mut fit = fit_contact_on(&w, capsules, candidates, min_force / scale)?;
+        // Fitted at unit scale: the fit is linear in the wrench (and the joints' torques).
+        let scaled = joints.map(|j| JointImpulse {
+            impulse: j.impulse.map(|x| x / scale),
+            ..*j
+        });
+        let mut fit = fit(&w, capsules, candidates, min_force / scale, scaled.as_ref())?;
         fit.force *= scale;
         fit.misfit *= scale;
         return (fit.force.iter().all(|v| v.is_finite()) && fit.misfit.is_finite()).then_some(fit);
@@ -186,7 +278,7 @@ pub fn fit_contact_on<const L: usize>(
     // A candidate that fits better than `to_beat`, pushes into the surface and can be reached.
     let evaluate = |link: usize, sheet: &Sheet, s: f64, around: Vector3<f64>, to_beat: f64| {
         let (point, normal) = sheet.at_around(s, around);
-        let (force, misfit) = best_force(&point, &f, &m);
+        let (force, misfit) = best_force(&point, &f, &m, link, joints);
         if misfit >= to_beat || force.dot(&normal) >= 0.0 {
             return None;
         }
@@ -425,6 +517,129 @@ mod tests {
         assert!(fit_error < line_error, "fit {fit_error} line {line_error}");
         assert!(fit_contact(&Wrench::ZERO, &capsules, 1.0).is_none());
         assert!(fit_contact(&exact, &[None, None], 1.0).is_none());
+    }
+
+    /// A vertical link 0 (joint 0 about z through the origin) and a horizontal link 1 (joint 1
+    /// about y through the top of link 0).
+    fn two_link_arm() -> ([Option<Capsule>; 2], [JointAxis; 2]) {
+        (
+            [
+                Some(Capsule::new([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], 0.1)),
+                Some(Capsule::new([0.0, 0.0, 1.0], [1.0, 0.0, 1.0], 0.08)),
+            ],
+            [
+                JointAxis::new([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], true),
+                JointAxis::new([0.0, 0.0, 1.0], [0.0, 1.0, 0.0], true),
+            ],
+        )
+    }
+
+    /// The joints' torques of a force at `at` on capsule `link`: joints up to it take their
+    /// moment about their axis.
+    fn joint_torques_of(
+        axes: &[JointAxis; 2],
+        link: usize,
+        force: Vector3<f64>,
+        at: Vector3<f64>,
+    ) -> [f64; 2] {
+        core::array::from_fn(|i| {
+            if i <= link {
+                axes[i].direction.dot(&(at - axes[i].point).cross(&force))
+            } else {
+                0.0
+            }
+        })
+    }
+
+    #[test]
+    fn the_joints_torques_move_a_noisy_fit_to_the_contact() {
+        let (capsules, axes) = two_link_arm();
+        // On top of link 1, 0.3 m out, pushed down and sideways.
+        let (force, at) = (
+            Vector3::new(20.0, 30.0, -90.0),
+            Vector3::new(0.3, 0.0, 1.08),
+        );
+        let exact = wrench_of_force_at(force, at);
+        let joints = JointImpulse {
+            axes,
+            impulse: joint_torques_of(&axes, 1, force, at),
+            weight: [10.0; 2],
+        };
+        // The torques by hand: joint 0 takes (p x F).z = 0.3 * 30, joint 1 the moment about y
+        // through (0, 0, 1): 0.08 * 20 - 0.3 * (-90).
+        assert!((joints.impulse[0] - 9.0).abs() < 1e-12);
+        assert!((joints.impulse[1] - 28.6).abs() < 1e-12);
+        let fit = fit_contact_with_joints(&exact, &joints, &capsules, &[true; 2], 1.0).unwrap();
+        assert_eq!(fit.link, 1);
+        assert!((fit.point - at).norm() < 1e-6, "{:?}", fit.point);
+        assert!((fit.force - force).norm() < 1e-4 && fit.misfit < 1e-4);
+        // With no weight on the joints, the base wrench's fit.
+        let unweighted = JointImpulse {
+            weight: [0.0; 2],
+            ..joints
+        };
+        let noisy = exact + Wrench::from_array([4.0, -4.0, 4.0, -4.0, 4.0, 4.0]);
+        let a = fit_contact_with_joints(&noisy, &unweighted, &capsules, &[true; 2], 1.0).unwrap();
+        let b = fit_contact_on(&noisy, &capsules, &[true; 2], 1.0).unwrap();
+        assert_eq!(a.link, b.link);
+        assert!((a.point - b.point).norm() < 1e-9 && (a.misfit - b.misfit).abs() < 1e-9);
+        // Noise of 4 N and 4 N*m on every axis of the wrench in every sign pattern, the joints'
+        // torques measured ten times better: the joints bring the fits nearer, on the right
+        // link every time.
+        let (mut with, mut without) = ((0.0, 0), (0.0, 0));
+        for pattern in 0..64u32 {
+            let noise: [f64; 6] =
+                core::array::from_fn(|k| if pattern >> k & 1 == 1 { 4.0 } else { -4.0 });
+            let noisy = exact + Wrench::from_array(noise);
+            let a = fit_contact_with_joints(&noisy, &joints, &capsules, &[true; 2], 1.0).unwrap();
+            let b = fit_contact(&noisy, &capsules, 1.0).unwrap();
+            with = (
+                with.0 + (a.point - at).norm(),
+                with.1 + usize::from(a.link == 1),
+            );
+            without = (
+                without.0 + (b.point - at).norm(),
+                without.1 + usize::from(b.link == 1),
+            );
+        }
+        assert!(
+            with.0 < 0.5 * without.0,
+            "with {with:?} without {without:?}"
+        );
+        assert_eq!(with.1, 64, "with {with:?} without {without:?}");
+    }
+
+    #[test]
+    fn a_later_joints_torque_rules_out_the_earlier_link() {
+        let (capsules, axes) = two_link_arm();
+        // On the side of link 0, pushed along -y, just below link 1.
+        let (force, at) = (Vector3::new(0.0, -50.0, 0.0), Vector3::new(0.0, 0.1, 0.85));
+        let exact = wrench_of_force_at(force, at);
+        let on_link_0 = JointImpulse {
+            axes,
+            impulse: joint_torques_of(&axes, 0, force, at),
+            weight: [10.0; 2],
+        };
+        let fit = fit_contact_with_joints(&exact, &on_link_0, &capsules, &[true; 2], 1.0).unwrap();
+        assert_eq!(fit.link, 0);
+        assert!((fit.point - at).norm() < 1e-6, "{:?}", fit.point);
+        // Joint 1 reports a torque link 0 cannot give it (costing 10 * 5 there): the fit leaves
+        // link 0, where the wrench alone is exact, for the point of link 1 that explains both
+        // better.
+        let joint_1_torque = JointImpulse {
+            impulse: [on_link_0.impulse[0], 5.0],
+            ..on_link_0
+        };
+        let fit =
+            fit_contact_with_joints(&exact, &joint_1_torque, &capsules, &[true; 2], 1.0).unwrap();
+        assert_eq!(fit.link, 1, "{fit:?}");
+        assert!(fit.misfit < 10.0 * 5.0, "{fit:?}");
+        // Non-finite torques give nothing.
+        let nan = JointImpulse {
+            impulse: [f64::NAN, 0.0],
+            ..on_link_0
+        };
+        assert!(fit_contact_with_joints(&exact, &nan, &capsules, &[true; 2], 1.0).is_none());
     }
 
     #[test]

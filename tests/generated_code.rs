@@ -354,3 +354,71 @@ fn capsules_follow_independent_forward_kinematics() {
     }
     assert!(FrankaPanda::capsules(&[0.0; 7]).iter().all(Option::is_none));
 }
+
+/// `joint_axes` against the test's own forward kinematics (each convention's matrices taken
+/// literally), and as the Jacobian: a payload's weight at the flange gives every joint
+/// `lever(p) . (m g)` more static torque, by the recursion. The runtime model agrees.
+fn check_joint_axes<R: RobotDynamics<N> + Default, const N: usize>(path: &str) {
+    let robot = parse_robot(
+        path,
+        &std::fs::read_to_string(format!("{}/{path}", env!("CARGO_MANIFEST_DIR"))).unwrap(),
+    )
+    .unwrap();
+    let runtime = dh_dynamics::RuntimeRobot::<N>::new(robot.clone()).unwrap();
+    let rt = robot.sensor.rotation().transpose();
+    let payload = dh_dynamics::Payload::new(40.0, [0.05, -0.03, 0.12], [0.0; 6]).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(23);
+    for _ in 0..100 {
+        let (q, _, _) = random_state::<N>(&mut rng);
+        let axes = R::default().joint_axes(&q);
+        let bodies = physics::bodies(&robot, &q);
+        for (i, (axis, body)) in axes.iter().zip(&bodies).enumerate() {
+            let what = format!("{path} joint {}", i + 1);
+            assert_eq!(
+                axis.revolute,
+                robot.joints[i].kind == dh_model::model::JointKind::Revolute
+            );
+            let direction = rt * body.axis;
+            assert_close(
+                axis.direction.as_slice(),
+                direction.as_slice(),
+                1e-12,
+                &what,
+            );
+            // Any point of the line will do.
+            let apart = axis.point - rt * (body.axis_point - robot.sensor.origin);
+            assert!(apart.cross(&direction).norm() < 1e-12, "{what}: {apart:?}");
+            let other = runtime.joint_axes(&q)[i];
+            assert_close(
+                &[other.point.as_slice(), other.direction.as_slice()].concat(),
+                &[axis.point.as_slice(), axis.direction.as_slice()].concat(),
+                1e-12,
+                &what,
+            );
+        }
+        let flange = dh_model::kinematics::point_in_sensor_frame(&robot, &q, N, &payload.com());
+        let weight = rt * robot.gravity * payload.mass();
+        let carried = R::default().gravity_torques_with_payload(&q, &payload);
+        let plain = R::default().gravity_torques(&q);
+        let added: Vec<f64> = (0..N).map(|i| carried[i] - plain[i]).collect();
+        // The joints hold the weight: their torque is the opposite of what it exerts.
+        let expected: Vec<f64> = axes
+            .iter()
+            .map(|a| -a.lever(&flange).dot(&weight))
+            .collect();
+        assert_close(&added, &expected, 1e-10, &format!("{path} payload torques"));
+    }
+}
+
+#[test]
+fn joint_axes_follow_independent_kinematics_and_give_the_jacobian() {
+    check_joint_axes::<KukaKr1000Titan, 6>("robots/kuka_kr1000.yaml");
+    check_joint_axes::<FrankaPanda, 7>("robots/franka_panda.yaml");
+    check_joint_axes::<StanfordArm, 6>("robots/stanford_arm.yaml");
+    check_joint_axes::<RandomRobot1, 1>("tests/robots/random_robot_1.yaml");
+    check_joint_axes::<RandomRobot2, 2>("tests/robots/random_robot_2.yaml");
+    check_joint_axes::<RandomRobot3, 3>("tests/robots/random_robot_3.yaml");
+    check_joint_axes::<RandomRobot4, 5>("tests/robots/random_robot_4.yaml");
+    check_joint_axes::<RandomRobot5, 8>("tests/robots/random_robot_5.yaml");
+    check_joint_axes::<RandomRobot6, 12>("tests/robots/random_robot_6.yaml");
+}

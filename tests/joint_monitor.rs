@@ -5,8 +5,8 @@
 
 use dh_dynamics::collision::Input;
 use dh_dynamics::{
-    identify_friction, DriveSample, JointFriction, JointMonitor, JointMonitorConfig, MonitorError,
-    Payload, RobotDynamics, RuntimeRobot,
+    identify_friction, DriveSample, ImpulseHistory, JointFriction, JointMonitor,
+    JointMonitorConfig, MonitorError, Payload, RobotDynamics, RuntimeRobot,
 };
 
 const TURNTABLE: &str = "name: turntable\nconvention: modified\nunits: {length: m, angle: rad, inertia: kg*m^2}\njoints:\n  - type: revolute\n    alpha: 0\n    a: 0\n    d: 0\n    theta: 0\n    link:\n      mass: 2.0\n      com: [0.5, 0, 0]\n      inertia: {xx: 0.1, yy: 0.2, zz: 0.3}\n";
@@ -74,8 +74,15 @@ fn the_residual_follows_an_external_torque_with_the_observer_time_constant() {
     let model = JointFriction::new([friction.0], [friction.1], 0.01).unwrap();
     let mut monitor = JointMonitor::new(turntable(), config, model).unwrap();
     let mut raised = None;
+    let mut history = ImpulseHistory::<1, 256>::new();
     for &(t, q, qd, tau) in &rows {
         let status = monitor.update(t, &[q], &[qd], &[tau]).unwrap();
+        history.push(t, &status);
+        if (t - (onset - 0.01)).abs() < 1e-9 {
+            // Over 0.2 s before the contact: nothing but the trapezoidal rule's error.
+            let before = history.between(onset - 0.21, onset - 0.01).unwrap();
+            assert!(before[0].abs() < 1e-4, "{before:?}");
+        }
         if t < onset {
             // Exact model: nothing unexplained but the trapezoidal rule's error where the
             // Coulomb part reverses steeply (over 0.01 rad/s): 0.5 % of the contact's torque.
@@ -98,6 +105,10 @@ fn the_residual_follows_an_external_torque_with_the_observer_time_constant() {
     // the sample at the onset).
     let e = raised.expect("the contact is raised");
     assert!((e.time - onset - 0.0149).abs() <= 0.0021, "{}", e.time);
+    // The running impulse is the torque's, unfiltered: 0.4 N*m over the 151 steps that end
+    // from 1.05 s to 1.2 s, while the filtered residual still climbs.
+    let impulse = history.between(onset + 0.05, 1.2).unwrap();
+    assert!((impulse[0] - 0.4 * 0.151).abs() < 1e-4, "{impulse:?}");
     assert_eq!((e.joint, monitor.isolated_link()), (0, Some(0)));
 }
 

@@ -154,6 +154,7 @@ pub fn generate(
         functions.push(tokens);
     }
     functions.push(emit_capsules(robot, krate));
+    functions.push(emit_joint_axes(robot, krate));
     docs.push(String::new());
     docs.extend(LEGEND.iter().map(|line| (*line).to_owned()));
     let joint_names = robot.joints.iter().map(|j| j.name.as_str());
@@ -266,6 +267,10 @@ pub fn generate(
             #[inline]
             fn capsules(&self, q: #state) -> [#p::Option<#p::Capsule>; #n] {
                 Self::capsules(q)
+            }
+            #[inline]
+            fn joint_axes(&self, q: #state) -> [#p::JointAxis; #n] {
+                Self::joint_axes(q)
             }
             #[inline]
             fn base_wrench_with_payload(
@@ -503,56 +508,125 @@ fn emit_function(
     function
 }
 
-/// `capsules(q)`: each link's capsule in {S} at joint positions q, from straight-line
-/// forward kinematics recorded on the same kind of graph.
+/// A function of `q` from forward kinematics recorded on the same kind of graph as the
+/// dynamics, one entry per joint: what `capsules` and `joint_axes` are made of. `emit`'s
+/// `values` gives each joint's six numbers (or none), named `<label><joint>_<axis>` with the
+/// first label for the first three; `entry` turns a joint's six rendered values into its
+/// entry of the returned array.
+struct KinematicsFunction<'a> {
+    name: &'a str,
+    doc: [&'a str; 2],
+    returns: TokenStream,
+    labels: [&'a str; 2],
+}
+
+impl KinematicsFunction<'_> {
+    fn emit(
+        &self,
+        robot: &Robot,
+        krate: &TokenStream,
+        values: impl FnOnce(&[Expr]) -> Vec<Option<[Expr; 6]>>,
+        mut entry: impl FnMut(usize, Option<&[TokenStream]>) -> TokenStream,
+    ) -> TokenStream {
+        let p = quote! { #krate::__private };
+        let graph = Graph::new();
+        let q: Vec<Expr> = (0..robot.dof())
+            .map(|i| Expr::input(&graph, Input::Q(i)))
+            .collect();
+        let per_joint = values(&q);
+        let mut outputs = Vec::new();
+        let mut output_names = Vec::new();
+        for (i, six) in per_joint.iter().enumerate() {
+            for (j, e) in six.iter().flatten().enumerate() {
+                outputs.push(e.id_in(&graph));
+                let label = self.labels[j / 3];
+                output_names.push(format!("{label}{}_{}", i + 1, ["x", "y", "z"][j % 3]));
+            }
+        }
+        let recorded = Recorded {
+            graph,
+            outputs,
+            output_names,
+        };
+        let body = render(&recorded);
+        let lets = statements(&body, krate, Scalar::F64);
+        let rendered: Vec<TokenStream> = body.outputs.iter().map(|o| parse(o)).collect();
+        let mut next = rendered.chunks(6);
+        let entries: Vec<TokenStream> = (per_joint.iter().enumerate())
+            .map(|(i, six)| entry(i, six.as_ref().and_then(|_| next.next())))
+            .collect();
+        let n = Literal::usize_unsuffixed(robot.dof());
+        let q = parameter("q", body.inputs_used[0]);
+        let (name, doc, returns) = (format_ident!("{}", self.name), self.doc, &self.returns);
+        let cost = format!(" Cost: {}.", recorded.count());
+        quote! {
+            #(#[doc = #doc])*
+            #[doc = #cost]
+            #[inline]
+            #[must_use]
+            pub fn #name(#q: &[#p::f64; #n]) -> [#returns; #n] {
+                #lets
+                [#(#entries),*]
+            }
+        }
+    }
+}
+
+/// `capsules(q)`: each link's capsule in {S} at joint positions q.
 fn emit_capsules(robot: &Robot, krate: &TokenStream) -> TokenStream {
     let p = quote! { #krate::__private };
-    let graph = Graph::new();
-    let q: Vec<Expr> = (0..robot.dof())
-        .map(|i| Expr::input(&graph, Input::Q(i)))
-        .collect();
-    let points = dh_model::kinematics::capsule_points(robot, &q);
-    let mut outputs = Vec::new();
-    let mut output_names = Vec::new();
-    for (i, point) in points.iter().enumerate() {
-        let Some(point) = point else { continue };
-        for (k, e) in point.iter().enumerate() {
-            outputs.push(e.id_in(&graph));
-            let end = if k < 3 { "from" } else { "to" };
-            output_names.push(format!("{end}{}_{}", i + 1, ["x", "y", "z"][k % 3]));
-        }
+    KinematicsFunction {
+        name: "capsules",
+        doc: [
+            " Each link's capsule (from the robot file) in {S} at joint positions `q`, `None`",
+            " for links without one: the robot's surface for contact localisation.",
+        ],
+        returns: quote! { #p::Option<#p::Capsule> },
+        labels: ["from", "to"],
     }
-    let recorded = Recorded {
-        graph,
-        outputs,
-        output_names,
-    };
-    let body = render(&recorded);
-    let lets = statements(&body, krate, Scalar::F64);
-    let mut values = body.outputs.iter().map(|o| parse(o));
-    let entries = robot.joints.iter().map(|joint| match &joint.link.capsule {
-        Some(capsule) => {
-            let v: Vec<TokenStream> = values.by_ref().take(6).collect();
-            let (from, to) = v.split_at(3);
-            let radius = Literal::f64_unsuffixed(capsule.radius);
-            quote! { #p::Some(#p::Capsule::new([#(#from),*], [#(#to),*], #radius)) }
-        }
-        None => quote! { #p::None },
-    });
-    let n = Literal::usize_unsuffixed(robot.dof());
-    let q = parameter("q", body.inputs_used[0]);
-    let cost = format!(" Cost: {}.", recorded.count());
-    quote! {
-        /// Each link's capsule (from the robot file) in {S} at joint positions `q`, `None`
-        /// for links without one: the robot's surface for contact localisation.
-        #[doc = #cost]
-        #[inline]
-        #[must_use]
-        pub fn capsules(#q: &[#p::f64; #n]) -> [#p::Option<#p::Capsule>; #n] {
-            #lets
-            [#(#entries),*]
-        }
+    .emit(
+        robot,
+        krate,
+        |q| dh_model::kinematics::capsule_points(robot, q),
+        |i, values| match (values, &robot.joints[i].link.capsule) {
+            (Some(v), Some(capsule)) => {
+                let (from, to) = v.split_at(3);
+                let radius = Literal::f64_unsuffixed(capsule.radius);
+                quote! { #p::Some(#p::Capsule::new([#(#from),*], [#(#to),*], #radius)) }
+            }
+            _ => quote! { #p::None },
+        },
+    )
+}
+
+/// `joint_axes(q)`: each joint's axis in {S} at joint positions q.
+fn emit_joint_axes(robot: &Robot, krate: &TokenStream) -> TokenStream {
+    let p = quote! { #krate::__private };
+    KinematicsFunction {
+        name: "joint_axes",
+        doc: [
+            " Each joint's axis in {S} at joint positions `q`: a force `F` at a point `p` of a",
+            " link that joint i moves gives it the torque `joint_axes(q)[i].lever(p).dot(F)`.",
+        ],
+        returns: quote! { #p::JointAxis },
+        labels: ["point", "axis"],
     }
+    .emit(
+        robot,
+        krate,
+        |q| {
+            (dh_model::kinematics::joint_axis_values(robot, q).into_iter())
+                .map(Some)
+                .collect()
+        },
+        |i, values| {
+            let Some((point, direction)) = values.map(|v| v.split_at(3)) else {
+                unreachable!("every joint has an axis")
+            };
+            let revolute = robot.joints[i].kind == dh_model::model::JointKind::Revolute;
+            quote! { #p::JointAxis::new([#(#point),*], [#(#direction),*], #revolute) }
+        },
+    )
 }
 
 /// The expansion formatted with prettyplease, for review and snapshots. Machine-independent:
@@ -604,6 +678,7 @@ pub fn stub(
             _qdd: #state,
         ) -> (#p::Wrench, [#p::f64; #n]) { #never }
         pub fn capsules #generics(_q: #state) -> [#p::Option<#p::Capsule>; #n] { #never }
+        pub fn joint_axes #generics(_q: #state) -> [#p::JointAxis; #n] { #never }
         pub fn base_wrench_with_payload #generics(_q: #state, _qd: #state, _qdd: #state, _payload: &#p::Payload) -> #p::Wrench { #never }
         pub fn gravity_wrench_with_payload #generics(_q: #state, _payload: &#p::Payload) -> #p::Wrench { #never }
         pub fn joint_torques_with_payload #generics(_q: #state, _qd: #state, _qdd: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }
@@ -667,6 +742,7 @@ pub fn stub(
                     _qdd: #state,
                 ) -> (#p::Wrench, [#p::f64; #n]) { #never }
                 fn capsules(&self, _q: #state) -> [#p::Option<#p::Capsule>; #n] { #never }
+                fn joint_axes(&self, _q: #state) -> [#p::JointAxis; #n] { #never }
                 fn base_wrench_with_payload(&self, _q: #state, _qd: #state, _qdd: #state, _payload: &#p::Payload) -> #p::Wrench { #never }
                 fn gravity_wrench_with_payload(&self, _q: #state, _payload: &#p::Payload) -> #p::Wrench { #never }
                 fn joint_torques_with_payload(&self, _q: #state, _qd: #state, _qdd: #state, _payload: &#p::Payload) -> [#p::f64; #n] { #never }

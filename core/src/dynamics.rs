@@ -1,7 +1,7 @@
 //! The trait that every robot model implements: the types `dh_robot!` generates (unit structs,
 //! so `&self` costs nothing) and runtime models loaded from a file or identified.
 
-use crate::{Capsule, Payload, Wrench};
+use crate::{Capsule, JointAxis, Payload, Wrench};
 
 /// The payload's share of the base wrench, linear in its ten parameters: `Y * p` with `p =`
 /// [`Payload::parameters`] is what the payload adds to [`RobotDynamics::base_wrench`]. Rows are
@@ -91,6 +91,9 @@ pub trait RobotDynamics<const N: usize> {
     ) -> (Wrench, [f64; N]);
     /// Each link's capsule in {S} at `q` (`None` where the file gives none).
     fn capsules(&self, q: &[f64; N]) -> [Option<Capsule>; N];
+    /// Each joint's axis in {S} at `q`: the Jacobian of a contact point, for fitting a contact
+    /// to the drives' torques as well as the base wrench.
+    fn joint_axes(&self, q: &[f64; N]) -> [JointAxis; N];
     /// [`base_wrench`](Self::base_wrench) with `payload` fixed to the last link.
     fn base_wrench_with_payload(
         &self,
@@ -207,6 +210,10 @@ impl<R: RobotDynamics<N> + ?Sized, const N: usize> RobotDynamics<N> for &R {
     }
     fn capsules(&self, q: &[f64; N]) -> [Option<Capsule>; N] {
         (**self).capsules(q)
+    }
+    #[inline]
+    fn joint_axes(&self, q: &[f64; N]) -> [JointAxis; N] {
+        (**self).joint_axes(q)
     }
     #[inline]
     fn base_wrench_with_payload(

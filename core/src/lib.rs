@@ -17,6 +17,7 @@ pub mod dispatch;
 mod dynamics;
 mod friction;
 pub mod inertia;
+mod joint_axis;
 mod lanes;
 pub mod math;
 mod payload;
@@ -32,6 +33,7 @@ pub use capsule::{nearest_on_segment, point_segment_distance, segment_distance, 
 pub use dynamics::{PayloadRegressor, RobotDynamics};
 pub use friction::{FrictionError, FrictionEstimator, JointFriction};
 pub use inertia::{check_inertia, InertiaProblem};
+pub use joint_axis::JointAxis;
 pub use lanes::Lanes;
 pub use payload::{Payload, PayloadError};
 pub use payload_estimation::{EstimatorConfig, EstimatorError, PayloadEstimate, PayloadEstimator};

@@ -167,6 +167,11 @@ impl SensorFrame {
         mat_vec(&r_t, &(p.clone() - constant_vector(&self.origin)))
     }
 
+    /// A direction given in {0}, in {S}.
+    pub fn vector<S: Scalar>(&self, v: &Vector3<S>) -> Vector3<S> {
+        mat_vec(&constant_matrix::<S>(&self.rotation.transpose()), v)
+    }
+
     /// A wrench given in {0} with its moment about the origin of {0}: in {S}, moment about
     /// the origin of {S}.
     pub fn wrench<S: Scalar>(

@@ -65,18 +65,39 @@ pub fn capsule_points<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<Option<[S; 6]>> 
                 let point = |p: &Vector3<f64>| {
                     sensor.point(&(origin.clone() + mat_vec(rotation, &constant_vector(p))))
                 };
-                let (a, b) = (point(&capsule.from), point(&capsule.to));
-                [
-                    a.x.clone(),
-                    a.y.clone(),
-                    a.z.clone(),
-                    b.x.clone(),
-                    b.y.clone(),
-                    b.z.clone(),
-                ]
+                six(&point(&capsule.from), &point(&capsule.to))
             })
         })
         .collect()
+}
+
+/// Each joint's axis in {S} (the Jacobian's columns): a point of it and its unit direction,
+/// flattened as [point x, y, z, direction x, y, z]. Joint i turns or slides along z of frame
+/// {i} in the modified convention and of frame {i-1} in the standard one.
+pub fn joint_axis_values<S: Scalar>(robot: &Robot, q: &[S]) -> Vec<[S; 6]> {
+    let frames = link_frames(robot, q);
+    let sensor = SensorFrame::of(&robot.sensor);
+    let base = (Matrix3::<S>::identity(), Vector3::<S>::zeros());
+    (0..robot.dof())
+        .map(|i| {
+            let (rotation, origin) = match robot.convention {
+                Convention::Modified => &frames[i],
+                Convention::Standard if i == 0 => &base,
+                Convention::Standard => &frames[i - 1],
+            };
+            six(
+                &sensor.point(origin),
+                &sensor.vector(&rotation.column(2).into_owned()),
+            )
+        })
+        .collect()
+}
+
+/// Two vectors' coordinates one after the other.
+fn six<S: Scalar>(a: &Vector3<S>, b: &Vector3<S>) -> [S; 6] {
+    let [x, y, z] = [0, 1, 2].map(|k| a[k].clone());
+    let [u, v, w] = [0, 1, 2].map(|k| b[k].clone());
+    [x, y, z, u, v, w]
 }
 
 /// A point given in link i's frame (`link` counts from 1), in {S}, at joint positions `q`.

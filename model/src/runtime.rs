@@ -3,10 +3,10 @@
 
 use crate::chain::Chain;
 use crate::diagnostics::FileError;
-use crate::kinematics::capsule_points;
-use crate::model::Robot;
+use crate::kinematics::{capsule_points, joint_axis_values};
+use crate::model::{JointKind, Robot};
 use crate::newton_euler::{payload_regressor, reference, reference_with_payload, Dynamics};
-use dh_core::{Capsule, Payload, PayloadRegressor, RobotDynamics, Wrench};
+use dh_core::{Capsule, JointAxis, Payload, PayloadRegressor, RobotDynamics, Wrench};
 use std::fmt;
 use std::path::Path;
 use std::str::FromStr;
@@ -156,6 +156,15 @@ impl<const N: usize> RobotDynamics<N> for RuntimeRobot<N> {
             let radius = self.robot.joints[i].link.capsule.as_ref()?.radius;
             let p = points[i]?;
             Some(Capsule::new([p[0], p[1], p[2]], [p[3], p[4], p[5]], radius))
+        })
+    }
+
+    fn joint_axes(&self, q: &[f64; N]) -> [JointAxis; N] {
+        let values = joint_axis_values::<f64>(&self.robot, q);
+        core::array::from_fn(|i| {
+            let v = values[i];
+            let revolute = self.robot.joints[i].kind == JointKind::Revolute;
+            JointAxis::new([v[0], v[1], v[2]], [v[3], v[4], v[5]], revolute)
         })
     }
 

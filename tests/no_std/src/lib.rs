@@ -4,8 +4,8 @@
 #![no_std]
 
 use dh_dynamics::{
-    fit_contact, locate_contact, CollisionMonitor, MonitorConfig, MonitorError, RobotDynamics,
-    Status, Wrench,
+    fit_contact, fit_contact_with_joints, locate_contact, CollisionMonitor, ImpulseHistory,
+    JointImpulse, JointStatus, MonitorConfig, MonitorError, RobotDynamics, Status, Wrench,
 };
 
 dh_dynamics::dh_robot!("../../robots/kuka_kr1000.yaml", f32);
@@ -36,6 +36,28 @@ pub fn locate(wrench: &Wrench, q: &[f64; 6]) -> Option<(usize, usize)> {
     let line = locate_contact(wrench, &capsules, 10.0)?;
     let fit = fit_contact(wrench, &capsules, 10.0)?;
     Some((line.link, fit.link))
+}
+
+/// Where a contact acts, from the base impulse and the joints' impulse over the same samples
+/// (recorded in `history`, no allocation).
+pub fn locate_with_joints(
+    impulse: &Wrench,
+    history: &ImpulseHistory<6, 256>,
+    (start, end): (f64, f64),
+    q: &[f64; 6],
+) -> Option<usize> {
+    let joints = JointImpulse {
+        axes: KukaKr1000Titan::joint_axes(q),
+        impulse: history.between(start, end)?,
+        weight: [0.02, 0.2, 0.25, 0.3, 2.3, 150.0],
+    };
+    let capsules = KukaKr1000Titan::capsules(q);
+    fit_contact_with_joints(impulse, &joints, &capsules, &[true; 6], 1.0).map(|f| f.link)
+}
+
+/// Records a joint monitor's sample.
+pub fn record(history: &mut ImpulseHistory<6, 256>, t: f64, status: &JointStatus<6>) {
+    history.push(t, status);
 }
 
 /// The base wrench and joint torques in single precision, for an f32 FPU.

@@ -19,6 +19,8 @@ fn avx2() -> bool {
 fn fastest() {}
 fn fastest_lanes() {}
 trait Compiled {}
+struct JointAxis;
+struct Capsule;
 mod core {}
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml", f32, batch);
@@ -26,7 +28,9 @@ dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml", f32, batch);
 fn main() {
     let w = KukaKr1000Titan::base_wrench(&[0.1; 6], &[0.2; 6], &[0.3; 6]);
     let caps = KukaKr1000Titan::capsules(&[0.0; 6]);
-    assert!(w.force.z < 0.0 && caps[0].is_some());
+    let axes = KukaKr1000Titan::joint_axes(&[0.0; 6]);
+    assert!(w.force.z < 0.0 && caps[0].is_some() && axes[0].revolute);
+    let _ = (JointAxis, Capsule);
     let _: Option<u8> = Ok(1);
     let _ = (Some, None, sin_cos(1.0), sin_cos_array(), avx2(), Lanes);
     let _ = (fastest(), fastest_lanes());

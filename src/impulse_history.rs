@@ -1,0 +1,105 @@
+//! The joints' external impulse over an interval that another monitor chose: the base
+//! sensor's contact ([`crate::ContactImpulse`]) gives the interval, the joint observer's running
+//! impulse ([`crate::JointStatus::impulse`]) what the drives saw of it.
+
+use crate::JointStatus;
+
+/// The last `CAP` samples' running joint impulse, kept without allocation: at 1 kHz, 256
+/// samples cover the base monitor's default impulse window (0.15 s) with room for its lead-in.
+#[derive(Clone, Debug)]
+pub struct ImpulseHistory<const N: usize, const CAP: usize> {
+    /// (time, when the observer started, running impulse), oldest first from `next` once full.
+    entries: [(f64, f64, [f64; N]); CAP],
+    next: usize,
+    len: usize,
+}
+
+impl<const N: usize, const CAP: usize> Default for ImpulseHistory<N, CAP> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const N: usize, const CAP: usize> ImpulseHistory<N, CAP> {
+    pub const fn new() -> Self {
+        ImpulseHistory {
+            entries: [(0.0, 0.0, [0.0; N]); CAP],
+            next: 0,
+            len: 0,
+        }
+    }
+
+    /// Records an accepted sample's status (samples in time order).
+    pub fn push(&mut self, t: f64, status: &JointStatus<N>) {
+        if CAP == 0 {
+            return;
+        }
+        self.entries[self.next] = (t, status.impulse_since, status.impulse);
+        self.next = (self.next + 1) % CAP;
+        self.len = (self.len + 1).min(CAP);
+    }
+
+    /// Forgets every sample.
+    pub fn clear(&mut self) {
+        self.len = 0;
+    }
+
+    /// The entries from the newest back.
+    fn newest_first(&self) -> impl Iterator<Item = &(f64, f64, [f64; N])> {
+        (1..=self.len).map(move |k| &self.entries[(self.next + CAP - k) % CAP])
+    }
+
+    /// The joints' external impulse over the samples from `start` to `end` (inclusive, each
+    /// with the step before it, as a [`crate::ContactImpulse`] integrates them): the running
+    /// impulse at the last sample at or before `end` less that at the last sample before
+    /// `start`. `None` if the history does not reach back before `start`, holds nothing up to
+    /// `end`, or the observer started again in between (a reset, a gap).
+    pub fn between(&self, start: f64, end: f64) -> Option<[f64; N]> {
+        let &(_, since, last) = self.newest_first().find(|e| e.0 <= end)?;
+        let &(_, since_before, before) = self.newest_first().find(|e| e.0 < start)?;
+        if since != since_before {
+            return None;
+        }
+        Some(core::array::from_fn(|i| last[i] - before[i]))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn status(impulse: f64, since: f64) -> JointStatus<1> {
+        JointStatus {
+            residual: [0.0],
+            threshold: [1.0],
+            in_contact: false,
+            event: None,
+            impulse: [impulse],
+            impulse_since: since,
+        }
+    }
+
+    #[test]
+    fn the_impulse_over_an_interval_is_the_difference_of_the_running_sums() {
+        let mut history = ImpulseHistory::<1, 4>::new();
+        assert_eq!(history.between(0.0, 1.0), None);
+        // Running impulse 0, 1, 3, 6, 10 at t = 0..4: the steps give 1, 2, 3, 4.
+        for (k, sum) in [0.0, 1.0, 3.0, 6.0, 10.0].into_iter().enumerate() {
+            history.push(k as f64, &status(sum, 0.0));
+        }
+        // Samples 2 and 3: the steps ending at t = 2 and t = 3.
+        assert_eq!(history.between(2.0, 3.0), Some([5.0]));
+        assert_eq!(history.between(2.0, 3.5), Some([5.0]));
+        assert_eq!(history.between(4.0, 4.0), Some([4.0]));
+        // t = 0 fell out of the four kept: nothing before t = 1 is known.
+        assert_eq!(history.between(1.0, 4.0), None);
+        assert_eq!(history.between(1.5, 4.0), Some([9.0]));
+        // The observer started again at t = 5.
+        history.push(5.0, &status(0.0, 5.0));
+        history.push(6.0, &status(2.0, 5.0));
+        assert_eq!(history.between(4.0, 6.0), None);
+        assert_eq!(history.between(6.0, 6.0), Some([2.0]));
+        history.clear();
+        assert_eq!(history.between(6.0, 6.0), None);
+    }
+}
