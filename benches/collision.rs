@@ -3,8 +3,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use dh_dynamics::{
-    fit_contact, CollisionMonitor, JointFriction, JointMonitor, JointMonitorConfig, MonitorConfig,
-    Wrench,
+    fit_contact, fit_contact_with_joints, CollisionMonitor, JointFriction, JointImpulse,
+    JointMonitor, JointMonitorConfig, MonitorConfig, Wrench,
 };
 use std::hint::black_box;
 
@@ -61,6 +61,24 @@ fn monitor(c: &mut Criterion) {
     let impulse = Wrench::new(force, point.cross(&force));
     group.bench_function("fit_contact", |b| {
         b.iter(|| black_box(fit_contact(black_box(&impulse), &capsules, 0.0)))
+    });
+    // The same push with the joints' impulse (J^T of it), weighed as in the case study.
+    let axes = Kuka::joint_axes(&q);
+    let joints = JointImpulse {
+        axes,
+        impulse: axes.map(|a| a.lever(&point).dot(&force)),
+        weight: [0.02, 0.2, 0.25, 0.3, 2.3, 150.0],
+    };
+    group.bench_function("fit_contact_with_joints", |b| {
+        b.iter(|| {
+            black_box(fit_contact_with_joints(
+                black_box(&impulse),
+                &joints,
+                &capsules,
+                &[true; 6],
+                0.0,
+            ))
+        })
     });
     group.finish();
 }

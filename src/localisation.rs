@@ -175,10 +175,14 @@ fn best_force<const L: usize>(
         normal += *lever * lever.transpose() * w2;
         rhs += *lever * (joints.impulse[i] * w2);
     }
-    // Positive definite: the identity's part alone is.
-    let force = normal
-        .cholesky()
-        .map_or(Vector3::zeros(), |c| c.solve(&rhs));
+    // Positive definite (the identity's part alone is): Cramer's rule, by cofactors.
+    let cofactors = Matrix3::from_fn(|r, c| {
+        let (r1, r2, c1, c2) = ((r + 1) % 3, (r + 2) % 3, (c + 1) % 3, (c + 2) % 3);
+        normal[(r1, c1)] * normal[(r2, c2)] - normal[(r1, c2)] * normal[(r2, c1)]
+    });
+    let determinant = normal.row(0).dot(&cofactors.row(0));
+    // Symmetric: the adjugate (the cofactors' transpose) is the cofactor matrix itself.
+    let force = cofactors * rhs / determinant;
     let joint_misfit: f64 = (0..L)
         .map(|i| {
             let miss = joints.weight[i] * (levers[i].dot(&force) - joints.impulse[i]);
@@ -279,7 +283,8 @@ fn fit<const L: usize>(
     let evaluate = |link: usize, sheet: &Sheet, s: f64, around: Vector3<f64>, to_beat: f64| {
         let (point, normal) = sheet.at_around(s, around);
         let (force, misfit) = best_force(&point, &f, &m, link, joints);
-        if misfit >= to_beat || force.dot(&normal) >= 0.0 {
+        // Written to refuse NaN too (weights so large that the joints' rows overflow).
+        if !(misfit < to_beat && force.dot(&normal) < 0.0) {
             return None;
         }
         // The pusher comes in along the force: the point and the path before it keep clear
@@ -634,6 +639,13 @@ mod tests {
             fit_contact_with_joints(&exact, &joint_1_torque, &capsules, &[true; 2], 1.0).unwrap();
         assert_eq!(fit.link, 1, "{fit:?}");
         assert!(fit.misfit < 10.0 * 5.0, "{fit:?}");
+        // Weights so large that the rows overflow give no fit rather than a non-finite one.
+        let huge = JointImpulse {
+            weight: [1e300; 2],
+            ..on_link_0
+        };
+        let fit = fit_contact_with_joints(&exact, &huge, &capsules, &[true; 2], 1.0);
+        assert!(fit.is_none_or(|f| f.misfit.is_finite() && f.point.iter().all(|v| v.is_finite())));
         // Non-finite torques give nothing.
         let nan = JointImpulse {
             impulse: [f64::NAN, 0.0],

@@ -236,7 +236,7 @@ pub fn true_contact(
 
 /// Whether a pusher can reach the contact: the point is not inside another link's capsule and
 /// the line it comes in along (4 m of it, sampled every 5 mm) keeps clear of the other links.
-fn reachable(q: &[f64; N], link: usize, point: &Vector3<f64>, push: &Vector3<f64>) -> bool {
+pub fn reachable(q: &[f64; N], link: usize, point: &Vector3<f64>, push: &Vector3<f64>) -> bool {
     let capsules = Robot::capsules(q);
     (0..800).all(|k| {
         let x = point - push * (k as f64 * 0.005);

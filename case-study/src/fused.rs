@@ -9,16 +9,19 @@
 //! Friction is identified first from the dataset's contact-free excitation, as measured. The
 //! base monitor ([`crate::evaluation::exact_model_config`]) and the [`JointMonitor`] then run
 //! side by side on every sample: a contact is detected when either raises it; the joint
-//! residual isolates the touched link to the last responding joint or beyond, and the base
-//! impulse's fit on those links' capsules gives the link and the point.
+//! residual isolates the touched link to the last responding joint or beyond, and the single
+//! force on those links' capsules that explains both the base impulse and the joints' impulse
+//! over the same interval ([`fit_contact_with_joints`]) gives the link and the point.
 
 use crate::data::{Dataset, Row, Trial};
-use crate::evaluation::{exact_model_config, monitor, percentile, trial_seed, true_contact};
+use crate::evaluation::{
+    exact_model_config, monitor, percentile, reachable, trial_seed, true_contact,
+};
 use crate::measurement::{DriveMeasurement, Measurement, GEAR_RATIO, TORQUE_NOISE};
 use crate::{Robot, N};
 use dh_dynamics::{
-    fit_contact_on, identify_friction, CollisionMonitor, DriveSample, JointFriction, JointMonitor,
-    JointMonitorConfig, Payload,
+    fit_contact_on, fit_contact_with_joints, identify_friction, CollisionMonitor, DriveSample,
+    ImpulseHistory, JointFriction, JointImpulse, JointMonitor, JointMonitorConfig, Payload,
 };
 
 /// How often the case study replays each trial with fresh noise here.
@@ -88,11 +91,25 @@ pub struct FusedResults {
     pub delays_100n: Vec<f64>,
     pub false_positives: usize,
     pub collision_free_seconds: f64,
-    /// Localisation errors of every detected contact with a base impulse, mm.
-    pub localisation_errors: Vec<f64>,
-    /// Isolated links: (right, isolated).
-    pub right_link: (usize, usize),
+    /// Every localised contact: the fit of both impulses and that of the base impulse alone.
+    pub localised: Vec<Localised>,
+    /// Contacts left out of the localisation: not reachable at the impulse's pose.
+    pub unreachable: usize,
     pub trial_false_alarms: usize,
+}
+
+/// One contact's localisation.
+#[derive(Clone, Copy)]
+pub struct Localised {
+    pub peak_n: f64,
+    pub impact: bool,
+    /// The fit of the base and joint impulses together: error, mm, and whether on the right
+    /// link.
+    pub error_mm: f64,
+    pub right_link: bool,
+    /// The fit of the base impulse alone on the same candidates.
+    pub base_only_error_mm: f64,
+    pub base_only_right_link: bool,
 }
 
 impl FusedResults {
@@ -102,11 +119,48 @@ impl FusedResults {
     pub fn delay_ms_p95(&self) -> Option<f64> {
         percentile(&mut self.delays_100n.clone(), 95.0)
     }
-    pub fn localisation_error_mm_median(&self) -> Option<f64> {
-        percentile(&mut self.localisation_errors.clone(), 50.0)
+    /// The median error of the contacts that `keep` selects, of the fit both impulses give or
+    /// (`base_only`) of the base impulse's.
+    pub fn localisation_error_mm_median(
+        &self,
+        keep: impl Fn(&Localised) -> bool,
+        base_only: bool,
+    ) -> Option<f64> {
+        let mut errors: Vec<f64> = (self.localised.iter().filter(|l| keep(l)))
+            .map(|l| {
+                if base_only {
+                    l.base_only_error_mm
+                } else {
+                    l.error_mm
+                }
+            })
+            .collect();
+        percentile(&mut errors, 50.0)
     }
-    pub fn right_link_fraction(&self) -> f64 {
-        self.right_link.0 as f64 / self.right_link.1.max(1) as f64
+    /// The fraction of the contacts that `keep` selects localised on the right link.
+    pub fn right_link_fraction(&self, keep: impl Fn(&Localised) -> bool, base_only: bool) -> f64 {
+        let kept = || self.localised.iter().filter(|l| keep(l));
+        let right = kept()
+            .filter(|l| {
+                if base_only {
+                    l.base_only_right_link
+                } else {
+                    l.right_link
+                }
+            })
+            .count();
+        right as f64 / kept().count().max(1) as f64
+    }
+    /// On how many contacts the joints' impulse brought the fit nearer, and on how many
+    /// farther, than the base impulse's alone.
+    pub fn nearer_and_farther_with_joints(&self) -> (usize, usize) {
+        let count = |nearer: bool| {
+            (self.localised.iter())
+                .filter(|l| l.error_mm != l.base_only_error_mm)
+                .filter(|l| (l.error_mm < l.base_only_error_mm) == nearer)
+                .count()
+        };
+        (count(true), count(false))
     }
 }
 
@@ -116,6 +170,10 @@ struct Monitors {
     joint: JointMonitor<Robot, N>,
     sensor: Measurement,
     drives: DriveMeasurement,
+    /// Each joint's peak drive torque (its noise is a fraction of it).
+    peak: [f64; N],
+    /// The joint observer's running impulse over the last half second.
+    history: Box<ImpulseHistory<N, 512>>,
 }
 
 impl Monitors {
@@ -127,6 +185,8 @@ impl Monitors {
             joint: JointMonitor::new(Robot, joint_config(peak), friction).expect("valid settings"),
             sensor,
             drives: DriveMeasurement::new(seed ^ 0x5eed, peak),
+            peak: *peak,
+            history: Box::default(),
         }
     }
 
@@ -150,10 +210,13 @@ impl Monitors {
             .update(t, &raw, &q, &row.qd, &row.qdd)
             .is_ok_and(|s| s.event.is_some());
         let (joint, ratios) = match self.joint.update(t, &q, &qd, &tau) {
-            Ok(s) => (
-                s.event.is_some(),
-                std::array::from_fn(|i| s.residual[i].abs() / s.threshold[i]),
-            ),
+            Ok(s) => {
+                self.history.push(t, &s);
+                (
+                    s.event.is_some(),
+                    std::array::from_fn(|i| s.residual[i].abs() / s.threshold[i]),
+                )
+            }
             Err(_) => (false, [0.0; N]),
         };
         (base, joint, ratios)
@@ -242,6 +305,7 @@ pub fn evaluate_fused(
 
 fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mut FusedResults) {
     let (mut fused, mut joint_only) = (None, None);
+    // The base impulse once the contact has cleared, and the joints' over its interval.
     let mut impulse = None;
     // Per joint, the largest |residual| / threshold within ISOLATION_WINDOW of the detection.
     let mut peak = [0.0f64; N];
@@ -261,7 +325,10 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
             }
         }
         if fused.is_some() && impulse.is_none() && !m.base.in_contact() {
-            impulse = m.base.contact_impulse();
+            impulse = m
+                .base
+                .contact_impulse()
+                .map(|c| (c, m.history.between(c.start, c.end)));
         }
     }
     if trial.peak_n == 100.0 {
@@ -280,20 +347,41 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
     // gives it no torque); the base impulse's fit chooses among them.
     let isolation = m.joint.config().isolation_ratio;
     let responding = peak.iter().rposition(|&p| p >= isolation).unwrap_or(0);
-    let Some(contact) = impulse.or_else(|| m.base.contact_impulse()) else {
+    let Some((contact, joint_impulse)) = impulse.or_else(|| {
+        let c = m.base.contact_impulse()?;
+        Some((c, m.history.between(c.start, c.end)))
+    }) else {
         return;
     };
     let candidates: [bool; N] = std::array::from_fn(|i| i >= responding);
-    let (truth, _) = true_contact(robot, &contact.pose, trial);
-    if let Some(fit) = fit_contact_on(
-        &contact.impulse,
-        &Robot::capsules(&contact.pose),
-        &candidates,
-        0.0,
-    ) {
-        r.right_link.1 += 1;
-        r.right_link.0 += usize::from(fit.link + 1 == trial.link);
-        r.localisation_errors.push((fit.point - truth).norm() * 1e3);
+    let (truth, push) = true_contact(robot, &contact.pose, trial);
+    // As in the base-only evaluation: a contact that no pusher could reach at the impulse's
+    // pose (the robot has moved into its path) is left out.
+    if !reachable(&contact.pose, trial.link, &truth, &push) {
+        r.unreachable += 1;
+        return;
+    }
+    let capsules = Robot::capsules(&contact.pose);
+    let base_only = fit_contact_on(&contact.impulse, &capsules, &candidates, 0.0);
+    // Each joint weighs as the sensor's noise over its torque's (per sample, so per impulse).
+    let joints = joint_impulse.map(|impulse| JointImpulse {
+        axes: Robot::joint_axes(&contact.pose),
+        impulse,
+        weight: m.peak.map(|p| Measurement::SIGMA[0] / (TORQUE_NOISE * p)),
+    });
+    let both = match &joints {
+        Some(j) => fit_contact_with_joints(&contact.impulse, j, &capsules, &candidates, 0.0),
+        None => base_only,
+    };
+    if let (Some(fit), Some(alone)) = (both, base_only) {
+        r.localised.push(Localised {
+            peak_n: trial.peak_n,
+            impact: trial.impact,
+            error_mm: (fit.point - truth).norm() * 1e3,
+            right_link: fit.link + 1 == trial.link,
+            base_only_error_mm: (alone.point - truth).norm() * 1e3,
+            base_only_right_link: alone.link + 1 == trial.link,
+        });
     }
 }
 
@@ -402,20 +490,38 @@ impl FusedStudy {
             show(&self.residual_commanded),
             show(&self.residual_applied)
         );
+        for (what, base_only) in [("both impulses", false), ("base impulse alone", true)] {
+            let median = |keep: &dyn Fn(&Localised) -> bool| {
+                r.localisation_error_mm_median(keep, base_only)
+                    .unwrap_or(f64::NAN)
+            };
+            println!(
+                "  fit of the {what}: right link {:.1} % of {} (100 N: {:.1} %), localisation median {:.1} mm (100 N: {:.1} mm; ramps {:.1}, impacts {:.1})",
+                100.0 * r.right_link_fraction(|_| true, base_only),
+                r.localised.len(),
+                100.0 * r.right_link_fraction(|l| l.peak_n == 100.0, base_only),
+                median(&|_| true),
+                median(&|l| l.peak_n == 100.0),
+                median(&|l| l.peak_n == 100.0 && !l.impact),
+                median(&|l| l.peak_n == 100.0 && l.impact),
+            );
+        }
+        let (nearer, farther) = r.nearer_and_farther_with_joints();
         println!(
-            "  right link {:.1} % of {}, localisation median {:.1} mm",
-            100.0 * r.right_link_fraction(),
-            r.right_link.1,
-            r.localisation_error_mm_median().unwrap_or(f64::NAN)
+            "  the joints' impulse brought the fit nearer on {nearer} contacts, farther on {farther}; {} unreachable left out",
+            r.unreachable
         );
     }
 }
 
 impl FusedStudy {
-    /// `summary.json`'s `collision_fused`: the keys of `collision`'s figures plus `right_link`.
+    /// `summary.json`'s `collision_fused`: the keys of `collision`'s figures plus `right_link`
+    /// (`localisation_error_mm_median` over every force, as there; the goal's 100 N figure
+    /// beside it), and the same contacts' fit of the base impulse alone.
     pub fn summary(&self) -> serde_json::Value {
         let r = &self.results;
         let (v, c) = self.friction_error();
+        let (nearer, farther) = r.nearer_and_farther_with_joints();
         serde_json::json!({
             "detection_rate_100n": r.detection_rate_100n(),
             "detection_rate_100n_joint_residual_alone":
@@ -424,9 +530,26 @@ impl FusedStudy {
             "false_positives": r.false_positives,
             "collision_free_seconds": r.collision_free_seconds,
             "false_alarms_before_onset_in_trials": r.trial_false_alarms,
-            "localisation_error_mm_median": r.localisation_error_mm_median(),
-            "right_link": r.right_link_fraction(),
-            "localised_contacts": r.localisation_errors.len(),
+            "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, false),
+            "localisation_error_mm_median_100n":
+                r.localisation_error_mm_median(|l| l.peak_n == 100.0, false),
+            "localisation_error_mm_median_100n_ramps":
+                r.localisation_error_mm_median(|l| l.peak_n == 100.0 && !l.impact, false),
+            "localisation_error_mm_median_100n_impacts":
+                r.localisation_error_mm_median(|l| l.peak_n == 100.0 && l.impact, false),
+            "right_link": r.right_link_fraction(|_| true, false),
+            "right_link_100n": r.right_link_fraction(|l| l.peak_n == 100.0, false),
+            "joint_impulse_brought_the_fit_nearer_and_farther": [nearer, farther],
+            "localised_contacts": r.localised.len(),
+            "unreachable_contacts_left_out": r.unreachable,
+            "localised_by": "the single force on the capsules that explains the base impulse and the joints' impulse together",
+            "base_impulse_alone": {
+                "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, true),
+                "localisation_error_mm_median_100n":
+                    r.localisation_error_mm_median(|l| l.peak_n == 100.0, true),
+                "right_link": r.right_link_fraction(|_| true, true),
+                "right_link_100n": r.right_link_fraction(|l| l.peak_n == 100.0, true),
+            },
             "base_residual_rms_contact_free": {
                 "commanded_acceleration": self.residual_commanded.to_vec(),
                 "applied_torque_acceleration": self.residual_applied.to_vec(),

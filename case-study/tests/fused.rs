@@ -1,10 +1,10 @@
 //! Issue 12's fused evaluation on one noise draw per trial and five minutes of contact-free
 //! replay (the binary runs two draws and the hour): friction identified from the drives, every
-//! 100 N contact detected, none raised without one, the link found by the joint residual and
-//! the base impulse together.
+//! 100 N contact detected, none raised without one, the link and the point found by the joint
+//! residual and the base impulse together.
 
 use kuka_case_study::data::kuka_model;
-use kuka_case_study::fused::FusedStudy;
+use kuka_case_study::fused::{FusedStudy, Localised};
 
 #[test]
 fn fused_detection_on_the_drives_dataset() {
@@ -18,13 +18,25 @@ fn fused_detection_on_the_drives_dataset() {
     assert!(r.delay_ms_p95().unwrap() <= 14.0);
     assert_eq!((r.false_positives, r.trial_false_alarms), (0, 0));
     assert!(r.collision_free_seconds >= 300.0);
-    // Base-only localisation finds the right link for 88 % of contacts (summary.json's
-    // collision.localised_on_the_right_link); restricted to the links the joint residual
-    // allows, about 90 %.
+    // On the 100 N contacts the fit of both impulses finds the right link for about 96 %
+    // over eight draws (base impulse alone: 93 %); one draw has 32 of them, 29 right. Over
+    // every force, with the 25 N and 50 N impacts, 92 % (90 %).
+    let at_100n = |l: &Localised| l.peak_n == 100.0;
+    let right =
+        |keep: &dyn Fn(&Localised) -> bool, base_only| r.right_link_fraction(keep, base_only);
+    assert!(right(&at_100n, false) > 0.85, "{}", right(&at_100n, false));
     assert!(
-        r.right_link_fraction() > 0.85,
+        right(&|_| true, false) > 0.88,
         "{}",
-        r.right_link_fraction()
+        right(&|_| true, false)
     );
-    assert!(r.localisation_error_mm_median().unwrap() < 40.0);
+    // Contact by contact, the joints' impulse brings more fits nearer than farther (one draw:
+    // 97 against 63), the 100 N pushes to within about 15 mm; the impacts stay noise-bound
+    // (README).
+    let (nearer, farther) = r.nearer_and_farther_with_joints();
+    assert!(nearer > farther + farther / 4, "{nearer} {farther}");
+    let median =
+        |keep: &dyn Fn(&Localised) -> bool| r.localisation_error_mm_median(keep, false).unwrap();
+    assert!(median(&|l| at_100n(l) && !l.impact) < 20.0);
+    assert!(median(&|_| true) < 40.0);
 }
