@@ -4,8 +4,12 @@
 
 use crate::JointStatus;
 
-/// The last `CAP` samples' running joint impulse, kept without allocation: at 1 kHz, 256
-/// samples cover the base monitor's default impulse window (0.15 s) with room for its lead-in.
+/// The last `CAP` samples' running joint impulse, kept without allocation. It must reach back
+/// to a base contact's `integrated_from` when the impulse is asked for: ask as soon as the
+/// contact's impulse is final (`ContactImpulse::cleared`, or `impulse_window` after its
+/// start), and `CAP` must hold the window, the lead-in and the release (`release_samples`)
+/// in samples; at 1 kHz with the default settings (0.2 s, 5, 50) that is 256, and 512 leaves
+/// room.
 #[derive(Clone, Debug)]
 pub struct ImpulseHistory<const N: usize, const CAP: usize> {
     /// (time, when the observer started, running impulse), oldest first from `next` once full.
@@ -50,14 +54,15 @@ impl<const N: usize, const CAP: usize> ImpulseHistory<N, CAP> {
     }
 
     /// The joints' external impulse over the samples from `start` to `end` (inclusive, each
-    /// with the step before it, as a [`crate::ContactImpulse`] integrates them): the running
-    /// impulse at the last sample at or before `end` less that at the last sample before
-    /// `start`. `None` if the history does not reach back before `start`, holds nothing up to
-    /// `end`, or the observer started again in between (a reset, a gap).
+    /// with the step before it, as a [`crate::ContactImpulse`] integrates them from its
+    /// `integrated_from` to its `end`): the running impulse at the last sample at or before
+    /// `end` less that at the last sample before `start`. `None` if no sample lies between
+    /// them, the history does not reach back before `start`, or the observer started again in
+    /// between (a reset, a gap).
     pub fn between(&self, start: f64, end: f64) -> Option<[f64; N]> {
-        let &(_, since, last) = self.newest_first().find(|e| e.0 <= end)?;
+        let &(t, since, last) = self.newest_first().find(|e| e.0 <= end)?;
         let &(_, since_before, before) = self.newest_first().find(|e| e.0 < start)?;
-        if since != since_before {
+        if t < start || since != since_before {
             return None;
         }
         Some(core::array::from_fn(|i| last[i] - before[i]))
@@ -94,6 +99,9 @@ mod tests {
         // t = 0 fell out of the four kept: nothing before t = 1 is known.
         assert_eq!(history.between(1.0, 4.0), None);
         assert_eq!(history.between(1.5, 4.0), Some([9.0]));
+        // No sample between them, or the wrong way round.
+        assert_eq!(history.between(2.5, 2.9), None);
+        assert_eq!(history.between(3.0, 2.0), None);
         // The observer started again at t = 5.
         history.push(5.0, &status(0.0, 5.0));
         history.push(6.0, &status(2.0, 5.0));

@@ -140,8 +140,10 @@ const APPROACH_LENGTH: f64 = 3.0;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct JointImpulse<const L: usize> {
     /// Each joint's axis at the contact's pose; joint i moves capsule i and the later ones.
+    /// The directions are unit vectors (a longer one would scale that joint's row).
     pub axes: [JointAxis; L],
-    /// Each joint's external torque (N*m, N for a prismatic joint), or its impulse (N*m*s).
+    /// Each joint's external torque (N*m, N for a prismatic joint), or its impulse (N*m*s,
+    /// N*s).
     pub impulse: [f64; L],
     /// How much each joint's row weighs against a wrench component: the wrench's noise over
     /// the joint's (a joint measured ten times better than the sensor weighs 10). Zero leaves
@@ -638,14 +640,15 @@ mod tests {
         let fit =
             fit_contact_with_joints(&exact, &joint_1_torque, &capsules, &[true; 2], 1.0).unwrap();
         assert_eq!(fit.link, 1, "{fit:?}");
-        assert!(fit.misfit < 10.0 * 5.0, "{fit:?}");
+        // Its force gives joint 1 most of the torque reported.
+        let given = axes[1].lever(&fit.point).dot(&fit.force);
+        assert!(given > 2.5 && given < 7.5, "{given} {fit:?}");
         // Weights so large that the rows overflow give no fit rather than a non-finite one.
         let huge = JointImpulse {
             weight: [1e300; 2],
             ..on_link_0
         };
-        let fit = fit_contact_with_joints(&exact, &huge, &capsules, &[true; 2], 1.0);
-        assert!(fit.is_none_or(|f| f.misfit.is_finite() && f.point.iter().all(|v| v.is_finite())));
+        assert!(fit_contact_with_joints(&exact, &huge, &capsules, &[true; 2], 1.0).is_none());
         // Non-finite torques give nothing.
         let nan = JointImpulse {
             impulse: [f64::NAN, 0.0],

@@ -106,7 +106,7 @@ fn the_residual_follows_an_external_torque_with_the_observer_time_constant() {
     let e = raised.expect("the contact is raised");
     assert!((e.time - onset - 0.0149).abs() <= 0.0021, "{}", e.time);
     // The running impulse is the torque's, unfiltered: 0.4 N*m over the 151 steps that end
-    // from 1.05 s to 1.2 s, while the filtered residual still climbs.
+    // from 1.05 s to 1.2 s.
     let impulse = history.between(onset + 0.05, 1.2).unwrap();
     assert!((impulse[0] - 0.4 * 0.151).abs() < 1e-4, "{impulse:?}");
     assert_eq!((e.joint, monitor.isolated_link()), (0, Some(0)));
@@ -261,4 +261,80 @@ fn bad_samples_are_refused_and_change_nothing() {
         JointFriction::NONE
     )
     .is_err());
+}
+
+/// Both monitors on one contact, the KUKA held still by its drives: a 20 ms, 100 N half-sine
+/// push down on top of link 4. The base reads the contact's wrench, the drives the torque that holds the
+/// robot against it (`tau = g - J^T F`). The joints' impulse over the samples the base
+/// impulse integrated, its lead-in included, is `J^T` of the base impulse's force, and the
+/// fit of both finds the point.
+#[test]
+fn the_joints_impulse_over_the_base_impulses_samples_is_its_jacobian_transpose() {
+    use dh_dynamics::{fit_contact_with_joints, CollisionMonitor, JointImpulse, MonitorConfig};
+    let robot = KukaKr1000Titan;
+    let q = [0.1, -0.4, 0.6, 0.2, 0.5, 0.0];
+    let still = [0.0; 6];
+    let capsule = KukaKr1000Titan::capsules(&q)[3].unwrap();
+    // On top of the forearm's capsule, 70 % along it, pushed straight down.
+    let inward = -nalgebra::Vector3::z();
+    let point = capsule.to * 0.7 + capsule.from * 0.3 - inward * capsule.radius;
+    let axes = KukaKr1000Titan::joint_axes(&q);
+    let mut base = CollisionMonitor::new(robot, MonitorConfig::default()).unwrap();
+    base.tare([(&robot.gravity_wrench(&q), &q)]).unwrap();
+    let mut joint =
+        JointMonitor::new(robot, JointMonitorConfig::default(), JointFriction::NONE).unwrap();
+    let mut history = ImpulseHistory::<6, 512>::new();
+    let onset = 0.1;
+    let push = |t: f64| {
+        let s = (t - onset) / 0.02;
+        inward
+            * if (0.0..1.0).contains(&s) {
+                100.0 * (std::f64::consts::PI * s).sin()
+            } else {
+                0.0
+            }
+    };
+    let gravity = robot.gravity_torques(&q);
+    for k in 0..500 {
+        let t = k as f64 * 1e-3;
+        let force = push(t);
+        let raw = robot.gravity_wrench(&q) + dh_dynamics::Wrench::new(force, point.cross(&force));
+        base.update(t, &raw, &q, &still, &still).unwrap();
+        let tau: [f64; 6] = std::array::from_fn(|i| gravity[i] - axes[i].lever(&point).dot(&force));
+        let status = joint.update(t, &q, &still, &tau).unwrap();
+        history.push(t, &status);
+    }
+    let contact = base.contact_impulse().expect("the push is raised");
+    assert!(contact.cleared && contact.integrated_from < contact.start);
+    // 100 N * 20 ms * 2 / pi.
+    let expected = inward * (100.0 * 0.02 * 2.0 / std::f64::consts::PI);
+    assert!((contact.impulse.force - expected).norm() < 0.02 * expected.norm());
+    let impulse = history
+        .between(contact.integrated_from, contact.end)
+        .expect("the history reaches back");
+    // To 1e-3 of the largest (the lead-in alone is 1 %; the filter's lag at the end, less).
+    let from_base = axes.map(|a| a.lever(&point).dot(&contact.impulse.force));
+    let scale = from_base.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    for (i, from_base) in from_base.into_iter().enumerate() {
+        assert!(
+            (impulse[i] - from_base).abs() < 1e-3 * scale,
+            "joint {}: {} against {from_base}",
+            i + 1,
+            impulse[i]
+        );
+    }
+    let joints = JointImpulse {
+        axes,
+        impulse,
+        weight: [1.0; 6],
+    };
+    let capsules = KukaKr1000Titan::capsules(&q);
+    let fit = fit_contact_with_joints(&contact.impulse, &joints, &capsules, &[true; 6], 0.0)
+        .expect("a fit");
+    assert_eq!(fit.link, 3);
+    assert!(
+        (fit.point - point).norm() < 0.01,
+        "{:?} against {point:?}",
+        fit.point
+    );
 }

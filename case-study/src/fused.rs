@@ -93,8 +93,10 @@ pub struct FusedResults {
     pub collision_free_seconds: f64,
     /// Every localised contact: the fit of both impulses and that of the base impulse alone.
     pub localised: Vec<Localised>,
-    /// Contacts left out of the localisation: not reachable at the impulse's pose.
+    /// Contacts left out of the localisation: not reachable at the impulse's pose, and (none
+    /// expected) without the joints' impulse over the base impulse's samples.
     pub unreachable: usize,
+    pub without_joint_impulse: usize,
     pub trial_false_alarms: usize,
 }
 
@@ -328,7 +330,7 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
             impulse = m
                 .base
                 .contact_impulse()
-                .map(|c| (c, m.history.between(c.start, c.end)));
+                .map(|c| (c, m.history.between(c.integrated_from, c.end)));
         }
     }
     if trial.peak_n == 100.0 {
@@ -349,7 +351,7 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
     let responding = peak.iter().rposition(|&p| p >= isolation).unwrap_or(0);
     let Some((contact, joint_impulse)) = impulse.or_else(|| {
         let c = m.base.contact_impulse()?;
-        Some((c, m.history.between(c.start, c.end)))
+        Some((c, m.history.between(c.integrated_from, c.end)))
     }) else {
         return;
     };
@@ -361,18 +363,19 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
         r.unreachable += 1;
         return;
     }
+    let Some(impulse) = joint_impulse else {
+        r.without_joint_impulse += 1;
+        return;
+    };
     let capsules = Robot::capsules(&contact.pose);
     let base_only = fit_contact_on(&contact.impulse, &capsules, &candidates, 0.0);
     // Each joint weighs as the sensor's noise over its torque's (per sample, so per impulse).
-    let joints = joint_impulse.map(|impulse| JointImpulse {
+    let joints = JointImpulse {
         axes: Robot::joint_axes(&contact.pose),
         impulse,
         weight: m.peak.map(|p| Measurement::SIGMA[0] / (TORQUE_NOISE * p)),
-    });
-    let both = match &joints {
-        Some(j) => fit_contact_with_joints(&contact.impulse, j, &capsules, &candidates, 0.0),
-        None => base_only,
     };
+    let both = fit_contact_with_joints(&contact.impulse, &joints, &capsules, &candidates, 0.0);
     if let (Some(fit), Some(alone)) = (both, base_only) {
         r.localised.push(Localised {
             peak_n: trial.peak_n,
@@ -542,6 +545,7 @@ impl FusedStudy {
             "joint_impulse_brought_the_fit_nearer_and_farther": [nearer, farther],
             "localised_contacts": r.localised.len(),
             "unreachable_contacts_left_out": r.unreachable,
+            "contacts_without_joint_impulse": r.without_joint_impulse,
             "localised_by": "the single force on the capsules that explains the base impulse and the joints' impulse together",
             "base_impulse_alone": {
                 "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, true),

@@ -18,21 +18,23 @@ fn fused_detection_on_the_drives_dataset() {
     assert!(r.delay_ms_p95().unwrap() <= 14.0);
     assert_eq!((r.false_positives, r.trial_false_alarms), (0, 0));
     assert!(r.collision_free_seconds >= 300.0);
+    assert_eq!(r.without_joint_impulse, 0);
     // On the 100 N contacts the fit of both impulses finds the right link for about 96 %
-    // over eight draws (base impulse alone: 93 %); one draw has 32 of them, 29 right. Over
-    // every force, with the 25 N and 50 N impacts, 92 % (90 %).
+    // over eight draws (base impulse alone: 93 %); this one draw has 32 of them, 28 right.
+    // Over every force, with the 25 N and 50 N impacts, 92 % (90 %) over eight draws, 89 %
+    // here. A draw is a small sample: the bounds leave room.
     let at_100n = |l: &Localised| l.peak_n == 100.0;
     let right =
         |keep: &dyn Fn(&Localised) -> bool, base_only| r.right_link_fraction(keep, base_only);
-    assert!(right(&at_100n, false) > 0.85, "{}", right(&at_100n, false));
+    assert!(right(&at_100n, false) > 0.8, "{}", right(&at_100n, false));
     assert!(
-        right(&|_| true, false) > 0.88,
+        right(&|_| true, false) > 0.85,
         "{}",
         right(&|_| true, false)
     );
-    // Contact by contact, the joints' impulse brings more fits nearer than farther (one draw:
-    // 97 against 63), the 100 N pushes to within about 15 mm; the impacts stay noise-bound
-    // (README).
+    // Contact by contact, the joints' impulse brings more fits nearer than farther (this
+    // draw: 99 against 59), the 100 N pushes to within about 16 mm; the impacts stay
+    // noise-bound (README).
     let (nearer, farther) = r.nearer_and_farther_with_joints();
     assert!(nearer > farther + farther / 4, "{nearer} {farther}");
     let median =

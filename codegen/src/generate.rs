@@ -609,7 +609,7 @@ fn emit_joint_axes(robot: &Robot, krate: &TokenStream) -> TokenStream {
             " link that joint i moves gives it the torque `joint_axes(q)[i].lever(p).dot(F)`.",
         ],
         returns: quote! { #p::JointAxis },
-        labels: ["point", "axis"],
+        labels: ["point", "direction"],
     }
     .emit(
         robot,

@@ -55,11 +55,16 @@ pub struct CollisionEvent {
 /// has cleared, locate the contact with this rather than with a single sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactImpulse<const N: usize> {
-    /// Time of the first sample of the run, s.
+    /// Time of the first sample of the run above threshold, s.
     pub start: f64,
+    /// Time of the earliest sample integrated, s: the integral takes in up to 5 samples
+    /// before `start` (what the filter and the threshold let pass first), fewer after a
+    /// reset or a gap.
+    pub integrated_from: f64,
     /// Time of the last sample integrated that was not quiet, s.
     pub end: f64,
-    /// The integral of the compensated wrench from `start` to `end`.
+    /// The integral of the compensated wrench over the samples from `integrated_from` to
+    /// `end`, each times its step since the sample before.
     pub impulse: Wrench,
     /// The joint positions averaged with the compensated force's magnitude as weight: the
     /// pose at which to place the capsules.
@@ -135,7 +140,11 @@ struct State<const N: usize> {
     impulse_until_loud: [f64; 6],
     /// The last samples' compensated wrench times their time step, oldest first at `recent_next`.
     recent: [[f64; 6]; LEAD_SAMPLES],
+    /// Their times (infinite where no sample is held yet).
+    recent_times: [f64; LEAD_SAMPLES],
     recent_next: usize,
+    /// The earliest sample in the current (or last) run's integral, s.
+    integrated_from: f64,
     pose_sum: [f64; N],
     weight_sum: f64,
     last_loud: f64,
@@ -173,7 +182,9 @@ impl<const N: usize> State<N> {
             impulse: [0.0; 6],
             impulse_until_loud: [0.0; 6],
             recent: [[0.0; 6]; LEAD_SAMPLES],
+            recent_times: [f64::INFINITY; LEAD_SAMPLES],
             recent_next: 0,
+            integrated_from: 0.0,
             pose_sum: [0.0; N],
             weight_sum: 0.0,
             last_loud: 0.0,
@@ -218,6 +229,7 @@ impl<const N: usize> State<N> {
         self.phase = Phase::Quiet;
         self.has_contact = false;
         self.recent = [[0.0; 6]; LEAD_SAMPLES];
+        self.recent_times = [f64::INFINITY; LEAD_SAMPLES];
     }
 
     fn start_run(&mut self) {
@@ -229,6 +241,7 @@ impl<const N: usize> State<N> {
             }
         }
         self.impulse = lead;
+        self.integrated_from = self.recent_times.iter().fold(self.onset, |a, &b| a.min(b));
         self.impulse_until_loud = [0.0; 6];
         self.pose_sum = [0.0; N];
         self.weight_sum = 0.0;
@@ -380,6 +393,7 @@ impl<const N: usize> State<N> {
             }
         };
         self.recent[self.recent_next] = compensated.map(|c| c * dt);
+        self.recent_times[self.recent_next] = t;
         self.recent_next = (self.recent_next + 1) % LEAD_SAMPLES;
         Ok(Status {
             compensated: self.filtered,
@@ -482,6 +496,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         }
         Some(ContactImpulse {
             start: s.onset,
+            integrated_from: s.integrated_from,
             end: s.last_loud,
             impulse: Wrench::from_array(s.impulse_until_loud),
             pose: s.pose_sum.map(|p| p / s.weight_sum),
