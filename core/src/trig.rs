@@ -2,9 +2,11 @@
 //! several angles in one SIMD register: one Cody-Waite range reduction and one pair of
 //! polynomials per angle, the quadrant applied by bit selection instead of a branch.
 //!
-//! The reduction subtracts n * pi/2 in three parts of 33 bits (each product exact while
-//! |n| < 2^20), the kernels are the classic fdlibm minimax polynomials on [-pi/4, pi/4] with
-//! the reduction's tail as a correction term. Within [`REDUCTION_LIMIT`] the results are
+//! The reduction subtracts n * pi/2 in three parts of 33 bits and a tail (each product of the
+//! first two exact while |n| < 2^20, the second subtraction's error recovered exactly), the
+//! kernels are the classic fdlibm minimax polynomials on [-pi/4, pi/4], evaluated in Estrin's
+//! form for a shorter chain of dependent operations, with the reduction's tail as a
+//! correction term. Within [`REDUCTION_LIMIT`] the results are
 //! within 1 ulp of `libm`'s sine and cosine (measured in the tests and by
 //! `examples/variant_accuracy.rs`); beyond it, and for non-finite angles, those angles fall back
 //! to `libm`'s scalar functions.
@@ -62,29 +64,34 @@ pub(crate) fn map<const L: usize>(f: impl Fn(usize) -> f64) -> [f64; L] {
 pub fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
     let shifted: [f64; L] = map(|i| x[i] * FRAC_2_PI + ROUNDING);
     let n: [f64; L] = map(|i| shifted[i] - ROUNDING);
-    // x - n pi/2 as r + tail, each step exact up to the last part's product.
-    let r1: [f64; L] = map(|i| x[i] - n[i] * PIO2_1);
+    // x - n pi/2 as r + tail. x - n PIO2_1 and n PIO2_2 are exact; the second subtraction's
+    // rounding error is recovered exactly (Fast2Sum: |hi| >= |n PIO2_2|), so the chain of
+    // dependent steps is short, and the last two parts only enter the tail.
+    let hi: [f64; L] = map(|i| x[i] - n[i] * PIO2_1);
     let w2: [f64; L] = map(|i| n[i] * PIO2_2);
-    let r2: [f64; L] = map(|i| r1[i] - w2[i]);
-    let w3: [f64; L] = map(|i| n[i] * PIO2_3 - ((r1[i] - r2[i]) - w2[i]));
-    let r3: [f64; L] = map(|i| r2[i] - w3[i]);
-    let w4: [f64; L] = map(|i| n[i] * PIO2_3T - ((r2[i] - r3[i]) - w3[i]));
-    let r: [f64; L] = map(|i| r3[i] - w4[i]);
-    let tail: [f64; L] = map(|i| (r3[i] - r[i]) - w4[i]);
+    let r2: [f64; L] = map(|i| hi[i] - w2[i]);
+    let rest: [f64; L] = map(|i| n[i] * PIO2_3 + n[i] * PIO2_3T);
+    let low: [f64; L] = map(|i| ((hi[i] - r2[i]) - w2[i]) - rest[i]);
+    let r: [f64; L] = map(|i| r2[i] + low[i]);
+    let tail: [f64; L] = map(|i| (r2[i] - r[i]) + low[i]);
 
+    // The polynomials in Estrin's form (pairs, then powers of z) rather than Horner's: fewer
+    // dependent steps.
     let z: [f64; L] = map(|i| r[i] * r[i]);
     let sine: [f64; L] = map(|i| {
-        let v = z[i] * r[i];
-        let p = S2 + z[i] * (S3 + z[i] * (S4 + z[i] * (S5 + z[i] * S6)));
-        r[i] - ((z[i] * (0.5 * tail[i] - v * p) - tail[i]) - v * S1)
+        let (z, z2) = (z[i], z[i] * z[i]);
+        let v = z * r[i];
+        let p = (S2 + z * S3) + z2 * ((S4 + z * S5) + z2 * S6);
+        r[i] - ((z * (0.5 * tail[i] - v * p) - tail[i]) - v * S1)
     });
     let cosine: [f64; L] = map(|i| {
         let z = z[i];
-        let w = z * z;
-        let q = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+        let (w, w2) = (z * z, z * z * (z * z));
+        // z q = C1 z^2 + .. + C6 z^7 as w (C1 + C2 z) + w^2 (C3 + C4 z) + w^3 (C5 + C6 z).
+        let zq = (w * (C1 + z * C2) + w2 * (C3 + z * C4)) + w2 * w * (C5 + z * C6);
         let half = 0.5 * z;
         let one_minus = 1.0 - half;
-        one_minus + (((1.0 - one_minus) - half) + (z * q - r[i] * tail[i]))
+        one_minus + (((1.0 - one_minus) - half) + (zq - r[i] * tail[i]))
     });
 
     // Quadrant k: sin x = (s, c, -s, -c)[k], cos x = (c, -s, -c, s)[k].
