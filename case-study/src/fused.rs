@@ -20,8 +20,9 @@ use crate::evaluation::{
 use crate::measurement::{DriveMeasurement, Measurement, GEAR_RATIO, TORQUE_NOISE};
 use crate::{Robot, N};
 use dh_dynamics::{
-    fit_contact_on, fit_contact_with_joints, identify_friction, CollisionMonitor, DriveSample,
-    ImpulseHistory, JointFriction, JointImpulse, JointMonitor, JointMonitorConfig, Payload,
+    fit_contact_on, fit_contact_with_joints, identify_friction, CollisionMonitor, ContactFit,
+    ContactImpulse, DriveSample, ImpulseHistory, JointFriction, JointImpulse, JointMonitor,
+    JointMonitorConfig, Payload,
 };
 
 /// How often the case study replays each trial with fresh noise here.
@@ -105,13 +106,37 @@ pub struct FusedResults {
 pub struct Localised {
     pub peak_n: f64,
     pub impact: bool,
-    /// The fit of the base and joint impulses together: error, mm, and whether on the right
-    /// link.
+    /// The fit of the base and joint impulses together.
+    pub both: Outcome,
+    /// The fit of the base impulse alone on the same candidates.
+    pub base_only: Outcome,
+}
+
+/// How near one fit came.
+#[derive(Clone, Copy)]
+pub struct Outcome {
     pub error_mm: f64,
     pub right_link: bool,
-    /// The fit of the base impulse alone on the same candidates.
-    pub base_only_error_mm: f64,
-    pub base_only_right_link: bool,
+}
+
+impl Outcome {
+    fn of(fit: &ContactFit, truth: &nalgebra::Vector3<f64>, trial: &Trial) -> Self {
+        Outcome {
+            error_mm: (fit.point - truth).norm() * 1e3,
+            right_link: fit.link + 1 == trial.link,
+        }
+    }
+}
+
+impl Localised {
+    /// The fit of both impulses, or (`base_only`) of the base impulse alone.
+    pub fn outcome(&self, base_only: bool) -> &Outcome {
+        if base_only {
+            &self.base_only
+        } else {
+            &self.both
+        }
+    }
 }
 
 impl FusedResults {
@@ -129,28 +154,14 @@ impl FusedResults {
         base_only: bool,
     ) -> Option<f64> {
         let mut errors: Vec<f64> = (self.localised.iter().filter(|l| keep(l)))
-            .map(|l| {
-                if base_only {
-                    l.base_only_error_mm
-                } else {
-                    l.error_mm
-                }
-            })
+            .map(|l| l.outcome(base_only).error_mm)
             .collect();
         percentile(&mut errors, 50.0)
     }
     /// The fraction of the contacts that `keep` selects localised on the right link.
     pub fn right_link_fraction(&self, keep: impl Fn(&Localised) -> bool, base_only: bool) -> f64 {
         let kept = || self.localised.iter().filter(|l| keep(l));
-        let right = kept()
-            .filter(|l| {
-                if base_only {
-                    l.base_only_right_link
-                } else {
-                    l.right_link
-                }
-            })
-            .count();
+        let right = kept().filter(|l| l.outcome(base_only).right_link).count();
         right as f64 / kept().count().max(1) as f64
     }
     /// On how many contacts the joints' impulse brought the fit nearer, and on how many
@@ -158,8 +169,8 @@ impl FusedResults {
     pub fn nearer_and_farther_with_joints(&self) -> (usize, usize) {
         let count = |nearer: bool| {
             (self.localised.iter())
-                .filter(|l| l.error_mm != l.base_only_error_mm)
-                .filter(|l| (l.error_mm < l.base_only_error_mm) == nearer)
+                .filter(|l| l.both.error_mm != l.base_only.error_mm)
+                .filter(|l| (l.both.error_mm < l.base_only.error_mm) == nearer)
                 .count()
         };
         (count(true), count(false))
@@ -197,6 +208,12 @@ impl Monitors {
     fn new_recording(&mut self) {
         self.joint.reset();
         self.drives.restart();
+    }
+
+    /// The base monitor's contact impulse and the joints' impulse over the same samples.
+    fn impulses(&self) -> Option<(ContactImpulse<N>, Option<[f64; N]>)> {
+        let c = self.base.contact_impulse()?;
+        Some((c, self.history.between(c.integrated_from, c.end)))
     }
 
     /// One sample at time t: whether either monitor raised a contact, and each joint's
@@ -327,10 +344,7 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
             }
         }
         if fused.is_some() && impulse.is_none() && !m.base.in_contact() {
-            impulse = m
-                .base
-                .contact_impulse()
-                .map(|c| (c, m.history.between(c.integrated_from, c.end)));
+            impulse = m.impulses();
         }
     }
     if trial.peak_n == 100.0 {
@@ -349,10 +363,7 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
     // gives it no torque); the base impulse's fit chooses among them.
     let isolation = m.joint.config().isolation_ratio;
     let responding = peak.iter().rposition(|&p| p >= isolation).unwrap_or(0);
-    let Some((contact, joint_impulse)) = impulse.or_else(|| {
-        let c = m.base.contact_impulse()?;
-        Some((c, m.history.between(c.integrated_from, c.end)))
-    }) else {
+    let Some((contact, joint_impulse)) = impulse.or_else(|| m.impulses()) else {
         return;
     };
     let candidates: [bool; N] = std::array::from_fn(|i| i >= responding);
@@ -380,10 +391,8 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
         r.localised.push(Localised {
             peak_n: trial.peak_n,
             impact: trial.impact,
-            error_mm: (fit.point - truth).norm() * 1e3,
-            right_link: fit.link + 1 == trial.link,
-            base_only_error_mm: (alone.point - truth).norm() * 1e3,
-            base_only_right_link: alone.link + 1 == trial.link,
+            both: Outcome::of(&fit, &truth, trial),
+            base_only: Outcome::of(&alone, &truth, trial),
         });
     }
 }
