@@ -12,6 +12,7 @@ pub mod render;
 pub mod symbolic;
 mod twice;
 pub mod variants;
+pub mod vector_trees;
 
 pub use dh_model::{parse_robot, Robot};
 pub use generate::{generate, pretty, stub, Source};

@@ -143,6 +143,12 @@ impl<const L: usize> Real for Lanes<L> {
         let (s, c) = trig::sin_cos_array(self.0);
         (Lanes(s), Lanes(c))
     }
+    /// A `black_box`: in practice (rustc today) the value is stored and loaded again; its bits
+    /// are unchanged whatever the compiler does.
+    #[inline(always)]
+    fn through_memory(self) -> Self {
+        core::hint::black_box(self)
+    }
 }
 
 #[cfg(test)]

@@ -1,11 +1,12 @@
 //! The scalar types generated code is emitted for: `f64` (the default), `f32` (embedded
 //! controllers with a single-precision FPU) and [`Lanes`](crate::Lanes) (several states per
-//! call). Generated code reaches the trigonometry through this trait, so one emitted body
-//! serves each of them; the arithmetic is the types' own operators.
+//! call). Generated code reaches the trigonometry through this trait (and, in batches, the
+//! points where a value passes through memory), so one emitted body serves each of them; the
+//! arithmetic is the types' own operators.
 
 use crate::trig;
 
-/// Sine and cosine for a scalar type of generated code.
+/// Sine and cosine for a scalar type of generated code, and `through_memory`.
 pub trait Real: Copy {
     /// (sin x, cos x).
     fn sin_cos(self) -> (Self, Self);
@@ -19,6 +20,15 @@ pub trait Real: Copy {
             (sines[j], cosines[j]) = x[j].sin_cos();
         }
         (sines, cosines)
+    }
+
+    /// `self`. Batch code passes a value through here where it lets it go through memory:
+    /// for [`Lanes`](crate::Lanes) a store and a load, where the compiler's SLP vectoriser
+    /// starts and ends its trees (see `dh-codegen`'s `vector_trees`). No other type has a
+    /// reason to.
+    #[inline(always)]
+    fn through_memory(self) -> Self {
+        self
     }
 
     #[inline(always)]
