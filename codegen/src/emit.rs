@@ -45,7 +45,7 @@ impl Scalar {
 const STATEMENTS_PER_BLOCK: usize = 512;
 
 /// The names a statement binds and the texts of what it reads.
-fn binds_and_reads(statement: &Statement) -> (Vec<&str>, Vec<&str>) {
+pub(crate) fn binds_and_reads(statement: &Statement) -> (Vec<&str>, Vec<&str>) {
     match statement {
         Statement::Let { name, value } => (vec![name.as_str()], vec![value.as_str()]),
         Statement::SinCos { sin, cos, argument } => {
@@ -232,7 +232,8 @@ mod tests {
             if names.is_empty() {
                 continue;
             }
-            let bindings: Vec<String> = (names.iter())
+            let bindings: Vec<String> = names
+                .iter()
                 .map(|n| {
                     let n = format_ident!("{n}");
                     quote! { let #n = #real::through_memory(#n); }.to_string()

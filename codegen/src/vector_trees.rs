@@ -13,6 +13,7 @@
 //! input, a constant or a value through memory is [`MAX_DEPTH`] long. The values and their
 //! bits are unchanged; only the code's shape.
 
+use crate::emit::binds_and_reads;
 use crate::render::{Body, Statement};
 use std::collections::{HashMap, HashSet};
 
@@ -39,21 +40,19 @@ pub fn choose(body: &Body) -> HashSet<String> {
                 // refuse the emitted code anyway, and here it counts as a leaf.
                 let d =
                     syn::parse_str::<syn::Expr>(value).map_or(0, |e| expression_depth(&e, &depth));
-                if d >= MAX_DEPTH {
+                let through = d >= MAX_DEPTH;
+                if through {
                     chosen.insert(name.clone());
-                    depth.insert(name.clone(), 0);
-                } else {
-                    depth.insert(name.clone(), d);
                 }
+                depth.insert(name.clone(), if through { 0 } else { d });
             }
-            // Trigonometry's names never enter `depth`: as leaves, they count 0.
-            Statement::SinCos { sin, cos, .. } => chosen.extend([sin.clone(), cos.clone()]),
-            Statement::Trig { name, .. } => {
-                chosen.insert(name.clone());
-            }
-            Statement::SinCosAll { sines, cosines, .. } => {
-                chosen.extend(sines.iter().chain(cosines).flatten().cloned());
-            }
+            // Sines and cosines never enter `depth`: as leaves, they count 0.
+            trigonometry => chosen.extend(
+                binds_and_reads(trigonometry)
+                    .0
+                    .into_iter()
+                    .map(str::to_owned),
+            ),
         }
     }
     chosen
