@@ -280,25 +280,16 @@ six_angles = ns("sin_cos_6", "array_avx2", "") or ns("sin_cos_6", "array", "")
 mm = counts.get("franka_panda", {}).get("mass_matrix")
 if panda_mm[0] and panda_mm[1] and six_angles and mm:
     goal_ns = panda_mm[1] / 5
-    share = (goal_ns - six_angles) / (panda_mm[0] - six_angles)
-    if panda_mm[0] <= goal_ns:
-        out.append(f"- The Panda's `mass_matrix` meets issue 12's joint-space goal (5x Pinocchio) in this run's "
-                   f"adjacent timings: 5x its `crba` means {goal_ns:.0f} ns, against {panda_mm[0]:.0f} ns. It is "
-                   f"the closest of the joint-space ratios: {mm['multiplications']} multiplications and "
-                   f"{mm['additions']} additions (full inertia tensors on every link; M's columns are the "
-                   "torques of unit accelerations, so each column's links are recomputed).")
-    else:
-        out.append(f"- The Panda's `mass_matrix` is the one joint-space goal of issue 12 (5x Pinocchio) missed in "
-                   f"the adjacent timings: 5x its `crba` means {goal_ns:.0f} ns, against {panda_mm[0]:.0f} ns. Its "
-                   f"{mm['multiplications']} multiplications and {mm['additions']} additions (full inertia tensors on "
-                   f"every link; M's columns are the torques of unit accelerations, so each column's links are "
-                   f"recomputed) come after 6 angles' sines and cosines, {six_angles:.0f} ns in criterion's timing "
-                   f"(Trigonometry above; a different method, so what follows is an estimate). If the rest's time "
-                   f"scales with its operations, the goal leaves room for {100 * share:.0f} % of them. A "
-                   "composite-rigid-body formulation "
-                   "shares each subtree's inertia between columns, but Featherstone's count for it, about "
-                   "10 n^2 + 22 n - 32 = 612 multiplications for 7 revolute joints before constant folding, "
-                   f"would have to fold to {share * mm['multiplications']:.0f} to get there.")
+    verdict = "meets" if panda_mm[0] <= goal_ns else "misses"
+    out.append(f"- The Panda's `mass_matrix` {verdict} issue 12's joint-space goal (5x Pinocchio) in this run's "
+               f"adjacent timings: 5x its `crba` means {goal_ns:.0f} ns, against {panda_mm[0]:.0f} ns, of which "
+               f"6 angles' sines and cosines take about {six_angles:.0f} ns (Trigonometry above). Its "
+               f"{mm['multiplications']} multiplications and {mm['additions']} additions come from the "
+               "composite-rigid-body algorithm written over the recursion's frames and parameters: each joint's "
+               "composite body is gathered once and turned about the joint axis with XX + YY left unchanged, "
+               "then constant-folded. The torques of unit accelerations, the other recording the generator "
+               "compares, recompute each column's links; they stay cheaper only where regrouping leaves the "
+               "links' parameters very sparse (the KUKA's `mass_matrix` without payload).")
 slower = [(stem, base, wide) for stem, (base, wide) in copies.items() if base and wide and wide > base]
 if slower:
     listed = ", ".join(f"{stem} ({fmt(wide)} against {fmt(base)} ns)" for stem, base, wide in slower)

@@ -4,8 +4,8 @@
 use crate::symbolic::{Expr, Graph, Id, Input, Op};
 use dh_core::inertia::PARAMETERS;
 use dh_model::{
-    inverse_dynamics, inverse_dynamics_with_payload, joint_space, payload_regressor, Chain,
-    Dynamics, Robot,
+    inverse_dynamics, inverse_dynamics_with_payload, joint_space, joint_space::MassMatrixMethod,
+    payload_regressor, Chain, Dynamics, Robot,
 };
 use std::cell::RefCell;
 use std::collections::HashSet;
@@ -223,28 +223,43 @@ impl Recorded {
 /// recorded and the cheapest kept.
 pub const PAYLOAD_DEPTHS: usize = 8;
 
-/// Runs the recursion symbolically for one function; for a payload function at every regroup
-/// depth up to [`PAYLOAD_DEPTHS`], keeping the one with the fewest multiplications.
+/// Runs the recursion symbolically for one function, keeping the cheapest recording (fewest
+/// multiplications, then additions) of the equivalent ones: for a payload function every
+/// regroup depth up to [`PAYLOAD_DEPTHS`], for the mass matrix and forward dynamics every
+/// [`MassMatrixMethod`].
 pub fn record(chain: &Chain, function: Function) -> Recorded {
-    if !function.with_payload() {
-        return record_depth(chain, function, 0);
-    }
-    let deepest = PAYLOAD_DEPTHS.min(chain.dof());
-    let mut best = record_depth(chain, function, 0);
-    let mut best_count = best.count();
-    for depth in 1..=deepest {
-        let candidate = record_depth(chain, function, depth);
-        let count = candidate.count();
-        if (count.multiplications, count.additions)
-            < (best_count.multiplications, best_count.additions)
-        {
-            (best, best_count) = (candidate, count);
+    let depths = match function.with_payload() {
+        true => 0..=PAYLOAD_DEPTHS.min(chain.dof()),
+        false => 0..=0,
+    };
+    let methods: &[MassMatrixMethod] = match function.without_payload() {
+        Function::MassMatrix | Function::ForwardDynamics => &MassMatrixMethod::ALL,
+        _ => &[MassMatrixMethod::CompositeBodies],
+    };
+    let mut best: Option<(Recorded, OpCount)> = None;
+    for depth in depths {
+        for &method in methods {
+            let candidate = record_with(chain, function, depth, method);
+            let count = candidate.count();
+            let cheaper = best.as_ref().is_none_or(|(_, b)| {
+                (count.multiplications, count.additions) < (b.multiplications, b.additions)
+            });
+            if cheaper {
+                best = Some((candidate, count));
+            }
         }
     }
-    best
+    best.expect("at least one recording").0
 }
 
-pub fn record_depth(chain: &Chain, function: Function, depth: usize) -> Recorded {
+/// One recording: the payload regrouped over `depth` joints (payload functions), M(q) by
+/// `method` (joint-space functions).
+pub fn record_with(
+    chain: &Chain,
+    function: Function,
+    depth: usize,
+    method: MassMatrixMethod,
+) -> Recorded {
     let graph = Graph::new();
     let n = chain.dof();
     let inputs = |make: fn(usize) -> Input| -> Vec<Expr> {
@@ -263,9 +278,10 @@ pub fn record_depth(chain: &Chain, function: Function, depth: usize) -> Recorded
             std::array::from_fn(|k| Expr::input(&graph, Input::Payload(k)));
         let carried = function.with_payload().then_some((&payload, depth));
         let (values, name): (Vec<Expr>, fn(usize) -> String) = match function.without_payload() {
-            Function::MassMatrix => (joint_space::mass_matrix(chain, &q, carried).concat(), |k| {
-                format!("m{k}")
-            }),
+            Function::MassMatrix => (
+                joint_space::mass_matrix_by(method, chain, &q, carried).concat(),
+                |k| format!("m{k}"),
+            ),
             Function::BiasTorques => (joint_space::bias_torques(chain, &q, &qd, carried), |k| {
                 format!("bias{}", k + 1)
             }),
@@ -275,7 +291,7 @@ pub fn record_depth(chain: &Chain, function: Function, depth: usize) -> Recorded
             _ => {
                 let tau: Vec<Expr> = (0..n).map(|i| Expr::input(&graph, Input::Tau(i))).collect();
                 (
-                    joint_space::forward_dynamics(chain, &q, &qd, &tau, carried),
+                    joint_space::forward_dynamics_by(method, chain, &q, &qd, &tau, carried),
                     |k| format!("qdd{}", k + 1),
                 )
             }

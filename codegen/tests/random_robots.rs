@@ -6,6 +6,7 @@ use dh_codegen::parse_robot;
 use dh_codegen::symbolic::Input;
 use dh_codegen::{record, Function};
 use dh_core::Payload;
+use dh_model::joint_space::{self, MassMatrixMethod};
 use dh_model::{reference, reference_with_payload, Chain};
 mod support;
 use proptest::prelude::*;
@@ -186,6 +187,42 @@ proptest! {
             close(a.force.as_slice(), b.force.as_slice(), "force")?;
             close(a.moment.as_slice(), b.moment.as_slice(), "torque")?;
             close(&a.joint_torques, &b.joint_torques, "joint torques")?;
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(Config { cases: 100, ..Config::default() })]
+
+    /// Both ways to M(q), the composite bodies and the unit accelerations, on the regrouped and
+    /// the file's parameters, with a payload regrouped to any depth: M qdd plus the torques at
+    /// zero acceleration is the recursion's torques of (q, qd, qdd).
+    #[test]
+    fn both_mass_matrix_methods_match_the_recursion(text in robot_file(), seed in any::<u64>()) {
+        let robot = parse_robot("random.yaml", &text).map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let n = robot.dof();
+        let payload = Payload::new(2.5, [0.05, -0.1, 0.2], [0.1, 0.12, 0.08, 0.004, -0.003, 0.002])
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let pl = payload.parameters();
+        for chain in [Chain::new(&robot), Chain::without_regrouping(&robot)] {
+            for (q, qd, qdd) in random_states(seed, n) {
+                let zeros = vec![0.0; n];
+                for depth in [None, Some(0), Some(n)] {
+                    let carried = depth.map(|d| (&pl, d));
+                    let torques = |qdd: &[f64]| match carried {
+                        Some(_) => reference_with_payload(&chain, &q, &qd, qdd, &pl).joint_torques,
+                        None => reference(&chain, &q, &qd, qdd).joint_torques,
+                    };
+                    let bias = torques(&zeros);
+                    for method in MassMatrixMethod::ALL {
+                        let m = joint_space::mass_matrix_by(method, &chain, &q, carried);
+                        let predicted: Vec<f64> = (0..n)
+                            .map(|i| bias[i] + (0..n).map(|j| m[i][j] * qdd[j]).sum::<f64>())
+                            .collect();
+                        close(&predicted, &torques(&qdd), &format!("{method:?}, payload {depth:?}: M qdd + bias"))?;
+                    }
+                }
+            }
         }
     }
 }

@@ -3,9 +3,9 @@
 //! origin, and (for generated code) the parameters are regrouped exactly.
 
 use crate::angle::Angle;
-use crate::frames::{rot_x_of, rot_z_of, SensorFrame};
+use crate::frames::{angle_sin_cos, joint_sin_cos, rot_x_of, rot_z_of, SensorFrame, StepRotation};
 use crate::model::{Convention, JointKind, Link, Robot};
-use crate::scalar::{c, constant_matrix, constant_vector, mat_mul, mat_vec, Scalar};
+use crate::scalar::{c, constant_matrix, mat_mul, mat_vec, Scalar};
 use nalgebra::{Matrix3, Vector3};
 
 /// Inertia of a body about the origin of the frame it is expressed in.
@@ -69,18 +69,19 @@ pub use dh_core::inertia::parallel_axis;
 
 /// A body's mass, first moment and inertia about the origin, given in a frame whose origin is
 /// at `offset` and whose axes are `rotation` in another frame: the same body's parameters in
-/// that other frame, over any [`Scalar`] (the payload's are run-time inputs). With h = R h':
+/// that other frame, over any [`Scalar`] (the payload's are run-time inputs, and so is a
+/// prismatic joint's offset in the mass matrix's composite bodies). With h = R h':
 /// J = R J' R^T + m (|p|^2 E - p p^T) + 2 (p . h) E - p h^T - h p^T, built symmetric.
 pub fn moved_parameters<S: Scalar>(
     mass: &S,
     first_moment: &Vector3<S>,
     inertia: &Matrix3<S>,
     rotation: &Matrix3<f64>,
-    offset: &Vector3<f64>,
+    offset: &Vector3<S>,
 ) -> (S, Vector3<S>, Matrix3<S>) {
     let r = constant_matrix::<S>(rotation);
     let r_t = constant_matrix::<S>(&rotation.transpose());
-    let p = constant_vector::<S>(offset);
+    let p = offset;
     let m = mass.clone();
     let h = mat_vec(&r, first_moment);
     let turned = mat_mul(&mat_mul(&r, inertia), &r_t);
@@ -92,10 +93,10 @@ pub fn moved_parameters<S: Scalar>(
     let entry = |r: usize, k: usize| {
         let moved = if r == k {
             (0..3).filter(|&i| i != r).fold(S::zero(), |sum, i| {
-                sum + c::<S>(offset[i]) * (moved_h[i].clone() + h[i].clone())
+                sum + p[i].clone() * (moved_h[i].clone() + h[i].clone())
             })
         } else {
-            -(c::<S>(offset[r]) * moved_h[k].clone() + c::<S>(offset[k]) * h[r].clone())
+            -(p[r].clone() * moved_h[k].clone() + p[k].clone() * h[r].clone())
         };
         turned[(r, k)].clone() + moved
     };
@@ -118,6 +119,34 @@ pub struct Step {
     pub d: f64,
     pub theta: Angle,
     pub body: BodyInertia,
+}
+
+impl Step {
+    /// The rotation into this step's joint frame from its parent and the frame's origin in the
+    /// parent, at joint position `q` (the sines and cosines named after `link` in generated
+    /// code; a prismatic joint's offset `d{link}`).
+    pub fn frame<S: Scalar>(&self, q: &S, link: usize) -> (StepRotation<S>, Vector3<S>) {
+        let (sin_alpha, cos_alpha) = angle_sin_cos::<S>(self.alpha);
+        let (sin_theta, cos_theta, d) = match self.kind {
+            JointKind::Revolute => {
+                let (s, co) = joint_sin_cos(q, self.theta, link);
+                (s, co, c::<S>(self.d))
+            }
+            JointKind::Prismatic => {
+                let (s, co) = angle_sin_cos::<S>(self.theta);
+                let d = (q.clone() + c(self.d)).named(|| format!("d{link}"));
+                (s, co, d)
+            }
+        };
+        let rotation = StepRotation {
+            sin_alpha,
+            cos_alpha,
+            sin_theta,
+            cos_theta,
+        };
+        let origin = rotation.child_origin(self.a, d);
+        (rotation, origin)
+    }
 }
 
 /// A robot prepared for the recursion: both conventions become modified steps between joint

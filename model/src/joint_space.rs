@@ -1,14 +1,17 @@
-//! Joint-space dynamics, from the one Newton-Euler recursion (over any [`Scalar`], so that the
-//! generator records straight-line code from these functions too): the mass matrix (the
-//! torques of a unit acceleration of each joint, at rest and without gravity), the bias and
-//! gravity torques (the torques at zero acceleration), and forward dynamics by a straight-line
-//! LDL^T factorisation of the symmetric positive definite mass matrix.
+//! Joint-space dynamics over any [`Scalar`], so that the generator records straight-line code
+//! from these functions too: the mass matrix (by composite bodies, or as the recursion's
+//! torques of a unit acceleration of each joint), the bias and gravity torques (the
+//! recursion's torques at zero acceleration), and forward dynamics by a straight-line LDL^T
+//! factorisation of the symmetric positive definite mass matrix.
 
-use crate::chain::Chain;
-use crate::newton_euler::{inverse_dynamics, inverse_dynamics_with_payload};
-use crate::scalar::Scalar;
+use crate::angle::Angle;
+use crate::chain::{moved_parameters, Chain, Parameters};
+use crate::frames::{rot_x_of, StepRotation};
+use crate::model::JointKind;
+use crate::newton_euler::{inverse_dynamics, inverse_dynamics_with_payload, link_parameters};
+use crate::scalar::{cross, Scalar};
 use dh_core::inertia::PARAMETERS;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// A payload's ten parameters about {N} and the depth it is regrouped to (see
 /// [`inverse_dynamics_with_payload`]); `None`: nothing carried.
@@ -22,10 +25,54 @@ fn torques<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S], payload: Carr
     .joint_torques
 }
 
-/// M(q), row by row: column j is the joint torques of a unit acceleration of joint j with the
-/// robot at rest and no gravity. Of each column only the entries on and below the diagonal are
-/// taken (they need only the links from joint j out) and mirrored, so M is exactly symmetric.
+/// M(q), row by row, by the composite-rigid-body algorithm: each joint's composite body (its
+/// link and everything beyond, payload included) is gathered once from the flange in, and
+/// M's column j is the force a unit acceleration of joint j gives that body, carried from
+/// frame j towards the base and read on each joint axis (Featherstone's CRBA, in the
+/// recursion's frames and parameters: mass, first moment, inertia about the joint frame's
+/// origin). The entries below the diagonal are computed and mirrored, so M is exactly
+/// symmetric. The regrouped parameters of generated code give the same M: they give the
+/// same torques for every motion.
 pub fn mass_matrix<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Vec<Vec<S>> {
+    mass_matrix_by(MassMatrixMethod::CompositeBodies, chain, q, payload)
+}
+
+/// Two ways to the same M(q): the generator records both and keeps the one with fewer
+/// operations for the robot at hand. Composite bodies (CRBA) share each joint's outer links
+/// across its column and usually win, by far on full inertia tensors; unit accelerations
+/// can win where regrouping has left the links' parameters very sparse.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MassMatrixMethod {
+    /// [`mass_matrix`]: the composite-rigid-body algorithm.
+    CompositeBodies,
+    /// Column j: the recursion's joint torques for a unit acceleration of joint j, at rest
+    /// and without gravity (the definition of M, straight from inverse dynamics).
+    UnitAccelerations,
+}
+
+impl MassMatrixMethod {
+    pub const ALL: [MassMatrixMethod; 2] = [
+        MassMatrixMethod::CompositeBodies,
+        MassMatrixMethod::UnitAccelerations,
+    ];
+}
+
+/// M(q) by `method`.
+pub fn mass_matrix_by<S: Scalar>(
+    method: MassMatrixMethod,
+    chain: &Chain,
+    q: &[S],
+    payload: Carried<S>,
+) -> Vec<Vec<S>> {
+    match method {
+        MassMatrixMethod::CompositeBodies => composite_bodies(chain, q, payload),
+        MassMatrixMethod::UnitAccelerations => unit_accelerations(chain, q, payload),
+    }
+}
+
+/// Of each column only the entries on and below the diagonal are taken (they need only the
+/// links from joint j out) and mirrored, so M is exactly symmetric.
+fn unit_accelerations<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Vec<Vec<S>> {
     let n = chain.dof();
     let mut still = chain.clone();
     still.gravity = Vector3::zeros();
@@ -41,6 +88,96 @@ pub fn mass_matrix<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Ve
         }
     }
     m
+}
+
+fn composite_bodies<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Vec<Vec<S>> {
+    let n = chain.dof();
+    assert!(q.len() == n, "joint state of the wrong length");
+    let frames: Vec<_> = (0..n).map(|i| chain.steps[i].frame(&q[i], i + 1)).collect();
+    let mut composites = link_parameters(chain, payload);
+    for i in (1..n).rev() {
+        let (rotation, origin) = &frames[i];
+        let outer = in_parent_frame(&composites[i], chain.steps[i].alpha, rotation, origin);
+        let own = &mut composites[i - 1];
+        own.0 += outer.0;
+        own.1 += outer.1;
+        own.2 += outer.2;
+    }
+    let along_axis =
+        |i: usize, (force, moment): &(Vector3<S>, Vector3<S>)| match chain.steps[i].kind {
+            JointKind::Revolute => moment.z.clone(),
+            JointKind::Prismatic => force.z.clone(),
+        };
+    let mut m = vec![vec![S::zero(); n]; n];
+    for j in 0..n {
+        let (mass, h, inertia) = &composites[j];
+        // Rate of change of the composite body's momentum (linear, and angular about the
+        // frame's origin) for a unit acceleration along or about z at rest.
+        let mut wrench = match chain.steps[j].kind {
+            JointKind::Revolute => (
+                Vector3::new(-h.y.clone(), h.x.clone(), S::zero()),
+                inertia.column(2).into_owned(),
+            ),
+            JointKind::Prismatic => (
+                Vector3::new(S::zero(), S::zero(), mass.clone()),
+                Vector3::new(h.y.clone(), -h.x.clone(), S::zero()),
+            ),
+        };
+        m[j][j] = along_axis(j, &wrench);
+        for i in (0..j).rev() {
+            let (rotation, origin) = &frames[i + 1];
+            let force = rotation.to_parent(&wrench.0);
+            let moment = rotation.to_parent(&wrench.1) + cross(origin, &force);
+            wrench = (force, moment);
+            let value = along_axis(i, &wrench);
+            m[i][j] = value.clone();
+            m[j][i] = value;
+        }
+    }
+    m
+}
+
+/// A body's parameters in its joint frame, in the parent joint frame: turned about z by the
+/// joint angle (XX + YY does not change, so YY costs no product), then the constant twist
+/// about x and the shift to the frame's origin.
+fn in_parent_frame<S: Scalar>(
+    (mass, h, j): &Parameters<S>,
+    alpha: Angle,
+    rotation: &StepRotation<S>,
+    origin: &Vector3<S>,
+) -> Parameters<S> {
+    let (s, co) = (&rotation.sin_theta, &rotation.cos_theta);
+    let (cc, ss, sc) = (
+        co.clone() * co.clone(),
+        s.clone() * s.clone(),
+        s.clone() * co.clone(),
+    );
+    let (xx, yy, xy) = (&j[(0, 0)], &j[(1, 1)], &j[(0, 1)]);
+    let turned_xx =
+        xx.clone() * cc.clone() + yy.clone() * ss.clone() - xy.clone() * (sc.clone() + sc.clone());
+    // XX + YY does not change.
+    let turned_yy = (xx.clone() + yy.clone()) - turned_xx.clone();
+    let turned_xy = (xx.clone() - yy.clone()) * sc + xy.clone() * (cc - ss);
+    let (xz, yz) = (&j[(0, 2)], &j[(1, 2)]);
+    let turned_xz = co.clone() * xz.clone() - s.clone() * yz.clone();
+    let turned_yz = s.clone() * xz.clone() + co.clone() * yz.clone();
+    let turned = Matrix3::new(
+        turned_xx.clone(),
+        turned_xy.clone(),
+        turned_xz.clone(),
+        turned_xy,
+        turned_yy,
+        turned_yz.clone(),
+        turned_xz,
+        turned_yz,
+        j[(2, 2)].clone(),
+    );
+    let turned_h = Vector3::new(
+        co.clone() * h.x.clone() - s.clone() * h.y.clone(),
+        s.clone() * h.x.clone() + co.clone() * h.y.clone(),
+        h.z.clone(),
+    );
+    moved_parameters(mass, &turned_h, &turned, &rot_x_of(alpha), origin)
 }
 
 /// Coriolis, centrifugal and gravity torques: the joint torques at zero acceleration.
@@ -64,8 +201,27 @@ pub fn forward_dynamics<S: Scalar>(
     tau: &[S],
     payload: Carried<S>,
 ) -> Vec<S> {
+    forward_dynamics_by(
+        MassMatrixMethod::CompositeBodies,
+        chain,
+        q,
+        qd,
+        tau,
+        payload,
+    )
+}
+
+/// [`forward_dynamics`] with M(q) by `method`.
+pub fn forward_dynamics_by<S: Scalar>(
+    method: MassMatrixMethod,
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
+    payload: Carried<S>,
+) -> Vec<S> {
     let n = chain.dof();
-    let m = mass_matrix(chain, q, payload);
+    let m = mass_matrix_by(method, chain, q, payload);
     let bias = bias_torques(chain, q, qd, payload);
     // L (unit lower triangular, below the diagonal) and D, with L_jk D_k kept for reuse.
     let mut l = vec![vec![S::zero(); n]; n];

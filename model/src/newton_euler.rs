@@ -7,7 +7,7 @@
 //! Gravity enters as a base acceleration of -g.
 
 use crate::chain::{moved_parameters, split_invariant, step_placement, Chain, Parameters};
-use crate::frames::{angle_sin_cos, joint_sin_cos, StepRotation};
+use crate::frames::StepRotation;
 use crate::model::JointKind;
 use crate::scalar::{c, constant_matrix, constant_vector, cross, mat_vec, named, Scalar};
 use dh_core::inertia::{from_inertial_parameters, inertial_parameters, PARAMETERS};
@@ -194,28 +194,7 @@ fn forward_pass<S: Scalar>(
                 Matrix3::zeros(),
             ),
         };
-        let (sin_alpha, cos_alpha) = angle_sin_cos::<S>(step.alpha);
-        let (sin_theta, cos_theta, d) = match step.kind {
-            JointKind::Revolute => {
-                let (s, co) = joint_sin_cos(&q[i], step.theta, link);
-                (s, co, c::<S>(step.d))
-            }
-            JointKind::Prismatic => {
-                let (s, co) = angle_sin_cos::<S>(step.theta);
-                (
-                    s,
-                    co,
-                    (q[i].clone() + c(step.d)).named(|| format!("d{link}")),
-                )
-            }
-        };
-        let rotation = StepRotation {
-            sin_alpha,
-            cos_alpha,
-            sin_theta,
-            cos_theta,
-        };
-        let p = rotation.child_origin(step.a, d);
+        let (rotation, p) = step.frame(&q[i], link);
         let w_parent = named(rotation.to_child(&w), || format!("wp{link}"));
         let wd_parent = rotation.to_child(&wd);
         let vd_parent = rotation.to_child(&(vd + mat_vec(&u, &p)));
@@ -276,7 +255,7 @@ fn payload_in_last_frame<S: Scalar>(chain: &Chain, p: &[S; PARAMETERS]) -> Param
     let h = Vector3::new(e(1), e(2), e(3));
     let j = Matrix3::new(e(4), e(5), e(6), e(5), e(7), e(8), e(6), e(8), e(9));
     let (rotation, offset) = &chain.flange;
-    moved_parameters(&e(0), &h, &j, rotation, offset)
+    moved_parameters(&e(0), &h, &j, rotation, &constant_vector(offset))
 }
 
 /// Where a payload's parameters enter the recursion: per link (`links[i]` for joint frame
@@ -315,6 +294,7 @@ fn payload_shares<S: Scalar>(
         let (kept, moved) = split_invariant(&share);
         links[j] = Some(kept);
         let (rotation, offset) = step_placement(step);
+        let offset = constant_vector(&offset);
         let moved = moved_parameters(&moved.0, &moved.1, &moved.2, &rotation, &offset);
         match j {
             0 => add_parameters(&mut base, moved),
@@ -322,6 +302,28 @@ fn payload_shares<S: Scalar>(
         }
     }
     PayloadShares { links, base }
+}
+
+/// Every link's mass, first moment and inertia about its joint frame's origin as named
+/// parameters, with a payload's share (regrouped over the last `depth` joints) added: the
+/// bodies the recursion moves, for the mass matrix's composite bodies. The base's share of a
+/// payload is left out: nothing joint-space sees it.
+pub(crate) fn link_parameters<S: Scalar>(
+    chain: &Chain,
+    payload: Option<(&[S; PARAMETERS], usize)>,
+) -> Vec<Parameters<S>> {
+    let shares = payload.map(|(p, depth)| payload_shares(chain, p, depth));
+    (0..chain.dof())
+        .map(|i| {
+            let (mut mass, mut ms, mut j) = body_parameters::<S>(&chain.steps[i].body, i + 1);
+            if let Some((pm, ph, pj)) = shares.as_ref().and_then(|s| s.links[i].as_ref()) {
+                mass += pm.clone();
+                ms += ph.clone();
+                j += pj.clone();
+            }
+            (mass, ms, j)
+        })
+        .collect()
 }
 
 /// Runs the recursion for joint positions `q`, velocities `qd` and accelerations `qdd` (SI).
