@@ -3,6 +3,7 @@
 
 use crate::chain::Chain;
 use crate::diagnostics::FileError;
+use crate::joint_space;
 use crate::kinematics::{capsule_points, joint_axis_values};
 use crate::model::{JointKind, Robot};
 use crate::newton_euler::{payload_regressor, reference, reference_with_payload, Dynamics};
@@ -208,4 +209,22 @@ impl<const N: usize> RobotDynamics<N> for RuntimeRobot<N> {
         let rows = payload_regressor(&self.chain, q, qd, qdd);
         PayloadRegressor::from_fn(|r, k| rows[r][k])
     }
+
+    // Composite bodies instead of the trait's N + 1 passes of the recursion.
+    fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        as_array(joint_space::mass_matrix(&self.chain, q, None))
+    }
+
+    fn mass_matrix_with_payload(&self, q: &[f64; N], payload: &Payload) -> [[f64; N]; N] {
+        let parameters = payload.parameters();
+        as_array(joint_space::mass_matrix(
+            &self.chain,
+            q,
+            Some((&parameters, 0)),
+        ))
+    }
+}
+
+fn as_array<const N: usize>(m: Vec<Vec<f64>>) -> [[f64; N]; N] {
+    core::array::from_fn(|i| core::array::from_fn(|j| m[i][j]))
 }
