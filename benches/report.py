@@ -283,13 +283,14 @@ if panda_mm[0] and panda_mm[1] and six_angles and mm:
     verdict = "meets" if panda_mm[0] <= goal_ns else "misses"
     out.append(f"- The Panda's `mass_matrix` {verdict} issue 12's joint-space goal (5x Pinocchio) in this run's "
                f"adjacent timings: 5x its `crba` means {goal_ns:.0f} ns, against {panda_mm[0]:.0f} ns, of which "
-               f"6 angles' sines and cosines take about {six_angles:.0f} ns (Trigonometry above). Its "
+               f"6 angles' sines and cosines take about {six_angles:.0f} ns in criterion's timing (Trigonometry "
+               "above; a different method, so an estimate). Its "
                f"{mm['multiplications']} multiplications and {mm['additions']} additions come from the "
                "composite-rigid-body algorithm written over the recursion's frames and parameters: each joint's "
                "composite body is gathered once and turned about the joint axis with XX + YY left unchanged, "
                "then constant-folded. The torques of unit accelerations, the other recording the generator "
                "compares, recompute each column's links; they stay cheaper only where regrouping leaves the "
-               "links' parameters very sparse (the KUKA's `mass_matrix` without payload).")
+               "links' parameters very sparse.")
 slower = [(stem, base, wide) for stem, (base, wide) in copies.items() if base and wide and wide > base]
 if slower:
     listed = ", ".join(f"{stem} ({fmt(wide)} against {fmt(base)} ns)" for stem, base, wide in slower)

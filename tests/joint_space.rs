@@ -1,10 +1,87 @@
-//! The generated joint-space functions (issue 12 §1) against the recursion they come from and
-//! against the trait's defaults (loops over `joint_torques`, as a `RuntimeRobot` computes them):
-//! M qdd + bias = joint torques, M symmetric positive definite, forward dynamics inverts the
-//! joint torques, with and without a payload. Pinocchio's crba, nle and aba are compared in
-//! the fixtures' test.
+//! The generated joint-space functions (issue 12 §1) against the recursion they come from, a
+//! runtime model's (composite bodies) and the trait's defaults (loops over `joint_torques`,
+//! what robots beyond the straight-line limit use): M qdd + bias = joint torques, M symmetric
+//! positive definite, forward dynamics inverts the joint torques, with and without a payload.
+//! Pinocchio's crba, nle and aba are compared in the fixtures' test.
 
-use dh_dynamics::{Payload, RobotDynamics, RuntimeRobot};
+use dh_dynamics::{
+    Capsule, JointAxis, Payload, PayloadRegressor, RobotDynamics, RuntimeRobot, Wrench,
+};
+
+/// Only the trait's required methods, from a runtime model: its joint-space functions are the
+/// trait's defaults.
+struct TraitDefaults<'a, const N: usize>(&'a RuntimeRobot<N>);
+
+type State<'a, const N: usize> = &'a [f64; N];
+
+impl<const N: usize> RobotDynamics<N> for TraitDefaults<'_, N> {
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+    fn joint_names(&self) -> [&str; N] {
+        self.0.joint_names()
+    }
+    fn total_mass(&self) -> f64 {
+        self.0.total_mass()
+    }
+    fn base_wrench(&self, q: State<N>, qd: State<N>, qdd: State<N>) -> Wrench {
+        self.0.base_wrench(q, qd, qdd)
+    }
+    fn gravity_wrench(&self, q: State<N>) -> Wrench {
+        self.0.gravity_wrench(q)
+    }
+    fn joint_torques(&self, q: State<N>, qd: State<N>, qdd: State<N>) -> [f64; N] {
+        self.0.joint_torques(q, qd, qdd)
+    }
+    fn base_wrench_and_joint_torques(
+        &self,
+        q: State<N>,
+        qd: State<N>,
+        qdd: State<N>,
+    ) -> (Wrench, [f64; N]) {
+        self.0.base_wrench_and_joint_torques(q, qd, qdd)
+    }
+    fn capsules(&self, q: State<N>) -> [Option<Capsule>; N] {
+        self.0.capsules(q)
+    }
+    fn joint_axes(&self, q: State<N>) -> [JointAxis; N] {
+        self.0.joint_axes(q)
+    }
+    fn base_wrench_with_payload(
+        &self,
+        q: State<N>,
+        qd: State<N>,
+        qdd: State<N>,
+        payload: &Payload,
+    ) -> Wrench {
+        self.0.base_wrench_with_payload(q, qd, qdd, payload)
+    }
+    fn gravity_wrench_with_payload(&self, q: State<N>, payload: &Payload) -> Wrench {
+        self.0.gravity_wrench_with_payload(q, payload)
+    }
+    fn joint_torques_with_payload(
+        &self,
+        q: State<N>,
+        qd: State<N>,
+        qdd: State<N>,
+        payload: &Payload,
+    ) -> [f64; N] {
+        self.0.joint_torques_with_payload(q, qd, qdd, payload)
+    }
+    fn base_wrench_and_joint_torques_with_payload(
+        &self,
+        q: State<N>,
+        qd: State<N>,
+        qdd: State<N>,
+        payload: &Payload,
+    ) -> (Wrench, [f64; N]) {
+        self.0
+            .base_wrench_and_joint_torques_with_payload(q, qd, qdd, payload)
+    }
+    fn payload_regressor(&self, q: State<N>, qd: State<N>, qdd: State<N>) -> PayloadRegressor {
+        self.0.payload_regressor(q, qd, qdd)
+    }
+}
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
 dh_dynamics::dh_robot!("robots/franka_panda.yaml");
@@ -87,29 +164,31 @@ fn check<R: RobotDynamics<N> + Default, const N: usize>(file: &str) {
                 Some(p) => r.forward_dynamics_with_payload(&q, &qd, &tau, p),
             };
             close(&fd, &qdd, 1e-9, &format!("{what}: forward dynamics"));
-            // The trait's defaults (a runtime model) agree with the straight-line code.
-            let (m_rt, fd_rt) = match carried {
-                None => (
-                    runtime.mass_matrix(&q),
-                    runtime.forward_dynamics(&q, &qd, &tau),
-                ),
-                Some(p) => (
-                    runtime.mass_matrix_with_payload(&q, p),
-                    runtime.forward_dynamics_with_payload(&q, &qd, &tau, p),
-                ),
-            };
-            close(
-                m.as_flattened(),
-                m_rt.as_flattened(),
-                1e-9,
-                &format!("{what}: M vs runtime"),
-            );
-            close(
-                &fd,
-                &fd_rt,
-                1e-8,
-                &format!("{what}: forward dynamics vs runtime"),
-            );
+            // A runtime model and the trait's defaults agree with the straight-line code.
+            let defaults = TraitDefaults(&runtime);
+            let others: [(&dyn RobotDynamics<N>, &str); 2] =
+                [(&runtime, "runtime"), (&defaults, "trait defaults")];
+            for (other, name) in others {
+                let (m_other, fd_other) = match carried {
+                    None => (other.mass_matrix(&q), other.forward_dynamics(&q, &qd, &tau)),
+                    Some(p) => (
+                        other.mass_matrix_with_payload(&q, p),
+                        other.forward_dynamics_with_payload(&q, &qd, &tau, p),
+                    ),
+                };
+                close(
+                    m.as_flattened(),
+                    m_other.as_flattened(),
+                    1e-9,
+                    &format!("{what}: M vs {name}"),
+                );
+                close(
+                    &fd,
+                    &fd_other,
+                    1e-8,
+                    &format!("{what}: forward dynamics vs {name}"),
+                );
+            }
         }
     }
 }

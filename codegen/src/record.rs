@@ -223,7 +223,7 @@ impl Recorded {
 /// recorded and the cheapest kept.
 pub const PAYLOAD_DEPTHS: usize = 8;
 
-/// Runs the recursion symbolically for one function, keeping the cheapest recording (fewest
+/// Records one function symbolically, keeping the cheapest recording (fewest
 /// multiplications, then additions) of the equivalent ones: for a payload function every
 /// regroup depth up to [`PAYLOAD_DEPTHS`], for the mass matrix and forward dynamics every
 /// [`MassMatrixMethod`].
@@ -234,6 +234,7 @@ pub fn record(chain: &Chain, function: Function) -> Recorded {
     };
     let methods: &[MassMatrixMethod] = match function.without_payload() {
         Function::MassMatrix | Function::ForwardDynamics => &MassMatrixMethod::ALL,
+        // The others do not use M: one recording.
         _ => &[MassMatrixMethod::CompositeBodies],
     };
     let mut best: Option<(Recorded, OpCount)> = None;

@@ -207,7 +207,8 @@ proptest! {
         for chain in [Chain::new(&robot), Chain::without_regrouping(&robot)] {
             for (q, qd, qdd) in random_states(seed, n) {
                 let zeros = vec![0.0; n];
-                for depth in [None, Some(0), Some(n)] {
+                let depths = (0..=n.min(dh_codegen::record::PAYLOAD_DEPTHS)).map(Some);
+                for depth in std::iter::once(None).chain(depths) {
                     let carried = depth.map(|d| (&pl, d));
                     let torques = |qdd: &[f64]| match carried {
                         Some(_) => reference_with_payload(&chain, &q, &qd, qdd, &pl).joint_torques,

@@ -10,7 +10,8 @@ pub type PayloadRegressor = nalgebra::SMatrix<f64, 6, 10>;
 
 /// The mass matrix from joint torques: column j is `torques(e_j) - gravity` (the robot at rest,
 /// joint j accelerating at 1). The fallback for robots too large for straight-line joint-space
-/// code and for runtime models; generated types up to `dh_codegen`'s limit override it.
+/// code; generated types up to `dh_codegen`'s limit and runtime models (composite bodies)
+/// override it.
 #[allow(clippy::needless_range_loop)]
 fn mass_matrix_from<const N: usize>(
     torques: impl Fn(&[f64; N]) -> [f64; N],

@@ -30,7 +30,7 @@ fn torques<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S], payload: Carr
 /// M's column j is the force a unit acceleration of joint j gives that body, carried from
 /// frame j towards the base and read on each joint axis (Featherstone's CRBA, in the
 /// recursion's frames and parameters: mass, first moment, inertia about the joint frame's
-/// origin). The entries below the diagonal are computed and mirrored, so M is exactly
+/// origin). The entries above the diagonal are computed and mirrored, so M is exactly
 /// symmetric. The regrouped parameters of generated code give the same M: they give the
 /// same torques for every motion.
 pub fn mass_matrix<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Vec<Vec<S>> {
@@ -93,10 +93,13 @@ fn unit_accelerations<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) ->
 fn composite_bodies<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Vec<Vec<S>> {
     let n = chain.dof();
     assert!(q.len() == n, "joint state of the wrong length");
-    let frames: Vec<_> = (0..n).map(|i| chain.steps[i].frame(&q[i], i + 1)).collect();
+    // Step i's frame (joint frame i + 1 in joint frame i) for i >= 1: nothing is carried
+    // into the base.
+    let frames: Vec<_> = (1..n).map(|i| chain.steps[i].frame(&q[i], i + 1)).collect();
+    let step_frame = |i: usize| &frames[i - 1];
     let mut composites = link_parameters(chain, payload);
     for i in (1..n).rev() {
-        let (rotation, origin) = &frames[i];
+        let (rotation, origin) = step_frame(i);
         let outer = in_parent_frame(&composites[i], chain.steps[i].alpha, rotation, origin);
         let own = &mut composites[i - 1];
         own.0 += outer.0;
@@ -125,7 +128,7 @@ fn composite_bodies<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> V
         };
         m[j][j] = along_axis(j, &wrench);
         for i in (0..j).rev() {
-            let (rotation, origin) = &frames[i + 1];
+            let (rotation, origin) = step_frame(i + 1);
             let force = rotation.to_parent(&wrench.0);
             let moment = rotation.to_parent(&wrench.1) + cross(origin, &force);
             wrench = (force, moment);
@@ -141,7 +144,7 @@ fn composite_bodies<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> V
 /// joint angle (XX + YY does not change, so YY costs no product), then the constant twist
 /// about x and the shift to the frame's origin.
 fn in_parent_frame<S: Scalar>(
-    (mass, h, j): &Parameters<S>,
+    (mass, h, inertia): &Parameters<S>,
     alpha: Angle,
     rotation: &StepRotation<S>,
     origin: &Vector3<S>,
@@ -152,13 +155,13 @@ fn in_parent_frame<S: Scalar>(
         s.clone() * s.clone(),
         s.clone() * co.clone(),
     );
-    let (xx, yy, xy) = (&j[(0, 0)], &j[(1, 1)], &j[(0, 1)]);
+    let (xx, yy, xy) = (&inertia[(0, 0)], &inertia[(1, 1)], &inertia[(0, 1)]);
     let turned_xx =
         xx.clone() * cc.clone() + yy.clone() * ss.clone() - xy.clone() * (sc.clone() + sc.clone());
     // XX + YY does not change.
     let turned_yy = (xx.clone() + yy.clone()) - turned_xx.clone();
     let turned_xy = (xx.clone() - yy.clone()) * sc + xy.clone() * (cc - ss);
-    let (xz, yz) = (&j[(0, 2)], &j[(1, 2)]);
+    let (xz, yz) = (&inertia[(0, 2)], &inertia[(1, 2)]);
     let turned_xz = co.clone() * xz.clone() - s.clone() * yz.clone();
     let turned_yz = s.clone() * xz.clone() + co.clone() * yz.clone();
     let turned = Matrix3::new(
@@ -170,7 +173,7 @@ fn in_parent_frame<S: Scalar>(
         turned_yz.clone(),
         turned_xz,
         turned_yz,
-        j[(2, 2)].clone(),
+        inertia[(2, 2)].clone(),
     );
     let turned_h = Vector3::new(
         co.clone() * h.x.clone() - s.clone() * h.y.clone(),

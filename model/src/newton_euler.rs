@@ -8,6 +8,7 @@
 
 use crate::chain::{moved_parameters, split_invariant, step_placement, Chain, Parameters};
 use crate::frames::StepRotation;
+use crate::joint_space::Carried;
 use crate::model::JointKind;
 use crate::scalar::{c, constant_matrix, constant_vector, cross, mat_vec, named, Scalar};
 use dh_core::inertia::{from_inertial_parameters, inertial_parameters, PARAMETERS};
@@ -308,22 +309,26 @@ fn payload_shares<S: Scalar>(
 /// parameters, with a payload's share (regrouped over the last `depth` joints) added: the
 /// bodies the recursion moves, for the mass matrix's composite bodies. The base's share of a
 /// payload is left out: nothing joint-space sees it.
-pub(crate) fn link_parameters<S: Scalar>(
-    chain: &Chain,
-    payload: Option<(&[S; PARAMETERS], usize)>,
-) -> Vec<Parameters<S>> {
+pub(crate) fn link_parameters<S: Scalar>(chain: &Chain, payload: Carried<S>) -> Vec<Parameters<S>> {
     let shares = payload.map(|(p, depth)| payload_shares(chain, p, depth));
     (0..chain.dof())
-        .map(|i| {
-            let (mut mass, mut ms, mut j) = body_parameters::<S>(&chain.steps[i].body, i + 1);
-            if let Some((pm, ph, pj)) = shares.as_ref().and_then(|s| s.links[i].as_ref()) {
-                mass += pm.clone();
-                ms += ph.clone();
-                j += pj.clone();
-            }
-            (mass, ms, j)
-        })
+        .map(|i| link_with_share(chain, i, shares.as_ref().and_then(|s| s.links[i].as_ref())))
         .collect()
+}
+
+/// Link `i + 1`'s named parameters plus `share`, a payload's part that it carries.
+fn link_with_share<S: Scalar>(
+    chain: &Chain,
+    i: usize,
+    share: Option<&Parameters<S>>,
+) -> Parameters<S> {
+    let (mut mass, mut ms, mut j) = body_parameters::<S>(&chain.steps[i].body, i + 1);
+    if let Some((pm, ph, pj)) = share {
+        mass += pm.clone();
+        ms += ph.clone();
+        j += pj.clone();
+    }
+    (mass, ms, j)
 }
 
 /// Runs the recursion for joint positions `q`, velocities `qd` and accelerations `qdd` (SI).
@@ -362,13 +367,8 @@ fn recursion<S: Scalar>(
     let frames = forward_pass(chain, q, qd, qdd, |i, frame| {
         let link = i + 1;
         let body = &chain.steps[i].body;
-        let (mut mass, mut ms, mut j) = body_parameters::<S>(body, link);
         let extra = payload.and_then(|p| p.links[i].as_ref());
-        if let Some((pm, ph, pj)) = extra {
-            mass += pm.clone();
-            ms += ph.clone();
-            j += pj.clone();
-        }
+        let (mass, ms, _) = link_with_share(chain, i, extra);
         let (vd, wd) = (&frame.vd, &frame.wd);
         let force = vd.clone() * mass + mat_vec(&frame.u, &ms);
         let rotational = frame.products.inertial_moment(
