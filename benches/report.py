@@ -228,9 +228,10 @@ for n in (2, 6, 12, 24, 48):
     c = counts[stem]["base_wrench_and_joint_torques"]
     out.append(f"| {n} | {fmt(g)} | {fmt(g / n if g else None)} | {fmt(ns(stem, 'base_wrench_and_joint_torques', 'reference'))} | {fmt(pinocchio.get(stem))} | {adjacent_ratio(stem)} "
                f"| {c['multiplications']} | {c['additions']} | {fmt(expansion_ms(stem), 2)} | {fmt(compile_time.get(stem), 2)} |")
-out.append("\nOperation counts, expansion and compile time grow linearly with DOF. Time per call does too "
-           "while the function's machine code fits the L1 instruction cache (64 KB here): the 24-DOF "
-           "function is about 41 KB, the 48-DOF one about 90 KB, and runs at about twice the time per DOF.\n")
+out.append("\nOperation counts, expansion and compile time grow linearly with DOF. Time per DOF is in the "
+           "table; it moves most between runs for the 24-joint chain, whose code (about 41 KB as baseline "
+           "code, the 48-joint one's about 90 KB) is near the size of the L1 instruction cache (64 KB here), "
+           "where the layout matters and timings of the same binary move by half between runs.\n")
 def criterion_ns(group, name):
     path = criterion / group / name / "new" / "estimates.json"
     return json.loads(path.read_text())["mean"]["point_estimate"] if path.exists() else None
