@@ -207,20 +207,20 @@ proptest! {
         for chain in [Chain::new(&robot), Chain::without_regrouping(&robot)] {
             for (q, qd, qdd) in random_states(seed, n) {
                 let zeros = vec![0.0; n];
+                // Bias and torques without and with the payload: the reference regroups none
+                // of it, so they are the same whatever the depth.
+                let plain = [&zeros, &qdd].map(|a| reference(&chain, &q, &qd, a).joint_torques);
+                let carrying = [&zeros, &qdd]
+                    .map(|a| reference_with_payload(&chain, &q, &qd, a, &pl).joint_torques);
                 let depths = (0..=n.min(dh_codegen::record::PAYLOAD_DEPTHS)).map(Some);
                 for depth in std::iter::once(None).chain(depths) {
-                    let carried = depth.map(|d| (&pl, d));
-                    let torques = |qdd: &[f64]| match carried {
-                        Some(_) => reference_with_payload(&chain, &q, &qd, qdd, &pl).joint_torques,
-                        None => reference(&chain, &q, &qd, qdd).joint_torques,
-                    };
-                    let bias = torques(&zeros);
+                    let [bias, torques] = if depth.is_some() { &carrying } else { &plain };
                     for method in MassMatrixMethod::ALL {
-                        let m = joint_space::mass_matrix_by(method, &chain, &q, carried);
+                        let m = joint_space::mass_matrix_by(method, &chain, &q, depth.map(|d| (&pl, d)));
                         let predicted: Vec<f64> = (0..n)
                             .map(|i| bias[i] + (0..n).map(|j| m[i][j] * qdd[j]).sum::<f64>())
                             .collect();
-                        close(&predicted, &torques(&qdd), &format!("{method:?}, payload {depth:?}: M qdd + bias"))?;
+                        close(&predicted, torques, &format!("{method:?}, payload {depth:?}: M qdd + bias"))?;
                     }
                 }
             }
