@@ -143,6 +143,21 @@ impl<const L: usize> Real for Lanes<L> {
         let (s, c) = trig::sin_cos_array(self.0);
         (Lanes(s), Lanes(c))
     }
+    /// All joints' lanes through the kernel together, with one range test for all of them.
+    #[inline(always)]
+    fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
+        // Plain loops: `array::map` can stay a call, compiled without the caller's features.
+        let mut angles = [[0.0; L]; N];
+        for (a, v) in angles.iter_mut().zip(x) {
+            *a = v.0;
+        }
+        let (s, c) = trig::sin_cos_array(angles);
+        let (mut sines, mut cosines) = (x, x);
+        for j in 0..N {
+            (sines[j], cosines[j]) = (Lanes(s[j]), Lanes(c[j]));
+        }
+        (sines, cosines)
+    }
     /// A `black_box`: in practice (rustc today) the value is stored and loaded again; its bits
     /// are unchanged whatever the compiler does.
     #[inline(always)]
@@ -175,6 +190,34 @@ mod tests {
                 (s.0[k] - ls).abs() <= 2.0 * f64::EPSILON
                     && (c.0[k] - lc).abs() <= 2.0 * f64::EPSILON
             );
+        }
+    }
+
+    #[test]
+    fn all_joints_sines_are_each_lanes_own() {
+        // One lane beyond the reduction range sends every angle through the fallback; each
+        // must still get the bits `f64` gives it alone.
+        for far in [2.0, 1.0e6, f64::NAN] {
+            let x = [
+                Lanes([0.5, far, -3.0, 7.0]),
+                Lanes([1.0e4, -0.0, 2.5, -9.75]),
+            ];
+            let (s, c) = Lanes::sin_cos_array(x);
+            for j in 0..2 {
+                for k in 0..4 {
+                    let (fs, fc) = Real::sin_cos(x[j].0[k]);
+                    assert_eq!(
+                        s[j].0[k].to_bits(),
+                        fs.to_bits(),
+                        "sin of joint {j} lane {k}"
+                    );
+                    assert_eq!(
+                        c[j].0[k].to_bits(),
+                        fc.to_bits(),
+                        "cos of joint {j} lane {k}"
+                    );
+                }
+            }
         }
     }
 }

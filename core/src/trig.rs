@@ -58,33 +58,80 @@ pub(crate) fn map<const L: usize>(f: impl Fn(usize) -> f64) -> [f64; L] {
     out
 }
 
-/// [`sin_cos_reduced`] over `L` lanes, written step by step over the whole array so that each
-/// step becomes SIMD instructions.
+/// Angles the kernel evaluates together: a plain array (a robot's joints, or a batch's lanes)
+/// or a batch's joints by lanes, which is one array of all of them in memory.
+pub trait Angles: Copy {
+    /// The angles in order (a batch's joint by joint, lane by lane within a joint).
+    fn angles(&self) -> &[f64];
+    /// The array whose angle `i` is `f(i)`, in the order of [`Angles::angles`].
+    fn from_fn(f: impl Fn(usize) -> f64) -> Self;
+}
+
+impl<const L: usize> Angles for [f64; L] {
+    #[inline(always)]
+    fn angles(&self) -> &[f64] {
+        self
+    }
+    #[inline(always)]
+    fn from_fn(f: impl Fn(usize) -> f64) -> Self {
+        map(f)
+    }
+}
+
+impl<const L: usize, const N: usize> Angles for [[f64; L]; N] {
+    #[inline(always)]
+    fn angles(&self) -> &[f64] {
+        self.as_flattened()
+    }
+    #[inline(always)]
+    fn from_fn(f: impl Fn(usize) -> f64) -> Self {
+        let mut out = [[0.0; L]; N];
+        for (i, v) in out.as_flattened_mut().iter_mut().enumerate() {
+            *v = f(i);
+        }
+        out
+    }
+}
+
+/// [`sin_cos_reduced`] over all angles of `x`, written step by step over the whole array so
+/// that each step becomes SIMD instructions.
 #[inline(always)]
-pub fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
-    let shifted: [f64; L] = map(|i| x[i] * FRAC_2_PI + ROUNDING);
-    let n: [f64; L] = map(|i| shifted[i] - ROUNDING);
+pub fn sin_cos_lanes<A: Angles>(x: A) -> (A, A) {
+    let x = x.angles();
+    let shifted = A::from_fn(|i| x[i] * FRAC_2_PI + ROUNDING);
+    let shifted = shifted.angles();
+    let n = A::from_fn(|i| shifted[i] - ROUNDING);
+    let n = n.angles();
     // x - n pi/2 as r + tail. x - n PIO2_1 and n PIO2_2 are exact; the second subtraction's
     // rounding error is recovered exactly (Fast2Sum: |hi| >= |n PIO2_2|), so the chain of
     // dependent steps is short, and the last two parts only enter the tail.
-    let hi: [f64; L] = map(|i| x[i] - n[i] * PIO2_1);
-    let w2: [f64; L] = map(|i| n[i] * PIO2_2);
-    let r2: [f64; L] = map(|i| hi[i] - w2[i]);
-    let rest: [f64; L] = map(|i| n[i] * PIO2_3 + n[i] * PIO2_3T);
-    let low: [f64; L] = map(|i| ((hi[i] - r2[i]) - w2[i]) - rest[i]);
-    let r: [f64; L] = map(|i| r2[i] + low[i]);
-    let tail: [f64; L] = map(|i| (r2[i] - r[i]) + low[i]);
+    let hi = A::from_fn(|i| x[i] - n[i] * PIO2_1);
+    let hi = hi.angles();
+    let w2 = A::from_fn(|i| n[i] * PIO2_2);
+    let w2 = w2.angles();
+    let r2 = A::from_fn(|i| hi[i] - w2[i]);
+    let r2 = r2.angles();
+    let rest = A::from_fn(|i| n[i] * PIO2_3 + n[i] * PIO2_3T);
+    let rest = rest.angles();
+    let low = A::from_fn(|i| ((hi[i] - r2[i]) - w2[i]) - rest[i]);
+    let low = low.angles();
+    let r = A::from_fn(|i| r2[i] + low[i]);
+    let r = r.angles();
+    let tail = A::from_fn(|i| (r2[i] - r[i]) + low[i]);
+    let tail = tail.angles();
 
     // The polynomials in Estrin's form (pairs, then powers of z) rather than Horner's: fewer
     // dependent steps.
-    let z: [f64; L] = map(|i| r[i] * r[i]);
-    let sine: [f64; L] = map(|i| {
+    let z = A::from_fn(|i| r[i] * r[i]);
+    let z = z.angles();
+    let sine = A::from_fn(|i| {
         let (z, z2) = (z[i], z[i] * z[i]);
         let v = z * r[i];
         let p = (S2 + z * S3) + z2 * ((S4 + z * S5) + z2 * S6);
         r[i] - ((z * (0.5 * tail[i] - v * p) - tail[i]) - v * S1)
     });
-    let cosine: [f64; L] = map(|i| {
+    let sine = sine.angles();
+    let cosine = A::from_fn(|i| {
         let z = z[i];
         let (w, w2) = (z * z, z * z * (z * z));
         // z q = C1 z^2 + .. + C6 z^7 as w (C1 + C2 z) + w^2 (C3 + C4 z) + w^3 (C5 + C6 z).
@@ -93,6 +140,7 @@ pub fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
         let one_minus = 1.0 - half;
         one_minus + (((1.0 - one_minus) - half) + (zq - r[i] * tail[i]))
     });
+    let cosine = cosine.angles();
 
     // Quadrant k: sin x = (s, c, -s, -c)[k], cos x = (c, -s, -c, s)[k].
     let select = |i: usize, sine_first: bool| {
@@ -106,29 +154,31 @@ pub fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
             f64::from_bits(((cb & !swap) | (sb & swap)) ^ sign)
         }
     };
-    (map(|i| select(i, true)), map(|i| select(i, false)))
+    (
+        A::from_fn(|i| select(i, true)),
+        A::from_fn(|i| select(i, false)),
+    )
 }
 
-/// The sines and cosines of `N` angles: the branch-free kernel over all of them at once when
-/// every angle is within [`REDUCTION_LIMIT`] (the usual case, one test for the whole array);
-/// otherwise angle by angle, `libm`'s scalar functions for those beyond it. Either way an angle
-/// gets the same bits whatever its neighbours.
+/// The sines and cosines of all angles of `x`: the branch-free kernel over all of them at once
+/// when every angle is within [`REDUCTION_LIMIT`] (the usual case, one test for the whole
+/// array); otherwise angle by angle, `libm`'s scalar functions for those beyond it. Either way
+/// an angle gets the same bits whatever its neighbours.
 #[inline(always)]
-pub fn sin_cos_array<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
+pub fn sin_cos_array<A: Angles>(x: A) -> (A, A) {
     let in_range = x
+        .angles()
         .iter()
         .fold(true, |all, v| all & (v.abs() <= REDUCTION_LIMIT));
     if in_range {
         sin_cos_lanes(x)
     } else {
-        let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
-        for (i, v) in x.iter().enumerate() {
-            (sin[i], cos[i]) = match v.abs() <= REDUCTION_LIMIT {
-                true => sin_cos_reduced(*v),
-                false => libm::sincos(*v),
-            };
-        }
-        (sin, cos)
+        let x = x.angles();
+        let one = |v: f64| match v.abs() <= REDUCTION_LIMIT {
+            true => sin_cos_reduced(v),
+            false => libm::sincos(v),
+        };
+        (A::from_fn(|i| one(x[i]).0), A::from_fn(|i| one(x[i]).1))
     }
 }
 
