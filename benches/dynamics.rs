@@ -2,7 +2,7 @@
 //! algorithm over the model), side by side for every robot, and for random chains of growing
 //! DOF. `benches/run.sh` turns criterion's estimates into BENCHMARKS.md.
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, Criterion};
 use dh_dynamics::model::{reference, Chain, Robot};
 use dh_dynamics::{Lanes, RobotDynamics};
 use rand::{Rng, SeedableRng};
@@ -227,4 +227,96 @@ criterion_group! {
     config = Criterion::default().warm_up_time(std::time::Duration::from_millis(500)).measurement_time(std::time::Duration::from_secs(2));
     targets = robots, chains
 }
-criterion_main!(benches);
+
+/// Best of 7 runs of `calls` calls of `call` over the states `0..states` (a power of two), ns per
+/// call: the loop of `examples/time_one_pass.rs`.
+fn best_of_seven<T>(calls: usize, states: usize, mut call: impl FnMut(usize) -> T) -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..7 {
+        let start = std::time::Instant::now();
+        for i in 0..calls {
+            black_box(call(i & (states - 1)));
+        }
+        best = best.min(start.elapsed().as_nanos() as f64 / calls as f64);
+    }
+    best
+}
+
+/// The one pass and its batches of 4 and 8 timed one after the other, three rounds, the best of
+/// each kept: ns per state. Criterion measures them minutes apart, over which this machine's
+/// speed drifts by tens of percent; the throughput goal compares timings taken seconds apart.
+macro_rules! adjacent_throughput {
+    ($robot:ident, $n:literal) => {{
+        let states = States::<$n>::new();
+        fn lanes<const L: usize>(v: &[[f64; $n]]) -> Vec<[Lanes<L>; $n]> {
+            v.chunks(L)
+                .map(|chunk| Lanes::gather(&<[[f64; $n]; L]>::try_from(chunk).unwrap()))
+                .collect()
+        }
+        let (q4, qd4, qdd4) = (
+            lanes::<4>(&states.q),
+            lanes::<4>(&states.qd),
+            lanes::<4>(&states.qdd),
+        );
+        let (q8, qd8, qdd8) = (
+            lanes::<8>(&states.q),
+            lanes::<8>(&states.qd),
+            lanes::<8>(&states.qdd),
+        );
+        // A million states per run, whatever the batch.
+        let mut best = [f64::INFINITY; 3];
+        for _ in 0..3 {
+            let one = best_of_seven(1_000_000, 64, |k| {
+                $robot.base_wrench_and_joint_torques(
+                    black_box(&states.q[k]),
+                    black_box(&states.qd[k]),
+                    black_box(&states.qdd[k]),
+                )
+            });
+            let four = best_of_seven(250_000, 16, |k| {
+                $robot::base_wrench_and_joint_torques_batch(
+                    black_box(&q4[k]),
+                    black_box(&qd4[k]),
+                    black_box(&qdd4[k]),
+                )
+            }) / 4.0;
+            let eight = best_of_seven(125_000, 8, |k| {
+                $robot::base_wrench_and_joint_torques_batch(
+                    black_box(&q8[k]),
+                    black_box(&qd8[k]),
+                    black_box(&qdd8[k]),
+                )
+            }) / 8.0;
+            for (b, t) in best.iter_mut().zip([one, four, eight]) {
+                *b = b.min(t);
+            }
+        }
+        best
+    }};
+}
+
+/// `DH_BENCH_THROUGHPUT=path`: after criterion, the adjacent throughput of every robot with
+/// batches, a line `stem one_pass_ns batch4_ns_per_state batch8_ns_per_state` each.
+fn throughput(path: &std::ffi::OsStr) {
+    let rows = [
+        ("kuka_kr1000", adjacent_throughput!(KukaKr1000Titan, 6)),
+        ("franka_panda", adjacent_throughput!(FrankaPanda, 7)),
+        ("stanford_arm", adjacent_throughput!(StanfordArm, 6)),
+        ("chain_2", adjacent_throughput!(Chain2, 2)),
+        ("chain_6", adjacent_throughput!(Chain6, 6)),
+        ("chain_12", adjacent_throughput!(Chain12, 12)),
+    ];
+    let text: String = rows
+        .iter()
+        .map(|(stem, [one, four, eight])| format!("{stem} {one:.2} {four:.2} {eight:.2}\n"))
+        .collect();
+    std::fs::write(path, text).expect("DH_BENCH_THROUGHPUT names a writable file");
+}
+
+fn main() {
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+    if let Some(path) = std::env::var_os("DH_BENCH_THROUGHPUT") {
+        throughput(&path);
+    }
+}

@@ -90,7 +90,8 @@ out.append("One pass = `base_wrench_and_joint_torques` (the base wrench and the 
            "Pinocchio = its native C++ `rnea` plus the base wrench from the force joint 1 transmits, its "
            "results checked against the reference data before timing.\n")
 out.append("The ratios to Pinocchio that the goals use are the adjacent ones: both sides timed the same "
-           "way (best of 7 runs of 2e6 calls) seconds apart, robot by robot (`benches/adjacent.sh`), because "
+           "way (best of 7 runs of 2e6 calls) seconds apart, robot by robot, in two rounds of the pair whose "
+           "best figures are kept (`benches/adjacent.sh`), because "
            "this shared machine's speed drifts by tens of percent over the minutes between criterion's "
            "run and Pinocchio's. The criterion-mean ratio beside it differs by that drift and by method "
            "(a mean with criterion's per-iteration overhead against a best of 7).\n")
@@ -125,10 +126,16 @@ out.append("`dh_robot!(path, f32, batch)`: the one pass in single precision "
            "value, 32 registers) where it has that (detected at run time; this machine has "
            f"{'AVX2' if has_avx2 else 'neither'}{' and AVX-512F' if has_avx512 else ''}), the baseline build's "
            f"SSE2 otherwise.{' The f64 one pass they are compared with takes its AVX2 copy too.' if has_avx2 else ''} Throughput is the f64 one pass's time over the batch's time per state, in the "
-           "same run. f32 error: the largest error of force, moment and joint torques against the f64 one "
+           "same run: from criterion's means (minutes apart), and adjacent, the goal's figure: the one pass, "
+           "its batch of 4 and its batch of 8 timed one after the other (best of 7 runs of a million states "
+           "each, three rounds, the best of each kept; benches/dynamics.rs after criterion), for the same "
+           "reason as the adjacent ratios to Pinocchio above. f32 error: the largest error of force, moment and joint torques against the f64 one "
            "pass on 10 000 random states, relative to that quantity's largest magnitude.\n")
-out.append("| robot | f64 one pass | f32 one pass | batch of 4, per state | throughput | batch of 8, per state | throughput | f32 error (force / moment / torques) |")
-out.append("| --- | --- | --- | --- | --- | --- | --- | --- |")
+# throughput.txt: stem one_pass_ns batch4_ns_per_state batch8_ns_per_state, timed adjacently.
+adjacent_batches = {row[0]: [number(row, i) for i in (1, 2, 3)] for row in lines("throughput.txt")}
+out.append("| robot | f64 one pass | f32 one pass | batch of 4, per state | throughput | batch of 8, per state | throughput "
+           "| adjacent: one pass / batch of 4 / batch of 8, per state | throughput, adjacent (4 / 8) | f32 error (force / moment / torques) |")
+out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
 for stem in ("kuka_kr1000", "franka_panda", "stanford_arm", "chain_2", "chain_6", "chain_12"):
     g = ns(stem, "base_wrench_and_joint_torques", "generated")
     f = ns(stem, "base_wrench_and_joint_torques", "f32")
@@ -136,7 +143,9 @@ for stem in ("kuka_kr1000", "franka_panda", "stanford_arm", "chain_2", "chain_6"
     b4, b8 = (b4 / 4 if b4 else None), (b8 / 8 if b8 else None)
     a = f32_accuracy.get(stem)
     err = f"{a['force']:.1e} / {a['moment']:.1e} / {a['torques']:.1e}" if a else "n/a"
-    out.append(f"| {stem} | {fmt(g)} | {fmt(f)} | {fmt(b4)} | {ratio(g, b4)} | {fmt(b8)} | {ratio(g, b8)} | {err} |")
+    one, a4, a8 = adjacent_batches.get(stem, [None] * 3)
+    out.append(f"| {stem} | {fmt(g)} | {fmt(f)} | {fmt(b4)} | {ratio(g, b4)} | {fmt(b8)} | {ratio(g, b8)} "
+               f"| {fmt(one)} / {fmt(a4)} / {fmt(a8)} | {ratio(one, a4)} / {ratio(one, a8)} | {err} |")
 out.append("")
 out.append("The runtime model's regressor (`model::base_parameters`), which identification, the base "
            "parameters and excitation design evaluate at every sample, runs the same way: the f64 "
@@ -189,7 +198,7 @@ out.append("Generated `mass_matrix` (the full symmetric M(q)) and `forward_dynam
            "counts are multiplications / additions (with subtractions), divisions not counted. As for the "
            "one pass, the goal's ratios are the adjacent ones (best of 7 runs of 2e6 calls, the same loop "
            "on both sides, `benches/adjacent.sh`: our three functions, then Pinocchio's three, within "
-           "about half a minute); the criterion means beside them differ by the drift over the minutes "
+           "about half a minute, two rounds, the best of each kept); the criterion means beside them differ by the drift over the minutes "
            "between them and by method (a mean with criterion's harness around each call).\n")
 out.append("| robot | DOF | generated mass_matrix | Pinocchio crba | ratio (criterion mean) | mass_matrix / crba, adjacent [ns] | ratio (adjacent) | generated forward_dynamics | Pinocchio aba | ratio (criterion mean) | forward_dynamics / aba, adjacent [ns] | ratio (adjacent) | mass_matrix ops | forward_dynamics ops |")
 out.append("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")

@@ -10,7 +10,8 @@ rm -rf "$results" target/criterion
 mkdir -p "$results"
 
 echo "== criterion: generated code and reference" >&2
-cargo bench --bench dynamics >&2
+# After criterion, the same binary times each one pass beside its batches (throughput.txt).
+DH_BENCH_THROUGHPUT="$results/throughput.txt" cargo bench --bench dynamics >&2
 cargo bench -p dh-codegen --bench expansion >&2
 cargo bench --bench collision >&2
 cargo bench --bench payload >&2

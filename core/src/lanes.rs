@@ -135,6 +135,12 @@ impl<const L: usize> Neg for Lanes<L> {
     }
 }
 
+/// A value on a cache line of its own, where [`Real::through_memory`] stores it: a 512-bit
+/// store and load that straddled two lines would cost a split access each and could not
+/// forward, and where an 8-byte aligned slot falls depends on the caller's stack.
+#[repr(align(64))]
+struct CacheLine<T>(T);
+
 impl<const L: usize> Real for Lanes<L> {
     /// The branch-free kernel across the lanes, or `libm` lane by lane for a lane beyond
     /// [`trig::REDUCTION_LIMIT`]: the same values as `f64`'s.
@@ -162,7 +168,7 @@ impl<const L: usize> Real for Lanes<L> {
     /// are unchanged whatever the compiler does.
     #[inline(always)]
     fn through_memory(self) -> Self {
-        core::hint::black_box(self)
+        core::hint::black_box(CacheLine(self)).0
     }
 }
 
