@@ -19,7 +19,7 @@ for file in robots/*.yaml benches/robots/*.yaml; do
   # Two rounds of the pair, the best of each figure kept: a noisy moment on one side in one
   # round does not decide the ratio.
   rounds=
-  for round in 1 2; do
+  for _ in 1 2; do
     if [ "$fixture" = "validation/fixtures/$stem.csv" ]; then
       # robots/: the joint-space functions too, against crba and aba, right after.
       read -r ours mm fd < <(target/release/examples/time_one_pass "$stem" --joint-space)

@@ -25,7 +25,20 @@ struct States<const N: usize> {
     qdd: Vec<[f64; N]>,
 }
 
+/// `L` states per value, the states taken in order.
+type Batches<const L: usize, const N: usize> = Vec<[Lanes<L>; N]>;
+
 impl<const N: usize> States<N> {
+    /// q, qd and qdd as batches of `L` states.
+    fn lanes<const L: usize>(&self) -> (Batches<L, N>, Batches<L, N>, Batches<L, N>) {
+        let batches = |v: &[[f64; N]]| -> Batches<L, N> {
+            v.chunks_exact(L)
+                .map(|chunk| Lanes::gather(&<[[f64; N]; L]>::try_from(chunk).unwrap()))
+                .collect()
+        };
+        (batches(&self.q), batches(&self.qd), batches(&self.qdd))
+    }
+
     fn new() -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(99);
         let mut make = |r: f64| -> Vec<[f64; N]> {
@@ -151,21 +164,8 @@ macro_rules! bench_variants {
             v.iter().map(|s| s.map(|x| x as f32)).collect()
         };
         let (q32, qd32, qdd32) = (to_f32(&states.q), to_f32(&states.qd), to_f32(&states.qdd));
-        fn lanes<const L: usize>(v: &[[f64; $n]]) -> Vec<[Lanes<L>; $n]> {
-            v.chunks(L)
-                .map(|chunk| Lanes::gather(&<[[f64; $n]; L]>::try_from(chunk).unwrap()))
-                .collect()
-        }
-        let (q4, qd4, qdd4) = (
-            lanes::<4>(&states.q),
-            lanes::<4>(&states.qd),
-            lanes::<4>(&states.qdd),
-        );
-        let (q8, qd8, qdd8) = (
-            lanes::<8>(&states.q),
-            lanes::<8>(&states.qd),
-            lanes::<8>(&states.qdd),
-        );
+        let (q4, qd4, qdd4) = states.lanes::<4>();
+        let (q8, qd8, qdd8) = states.lanes::<8>();
         let mut group = $c.benchmark_group($label);
         let mut k = 0usize;
         group.bench_function("base_wrench_and_joint_torques/f32", |b| {
@@ -228,14 +228,15 @@ criterion_group! {
     targets = robots, chains
 }
 
-/// Best of 7 runs of `calls` calls of `call` over the states `0..states` (a power of two), ns per
-/// call: the loop of `examples/time_one_pass.rs`.
-fn best_of_seven<T>(calls: usize, states: usize, mut call: impl FnMut(usize) -> T) -> f64 {
+/// Best of 7 runs of `calls` calls of `call` over the states `0..state_count` (a power of two),
+/// ns per call: the loop of `examples/time_one_pass.rs`.
+fn best_of_seven<T>(calls: usize, state_count: usize, mut call: impl FnMut(usize) -> T) -> f64 {
+    assert!(state_count.is_power_of_two());
     let mut best = f64::INFINITY;
     for _ in 0..7 {
         let start = std::time::Instant::now();
         for i in 0..calls {
-            black_box(call(i & (states - 1)));
+            black_box(call(i & (state_count - 1)));
         }
         best = best.min(start.elapsed().as_nanos() as f64 / calls as f64);
     }
@@ -248,39 +249,26 @@ fn best_of_seven<T>(calls: usize, states: usize, mut call: impl FnMut(usize) -> 
 macro_rules! adjacent_throughput {
     ($robot:ident, $n:literal) => {{
         let states = States::<$n>::new();
-        fn lanes<const L: usize>(v: &[[f64; $n]]) -> Vec<[Lanes<L>; $n]> {
-            v.chunks(L)
-                .map(|chunk| Lanes::gather(&<[[f64; $n]; L]>::try_from(chunk).unwrap()))
-                .collect()
-        }
-        let (q4, qd4, qdd4) = (
-            lanes::<4>(&states.q),
-            lanes::<4>(&states.qd),
-            lanes::<4>(&states.qdd),
-        );
-        let (q8, qd8, qdd8) = (
-            lanes::<8>(&states.q),
-            lanes::<8>(&states.qd),
-            lanes::<8>(&states.qdd),
-        );
+        let (q4, qd4, qdd4) = states.lanes::<4>();
+        let (q8, qd8, qdd8) = states.lanes::<8>();
         // A million states per run, whatever the batch.
         let mut best = [f64::INFINITY; 3];
         for _ in 0..3 {
-            let one = best_of_seven(1_000_000, 64, |k| {
+            let one = best_of_seven(1_000_000, states.q.len(), |k| {
                 $robot.base_wrench_and_joint_torques(
                     black_box(&states.q[k]),
                     black_box(&states.qd[k]),
                     black_box(&states.qdd[k]),
                 )
             });
-            let four = best_of_seven(250_000, 16, |k| {
+            let four = best_of_seven(250_000, q4.len(), |k| {
                 $robot::base_wrench_and_joint_torques_batch(
                     black_box(&q4[k]),
                     black_box(&qd4[k]),
                     black_box(&qdd4[k]),
                 )
             }) / 4.0;
-            let eight = best_of_seven(125_000, 8, |k| {
+            let eight = best_of_seven(125_000, q8.len(), |k| {
                 $robot::base_wrench_and_joint_torques_batch(
                     black_box(&q8[k]),
                     black_box(&qd8[k]),

@@ -2,7 +2,7 @@
 # Runs every benchmark and rewrites BENCHMARKS.md: criterion timings of the generated code and
 # the f64 reference, Pinocchio's native rnea, crba and aba on the same robots, operation and instruction
 # counts, and how time, operations, macro expansion and compile time scale with DOF.
-# Takes about 12 minutes; needs nothing installed by hand (it makes validation/.venv).
+# Takes about 45 minutes; needs nothing installed by hand (it makes validation/.venv).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 results=target/bench-results

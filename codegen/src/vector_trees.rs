@@ -7,11 +7,11 @@
 //! stores of a straight-line body are few, its outputs', and a long chain of full-tensor terms
 //! (the Panda's) goes far deeper, so much of such a batch would stay scalar.
 //!
-//! Passing a value through memory (`Real::through_memory`: a `black_box` for `Lanes`, nothing
-//! for `f64` and `f32`) ends a tree with a store and starts the next at a load. [`choose`]
-//! sends a value through memory once the longest path of operations back from it to an
-//! input, a constant or a value through memory is [`MAX_DEPTH`] long. The values and their
-//! bits are unchanged; only the code's shape.
+//! Passing a value through memory (`Real::through_memory`: for `Lanes` a `black_box` in a
+//! cache-line aligned slot, nothing for `f64` and `f32`) ends a tree with a store and starts
+//! the next at a load. [`choose`] sends a value through memory once the longest path of
+//! operations back from it to an input, a constant or a value through memory is
+//! [`MAX_DEPTH`] long. The values and their bits are unchanged; only the code's shape.
 
 use crate::emit::binds_and_reads;
 use crate::render::{Body, Statement};

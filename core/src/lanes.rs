@@ -149,7 +149,9 @@ impl<const L: usize> Real for Lanes<L> {
         let (s, c) = trig::sin_cos_array(self.0);
         (Lanes(s), Lanes(c))
     }
-    /// All joints' lanes through the kernel together, with one range test for all of them.
+    /// All joints' lanes through the kernel together, with one range test for all of them; one
+    /// lane beyond [`trig::REDUCTION_LIMIT`] (or NaN) sends every angle through the fallback,
+    /// each still with `f64`'s bits.
     #[inline(always)]
     fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
         // Plain loops: `array::map` can stay a call, compiled without the caller's features.
@@ -164,8 +166,9 @@ impl<const L: usize> Real for Lanes<L> {
         }
         (sines, cosines)
     }
-    /// A `black_box`: in practice (rustc today) the value is stored and loaded again; its bits
-    /// are unchanged whatever the compiler does.
+    /// A `black_box` of the value in a cache-line aligned slot (`CacheLine`): in practice
+    /// (rustc today) the value is stored and loaded again; its bits are unchanged whatever the
+    /// compiler does.
     #[inline(always)]
     fn through_memory(self) -> Self {
         core::hint::black_box(CacheLine(self)).0
@@ -200,9 +203,9 @@ mod tests {
     }
 
     #[test]
-    fn all_joints_sines_are_each_lanes_own() {
-        // One lane beyond the reduction range sends every angle through the fallback; each
-        // must still get the bits `f64` gives it alone.
+    fn sin_cos_array_gives_each_lane_f64s_bits() {
+        // 2.0 keeps every angle in the kernel; 1e6 and NaN in one lane send all of them through
+        // the fallback. Each angle must get the bits `f64` gives it alone.
         for far in [2.0, 1.0e6, f64::NAN] {
             let x = [
                 Lanes([0.5, far, -3.0, 7.0]),

@@ -12,7 +12,8 @@ pub trait Real: Copy {
     fn sin_cos(self) -> (Self, Self);
 
     /// The sines and cosines of all of a robot's joint angles in one call, so that a type
-    /// can evaluate them together (for `f64`, the branch-free SIMD kernel of [`trig`]).
+    /// can evaluate them together (for `f64`, the branch-free SIMD kernel of [`trig`]; for
+    /// [`Lanes`](crate::Lanes), the same kernel over all joints' lanes at once).
     #[inline(always)]
     fn sin_cos_array<const N: usize>(x: [Self; N]) -> ([Self; N], [Self; N]) {
         let (mut sines, mut cosines) = (x, x);

@@ -59,17 +59,31 @@ pub(crate) fn map<const L: usize>(f: impl Fn(usize) -> f64) -> [f64; L] {
 }
 
 /// Angles the kernel evaluates together: a plain array (a robot's joints, or a batch's lanes)
-/// or a batch's joints by lanes, which is one array of all of them in memory.
-pub trait Angles: Copy {
+/// or a batch's joints by lanes, which is one array of all of them in memory. Sealed: the
+/// kernel indexes every step's array by the positions of [`Angles::angles`], so only these
+/// two layouts, whose three methods agree on length and order, implement it.
+pub trait Angles: Copy + sealed::Sealed {
     /// The angles in order (a batch's joint by joint, lane by lane within a joint).
     fn angles(&self) -> &[f64];
+    /// The same angles, to write, in the same order.
+    fn angles_mut(&mut self) -> &mut [f64];
     /// The array whose angle `i` is `f(i)`, in the order of [`Angles::angles`].
     fn from_fn(f: impl Fn(usize) -> f64) -> Self;
+}
+
+mod sealed {
+    pub trait Sealed {}
+    impl<const L: usize> Sealed for [f64; L] {}
+    impl<const L: usize, const N: usize> Sealed for [[f64; L]; N] {}
 }
 
 impl<const L: usize> Angles for [f64; L] {
     #[inline(always)]
     fn angles(&self) -> &[f64] {
+        self
+    }
+    #[inline(always)]
+    fn angles_mut(&mut self) -> &mut [f64] {
         self
     }
     #[inline(always)]
@@ -84,9 +98,13 @@ impl<const L: usize, const N: usize> Angles for [[f64; L]; N] {
         self.as_flattened()
     }
     #[inline(always)]
+    fn angles_mut(&mut self) -> &mut [f64] {
+        self.as_flattened_mut()
+    }
+    #[inline(always)]
     fn from_fn(f: impl Fn(usize) -> f64) -> Self {
         let mut out = [[0.0; L]; N];
-        for (i, v) in out.as_flattened_mut().iter_mut().enumerate() {
+        for (i, v) in out.angles_mut().iter_mut().enumerate() {
             *v = f(i);
         }
         out
@@ -173,12 +191,15 @@ pub fn sin_cos_array<A: Angles>(x: A) -> (A, A) {
     if in_range {
         sin_cos_lanes(x)
     } else {
-        let x = x.angles();
-        let one = |v: f64| match v.abs() <= REDUCTION_LIMIT {
-            true => sin_cos_reduced(v),
-            false => libm::sincos(v),
-        };
-        (A::from_fn(|i| one(x[i]).0), A::from_fn(|i| one(x[i]).1))
+        let (mut sines, mut cosines) = (x, x);
+        let outputs = sines.angles_mut().iter_mut().zip(cosines.angles_mut());
+        for ((s, c), v) in outputs.zip(x.angles()) {
+            (*s, *c) = match v.abs() <= REDUCTION_LIMIT {
+                true => sin_cos_reduced(*v),
+                false => libm::sincos(*v),
+            };
+        }
+        (sines, cosines)
     }
 }
 
