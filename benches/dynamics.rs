@@ -243,6 +243,21 @@ fn best_of_seven<T>(calls: usize, state_count: usize, mut call: impl FnMut(usize
     best
 }
 
+/// q, qd and qdd of the states timed, each value one state or a batch's lanes.
+type Motions<'a, E, const N: usize> = (&'a [[E; N]], &'a [[E; N]], &'a [[E; N]]);
+
+/// ns per state of `call` over a million states (best of 7 runs): `q`, `qd` and `qdd` hold
+/// `lanes` states per value, the one pass's states one each.
+fn ns_per_state<E, const N: usize, T>(
+    lanes: usize,
+    (q, qd, qdd): Motions<E, N>,
+    call: impl Fn(&[E; N], &[E; N], &[E; N]) -> T,
+) -> f64 {
+    best_of_seven(1_000_000 / lanes, q.len(), |k| {
+        call(black_box(&q[k]), black_box(&qd[k]), black_box(&qdd[k]))
+    }) / lanes as f64
+}
+
 /// The one pass and its batches of 4 and 8 timed one after the other, three rounds, the best of
 /// each kept: ns per state. Criterion measures them minutes apart, over which this machine's
 /// speed drifts by tens of percent; the throughput goal compares timings taken seconds apart.
@@ -251,30 +266,21 @@ macro_rules! adjacent_throughput {
         let states = States::<$n>::new();
         let (q4, qd4, qdd4) = states.lanes::<4>();
         let (q8, qd8, qdd8) = states.lanes::<8>();
-        // A million states per run, whatever the batch.
         let mut best = [f64::INFINITY; 3];
         for _ in 0..3 {
-            let one = best_of_seven(1_000_000, states.q.len(), |k| {
-                $robot.base_wrench_and_joint_torques(
-                    black_box(&states.q[k]),
-                    black_box(&states.qd[k]),
-                    black_box(&states.qdd[k]),
-                )
+            let one = ns_per_state(1, (&states.q, &states.qd, &states.qdd), |q, qd, qdd| {
+                $robot.base_wrench_and_joint_torques(q, qd, qdd)
             });
-            let four = best_of_seven(250_000, q4.len(), |k| {
-                $robot::base_wrench_and_joint_torques_batch(
-                    black_box(&q4[k]),
-                    black_box(&qd4[k]),
-                    black_box(&qdd4[k]),
-                )
-            }) / 4.0;
-            let eight = best_of_seven(125_000, q8.len(), |k| {
-                $robot::base_wrench_and_joint_torques_batch(
-                    black_box(&q8[k]),
-                    black_box(&qd8[k]),
-                    black_box(&qdd8[k]),
-                )
-            }) / 8.0;
+            let four = ns_per_state(
+                4,
+                (&q4, &qd4, &qdd4),
+                $robot::base_wrench_and_joint_torques_batch::<4>,
+            );
+            let eight = ns_per_state(
+                8,
+                (&q8, &qd8, &qdd8),
+                $robot::base_wrench_and_joint_torques_batch::<8>,
+            );
             for (b, t) in best.iter_mut().zip([one, four, eight]) {
                 *b = b.min(t);
             }
