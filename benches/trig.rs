@@ -5,7 +5,7 @@
 //! them.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use dh_dynamics::dispatch::{self, Compiled};
+use dh_dynamics::dispatch::{self, Compiled, Fusion};
 use dh_dynamics::trig::sin_cos_array;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -24,7 +24,7 @@ struct Kernel<const N: usize>;
 impl<const N: usize> Compiled<([f64; N],)> for Kernel<N> {
     type Output = ([f64; N], [f64; N]);
     #[inline(always)]
-    fn run((x,): ([f64; N],)) -> Self::Output {
+    fn run<F: Fusion>((x,): ([f64; N],)) -> Self::Output {
         sin_cos_array(x)
     }
 }

@@ -1,6 +1,7 @@
 //! The f32 and batch variants (`dh_robot!(path, f32, batch)`): batches bit for bit the f64
 //! functions on every lane (the path this CPU takes, and the baseline and AVX2 bodies
-//! directly), f32 against Pinocchio's values within single precision, on the robots of robots/ and the random robots (every convention, unit and
+//! directly, each against the f64 body of the same copy: the AVX2 copies fuse multiply-adds,
+//! the baseline ones do not), the fused copies against the unfused ones, f32 against Pinocchio's values within single precision, on the robots of robots/ and the random robots (every convention, unit and
 //! joint type).
 
 mod support;
@@ -259,6 +260,14 @@ fn bits<const M: usize>(values: &[f64; M]) -> [u64; M] {
     values.map(f64::to_bits)
 }
 
+/// The one pass's wrench and torques among a path's outputs (`f64_outputs`' order).
+fn one_pass_of<const N: usize>(path: &[f64]) -> ([f64; 6], [f64; N]) {
+    let start = N * N + 2 * N;
+    let wrench = path[start..start + 6].try_into().unwrap();
+    let tau = path[start + 6..start + 6 + N].try_into().unwrap();
+    (wrench, tau)
+}
+
 /// Lanes of `L` random states (angles beyond one turn included) against the f64 functions.
 fn batches_match<R: Variants<N>, const N: usize>() {
     let robot = R::default();
@@ -290,7 +299,17 @@ fn batches_match<R: Variants<N>, const N: usize>() {
         );
         let paths = R::one_pass_4_paths(&q4, &qd4, &qdd4);
         assert_eq!(paths.len(), if dispatch::avx2() { 2 } else { 1 });
+        let payload = dh_dynamics::Payload::default();
         for k in 0..8 {
+            // Each copy of the batch against the f64 body compiled the same way.
+            let f64_paths = R::f64_paths(&q[k], &qd[k], &qdd[k], &payload);
+            if k < 4 {
+                for ((w, tau_path), f64_path) in paths.iter().zip(&f64_paths) {
+                    let (wrench, tau) = one_pass_of::<N>(f64_path);
+                    assert_eq!(bits(&Lanes::scatter(w)[k]), bits(&wrench));
+                    assert_eq!(bits(&Lanes::scatter(tau_path)[k]), bits(&tau));
+                }
+            }
             let (wrench, tau) = robot.base_wrench_and_joint_torques(&q[k], &qd[k], &qdd[k]);
             let wrench = wrench_array(&wrench);
             assert_eq!(
@@ -301,13 +320,12 @@ fn batches_match<R: Variants<N>, const N: usize>() {
             );
             assert_eq!(bits(&Lanes::scatter(&tau8)[k]), bits(&tau));
             if k < 4 {
-                for (w, tau_path) in &paths {
-                    assert_eq!(bits(&Lanes::scatter(w)[k]), bits(&wrench));
-                    assert_eq!(bits(&Lanes::scatter(tau_path)[k]), bits(&tau));
-                }
                 assert_eq!(bits(&Lanes::scatter(&w4)[k]), bits(&wrench));
                 assert_eq!(bits(&Lanes::scatter(&tau4)[k]), bits(&tau));
-                assert_eq!(bits(&Lanes::scatter(&base4)[k]), bits(&wrench));
+                assert_eq!(
+                    bits(&Lanes::scatter(&base4)[k]),
+                    bits(&wrench_array(&robot.base_wrench(&q[k], &qd[k], &qdd[k])))
+                );
                 assert_eq!(
                     bits(&Lanes::scatter(&torques4)[k]),
                     bits(&robot.joint_torques(&q[k], &qd[k], &qdd[k]))
@@ -341,10 +359,13 @@ fn batches_are_bit_for_bit_the_f64_functions() {
     on_every_robot!(batches_match);
 }
 
-/// The f64 functions' AVX2 bodies against their baseline bodies, bit for bit, on random
+/// The f64 functions' fused AVX2 bodies against their unfused baseline bodies, on random
 /// states (angles beyond one turn, and now and then beyond the trigonometry kernel's range)
-/// with a payload; and the path this CPU takes (the public function) against both.
-fn f64_paths_match<R: Variants<N>, const N: usize>() {
+/// with a payload: within `FUSION_TOLERANCE` of each function's largest output, and not bit
+/// for bit everywhere (the products are fused). The path this CPU takes (the public
+/// function) gives the bits of the AVX2 body where the CPU has it, the baseline's otherwise.
+/// Returns the largest difference relative to its function's largest output.
+fn f64_paths_match<R: Variants<N>, const N: usize>() -> f64 {
     let robot = R::default();
     let mut rng = ChaCha8Rng::seed_from_u64(0xf64a);
     let payload = dh_dynamics::Payload::new(
@@ -353,6 +374,7 @@ fn f64_paths_match<R: Variants<N>, const N: usize>() {
         [0.3, 0.25, 0.2, 0.01, 0.0, -0.02],
     )
     .expect("a physically possible payload");
+    let (mut fused_differs, mut largest) = (false, 0.0f64);
     for round in 0..200 {
         let mut state = |r: f64| -> [f64; N] { std::array::from_fn(|_| rng.random_range(-r..r)) };
         let (mut q, qd, qdd) = (state(7.0), state(2.0), state(5.0));
@@ -372,16 +394,96 @@ fn f64_paths_match<R: Variants<N>, const N: usize>() {
                 robot.forward_dynamics(&q, &qd, &qdd),
             ),
         );
-        for path in &paths {
-            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-            assert_eq!(bits(path), bits(&public), "{} round {round}", robot.name());
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let taken = paths.last().expect("a baseline path");
+        assert_eq!(bits(taken), bits(&public), "{} round {round}", robot.name());
+        if let [baseline, fused] = &paths[..] {
+            fused_differs |= bits(baseline) != bits(fused);
+            let largest_of =
+                |values: &[f64]| values.iter().fold(f64::MIN_POSITIVE, |m, v| m.max(v.abs()));
+            for (range, name) in function_ranges::<N>() {
+                let scale = largest_of(&fused[range.clone()]);
+                for k in range.clone() {
+                    let difference = match name {
+                        // Accelerations are as sensitive as M(q) is ill-conditioned (a
+                        // prismatic joint 300 km out, below): the torques their difference
+                        // takes, M (a - a'), against the scale of M a, of the torques (`qdd`
+                        // stands in for them) and of the bias torques: a backward error.
+                        "forward dynamics" => {
+                            let row = k - range.start;
+                            let accelerations = &fused[range.clone()];
+                            let torque: f64 = (0..N)
+                                .map(|j| {
+                                    fused[row * N + j]
+                                        * (baseline[range.start + j] - accelerations[j])
+                                })
+                                .sum();
+                            let inertial = largest_of(&fused[..N * N]) * largest_of(accelerations);
+                            let bias = largest_of(&fused[N * N..N * N + N]);
+                            torque.abs() / inertial.max(largest_of(&qdd)).max(bias)
+                        }
+                        _ => (baseline[k] - fused[k]).abs() / scale,
+                    };
+                    assert!(
+                        difference <= FUSION_TOLERANCE,
+                        "{} {name} round {round}: {difference:e}: {} against {}",
+                        robot.name(),
+                        baseline[k],
+                        fused[k]
+                    );
+                    largest = largest.max(difference);
+                }
+            }
         }
     }
+    assert!(
+        fused_differs || !dispatch::avx2(),
+        "{}: the AVX2 copy gave the baseline's bits on every state: nothing was fused",
+        robot.name()
+    );
+    largest
+}
+
+/// How far a fused copy's output may be from the unfused one's, relative to the largest
+/// output of its function: a few roundings of each operation's result, carried through the
+/// recursion and, for the forward dynamics, through the mass matrix's solution.
+const FUSION_TOLERANCE: f64 = 1e-12;
+
+/// The ranges of `f64_outputs`' order that belong to one function each, with its name.
+fn function_ranges<const N: usize>() -> Vec<(std::ops::Range<usize>, &'static str)> {
+    let mut start = 0;
+    let mut ranges = Vec::new();
+    for (len, name) in [
+        (N * N, "mass matrix"),
+        (N, "bias torques"),
+        (N, "forward dynamics"),
+        (6, "one pass wrench"),
+        (N, "one pass torques"),
+        (6, "payload one pass wrench"),
+        (N, "payload one pass torques"),
+        (N, "joint torques"),
+        (6, "gravity wrench"),
+    ] {
+        ranges.push((start..start + len, name));
+        start += len;
+    }
+    ranges
 }
 
 #[test]
-fn f64_avx2_bodies_are_bit_for_bit_the_baseline_ones() {
-    on_every_robot!(f64_paths_match);
+fn f64_fused_bodies_are_the_unfused_ones_within_rounding() {
+    let mut largest: f64 = 0.0;
+    let mut check = |difference: f64| largest = largest.max(difference);
+    check(f64_paths_match::<KukaKr1000Titan, 6>());
+    check(f64_paths_match::<FrankaPanda, 7>());
+    check(f64_paths_match::<StanfordArm, 6>());
+    check(f64_paths_match::<RandomRobot1, 1>());
+    check(f64_paths_match::<RandomRobot2, 2>());
+    check(f64_paths_match::<RandomRobot3, 3>());
+    check(f64_paths_match::<RandomRobot4, 5>());
+    check(f64_paths_match::<RandomRobot5, 8>());
+    check(f64_paths_match::<RandomRobot6, 12>());
+    eprintln!("largest fused-unfused difference, relative to scale: {largest:.2e}");
 }
 
 /// The f32 one pass on a fixture's states against Pinocchio's values: the largest error of

@@ -6,7 +6,7 @@
 use crate::base_regressor::emit_base_regressor;
 use crate::emit::{statements, Scalar};
 use crate::record::{record, Function, OpCount, Recorded, JOINT_SPACE_MAX_DOF};
-use crate::render::{render, Body};
+use crate::render::{render, render_fused, Body};
 use crate::symbolic::{Expr, Graph, Input};
 use crate::twice::Twice;
 use crate::variants::{emit_variant, has_variants, Variants};
@@ -120,7 +120,7 @@ pub fn generate(
             _ => None,
         };
         let reuse = one_pass == Some(*counts);
-        let body = render(recorded);
+        let body = render_fused(recorded);
         functions.push(emit_function(
             *function,
             &body,

@@ -53,9 +53,19 @@ pub struct Body {
     pub inputs_used: [bool; 5],
 }
 
-/// Renders a recorded graph.
+/// Renders a recorded graph, each product and sum as written.
 pub fn render(recorded: &Recorded) -> Body {
-    FunctionBody::build(recorded)
+    FunctionBody::build(recorded, false)
+}
+
+/// Renders a recorded graph for a body compiled in copies (`dh_core::dispatch`): a sum or
+/// difference with a product that is not bound by name, `a + x * y`, `a - x * y` or
+/// `x * y - b`, as one `__F::mul_add(x, y, a)` (`mul_add(-x, y, a)`, `mul_add(x, y, -b)`),
+/// `__F` being the copy's `Fusion`; `mul_add_constant` where `y` is one of the robot's
+/// constants. Unfused, each gives the same bits as the plain text (a negation is exact, and
+/// IEEE addition commutes); fused, one rounding and one instruction instead of two.
+pub fn render_fused(recorded: &Recorded) -> Body {
+    FunctionBody::build(recorded, true)
 }
 
 /// The run of trigonometry that opens a body, as one [`Statement::SinCosAll`] when it holds
@@ -99,10 +109,12 @@ fn merge_leading_trig(statements: Vec<Statement>) -> Vec<Statement> {
 struct FunctionBody<'g> {
     graph: &'g Graph,
     names: Vec<Option<String>>,
+    /// Whether sums with a product are written as `__F::mul_add` ([`render_fused`]).
+    fuse: bool,
 }
 
 impl FunctionBody<'_> {
-    fn build(recorded: &Recorded) -> Body {
+    fn build(recorded: &Recorded, fuse: bool) -> Body {
         let graph = recorded.graph.borrow();
         let needed = graph.reachable(&recorded.outputs);
         let mut uses = vec![0u32; graph.len()];
@@ -179,6 +191,7 @@ impl FunctionBody<'_> {
         let body = FunctionBody {
             graph: &graph,
             names,
+            fuse,
         };
         let mut statements = Vec::new();
         let mut done = vec![false; graph.len()];
@@ -298,6 +311,66 @@ impl FunctionBody<'_> {
         }
     }
 
+    /// `(x, y, y is a constant)` if `id` is a product `x * y` written inline (not bound by
+    /// name) of which at most one factor is a constant, the constant second.
+    fn inline_product(&self, id: Id) -> Option<(Id, Id, bool)> {
+        let constant = |x: Id| {
+            matches!(
+                self.graph.op(x),
+                Op::Const(_) | Op::Param(_) | Op::NegParam(_)
+            )
+        };
+        match self.graph.op(id) {
+            Op::Mul(a, b) if self.names[id as usize].is_none() => {
+                match (constant(a), constant(b)) {
+                    (false, k) => Some((a, b, k)),
+                    (true, false) => Some((b, a, true)),
+                    (true, true) => None,
+                }
+            }
+            _ => None,
+        }
+    }
+
+    /// `a + b` (or `a - b`) as one `__F::mul_add`, if either operand is an inline product.
+    fn fused_sum(&self, a: Id, b: Id, minus: bool) -> Option<String> {
+        use Precedence::*;
+        let negated = |x: Id| format!("-{}", self.render(x, Unary));
+        // A constant addend stays a plain sum: in a batch it is an `f64` beside `Lanes`.
+        let constant = |x: Id| {
+            matches!(
+                self.graph.op(x),
+                Op::Const(_) | Op::Param(_) | Op::NegParam(_)
+            )
+        };
+        if constant(a) || constant(b) {
+            return None;
+        }
+        let (x, y, constant, addend) = if let Some((x, y, k)) = self.inline_product(b) {
+            let x = match minus {
+                true => negated(x),
+                false => self.render(x, Sum),
+            };
+            (x, y, k, self.render(a, Sum))
+        } else {
+            let (x, y, k) = self.inline_product(a)?;
+            let addend = match minus {
+                true => negated(b),
+                false => self.render(b, Sum),
+            };
+            (self.render(x, Sum), y, k, addend)
+        };
+        let function = if constant {
+            "mul_add_constant"
+        } else {
+            "mul_add"
+        };
+        Some(format!(
+            "__F::{function}({x}, {}, {addend})",
+            self.render(y, Sum)
+        ))
+    }
+
     fn render_op(&self, id: Id) -> (String, Precedence) {
         use Precedence::*;
         match self.graph.op(id) {
@@ -324,6 +397,9 @@ impl FunctionBody<'_> {
             // `x + -c` is written `x - c` and `x - -c` is `x + c`: the same IEEE result.
             Op::Add(a, b) | Op::Sub(a, b) => {
                 let minus = matches!(self.graph.op(id), Op::Sub(..));
+                if let Some(fused) = self.fuse.then(|| self.fused_sum(a, b, minus)).flatten() {
+                    return (fused, Atom);
+                }
                 let (sign, right) = match self.negative_constant(b) {
                     Some(magnitude) => (if minus { "+" } else { "-" }, magnitude),
                     None => (if minus { "-" } else { "+" }, self.render(b, Product)),
@@ -343,5 +419,69 @@ impl FunctionBody<'_> {
             Op::Sin(a) => (format!("{}.sin()", self.render(a, Atom)), Atom),
             Op::Cos(a) => (format!("{}.cos()", self.render(a, Atom)), Atom),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::symbolic::Expr;
+
+    /// Outputs over q[0..3] and a constant `K`, rendered plain and fused.
+    fn rendered(outputs: impl Fn(&[Expr; 3], Expr) -> Vec<Expr>) -> (Vec<String>, Vec<String>) {
+        let graph = Graph::new();
+        let q = [0, 1, 2].map(|i| Expr::input(&graph, Input::Q(i)));
+        let values = outputs(&q, Expr::Param(2.5, "K".into()));
+        let recorded = Recorded {
+            outputs: values.iter().map(|e| e.id_in(&graph)).collect(),
+            output_names: (0..values.len()).map(|k| format!("out{k}")).collect(),
+            graph,
+        };
+        (render(&recorded).outputs, render_fused(&recorded).outputs)
+    }
+
+    #[test]
+    fn sums_with_an_inline_product_are_fused_with_the_constant_second() {
+        let (plain, fused) = rendered(|[a, b, c], k| {
+            vec![
+                a.clone() + b.clone() * c.clone(),
+                a.clone() - k.clone() * b.clone(),
+                c.clone() * a.clone() - b.clone(),
+            ]
+        });
+        assert_eq!(
+            plain,
+            [
+                "q[0] + q[1] * q[2]",
+                "q[0] - q[1] * K",
+                "q[0] * q[2] - q[1]"
+            ]
+        );
+        assert_eq!(
+            fused,
+            [
+                "__F::mul_add(q[1], q[2], q[0])",
+                "__F::mul_add_constant(-q[1], K, q[0])",
+                "__F::mul_add(q[0], q[2], -q[1])",
+            ]
+        );
+    }
+
+    /// A constant addend, a product of which other values make use, and a sum without a
+    /// product stay as they are.
+    #[test]
+    fn constant_addends_shared_products_and_plain_sums_are_not_fused() {
+        let (plain, fused) = rendered(|[a, b, c], _| {
+            let shared = a.clone() * b.clone();
+            vec![
+                b.clone() * c.clone() + Expr::Const(3.0),
+                shared.clone() + c.clone(),
+                shared - c.clone(),
+                a.clone() + b.clone(),
+            ]
+        });
+        assert_eq!(plain, fused);
+        assert_eq!(fused[0], "q[1] * q[2] + 3.0");
+        assert!(!fused[1].contains("mul_add"), "{}", fused[1]);
     }
 }

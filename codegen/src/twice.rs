@@ -69,7 +69,7 @@ impl Twice<'_> {
             impl #impl_generics #p::Compiled<(#types,)> for #body_type #apply {
                 type Output = #returns;
                 #[inline(always)]
-                fn run((#pattern,): (#types,)) -> #returns {
+                fn run<__F: #p::Fusion>((#pattern,): (#types,)) -> #returns {
                     #body
                 }
             }

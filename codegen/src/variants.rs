@@ -126,7 +126,16 @@ pub fn emit_variant(
         value
     } else {
         let lets = statements(body, krate, scalar);
-        quote! { #lets #value }
+        match scalar {
+            // Compiled in copies, each with its own `__F` (`Twice`).
+            Scalar::Lanes => quote! { #lets #value },
+            // One plain function, compiled for the build's target: products are not fused.
+            Scalar::F32 | Scalar::F64 => quote! {
+                use #p::Fusion as _;
+                type __F = #p::Unfused;
+                #lets #value
+            },
+        }
     };
     let plain = function.name();
     let doc = match scalar {

@@ -59,9 +59,23 @@ pub fn choose(body: &Body) -> HashSet<String> {
 }
 
 /// The longest path of operations from `e`'s leaves (literals, inputs, constants, values
-/// through memory) to its result.
+/// through memory) to its result. A `__F::mul_add(x, y, c)` counts as the multiplication and
+/// the addition it is in an unfused copy (a negated operand is part of it, not a level of its
+/// own), so fused text is cut where the plain text would be.
 fn expression_depth(e: &syn::Expr, depth: &HashMap<String, usize>) -> usize {
+    let unnegated = |e: &syn::Expr| -> usize {
+        match e {
+            syn::Expr::Unary(u) if matches!(u.op, syn::UnOp::Neg(_)) => {
+                expression_depth(&u.expr, depth)
+            }
+            e => expression_depth(e, depth),
+        }
+    };
     match e {
+        syn::Expr::Call(call) if is_mul_add(&call.func) && call.args.len() == 3 => {
+            let d: Vec<usize> = call.args.iter().map(unnegated).collect();
+            (2 + d[0].max(d[1])).max(1 + d[2])
+        }
         syn::Expr::Binary(b) => {
             1 + expression_depth(&b.left, depth).max(expression_depth(&b.right, depth))
         }
@@ -76,6 +90,18 @@ fn expression_depth(e: &syn::Expr, depth: &HashMap<String, usize>) -> usize {
             .unwrap_or(0),
         // Literals, `qd[i]` and the like: leaves.
         _ => 0,
+    }
+}
+
+/// Whether a call's function is `__F::mul_add` or `__F::mul_add_constant`.
+fn is_mul_add(function: &syn::Expr) -> bool {
+    match function {
+        syn::Expr::Path(p) => p
+            .path
+            .segments
+            .last()
+            .is_some_and(|s| s.ident == "mul_add" || s.ident == "mul_add_constant"),
+        _ => false,
     }
 }
 
@@ -116,6 +142,42 @@ mod tests {
             .map(|k| format!("v{k}"))
             .into();
         assert_eq!(chosen, expected);
+    }
+
+    /// The same chain as above written with fused multiply-adds, a negated factor and a
+    /// negated addend among them: cut at the same values.
+    #[test]
+    fn fused_text_is_cut_where_the_plain_text_is() {
+        let mut plain = vec![("v1".to_owned(), "q[0] * 2.0".to_owned())];
+        let mut fused = plain.clone();
+        for k in 1..40 {
+            let v = format!("v{}", k + 1);
+            let (p, f) = match k % 3 {
+                0 => (
+                    format!("v{k} * q[1] + q[2]"),
+                    format!("__F::mul_add(v{k}, q[1], q[2])"),
+                ),
+                1 => (
+                    format!("q[2] - v{k} * q[1]"),
+                    format!("__F::mul_add(-v{k}, q[1], q[2])"),
+                ),
+                _ => (
+                    format!("v{k} * K - q[2]"),
+                    format!("__F::mul_add_constant(v{k}, K, -q[2])"),
+                ),
+            };
+            plain.push((v.clone(), p));
+            fused.push((v, f));
+        }
+        let chosen = |statements: &[(String, String)]| {
+            let pairs: Vec<(&str, &str)> = statements
+                .iter()
+                .map(|(n, v)| (n.as_str(), v.as_str()))
+                .collect();
+            choose(&body(&pairs, &["v40 - q[3]"]))
+        };
+        assert_eq!(chosen(&fused), chosen(&plain));
+        assert_eq!(chosen(&plain).len(), 8);
     }
 
     #[test]

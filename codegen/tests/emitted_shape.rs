@@ -1,6 +1,7 @@
 //! What the generated code may contain: straight-line `let`s of f64, no loops, closures,
 //! macros or method calls; calls only to `__private`'s `Real::sin_cos_array` or
-//! `Real::sin_cos` (at most one angle per joint and function), the `Wrench` and `Capsule` constructors, `Some`, and (from `base_wrench`, when it
+//! `Real::sin_cos` (at most one angle per joint and function), the `Wrench` and `Capsule` constructors, `Some`, a body's
+//! `__F::mul_add` and `__F::mul_add_constant` (the copy's fused or unfused multiply-add), and (from `base_wrench`, when it
 //! costs what the one pass costs) the one-pass function; every path through `__private`; and
 //! no constants the folding should have removed. A function compiled twice (baseline and AVX2)
 //! hands its arguments to `__private::fastest`, with its body: the `Compiled` impl of a type
@@ -147,6 +148,24 @@ impl<'ast> Visit<'ast> for Shape {
                         .problems
                         .push("sin_cos_array without an array of angles".into()),
                 },
+                // A sum with a product, fused in the AVX2 copy (`__F`, the copy's `Fusion`):
+                // only inside a body, with three operands, none of them a factor 0 or 1 or
+                // an addend 0 that folding should have removed.
+                "mul_add" | "mul_add_constant"
+                    if p.path.segments.len() == 2 && p.path.segments[0].ident == "__F" =>
+                {
+                    let values: Vec<Option<f64>> = call.args.iter().map(literal_value).collect();
+                    let trivial = match values[..] {
+                        [x, y, c] => {
+                            [x, y].iter().flatten().any(|&v| v == 0.0 || v == 1.0) || c == Some(0.0)
+                        }
+                        _ => true,
+                    };
+                    if self.body.is_none() || trivial {
+                        self.problems
+                            .push(format!("{last} outside a body or with {values:?}"));
+                    }
+                }
                 // The return values: the wrench and `Some(capsule)`.
                 "from_arrays" | "Some" | "new" if through_private => {}
                 // The regressor's value and the payload's parameters (a field read).

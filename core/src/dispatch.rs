@@ -3,13 +3,19 @@
 //! its body's type, so the `unsafe` call of the AVX2 copy lives here, not in the user's crate
 //! (which may forbid unsafe code).
 //!
-//! The AVX2 (and, for wide batches, AVX-512) copies give the same bits as the baseline one:
-//! Rust never contracts a multiplication and an addition into an FMA unasked (AVX-512F
-//! implies the FMA feature, but nothing here or in generated code asks for a fused
-//! `mul_add`), and each operation is IEEE-rounded alike at any width.
+//! The copies differ in one thing besides the instructions' width: where generated code
+//! adds a product (`a * b + c`, written [`Fusion::mul_add`]), the baseline copy multiplies
+//! and adds ([`Unfused`]: Rust never contracts the two unasked), while the AVX2 and AVX-512
+//! copies make one fused multiply-add of it ([`Fused`]: one rounding instead of two, and one
+//! instruction, which is what shrinks long bodies enough to stay in the instruction cache).
+//! So the fused copies' results can differ from the baseline's in the last bits. Every type's
+//! copies fuse the same products, so a batch's lane and the `f64` function still give the
+//! same bits on one CPU.
 
 /// Whether the CPU has the x86 feature `$feature`: detected once at run time with `std` (a
 /// cached flag afterwards); without `std`, whether the build targets it.
+use crate::real::Real;
+
 macro_rules! cpu_has {
     ($feature:tt) => {{
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
@@ -23,11 +29,12 @@ macro_rules! cpu_has {
     }};
 }
 
-/// Whether this CPU runs AVX2 (x86-64). Detected once at run time with `std` (a cached flag
-/// afterwards); without `std`, whether the build targets AVX2.
+/// Whether this CPU runs AVX2 and FMA (x86-64), which the AVX2 copy needs. Detected once at
+/// run time with `std` (a cached flag afterwards); without `std`, whether the build targets
+/// both.
 #[inline]
 pub fn avx2() -> bool {
-    cpu_has!("avx2")
+    cpu_has!("avx2") && cpu_has!("fma")
 }
 
 /// Whether this CPU runs AVX-512F (x86-64), for batches of eight states or more: one
@@ -39,10 +46,49 @@ pub fn avx512() -> bool {
 
 /// A body of generated code: a type with one function, so that [`fastest`] can call it
 /// directly (a direct call of an `#[inline(always)]` function is inlined into each copy; a
-/// closure or function pointer would leave one shared, baseline body behind a call).
+/// closure or function pointer would leave one shared, baseline body behind a call). `F`
+/// says whether the copy fuses the body's products into multiply-adds.
 pub trait Compiled<A> {
     type Output;
-    fn run(args: A) -> Self::Output;
+    fn run<F: Fusion>(args: A) -> Self::Output;
+}
+
+/// How a copy of a body evaluates `a * b + c`: [`Unfused`] or [`Fused`].
+pub trait Fusion {
+    /// `a * b + c`.
+    fn mul_add<T: Real>(a: T, b: T, c: T) -> T;
+    /// `a * k + c` for one of the robot's constants `k` (an `f64` beside `Lanes` values).
+    fn mul_add_constant<T: Real>(a: T, k: T::Constant, c: T) -> T;
+}
+
+/// A multiplication, then an addition, each rounded: the baseline copy, and what Rust
+/// computes for `a * b + c`.
+pub enum Unfused {}
+
+impl Fusion for Unfused {
+    #[inline(always)]
+    fn mul_add<T: Real>(a: T, b: T, c: T) -> T {
+        a * b + c
+    }
+    #[inline(always)]
+    fn mul_add_constant<T: Real>(a: T, k: T::Constant, c: T) -> T {
+        a * T::splat(k) + c
+    }
+}
+
+/// One fused multiply-add, rounded once ([`Real::fused_mul_add`]): the AVX2 and AVX-512
+/// copies, compiled with the FMA feature, where it is one instruction.
+pub enum Fused {}
+
+impl Fusion for Fused {
+    #[inline(always)]
+    fn mul_add<T: Real>(a: T, b: T, c: T) -> T {
+        a.fused_mul_add(b, c)
+    }
+    #[inline(always)]
+    fn mul_add_constant<T: Real>(a: T, k: T::Constant, c: T) -> T {
+        a.fused_mul_add(T::splat(k), c)
+    }
 }
 
 /// `B::run(args)`, compiled for AVX2 when the CPU has it (three-operand instructions and
@@ -54,7 +100,7 @@ pub fn fastest<B: Compiled<A>, A>(args: A) -> B::Output {
         // SAFETY: the CPU has AVX2, checked just now.
         return unsafe { with_avx2::<B, A>(args) };
     }
-    B::run(args)
+    B::run::<Unfused>(args)
 }
 
 /// [`fastest`] for a body on `Lanes<L>`: from eight lanes on, a third copy compiled for
@@ -70,8 +116,8 @@ pub fn fastest_lanes<B: Compiled<A>, A, const L: usize>(args: A) -> B::Output {
     fastest::<B, A>(args)
 }
 
-/// The AVX2 copy alone, `None` where the CPU lacks AVX2: for tests that hold the two copies
-/// to the same bits.
+/// The AVX2 copy alone, `None` where the CPU lacks AVX2 or FMA: for tests that compare the
+/// copies.
 pub fn avx2_copy<B: Compiled<A>, A>(args: A) -> Option<B::Output> {
     #[cfg(target_arch = "x86_64")]
     if avx2() {
@@ -84,21 +130,21 @@ pub fn avx2_copy<B: Compiled<A>, A>(args: A) -> Option<B::Output> {
 
 /// The baseline copy alone (what [`fastest`] runs without AVX2), for the same tests.
 pub fn baseline_copy<B: Compiled<A>, A>(args: A) -> B::Output {
-    B::run(args)
+    B::run::<Unfused>(args)
 }
 
 /// # Safety
-/// The CPU must have AVX2.
+/// The CPU must have AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
+#[target_feature(enable = "avx2,fma")]
 unsafe fn with_avx2<B: Compiled<A>, A>(args: A) -> B::Output {
-    B::run(args)
+    B::run::<Fused>(args)
 }
 
 /// # Safety
-/// The CPU must have AVX-512F.
+/// The CPU must have AVX-512F (which implies FMA).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 unsafe fn with_avx512<B: Compiled<A>, A>(args: A) -> B::Output {
-    B::run(args)
+    B::run::<Fused>(args)
 }

@@ -142,6 +142,20 @@ impl<const L: usize> Neg for Lanes<L> {
 struct CacheLine<T>(T);
 
 impl<const L: usize> Real for Lanes<L> {
+    type Constant = f64;
+    #[inline(always)]
+    fn splat(k: f64) -> Self {
+        Lanes::splat(k)
+    }
+    /// Lane by lane, as `f64`'s (a plain loop, which the compiler vectorises).
+    #[inline(always)]
+    fn fused_mul_add(self, b: Self, c: Self) -> Self {
+        let mut out = c;
+        for k in 0..L {
+            out.0[k] = self.0[k].fused_mul_add(b.0[k], c.0[k]);
+        }
+        out
+    }
     /// The branch-free kernel across the lanes, or `libm` lane by lane for a lane beyond
     /// [`trig::REDUCTION_LIMIT`]: the same values as `f64`'s.
     #[inline(always)]
