@@ -1,5 +1,6 @@
 //! A generated function whose body is compiled twice, for the build's target and for AVX2
-//! (`dh_core::dispatch`; batches of eight lanes or more a third time, for AVX-512): the public
+//! with fused multiply-adds (`dh_core::dispatch`; batches of eight lanes or more a third
+//! time, for AVX-512): the body is generic over the copy's `Fusion` (`__F`), the public
 //! function hands its arguments to `fastest` with the body's type, and the body is a hidden
 //! unit type implementing `Compiled` next to the robot's type.
 

@@ -91,13 +91,14 @@ impl Fusion for Fused {
     }
 }
 
-/// `B::run(args)`, compiled for AVX2 when the CPU has it (three-operand instructions and
-/// four f64 lanes per instruction), for the build's target otherwise.
+/// `B::run(args)`, compiled for AVX2 and FMA when the CPU has them (three-operand
+/// instructions, four f64 lanes per instruction, [`Fused`] multiply-adds), for the build's
+/// target otherwise ([`Unfused`]).
 #[inline(always)]
 pub fn fastest<B: Compiled<A>, A>(args: A) -> B::Output {
     #[cfg(target_arch = "x86_64")]
     if avx2() {
-        // SAFETY: the CPU has AVX2, checked just now.
+        // SAFETY: the CPU has AVX2 and FMA, checked just now.
         return unsafe { with_avx2::<B, A>(args) };
     }
     B::run::<Unfused>(args)
@@ -121,7 +122,7 @@ pub fn fastest_lanes<B: Compiled<A>, A, const L: usize>(args: A) -> B::Output {
 pub fn avx2_copy<B: Compiled<A>, A>(args: A) -> Option<B::Output> {
     #[cfg(target_arch = "x86_64")]
     if avx2() {
-        // SAFETY: the CPU has AVX2, checked just now.
+        // SAFETY: the CPU has AVX2 and FMA, checked just now.
         return Some(unsafe { with_avx2::<B, A>(args) });
     }
     let _ = args;
