@@ -242,8 +242,8 @@ out.append("\nOperation counts, expansion and compile time grow linearly with DO
            "table. The long chains' one pass is bound by fetching its instructions: straight-line code runs "
            "once per call, so a body larger than a core's 32 KB L1 instruction cache streams from L2 on "
            "every call. Fusing multiply-adds took the 24-joint chain's AVX2 copy from about 32 KB to about "
-           "28 KB, into the cache, and the 48-joint one's from about 67 KB to about 55 KB, still twice its "
-           "size (objdump sizes, a one-off measurement of 2026-12-21).\n")
+           "28 KB, into the cache, and the 48-joint one's from about 67 KB to about 55 KB, still 1.7 times "
+           "its size (objdump sizes, a one-off measurement of 2026-12-21).\n")
 def criterion_ns(group, name):
     path = criterion / group / name / "new" / "estimates.json"
     return json.loads(path.read_text())["mean"]["point_estimate"] if path.exists() else None

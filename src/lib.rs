@@ -91,7 +91,7 @@ pub mod __private {
     pub use core::option::Option::{self, None, Some};
     pub use core::primitive::{f32, f64, str, usize};
     pub use core::unreachable;
-    pub use dh_core::dispatch::{fastest, fastest_lanes, Compiled, Fusion, Unfused};
+    pub use dh_core::dispatch::{fastest, fastest_lanes, unfused, Compiled, Fusion};
     pub use dh_core::math::{cos, sin, sin_cos};
     pub use dh_core::nalgebra::{ArrayStorage, SMatrix};
     pub use dh_core::{

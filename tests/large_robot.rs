@@ -30,8 +30,14 @@ fn a_256_joint_chain_builds_and_agrees_with_the_reference() {
     for (a, b) in tau.iter().zip(&reference.joint_torques) {
         assert!((a - b).abs() <= 1e-9 * tau_scale);
     }
-    assert_eq!(robot.base_wrench(&q, &qd, &qdd), w);
-    assert_eq!(robot.joint_torques(&q, &qd, &qdd), tau);
+    // The same quantities from their own bodies: equal to rounding (each body fuses the
+    // products it does not share, docs/variants.md).
+    let alone = robot.base_wrench(&q, &qd, &qdd);
+    assert!((alone.force - w.force).norm() <= 1e-12 * scale);
+    assert!((alone.moment - w.moment).norm() <= 1e-12 * scale);
+    for (a, b) in robot.joint_torques(&q, &qd, &qdd).iter().zip(&tau) {
+        assert!((a - b).abs() <= 1e-12 * tau_scale);
+    }
     let g = robot.gravity_wrench(&q);
     assert!((g.force.norm() - 9.81 * robot.total_mass()).abs() < 1e-6 * g.force.norm());
     assert!(robot.capsules(&q).iter().all(Option::is_none));

@@ -284,7 +284,7 @@ impl Graph {
     }
 
     /// Evaluates the nodes listed in `outputs` for the given inputs, in graph order, exactly as
-    /// the emitted code does (same operations, same association).
+    /// the emitted code's unfused (baseline) copy does (same operations, same association).
     pub fn evaluate(&self, outputs: &[Id], input: impl Fn(Input) -> f64) -> Vec<f64> {
         let needed = self.reachable(outputs);
         let mut values = vec![0.0; self.ops.len()];

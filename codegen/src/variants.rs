@@ -131,8 +131,8 @@ pub fn emit_variant(
             Scalar::Lanes => quote! { #lets #value },
             // One plain function, compiled for the build's target: products are not fused.
             Scalar::F32 | Scalar::F64 => quote! {
-                use #p::Fusion as _;
-                type __F = #p::Unfused;
+                #[allow(unused_imports)]
+                use #p::unfused as __F;
                 #lets #value
             },
         }
@@ -146,7 +146,8 @@ pub fn emit_variant(
         ),
         Scalar::F32 | Scalar::F64 => format!(
             " `{plain}` in single precision, for controllers with an f32 FPU: the same \
-             operations in the same order. Wrenches as `[fx, fy, fz, mx, my, mz]`."
+             operations in the same order as the f64 function's unfused (baseline) copy. \
+             Wrenches as `[fx, fy, fz, mx, my, mz]`."
         ),
     };
     match scalar {

@@ -12,10 +12,10 @@
 //! copies fuse the same products, so a batch's lane and the `f64` function still give the
 //! same bits on one CPU.
 
-/// Whether the CPU has the x86 feature `$feature`: detected once at run time with `std` (a
-/// cached flag afterwards); without `std`, whether the build targets it.
 use crate::real::Real;
 
+/// Whether the CPU has the x86 feature `$feature`: detected once at run time with `std` (a
+/// cached flag afterwards); without `std`, whether the build targets it.
 macro_rules! cpu_has {
     ($feature:tt) => {{
         #[cfg(all(feature = "std", target_arch = "x86_64"))]
@@ -73,6 +73,25 @@ impl Fusion for Unfused {
     #[inline(always)]
     fn mul_add_constant<T: Real>(a: T, k: T::Constant, c: T) -> T {
         a * T::splat(k) + c
+    }
+}
+
+/// [`Unfused`]'s two operations as free functions, for generated code compiled once (the f32
+/// variants, `use unfused as __F;`): a module, not a type, so that no trait in the caller's
+/// scope with a method of the same name can make the call ambiguous.
+pub mod unfused {
+    use super::{Fusion, Real, Unfused};
+
+    /// `a * b + c`, each rounded.
+    #[inline(always)]
+    pub fn mul_add<T: Real>(a: T, b: T, c: T) -> T {
+        Unfused::mul_add(a, b, c)
+    }
+
+    /// `a * k + c`, each rounded, for one of the robot's constants `k`.
+    #[inline(always)]
+    pub fn mul_add_constant<T: Real>(a: T, k: T::Constant, c: T) -> T {
+        Unfused::mul_add_constant(a, k, c)
     }
 }
 

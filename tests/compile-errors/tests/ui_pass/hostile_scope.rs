@@ -19,6 +19,21 @@ fn avx2() -> bool {
 fn fastest() {}
 fn fastest_lanes() {}
 trait Compiled {}
+struct __F;
+trait Fusion {}
+struct Unfused;
+struct Fused;
+mod unfused {}
+fn mul_add() {}
+fn mul_add_constant() {}
+fn splat() {}
+// A method of every type under the names generated code calls.
+trait Everywhere {
+    fn mul_add(&self) {}
+    fn mul_add_constant(&self) {}
+    fn fused_mul_add(&self) {}
+}
+impl<T> Everywhere for T {}
 struct JointAxis;
 struct Capsule;
 mod core {}
@@ -33,7 +48,8 @@ fn main() {
     let _ = (JointAxis, Capsule);
     let _: Option<u8> = Ok(1);
     let _ = (Some, None, sin_cos(1.0), sin_cos_array(), avx2(), Lanes);
-    let _ = (fastest(), fastest_lanes());
+    let _ = (fastest(), fastest_lanes(), mul_add(), mul_add_constant(), splat());
+    let _ = (__F, Unfused, Fused, 1.0f64.fused_mul_add());
     let (w32, _) =
         KukaKr1000Titan::base_wrench_and_joint_torques_f32(&[0.1; 6], &[0.2; 6], &[0.3; 6]);
     let lanes = [dh_dynamics::Lanes::<4>::splat(0.1); 6];
