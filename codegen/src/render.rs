@@ -311,18 +311,20 @@ impl FunctionBody<'_> {
         }
     }
 
+    /// Whether a node is one of the robot's constants or a literal.
+    fn is_constant(&self, id: Id) -> bool {
+        matches!(
+            self.graph.op(id),
+            Op::Const(_) | Op::Param(_) | Op::NegParam(_)
+        )
+    }
+
     /// `(x, y, y is a constant)` if `id` is a product `x * y` written inline (not bound by
     /// name) of which at most one factor is a constant, the constant second.
     fn inline_product(&self, id: Id) -> Option<(Id, Id, bool)> {
-        let constant = |x: Id| {
-            matches!(
-                self.graph.op(x),
-                Op::Const(_) | Op::Param(_) | Op::NegParam(_)
-            )
-        };
         match self.graph.op(id) {
             Op::Mul(a, b) if self.names[id as usize].is_none() => {
-                match (constant(a), constant(b)) {
+                match (self.is_constant(a), self.is_constant(b)) {
                     (false, k) => Some((a, b, k)),
                     (true, false) => Some((b, a, true)),
                     (true, true) => None,
@@ -337,13 +339,7 @@ impl FunctionBody<'_> {
         use Precedence::*;
         let negated = |x: Id| format!("-{}", self.render(x, Unary));
         // A constant addend stays a plain sum: in a batch it is an `f64` beside `Lanes`.
-        let constant = |x: Id| {
-            matches!(
-                self.graph.op(x),
-                Op::Const(_) | Op::Param(_) | Op::NegParam(_)
-            )
-        };
-        if constant(a) || constant(b) {
+        if self.is_constant(a) || self.is_constant(b) {
             return None;
         }
         let (x, y, constant, addend) = if let Some((x, y, k)) = self.inline_product(b) {
