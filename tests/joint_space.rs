@@ -4,84 +4,57 @@
 //! positive definite, forward dynamics inverts the joint torques, with and without a payload.
 //! Pinocchio's crba, nle and aba are compared in the fixtures' test.
 
-use dh_dynamics::{
-    Capsule, JointAxis, Payload, PayloadRegressor, RobotDynamics, RuntimeRobot, Wrench,
-};
+use dh_dynamics::{Payload, RobotDynamics, RuntimeRobot};
 
 /// Only the trait's required methods, from a runtime model: its joint-space functions are the
 /// trait's defaults.
 struct TraitDefaults<'a, const N: usize>(&'a RuntimeRobot<N>);
 
-type State<'a, const N: usize> = &'a [f64; N];
-
-impl<const N: usize> RobotDynamics<N> for TraitDefaults<'_, N> {
-    fn name(&self) -> &str {
-        self.0.name()
-    }
-    fn joint_names(&self) -> [&str; N] {
-        self.0.joint_names()
-    }
-    fn total_mass(&self) -> f64 {
-        self.0.total_mass()
-    }
-    fn base_wrench(&self, q: State<N>, qd: State<N>, qdd: State<N>) -> Wrench {
-        self.0.base_wrench(q, qd, qdd)
-    }
-    fn gravity_wrench(&self, q: State<N>) -> Wrench {
-        self.0.gravity_wrench(q)
-    }
-    fn joint_torques(&self, q: State<N>, qd: State<N>, qdd: State<N>) -> [f64; N] {
-        self.0.joint_torques(q, qd, qdd)
-    }
-    fn base_wrench_and_joint_torques(
-        &self,
-        q: State<N>,
-        qd: State<N>,
-        qdd: State<N>,
-    ) -> (Wrench, [f64; N]) {
-        self.0.base_wrench_and_joint_torques(q, qd, qdd)
-    }
-    fn capsules(&self, q: State<N>) -> [Option<Capsule>; N] {
-        self.0.capsules(q)
-    }
-    fn joint_axes(&self, q: State<N>) -> [JointAxis; N] {
-        self.0.joint_axes(q)
-    }
-    fn base_wrench_with_payload(
-        &self,
-        q: State<N>,
-        qd: State<N>,
-        qdd: State<N>,
-        payload: &Payload,
-    ) -> Wrench {
-        self.0.base_wrench_with_payload(q, qd, qdd, payload)
-    }
-    fn gravity_wrench_with_payload(&self, q: State<N>, payload: &Payload) -> Wrench {
-        self.0.gravity_wrench_with_payload(q, payload)
-    }
-    fn joint_torques_with_payload(
-        &self,
-        q: State<N>,
-        qd: State<N>,
-        qdd: State<N>,
-        payload: &Payload,
-    ) -> [f64; N] {
-        self.0.joint_torques_with_payload(q, qd, qdd, payload)
-    }
-    fn base_wrench_and_joint_torques_with_payload(
-        &self,
-        q: State<N>,
-        qd: State<N>,
-        qdd: State<N>,
-        payload: &Payload,
-    ) -> (Wrench, [f64; N]) {
-        self.0
-            .base_wrench_and_joint_torques_with_payload(q, qd, qdd, payload)
-    }
-    fn payload_regressor(&self, q: State<N>, qd: State<N>, qdd: State<N>) -> PayloadRegressor {
-        self.0.payload_regressor(q, qd, qdd)
-    }
+/// Forwards the API table's rows that have no default to the runtime model.
+macro_rules! required_methods {
+    ($({
+        name: $name:ident,
+        with_payload: $with_payload:tt,
+        inputs: $inputs:tt,
+        output: $output:tt,
+        kind: $kind:ident,
+        variants: $variants:tt,
+        default: $default:tt,
+        doc: $doc:literal,
+    })*) => {
+        impl<const N: usize> RobotDynamics<N> for TraitDefaults<'_, N> {
+            fn name(&self) -> &str {
+                self.0.name()
+            }
+            fn joint_names(&self) -> [&str; N] {
+                self.0.joint_names()
+            }
+            fn total_mass(&self) -> f64 {
+                self.0.total_mass()
+            }
+            $(required_methods!(@row $name $with_payload $inputs $output $default);)*
+        }
+    };
+    (@row $name:ident $with_payload:tt $inputs:tt $output:tt [$default:ident]) => {};
+    (@row $name:ident $with_payload:tt [$($input:ident),*] $output:tt []) => {
+        fn $name(&self, $($input: &[f64; N]),*) -> dh_core::__api_output_type!($output, N) {
+            self.0.$name($($input),*)
+        }
+        required_methods!(@payload $with_payload [$($input),*] $output);
+    };
+    (@payload [] $($rest:tt)*) => {};
+    (@payload [$with_payload:ident] [$($input:ident),*] $output:tt) => {
+        fn $with_payload(
+            &self,
+            $($input: &[f64; N],)*
+            payload: &Payload,
+        ) -> dh_core::__api_output_type!($output, N) {
+            self.0.$with_payload($($input,)* payload)
+        }
+    };
 }
+
+dh_core::robot_api!(required_methods);
 
 dh_dynamics::dh_robot!("robots/kuka_kr1000.yaml");
 dh_dynamics::dh_robot!("robots/franka_panda.yaml");

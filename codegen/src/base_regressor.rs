@@ -4,10 +4,10 @@
 //! so that the kinematics are computed once for all of them.
 
 use crate::emit::{statements, Scalar};
-use crate::generate::parse;
 use crate::record::{OpCount, Recorded, JOINT_SPACE_MAX_DOF};
 use crate::render::render;
 use crate::symbolic::{Expr, Graph, Input};
+use crate::tokens::parse;
 use dh_core::inertia::PARAMETERS;
 use dh_model::base_parameters::{base_parameters, full_parameters, BaseParameters};
 use dh_model::{link_regressors, Chain, Robot};

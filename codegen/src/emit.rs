@@ -3,8 +3,8 @@
 //! serves `f64`, `f32` and `Lanes` (which also passes some values through memory:
 //! [`vector_trees`](crate::vector_trees)).
 
-use crate::generate::parse;
 use crate::render::{Body, Statement};
+use crate::tokens::parse;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
@@ -43,30 +43,6 @@ impl Scalar {
 /// (Larger than any body of the robots in robots/, whose code keeps its plain shape. A batch
 /// body's re-bindings through memory come on top, a few more per block.)
 const STATEMENTS_PER_BLOCK: usize = 512;
-
-/// The names a statement binds and the texts of what it reads.
-pub(crate) fn binds_and_reads(statement: &Statement) -> (Vec<&str>, Vec<&str>) {
-    match statement {
-        Statement::Let { name, value } => (vec![name.as_str()], vec![value.as_str()]),
-        Statement::SinCos { sin, cos, argument } => {
-            (vec![sin.as_str(), cos.as_str()], vec![argument.as_str()])
-        }
-        Statement::Trig { name, argument, .. } => (vec![name.as_str()], vec![argument.as_str()]),
-        Statement::SinCosAll {
-            sines,
-            cosines,
-            arguments,
-        } => (
-            sines
-                .iter()
-                .chain(cosines)
-                .flatten()
-                .map(String::as_str)
-                .collect(),
-            arguments.iter().map(String::as_str).collect(),
-        ),
-    }
-}
 
 /// The identifiers in a piece of emitted source text.
 fn identifiers(text: &str) -> impl Iterator<Item = &str> {
@@ -146,7 +122,8 @@ pub(crate) fn statements(body: &Body, krate: &TokenStream, scalar: Scalar) -> To
         let lets: Vec<TokenStream> = chunk
             .iter()
             .map(|s| {
-                let through = binds_and_reads(s)
+                let through = s
+                    .binds_and_reads()
                     .0
                     .into_iter()
                     .filter(|name| through_memory.contains(*name))
@@ -160,7 +137,7 @@ pub(crate) fn statements(body: &Body, krate: &TokenStream, scalar: Scalar) -> To
         } else {
             let handed_on: Vec<proc_macro2::Ident> = chunk
                 .iter()
-                .flat_map(|s| binds_and_reads(s).0)
+                .flat_map(|s| s.binds_and_reads().0)
                 .filter(|name| read_later.contains(name))
                 .map(|name| format_ident!("{name}"))
                 .collect();
@@ -168,7 +145,8 @@ pub(crate) fn statements(body: &Body, krate: &TokenStream, scalar: Scalar) -> To
         };
         for statement in chunk.iter() {
             read_later.extend(
-                binds_and_reads(statement)
+                statement
+                    .binds_and_reads()
                     .1
                     .into_iter()
                     .flat_map(identifiers),
@@ -227,7 +205,7 @@ mod tests {
         let real = quote! { <#p::Lanes<L> as #p::Real> };
         let mut stripped = lanes_text.clone();
         for statement in &body.statements {
-            let names = binds_and_reads(statement).0;
+            let names = statement.binds_and_reads().0;
             let names: Vec<_> = names.into_iter().filter(|n| chosen.contains(*n)).collect();
             if names.is_empty() {
                 continue;

@@ -6,7 +6,8 @@
 //! 2. for a bare file name (no directory) found nowhere there, among the robot files bundled
 //!    with `dh-dynamics` (its `robots/` folder, shipped in the published package).
 
-use crate::generate::{generate, stub, Source};
+use crate::generate::{generate, Source};
+use crate::stub::stub;
 use crate::variants::Variants;
 use dh_model::urdf::UrdfOptions;
 use dh_model::{declared_type, load_robot, RobotFile};

@@ -1,12 +1,12 @@
 //! Recording: the symbolic recursion run once per generated function, into one simplified,
 //! hash-consed graph with its outputs; operation counts read off that graph.
 
+use crate::api::{Function, Output};
 use crate::symbolic::{Expr, Graph, Id, Input, Op};
 use dh_core::inertia::PARAMETERS;
-use dh_model::{
-    inverse_dynamics, inverse_dynamics_with_payload, joint_space, joint_space::MassMatrixMethod,
-    payload_regressor, Chain, Dynamics, Robot,
-};
+use dh_model::joint_space::MassMatrixMethod;
+use dh_model::recordings::{Inputs, Options};
+use dh_model::{Chain, Robot};
 use std::cell::RefCell;
 use std::collections::HashSet;
 use std::fmt;
@@ -35,128 +35,6 @@ impl fmt::Display for OpCount {
             write!(f, "{} divisions, ", self.divisions)?;
         }
         write!(f, "{} sin/cos", self.sin_cos)
-    }
-}
-
-/// The functions `dh_robot!` generates.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Function {
-    BaseWrench,
-    GravityWrench,
-    JointTorques,
-    BaseWrenchAndJointTorques,
-    BaseWrenchWithPayload,
-    GravityWrenchWithPayload,
-    JointTorquesWithPayload,
-    BaseWrenchAndJointTorquesWithPayload,
-    /// 6 x 10: the base wrench per unit of each payload parameter.
-    PayloadRegressor,
-    MassMatrix,
-    BiasTorques,
-    GravityTorques,
-    ForwardDynamics,
-    MassMatrixWithPayload,
-    BiasTorquesWithPayload,
-    GravityTorquesWithPayload,
-    ForwardDynamicsWithPayload,
-}
-
-impl Function {
-    pub const ALL: [Function; 17] = [
-        Function::BaseWrench,
-        Function::GravityWrench,
-        Function::JointTorques,
-        Function::BaseWrenchAndJointTorques,
-        Function::BaseWrenchWithPayload,
-        Function::GravityWrenchWithPayload,
-        Function::JointTorquesWithPayload,
-        Function::BaseWrenchAndJointTorquesWithPayload,
-        Function::PayloadRegressor,
-        Function::MassMatrix,
-        Function::BiasTorques,
-        Function::GravityTorques,
-        Function::ForwardDynamics,
-        Function::MassMatrixWithPayload,
-        Function::BiasTorquesWithPayload,
-        Function::GravityTorquesWithPayload,
-        Function::ForwardDynamicsWithPayload,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Function::BaseWrench => "base_wrench",
-            Function::GravityWrench => "gravity_wrench",
-            Function::JointTorques => "joint_torques",
-            Function::BaseWrenchAndJointTorques => "base_wrench_and_joint_torques",
-            Function::BaseWrenchWithPayload => "base_wrench_with_payload",
-            Function::GravityWrenchWithPayload => "gravity_wrench_with_payload",
-            Function::JointTorquesWithPayload => "joint_torques_with_payload",
-            Function::BaseWrenchAndJointTorquesWithPayload => {
-                "base_wrench_and_joint_torques_with_payload"
-            }
-            Function::PayloadRegressor => "payload_regressor",
-            Function::MassMatrix => "mass_matrix",
-            Function::BiasTorques => "bias_torques",
-            Function::GravityTorques => "gravity_torques",
-            Function::ForwardDynamics => "forward_dynamics",
-            Function::MassMatrixWithPayload => "mass_matrix_with_payload",
-            Function::BiasTorquesWithPayload => "bias_torques_with_payload",
-            Function::GravityTorquesWithPayload => "gravity_torques_with_payload",
-            Function::ForwardDynamicsWithPayload => "forward_dynamics_with_payload",
-        }
-    }
-
-    /// Whether this is one of the joint-space functions.
-    pub fn joint_space(self) -> bool {
-        matches!(
-            self.without_payload(),
-            Function::MassMatrix
-                | Function::BiasTorques
-                | Function::GravityTorques
-                | Function::ForwardDynamics
-        )
-    }
-
-    pub fn static_only(self) -> bool {
-        matches!(
-            self,
-            Function::GravityWrench | Function::GravityWrenchWithPayload
-        )
-    }
-
-    /// Whether the payload's ten parameters are inputs.
-    pub fn with_payload(self) -> bool {
-        self.without_payload() != self
-    }
-
-    /// The same function without the payload (itself for those without one, and for the
-    /// regressor).
-    pub fn without_payload(self) -> Function {
-        match self {
-            Function::BaseWrenchWithPayload => Function::BaseWrench,
-            Function::GravityWrenchWithPayload => Function::GravityWrench,
-            Function::JointTorquesWithPayload => Function::JointTorques,
-            Function::BaseWrenchAndJointTorquesWithPayload => Function::BaseWrenchAndJointTorques,
-            Function::MassMatrixWithPayload => Function::MassMatrix,
-            Function::BiasTorquesWithPayload => Function::BiasTorques,
-            Function::GravityTorquesWithPayload => Function::GravityTorques,
-            Function::ForwardDynamicsWithPayload => Function::ForwardDynamics,
-            other => other,
-        }
-    }
-
-    fn wants_wrench(self) -> bool {
-        !matches!(
-            self.without_payload(),
-            Function::JointTorques | Function::PayloadRegressor
-        ) && !self.joint_space()
-    }
-
-    fn wants_torques(self) -> bool {
-        matches!(
-            self.without_payload(),
-            Function::JointTorques | Function::BaseWrenchAndJointTorques
-        )
     }
 }
 
@@ -225,130 +103,102 @@ pub const PAYLOAD_DEPTHS: usize = 8;
 
 /// Records one function symbolically, keeping the cheapest recording (fewest
 /// multiplications, then additions) of the equivalent ones: for a payload function every
-/// regroup depth up to [`PAYLOAD_DEPTHS`], for the mass matrix and forward dynamics every
+/// regroup depth up to [`PAYLOAD_DEPTHS`], for a recording that reads M(q) every
 /// [`MassMatrixMethod`].
-pub fn record(chain: &Chain, function: Function) -> Recorded {
+pub fn record(robot: &Robot, chain: &Chain, function: Function) -> Recorded {
     let depths = match function.with_payload() {
         true => 0..=PAYLOAD_DEPTHS.min(chain.dof()),
         false => 0..=0,
     };
-    let methods: &[MassMatrixMethod] = match function.without_payload() {
-        Function::MassMatrix | Function::ForwardDynamics => &MassMatrixMethod::ALL,
-        // The others do not use M: one recording.
-        _ => &[MassMatrixMethod::CompositeBodies],
-    };
     let mut best: Option<(Recorded, OpCount)> = None;
+    let mut consider = |candidate: Recorded| {
+        let count = candidate.count();
+        let cheaper = best.as_ref().is_none_or(|(_, b)| {
+            (count.multiplications, count.additions) < (b.multiplications, b.additions)
+        });
+        if cheaper {
+            best = Some((candidate, count));
+        }
+    };
     for depth in depths {
-        for &method in methods {
-            let candidate = record_with(chain, function, depth, method);
-            let count = candidate.count();
-            let cheaper = best.as_ref().is_none_or(|(_, b)| {
-                (count.multiplications, count.additions) < (b.multiplications, b.additions)
-            });
-            if cheaper {
-                best = Some((candidate, count));
+        let [first, others @ ..] = MassMatrixMethod::ALL;
+        let options = Options::new(depth, first);
+        consider(record_with(robot, chain, function, &options));
+        // The other methods only where the recording read the method.
+        if options.read_mass_matrix() {
+            for method in others {
+                consider(record_with(
+                    robot,
+                    chain,
+                    function,
+                    &Options::new(depth, method),
+                ));
             }
         }
     }
     best.expect("at least one recording").0
 }
 
-/// One recording: the payload regrouped over `depth` joints (payload functions), M(q) by
-/// `method` (joint-space functions).
+/// One recording of `function` with `options`: its row's recording over symbolic inputs
+/// (zeros for the joint vectors the row does not read), the outputs named after the row's
+/// shape.
 pub fn record_with(
+    robot: &Robot,
     chain: &Chain,
     function: Function,
-    depth: usize,
-    method: MassMatrixMethod,
+    options: &Options,
 ) -> Recorded {
     let graph = Graph::new();
     let n = chain.dof();
-    let inputs = |make: fn(usize) -> Input| -> Vec<Expr> {
-        (0..n).map(|i| Expr::input(&graph, make(i))).collect()
-    };
-    let q = inputs(Input::Q);
-    let (qd, qdd) = if function.static_only() {
-        (vec![Expr::Const(0.0); n], vec![Expr::Const(0.0); n])
-    } else {
-        (inputs(Input::Qd), inputs(Input::Qdd))
-    };
-    let mut outputs = Vec::new();
-    let mut output_names = Vec::new();
-    if function.joint_space() {
-        let payload: [Expr; PARAMETERS] =
-            std::array::from_fn(|k| Expr::input(&graph, Input::Payload(k)));
-        let carried = function.with_payload().then_some((&payload, depth));
-        let (values, name): (Vec<Expr>, fn(usize) -> String) = match function.without_payload() {
-            Function::MassMatrix => (
-                joint_space::mass_matrix_by(method, chain, &q, carried).concat(),
-                |k| format!("m{k}"),
-            ),
-            Function::BiasTorques => (joint_space::bias_torques(chain, &q, &qd, carried), |k| {
-                format!("bias{}", k + 1)
-            }),
-            Function::GravityTorques => (joint_space::gravity_torques(chain, &q, carried), |k| {
-                format!("g{}", k + 1)
-            }),
-            _ => {
-                let tau: Vec<Expr> = (0..n).map(|i| Expr::input(&graph, Input::Tau(i))).collect();
-                (
-                    joint_space::forward_dynamics_by(method, chain, &q, &qd, &tau, carried),
-                    |k| format!("qdd{}", k + 1),
-                )
-            }
-        };
-        for (k, value) in values.iter().enumerate() {
-            outputs.push(value.id_in(&graph));
-            output_names.push(match function.without_payload() {
-                Function::MassMatrix => format!("m{}_{}", k / n + 1, k % n + 1),
-                _ => name(k),
-            });
+    let joint_vector = |name: &str, make: fn(usize) -> Input| -> Vec<Expr> {
+        match function.reads(name) {
+            true => (0..n).map(|i| Expr::input(&graph, make(i))).collect(),
+            false => vec![Expr::Const(0.0); n],
         }
-        return Recorded {
-            graph,
-            outputs,
-            output_names,
-        };
-    }
-    if function == Function::PayloadRegressor {
-        let rows = payload_regressor(chain, &q, &qd, &qdd);
-        for (r, row) in rows.iter().enumerate() {
-            for (k, e) in row.iter().enumerate() {
-                outputs.push(e.id_in(&graph));
-                output_names.push(format!("y{}_{}", r + 1, k + 1));
-            }
-        }
-        return Recorded {
-            graph,
-            outputs,
-            output_names,
-        };
-    }
-    let Dynamics {
-        force,
-        moment,
-        joint_torques,
-    } = if function.with_payload() {
-        let payload: [Expr; PARAMETERS] =
-            std::array::from_fn(|k| Expr::input(&graph, Input::Payload(k)));
-        inverse_dynamics_with_payload(chain, &q, &qd, &qdd, &payload, depth)
-    } else {
-        inverse_dynamics(chain, &q, &qd, &qdd)
     };
-    if function.wants_wrench() {
-        outputs.extend(force.iter().chain(moment.iter()).map(|e| e.id_in(&graph)));
-        for part in ["force", "moment"] {
-            output_names.extend(["x", "y", "z"].map(|axis| format!("{part}_{axis}")));
-        }
-    }
-    if function.wants_torques() {
-        outputs.extend(joint_torques.iter().map(|e| e.id_in(&graph)));
-        output_names.extend((1..=n).map(|i| format!("tau{i}")));
-    }
+    let inputs = Inputs {
+        q: joint_vector("q", Input::Q),
+        qd: joint_vector("qd", Input::Qd),
+        qdd: joint_vector("qdd", Input::Qdd),
+        tau: joint_vector("tau", Input::Tau),
+        payload: (function.with_payload())
+            .then(|| std::array::from_fn(|k| Expr::input(&graph, Input::Payload(k)))),
+    };
+    let values = (function.row.record)(robot, chain, &inputs, options);
     Recorded {
+        outputs: values.iter().map(|value| value.id_in(&graph)).collect(),
+        output_names: output_names(function.row.output, robot),
         graph,
-        outputs,
-        output_names,
+    }
+}
+
+/// What each output of a row's shape is called in generated code (`force_x`, `tau3`, `m2_1`):
+/// unnamed shared parts take their name.
+fn output_names(output: Output, robot: &Robot) -> Vec<String> {
+    let n = robot.dof();
+    let xyz = |label: &str, i: usize| ["x", "y", "z"].map(|axis| format!("{label}{i}_{axis}"));
+    let wrench = || {
+        ["force", "moment"]
+            .into_iter()
+            .flat_map(|part| ["x", "y", "z"].map(|axis| format!("{part}_{axis}")))
+    };
+    match output {
+        Output::Wrench => wrench().collect(),
+        Output::JointVector(label) => (1..=n).map(|i| format!("{label}{i}")).collect(),
+        Output::WrenchAndTorques => wrench().chain((1..=n).map(|i| format!("tau{i}"))).collect(),
+        Output::JointMatrix(label) => (0..n * n)
+            .map(|k| format!("{label}{}_{}", k / n + 1, k % n + 1))
+            .collect(),
+        Output::PayloadRegressor => (0..6 * PARAMETERS)
+            .map(|k| format!("y{}_{}", k / PARAMETERS + 1, k % PARAMETERS + 1))
+            .collect(),
+        Output::Capsules => (robot.joints.iter().enumerate())
+            .filter(|(_, joint)| joint.link.capsule.is_some())
+            .flat_map(|(i, _)| xyz("from", i + 1).into_iter().chain(xyz("to", i + 1)))
+            .collect(),
+        Output::JointAxes => (1..=n)
+            .flat_map(|i| xyz("point", i).into_iter().chain(xyz("direction", i)))
+            .collect(),
     }
 }
 
@@ -356,12 +206,17 @@ pub fn record_with(
 /// the cube of the DOF): the `RobotDynamics` defaults compute them from `joint_torques`.
 pub const JOINT_SPACE_MAX_DOF: usize = 24;
 
+/// The functions generated for `robot`: every one, but the joint-space functions only up to
+/// [`JOINT_SPACE_MAX_DOF`] joints.
+pub fn generated_functions(robot: &Robot) -> impl Iterator<Item = Function> {
+    let n = robot.dof();
+    Function::all().filter(move |f| !f.joint_space() || n <= JOINT_SPACE_MAX_DOF)
+}
+
 /// Operation counts of every generated function of a robot.
 pub fn op_counts(robot: &Robot) -> Vec<(Function, OpCount)> {
     let chain = Chain::new(robot);
-    Function::ALL
-        .iter()
-        .filter(|f| !f.joint_space() || robot.dof() <= JOINT_SPACE_MAX_DOF)
-        .map(|&f| (f, record(&chain, f).count()))
+    generated_functions(robot)
+        .map(|f| (f, record(robot, &chain, f).count()))
         .collect()
 }

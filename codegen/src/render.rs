@@ -41,6 +41,34 @@ pub enum Statement {
     },
 }
 
+impl Statement {
+    /// The names this statement binds and the texts of what it reads.
+    pub fn binds_and_reads(&self) -> (Vec<&str>, Vec<&str>) {
+        match self {
+            Statement::Let { name, value } => (vec![name.as_str()], vec![value.as_str()]),
+            Statement::SinCos { sin, cos, argument } => {
+                (vec![sin.as_str(), cos.as_str()], vec![argument.as_str()])
+            }
+            Statement::Trig { name, argument, .. } => {
+                (vec![name.as_str()], vec![argument.as_str()])
+            }
+            Statement::SinCosAll {
+                sines,
+                cosines,
+                arguments,
+            } => (
+                sines
+                    .iter()
+                    .chain(cosines)
+                    .flatten()
+                    .map(String::as_str)
+                    .collect(),
+                arguments.iter().map(String::as_str).collect(),
+            ),
+        }
+    }
+}
+
 /// A rendered function body: the named constants it uses, statements in order, then the
 /// outputs' expressions.
 #[derive(Clone, Debug, PartialEq)]

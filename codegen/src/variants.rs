@@ -2,14 +2,15 @@
 //! batch)`): the same rendered bodies as the f64 functions, emitted for another scalar type.
 //! The f32 functions serve controllers with a single-precision FPU (they build `no_std`); the
 //! batch functions evaluate `L` states per call on [`Lanes`](dh_core::Lanes), SIMD across
-//! the states.
+//! the states. Which functions have them is the API table's `variants` column.
 
+use crate::api::Function;
 use crate::emit::{statements, Scalar};
-use crate::generate::{parameter, parse};
-use crate::record::Function;
+use crate::emitter::Emitter;
+use crate::multiversion::Multiversion;
 use crate::render::Body;
-use crate::twice::Twice;
-use proc_macro2::{Literal, TokenStream};
+use crate::tokens::parse;
+use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 /// Which variants a `dh_robot!` call asks for, after the path.
@@ -47,54 +48,51 @@ impl Variants {
     }
 }
 
-/// Whether `function` has variants: the Newton-Euler functions without payload.
+/// Whether `function` has variants: its row says so, and it is not a payload variant.
 pub fn has_variants(function: Function) -> bool {
-    matches!(
-        function,
-        Function::BaseWrench
-            | Function::GravityWrench
-            | Function::JointTorques
-            | Function::BaseWrenchAndJointTorques
-    )
+    function.row.variants && !function.with_payload()
 }
 
-/// `<function>_<suffix>` for `scalar`. `reuse_one_pass`: the base wrench is the one pass's
-/// first part (as for f64). Wrenches are `[fx, fy, fz, mx, my, mz]` in {S}.
-#[allow(clippy::too_many_arguments)]
-pub fn emit_variant(
+/// The name and generics of a variant.
+pub(crate) fn variant_name(
+    e: &Emitter,
     function: Function,
-    body: &Body,
-    n: usize,
-    krate: &TokenStream,
     scalar: Scalar,
     suffix: &str,
-    reuse_one_pass: bool,
-    type_name: &str,
-    bodies: &mut Vec<TokenStream>,
-) -> TokenStream {
-    let p = quote! { #krate::__private };
-    let ty = scalar.ty(&p);
-    let n = Literal::usize_unsuffixed(n);
-    let state = quote! { &[#ty; #n] };
-    let name = format_ident!("{}_{suffix}", function.name());
-    let generics = match scalar {
-        Scalar::Lanes => quote! { <const L: #p::usize> },
+    stub_generics: bool,
+) -> (Ident, TokenStream) {
+    let p = &e.p;
+    let lanes = match scalar {
+        Scalar::Lanes => quote! { const L: #p::usize },
         Scalar::F64 | Scalar::F32 => quote! {},
     };
-    let used = if reuse_one_pass {
-        [true; 5]
-    } else {
-        body.inputs_used
+    let generics = match (stub_generics, scalar) {
+        // A stub without a joint count is generic over it.
+        (true, _) => quote! { <const N: #p::usize, #lanes> },
+        (false, Scalar::Lanes) => quote! { <#lanes> },
+        (false, _) => quote! {},
     };
-    let (q, qd, qdd) = (
-        parameter("q", used[0]),
-        parameter("qd", used[1]),
-        parameter("qdd", used[2]),
-    );
+    (format_ident!("{}_{suffix}", function.name()), generics)
+}
+
+/// `<function>_<suffix>` for `scalar`. `part_of`: the function whose result starts with this
+/// one's, which this one calls (as for f64).
+pub(crate) fn emit_variant(
+    e: &mut Emitter,
+    function: Function,
+    body: &Body,
+    (scalar, suffix): (Scalar, &str),
+    part_of: Option<Function>,
+) -> TokenStream {
+    let p = e.p.clone();
+    let (name, generics) = variant_name(e, function, scalar, suffix, false);
+    let used = |k: usize| part_of.is_some() || body.inputs_used[k];
+    let arguments = e.arguments(function, scalar, used);
+    let names: Vec<&Ident> = arguments.iter().map(|(name, _)| name).collect();
+    let declared = arguments.iter().map(|(name, ty)| quote! { #name: &#ty });
+    let returns = e.output_type(function.row.output, scalar);
     // A constant output is an f64 literal or constant: as a lane value it is splat.
-    let outputs: Vec<TokenStream> = body
-        .outputs
-        .iter()
+    let outputs: Vec<TokenStream> = (body.outputs.iter())
         .map(|o| {
             let o = parse(o);
             match scalar {
@@ -103,38 +101,28 @@ pub fn emit_variant(
             }
         })
         .collect();
-    let wrench = quote! { [#ty; 6] };
-    let motion = quote! { #q: #state, #qd: #state, #qdd: #state };
-    let (arguments, returns, value) = match function {
-        Function::BaseWrench if reuse_one_pass => {
-            let one_pass = format_ident!("base_wrench_and_joint_torques_{suffix}");
-            (motion, wrench, quote! { Self::#one_pass(#q, #qd, #qdd).0 })
+    let value = match part_of {
+        Some(whole) => {
+            let whole = format_ident!("{}_{suffix}", whole.name());
+            quote! { Self::#whole(#(#names),*).0 }
         }
-        Function::BaseWrench => (motion, wrench, quote! { [#(#outputs),*] }),
-        Function::GravityWrench => (quote! { #q: #state }, wrench, quote! { [#(#outputs),*] }),
-        Function::JointTorques => (motion, quote! { [#ty; #n] }, quote! { [#(#outputs),*] }),
-        _ => {
-            let (w, torques) = outputs.split_at(6);
-            (
-                motion,
-                quote! { (#wrench, [#ty; #n]) },
-                quote! { ([#(#w),*], [#(#torques),*]) },
-            )
-        }
+        None => e.value(function.row.output, &outputs, scalar),
     };
-    let body = if reuse_one_pass {
-        value
-    } else {
-        let lets = statements(body, krate, scalar);
-        match scalar {
-            // Compiled in copies, each with its own `__F` (`Twice`).
-            Scalar::Lanes => quote! { #lets #value },
-            // One plain function, compiled for the build's target: products are not fused.
-            Scalar::F32 | Scalar::F64 => quote! {
+    let body = match (part_of, scalar) {
+        (Some(_), _) => value,
+        // Compiled in copies, each with its own `__F` (`Multiversion`).
+        (None, Scalar::Lanes) => {
+            let lets = statements(body, e.krate, scalar);
+            quote! { #lets #value }
+        }
+        // One plain function, compiled for the build's target: products are not fused.
+        (None, Scalar::F32 | Scalar::F64) => {
+            let lets = statements(body, e.krate, scalar);
+            quote! {
                 #[allow(unused_imports)]
                 use #p::unfused as __F;
                 #lets #value
-            },
+            }
         }
     };
     let plain = function.name();
@@ -150,54 +138,42 @@ pub fn emit_variant(
              Wrenches as `[fx, fy, fz, mx, my, mz]`."
         ),
     };
-    match scalar {
-        Scalar::Lanes if !reuse_one_pass => {
-            // One body, compiled twice: for the build's target (SSE2 on baseline x86-64) and
-            // for AVX2, taken when the CPU has it (`dh_core::dispatch`).
-            let state_plain = &state;
-            let state = quote! { &'a [#ty; #n] };
-            let (parameters, pass, pattern, types) = match function {
-                Function::GravityWrench => (
-                    quote! { q: #state_plain },
-                    quote! { q },
-                    quote! { #q },
-                    quote! { #state },
-                ),
-                _ => (
-                    quote! { q: #state_plain, qd: #state_plain, qdd: #state_plain },
-                    quote! { q, qd, qdd },
-                    quote! { #q, #qd, #qdd },
-                    quote! { #state, #state, #state },
-                ),
-            };
-            let (function, body) = Twice {
-                p: &p,
-                type_name,
-                function: &format!("{}_{suffix}", function.name()),
-                signature: quote! {
-                    #[doc = #doc]
-                    #[inline]
-                    #[must_use]
-                    pub fn #name #generics(#parameters) -> #returns
-                },
-                pass,
-                pattern,
-                types,
-                returns,
-                lanes: true,
-                body,
-            }
-            .emit();
-            bodies.push(body);
-            function
-        }
-        _ => quote! {
+    if scalar != Scalar::Lanes || part_of.is_some() {
+        return quote! {
             #[doc = #doc]
             #[inline]
             #[must_use]
-            pub fn #name #generics(#arguments) -> #returns {
+            pub fn #name #generics(#(#declared),*) -> #returns {
                 #body
             }
-        },
+        };
     }
+    // One body, compiled in copies: for the build's target (SSE2 on baseline x86-64), for
+    // AVX2 and, for eight lanes or more, AVX-512, taken when the CPU has it
+    // (`dh_core::dispatch`). The public function's parameters keep their names; the body's
+    // bindings are `_`-prefixed where it does not read them.
+    let plain_names: Vec<Ident> = (function.row.inputs.iter())
+        .map(|input| format_ident!("{input}"))
+        .collect();
+    let types: Vec<&TokenStream> = arguments.iter().map(|(_, ty)| ty).collect();
+    let (function, body) = Multiversion {
+        p: &p,
+        type_name: e.type_name,
+        function: &name.to_string(),
+        signature: quote! {
+            #[doc = #doc]
+            #[inline]
+            #[must_use]
+            pub fn #name #generics(#(#plain_names: &#types),*) -> #returns
+        },
+        pass: quote! { #(#plain_names),* },
+        pattern: quote! { #(#names),* },
+        types: quote! { #(&'a #types),* },
+        returns,
+        lanes: true,
+        body,
+    }
+    .emit();
+    e.bodies.push(body);
+    function
 }

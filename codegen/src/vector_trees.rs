@@ -13,7 +13,6 @@
 //! operations back from it to an input, a constant or a value through memory is
 //! [`MAX_DEPTH`] long. The values and their bits are unchanged; only the code's shape.
 
-use crate::emit::binds_and_reads;
 use crate::render::{Body, Statement};
 use std::collections::{HashMap, HashSet};
 
@@ -48,7 +47,8 @@ pub fn choose(body: &Body) -> HashSet<String> {
             }
             // Sines and cosines never enter `depth`: as leaves, they count 0.
             trigonometry => chosen.extend(
-                binds_and_reads(trigonometry)
+                trigonometry
+                    .binds_and_reads()
                     .0
                     .into_iter()
                     .map(str::to_owned),

@@ -2,6 +2,7 @@
 //! poses and random physically valid inertias with products of inertia): the simplified graph
 //! that becomes the generated code agrees with the f64 reference.
 
+use dh_codegen::api::Kind;
 use dh_codegen::parse_robot;
 use dh_codegen::symbolic::Input;
 use dh_codegen::{record, Function};
@@ -51,7 +52,11 @@ proptest! {
         let robot = parse_robot("random.yaml", &text).map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
         let chain = Chain::new(&robot);
         let n = robot.dof();
-        let recorded: Vec<_> = Function::ALL.iter().map(|&f| (f, record(&chain, f))).collect();
+        // Kinematics is compared with Pinocchio's frames in the facade's tests.
+        let recorded: Vec<_> = Function::all()
+            .filter(|f| f.row.kind != Kind::Kinematics)
+            .map(|f| (f, record(&robot, &chain, f)))
+            .collect();
         // A payload of up to 5 kg, 0.3 m off {N}, with products of inertia.
         let [a, b, c, d, e, f] = std::array::from_fn(|k| random_states(seed ^ (k as u64 + 1), 1)[0].0[0] / 3.0);
         let payload = Payload::new(
@@ -67,7 +72,7 @@ proptest! {
                     check_joint_space(*function, rec, &recorded, &chain, (&q, &qd, &qdd), &pl)?;
                     continue;
                 }
-                let (qd, qdd) = if function.static_only() { (&zeros, &zeros) } else { (&qd, &qdd) };
+                let (qd, qdd) = if function.reads("qd") { (&qd, &qdd) } else { (&zeros, &zeros) };
                 let out = rec.evaluate_with_payload(&q, qd, qdd, &pl);
                 // The reference regroups nothing of the payload: any depth the generator chose
                 // must agree with it.
@@ -76,9 +81,9 @@ proptest! {
                     false => reference(&chain, &q, qd, qdd),
                 };
                 let wrench: Vec<f64> = source.force.iter().chain(source.moment.iter()).copied().collect();
-                match function.without_payload() {
-                    Function::JointTorques => close(&out, &source.joint_torques, "joint_torques")?,
-                    Function::PayloadRegressor => {
+                match function.row.name {
+                    "joint_torques" => close(&out, &source.joint_torques, "joint_torques")?,
+                    "payload_regressor" => {
                         // base_wrench + Y p is the wrench with the payload.
                         let with = reference_with_payload(&chain, &q, qd, qdd, &pl);
                         let predicted: Vec<f64> = (0..6)
@@ -90,8 +95,8 @@ proptest! {
                     _ => {
                         close(&out[..3], &wrench[..3], "force")?;
                         close(&out[3..6], &wrench[3..], "torque")?;
-                        let torques = match function.without_payload() {
-                            Function::BaseWrenchAndJointTorques => &source.joint_torques[..],
+                        let torques = match function.row.name {
+                            "base_wrench_and_joint_torques" => &source.joint_torques[..],
                             _ => &[],
                         };
                         close(&out[6..], torques, "joint_torques")?;
@@ -130,15 +135,17 @@ fn check_joint_space(
             Input::Tau(i) => tau[i],
         })
     };
-    let pick = |plain: Function, payload: Function| if with { payload } else { plain };
-    let mass = pick(Function::MassMatrix, Function::MassMatrixWithPayload);
-    let bias = pick(Function::BiasTorques, Function::BiasTorquesWithPayload);
+    let pick = |name: &str| Function {
+        payload: with,
+        ..Function::named(name).expect("a row of the API table")
+    };
+    let (mass, bias) = (pick("mass_matrix"), pick("bias_torques"));
     let tau = reference(qd, qdd);
     let m = run(mass, &tau);
     let b = run(bias, &tau);
     let _ = rec;
-    match function.without_payload() {
-        Function::MassMatrix => {
+    match function.row.name {
+        "mass_matrix" => {
             for i in 0..n {
                 for j in 0..n {
                     prop_assert_eq!(m[i * n + j], m[j * n + i], "M not symmetric");
@@ -149,8 +156,8 @@ fn check_joint_space(
                 .collect();
             close(&predicted, &tau, "M qdd + bias")
         }
-        Function::BiasTorques => close(&b, &reference(qd, &zeros), "bias torques"),
-        Function::GravityTorques => close(
+        "bias_torques" => close(&b, &reference(qd, &zeros), "bias torques"),
+        "gravity_torques" => close(
             &run(function, &tau),
             &reference(&zeros, &zeros),
             "gravity torques",

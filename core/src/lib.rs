@@ -1,17 +1,30 @@
-//! The value types and the trait that generated robot types, runtime models, the collision
-//! monitor and identification share: [`Wrench`], [`Axis`], [`Capsule`], [`Payload`],
-//! [`JointFriction`],
-//! [`RobotDynamics`], the physical-possibility rule for inertia, and
-//! the few float functions that `no_std` code needs from `libm`.
-//!
-//! `no_std` unless the `std` feature (default) is on. Users reach all of it through the
+//! The `no_std` layer that everything else stands on: the generated API's table, the trait
+//! that generated robot types and runtime models implement, the value types they exchange,
+//! and what generated code calls at run time. In the pipeline (`docs/architecture.md`), it is
+//! below both the model (`dh-model`) and the generated code; users reach all of it through the
 //! `dh-dynamics` facade.
+//!
+//! - The API: [`api`] (the table of generated functions, and the trait's [defaults]), the
+//!   [`RobotDynamics`] trait, [`ldl`] (the one LDL^T solve).
+//! - Values: [`Wrench`] and [`Axis`], [`Payload`], [`Capsule`] and segment distances,
+//!   [`JointAxis`], [`inertia`] and [`pseudo_inertia`] (the physical-possibility rules).
+//! - Estimators that run beside a controller: [`PayloadEstimator`], [`FrictionEstimator`] with
+//!   [`JointFriction`].
+//! - What generated code runs on: [`Real`] (f64, f32 and [`Lanes`], SIMD across states),
+//!   [`trig`] (the branch-free sine and cosine kernel), [`dispatch`] (a body's copies per
+//!   instruction set, chosen once at run time), [`math`] (the float functions `core` lacks,
+//!   std's or `libm`'s).
+//!
+//! `no_std` unless the `std` feature (default) is on.
+//!
+//! [defaults]: api::defaults
 
 #![no_std]
 
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod api;
 mod capsule;
 pub mod dispatch;
 mod dynamics;
@@ -19,6 +32,7 @@ mod friction;
 pub mod inertia;
 mod joint_axis;
 mod lanes;
+pub mod ldl;
 pub mod math;
 mod payload;
 mod payload_estimation;

@@ -322,7 +322,9 @@ fn graph_agrees(robot: &Robot, rng: &mut ChaCha8Rng) -> Result<(), String> {
         (0..n).map(|_| rng.random_range(-r..r)).collect()
     };
     let (q, qd, qdd) = (state(rng, 3.0), state(rng, 2.0), state(rng, 5.0));
-    let recorded = record(&Chain::new(robot), Function::BaseWrenchAndJointTorques);
+    let one_pass =
+        Function::named("base_wrench_and_joint_torques").expect("a row of the API table");
+    let recorded = record(robot, &Chain::new(robot), one_pass);
     let got = recorded.evaluate(&q, &qd, &qdd);
     let want = reference(&Chain::without_regrouping(robot), &q, &qd, &qdd);
     let expected: Vec<f64> = want

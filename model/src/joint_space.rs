@@ -11,6 +11,7 @@ use crate::model::JointKind;
 use crate::newton_euler::{inverse_dynamics, inverse_dynamics_with_payload, link_parameters};
 use crate::scalar::{cross, Scalar};
 use dh_core::inertia::PARAMETERS;
+use dh_core::ldl::{factor_ldl, solve_factored};
 use nalgebra::{Matrix3, Vector3};
 
 /// A payload's ten parameters about {N} and the depth it is regrouped to (see
@@ -41,9 +42,10 @@ pub fn mass_matrix<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Ve
 /// operations for the robot at hand. Composite bodies (CRBA) share each joint's outer links
 /// across its column and usually win, by far on full inertia tensors; unit accelerations
 /// can win where regrouping has left the links' parameters very sparse.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum MassMatrixMethod {
     /// [`mass_matrix`]: the composite-rigid-body algorithm.
+    #[default]
     CompositeBodies,
     /// Column j: the recursion's joint torques for a unit acceleration of joint j, at rest
     /// and without gravity (the definition of M, straight from inverse dynamics).
@@ -226,43 +228,14 @@ pub fn forward_dynamics_by<S: Scalar>(
     let n = chain.dof();
     let m = mass_matrix_by(method, chain, q, payload);
     let bias = bias_torques(chain, q, qd, payload);
-    // L (unit lower triangular, below the diagonal) and D, with L_jk D_k kept for reuse.
-    let mut l = vec![vec![S::zero(); n]; n];
-    let mut ld = vec![vec![S::zero(); n]; n];
+    let (mut l, mut ld) = (vec![S::zero(); n * n], vec![S::zero(); n * n]);
     let mut d = vec![S::zero(); n];
-    for j in 0..n {
-        let mut dj = m[j][j].clone();
-        for k in 0..j {
-            dj -= l[j][k].clone() * ld[j][k].clone();
-        }
-        d[j] = dj;
-        for i in j + 1..n {
-            let mut v = m[i][j].clone();
-            for k in 0..j {
-                v -= l[i][k].clone() * ld[j][k].clone();
-            }
-            ld[i][j] = v.clone();
-            l[i][j] = v / d[j].clone();
-        }
-    }
-    // L y = tau - bias, D z = y, L^T x = z.
-    let mut y: Vec<S> = tau
+    factor_ldl(n, |i, j| m[i][j].clone(), &mut l, &mut ld, &mut d);
+    let mut x: Vec<S> = tau
         .iter()
         .zip(&bias)
         .map(|(t, b)| t.clone() - b.clone())
         .collect();
-    for i in 0..n {
-        for k in 0..i {
-            let term = l[i][k].clone() * y[k].clone();
-            y[i] -= term;
-        }
-    }
-    let mut x: Vec<S> = y.into_iter().zip(&d).map(|(y, d)| y / d.clone()).collect();
-    for i in (0..n).rev() {
-        for k in i + 1..n {
-            let term = l[k][i].clone() * x[k].clone();
-            x[i] -= term;
-        }
-    }
+    solve_factored(n, &l, &d, &mut x);
     x
 }

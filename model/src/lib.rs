@@ -22,6 +22,7 @@ pub mod log;
 pub mod model;
 pub mod newton_euler;
 mod random;
+pub mod recordings;
 pub mod robot_file;
 mod runtime;
 pub mod scalar;

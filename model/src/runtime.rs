@@ -3,10 +3,9 @@
 
 use crate::chain::Chain;
 use crate::diagnostics::FileError;
-use crate::joint_space;
-use crate::kinematics::{capsule_points, joint_axis_values};
 use crate::model::{JointKind, Robot};
-use crate::newton_euler::{payload_regressor, reference, reference_with_payload, Dynamics};
+use crate::recordings::{self, Inputs, Options};
+use dh_core::inertia::PARAMETERS;
 use dh_core::{Capsule, JointAxis, Payload, PayloadRegressor, RobotDynamics, Wrench};
 use std::fmt;
 use std::path::Path;
@@ -88,20 +87,6 @@ impl<const N: usize> RuntimeRobot<N> {
     pub fn robot(&self) -> &Robot {
         &self.robot
     }
-
-    fn evaluate(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> Dynamics<f64> {
-        reference(&self.chain, q, qd, qdd)
-    }
-
-    fn evaluate_with(
-        &self,
-        q: &[f64; N],
-        qd: &[f64; N],
-        qdd: &[f64; N],
-        payload: &Payload,
-    ) -> Dynamics<f64> {
-        reference_with_payload(&self.chain, q, qd, qdd, &payload.parameters())
-    }
 }
 
 impl<const N: usize> TryFrom<Robot> for RuntimeRobot<N> {
@@ -111,120 +96,121 @@ impl<const N: usize> TryFrom<Robot> for RuntimeRobot<N> {
     }
 }
 
-fn wrench_of(d: &Dynamics<f64>) -> Wrench {
-    Wrench::new(d.force, d.moment)
+/// A row's flat outputs (see [`recordings`](crate::recordings)) as the trait's result type.
+trait FromOutputs: Sized {
+    fn from_outputs(values: &[f64], robot: &Robot) -> Self;
 }
 
-impl<const N: usize> RobotDynamics<N> for RuntimeRobot<N> {
-    fn name(&self) -> &str {
-        &self.robot.name
+impl FromOutputs for Wrench {
+    fn from_outputs(v: &[f64], _: &Robot) -> Self {
+        Wrench::from_arrays([v[0], v[1], v[2]], [v[3], v[4], v[5]])
     }
+}
 
-    fn joint_names(&self) -> [&str; N] {
-        core::array::from_fn(|i| self.robot.joints[i].name.as_str())
+impl<const N: usize> FromOutputs for [f64; N] {
+    fn from_outputs(v: &[f64], _: &Robot) -> Self {
+        core::array::from_fn(|i| v[i])
     }
+}
 
-    fn total_mass(&self) -> f64 {
-        self.robot.total_mass()
+impl<const N: usize> FromOutputs for (Wrench, [f64; N]) {
+    fn from_outputs(v: &[f64], robot: &Robot) -> Self {
+        let (wrench, torques) = v.split_at(6);
+        (
+            Wrench::from_outputs(wrench, robot),
+            <[f64; N]>::from_outputs(torques, robot),
+        )
     }
+}
 
-    fn base_wrench(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> Wrench {
-        wrench_of(&self.evaluate(q, qd, qdd))
+impl<const N: usize> FromOutputs for [[f64; N]; N] {
+    fn from_outputs(v: &[f64], _: &Robot) -> Self {
+        core::array::from_fn(|i| core::array::from_fn(|j| v[i * N + j]))
     }
+}
 
-    fn gravity_wrench(&self, q: &[f64; N]) -> Wrench {
-        wrench_of(&self.evaluate(q, &[0.0; N], &[0.0; N]))
+impl FromOutputs for PayloadRegressor {
+    fn from_outputs(v: &[f64], _: &Robot) -> Self {
+        PayloadRegressor::from_fn(|r, k| v[r * PARAMETERS + k])
     }
+}
 
-    fn joint_torques(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
-        let d = self.evaluate(q, qd, qdd);
-        core::array::from_fn(|i| d.joint_torques[i])
-    }
-
-    fn base_wrench_and_joint_torques(
-        &self,
-        q: &[f64; N],
-        qd: &[f64; N],
-        qdd: &[f64; N],
-    ) -> (Wrench, [f64; N]) {
-        let d = self.evaluate(q, qd, qdd);
-        (wrench_of(&d), core::array::from_fn(|i| d.joint_torques[i]))
-    }
-
-    fn capsules(&self, q: &[f64; N]) -> [Option<Capsule>; N] {
-        let points = capsule_points::<f64>(&self.robot, q);
+impl<const N: usize> FromOutputs for [Option<Capsule>; N] {
+    fn from_outputs(v: &[f64], robot: &Robot) -> Self {
+        let mut next = v.chunks_exact(6);
         core::array::from_fn(|i| {
-            let radius = self.robot.joints[i].link.capsule.as_ref()?.radius;
-            let p = points[i]?;
+            let radius = robot.joints[i].link.capsule.as_ref()?.radius;
+            let p = next.next()?;
             Some(Capsule::new([p[0], p[1], p[2]], [p[3], p[4], p[5]], radius))
         })
     }
+}
 
-    fn joint_axes(&self, q: &[f64; N]) -> [JointAxis; N] {
-        let values = joint_axis_values::<f64>(&self.robot, q);
+impl<const N: usize> FromOutputs for [JointAxis; N] {
+    fn from_outputs(v: &[f64], robot: &Robot) -> Self {
         core::array::from_fn(|i| {
-            let v = values[i];
-            let revolute = self.robot.joints[i].kind == JointKind::Revolute;
+            let v = &v[6 * i..6 * i + 6];
+            let revolute = robot.joints[i].kind == JointKind::Revolute;
             JointAxis::new([v[0], v[1], v[2]], [v[3], v[4], v[5]], revolute)
         })
     }
-
-    fn base_wrench_with_payload(
-        &self,
-        q: &[f64; N],
-        qd: &[f64; N],
-        qdd: &[f64; N],
-        payload: &Payload,
-    ) -> Wrench {
-        wrench_of(&self.evaluate_with(q, qd, qdd, payload))
-    }
-
-    fn gravity_wrench_with_payload(&self, q: &[f64; N], payload: &Payload) -> Wrench {
-        wrench_of(&self.evaluate_with(q, &[0.0; N], &[0.0; N], payload))
-    }
-
-    fn joint_torques_with_payload(
-        &self,
-        q: &[f64; N],
-        qd: &[f64; N],
-        qdd: &[f64; N],
-        payload: &Payload,
-    ) -> [f64; N] {
-        let d = self.evaluate_with(q, qd, qdd, payload);
-        core::array::from_fn(|i| d.joint_torques[i])
-    }
-
-    fn base_wrench_and_joint_torques_with_payload(
-        &self,
-        q: &[f64; N],
-        qd: &[f64; N],
-        qdd: &[f64; N],
-        payload: &Payload,
-    ) -> (Wrench, [f64; N]) {
-        let d = self.evaluate_with(q, qd, qdd, payload);
-        (wrench_of(&d), core::array::from_fn(|i| d.joint_torques[i]))
-    }
-
-    fn payload_regressor(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> PayloadRegressor {
-        let rows = payload_regressor(&self.chain, q, qd, qdd);
-        PayloadRegressor::from_fn(|r, k| rows[r][k])
-    }
-
-    // Composite bodies instead of the trait's N + 1 passes of the recursion.
-    fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        as_array(joint_space::mass_matrix(&self.chain, q, None))
-    }
-
-    fn mass_matrix_with_payload(&self, q: &[f64; N], payload: &Payload) -> [[f64; N]; N] {
-        let parameters = payload.parameters();
-        as_array(joint_space::mass_matrix(
-            &self.chain,
-            q,
-            Some((&parameters, 0)),
-        ))
-    }
 }
 
-fn as_array<const N: usize>(m: Vec<Vec<f64>>) -> [[f64; N]; N] {
-    core::array::from_fn(|i| core::array::from_fn(|j| m[i][j]))
+/// `RobotDynamics` for the runtime model, a method per row of the API table: each row's
+/// recording over `f64`, with the default options (composite bodies, the payload not
+/// regrouped).
+macro_rules! runtime_robot_dynamics {
+    ($({
+        name: $name:ident,
+        with_payload: $with_payload:tt,
+        inputs: $inputs:tt,
+        output: $output:tt,
+        kind: $kind:ident,
+        variants: $variants:tt,
+        default: $default:tt,
+        doc: $doc:literal,
+    })*) => {
+        impl<const N: usize> RobotDynamics<N> for RuntimeRobot<N> {
+            fn name(&self) -> &str {
+                &self.robot.name
+            }
+
+            fn joint_names(&self) -> [&str; N] {
+                core::array::from_fn(|i| self.robot.joints[i].name.as_str())
+            }
+
+            fn total_mass(&self) -> f64 {
+                self.robot.total_mass()
+            }
+
+            $(
+                runtime_robot_dynamics!(@method $name $inputs $output);
+                runtime_robot_dynamics!(@payload $with_payload $name $inputs $output);
+            )*
+        }
+    };
+    (@method $name:ident [$($input:ident),*] $output:tt) => {
+        fn $name(&self, $($input: &[f64; N]),*) -> dh_core::__api_output_type!($output, N) {
+            let mut inputs = Inputs::zeros(N);
+            $(inputs.$input = $input.to_vec();)*
+            let outputs = recordings::$name(&self.robot, &self.chain, &inputs, &Options::default());
+            FromOutputs::from_outputs(&outputs, &self.robot)
+        }
+    };
+    (@payload [] $($rest:tt)*) => {};
+    (@payload [$with_payload:ident] $name:ident [$($input:ident),*] $output:tt) => {
+        fn $with_payload(
+            &self,
+            $($input: &[f64; N],)*
+            payload: &Payload,
+        ) -> dh_core::__api_output_type!($output, N) {
+            let mut inputs = Inputs::zeros(N);
+            $(inputs.$input = $input.to_vec();)*
+            inputs.payload = Some(payload.parameters());
+            let outputs = recordings::$name(&self.robot, &self.chain, &inputs, &Options::default());
+            FromOutputs::from_outputs(&outputs, &self.robot)
+        }
+    };
 }
+
+dh_core::robot_api!(runtime_robot_dynamics);

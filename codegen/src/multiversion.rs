@@ -1,14 +1,15 @@
-//! A generated function whose body is compiled twice, for the build's target and for AVX2
-//! with fused multiply-adds (`dh_core::dispatch`; batches of eight lanes or more a third
-//! time, for AVX-512): the body is generic over the copy's `Fusion` (`__F`), the public
-//! function hands its arguments to `fastest` with the body's type, and the body is a hidden
-//! unit type implementing `Compiled` next to the robot's type.
+//! A generated function whose body is compiled in several versions, one per instruction set,
+//! and chosen at run time by what the CPU has (function multiversioning, `dh_core::dispatch`):
+//! the build's target, AVX2 with fused multiply-adds, and for batches of eight lanes or more
+//! AVX-512. The body is generic over the version's `Fusion` (`__F`), the public function hands
+//! its arguments to `fastest` with the body's type, and the body is a hidden unit type
+//! implementing `Compiled` next to the robot's type.
 
 use proc_macro2::{Ident, TokenStream};
 use quote::{format_ident, quote};
 
 /// The parts of one such function.
-pub(crate) struct Twice<'a> {
+pub(crate) struct Multiversion<'a> {
     /// `__private`'s path.
     pub p: &'a TokenStream,
     /// The robot's type and the function's name (with its variant's suffix): the body's type
@@ -29,10 +30,10 @@ pub(crate) struct Twice<'a> {
     pub body: TokenStream,
 }
 
-impl Twice<'_> {
+impl Multiversion<'_> {
     /// The public function (an item of the robot's `impl`) and the body (a module item).
     pub fn emit(self) -> (TokenStream, TokenStream) {
-        let Twice {
+        let Multiversion {
             p,
             pass,
             pattern,

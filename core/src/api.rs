@@ -1,0 +1,246 @@
+//! The generated API, written once: every function that `dh_robot!` generates and
+//! [`RobotDynamics`](crate::RobotDynamics) declares, as one table.
+//!
+//! [`robot_api!`](crate::robot_api) hands the table to a macro of the caller's. Each row is one
+//! function:
+//!
+//! - `name`, and `with_payload`: the name of its variant with a payload fixed to the last link,
+//!   where it has one (the same inputs, then `payload: &Payload`);
+//! - `inputs`: joint vectors, each `&[f64; N]`, from `q`, `qd`, `qdd` and `tau` (an input left
+//!   out is zero);
+//! - `output`: the result's shape, one of `Wrench`, `JointVector label`, `WrenchAndTorques`,
+//!   `JointMatrix label`, `PayloadRegressor`, `Capsules`, `JointAxes` (`label` names the
+//!   entries in generated code: `tau3`, `m2_1`);
+//! - `kind`: `NewtonEuler` (one pass of the recursion), `JointSpace` (straight-line only up to
+//!   the generator's joint limit, the trait's default beyond it), `Regressor` or `Kinematics`;
+//! - `variants`: `f32, batch` where `dh_robot!(.., f32, batch)` also emits `<name>_f32` and
+//!   `<name>_batch`;
+//! - `default`: the function of [`defaults`] that the trait falls back on, where there is one;
+//!
+//! Every field is present in every row, in this order; the optional ones in brackets, empty
+//! where absent, so that each reader matches a row with one pattern.
+//! - `doc`: its documentation, for the trait and for generated code alike.
+//!
+//! Three crates read it: this one defines the trait and its `&R` impl from it, `dh-model`
+//! implements the trait for its runtime model from it (each row's recording, over `f64`), and
+//! `dh-codegen` renders the generated functions, their trait impl and the stub for a robot file
+//! with errors from it. Adding a function is a row here, its recording in `dh-model`, and tests.
+
+/// Calls `$callback! { rows }` with the table of the generated API (see the [module
+/// docs](crate::api)).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! robot_api {
+    ($callback:ident) => {
+        $callback! {
+            {
+                name: base_wrench,
+                with_payload: [base_wrench_with_payload],
+                inputs: [q, qd, qdd],
+                output: [Wrench],
+                kind: NewtonEuler,
+                variants: [f32, batch],
+                default: [],
+                doc: "Wrench that the robot exerts on the sensor, in {S}, moment about the origin of \
+                      {S}, for joint positions `q`, velocities `qd` and accelerations `qdd` (SI). \
+                      The compensated sensor reading is `raw - base_wrench(q, qd, qdd)`",
+            }
+            {
+                name: gravity_wrench,
+                with_payload: [gravity_wrench_with_payload],
+                inputs: [q],
+                output: [Wrench],
+                kind: NewtonEuler,
+                variants: [f32, batch],
+                default: [],
+                doc: "The base wrench with `qd = qdd = 0`: the static (gravity) load on the sensor",
+            }
+            {
+                name: joint_torques,
+                with_payload: [joint_torques_with_payload],
+                inputs: [q, qd, qdd],
+                output: [JointVector tau],
+                kind: NewtonEuler,
+                variants: [f32, batch],
+                default: [],
+                doc: "Joint torques (N*m; forces in N for prismatic joints) that produce this \
+                      motion, without friction",
+            }
+            {
+                name: base_wrench_and_joint_torques,
+                with_payload: [base_wrench_and_joint_torques_with_payload],
+                inputs: [q, qd, qdd],
+                output: [WrenchAndTorques],
+                kind: NewtonEuler,
+                variants: [f32, batch],
+                default: [],
+                doc: "`base_wrench` and `joint_torques` from one pass of the recursion, for \
+                      callers that need both",
+            }
+            {
+                name: payload_regressor,
+                with_payload: [],
+                inputs: [q, qd, qdd],
+                output: [PayloadRegressor],
+                kind: Regressor,
+                variants: [],
+                default: [],
+                doc: "What a payload adds to `base_wrench` per unit of each of its ten \
+                      parameters: `base_wrench_with_payload(q, qd, qdd, &p)` is \
+                      `base_wrench(q, qd, qdd)` plus this matrix times `p.parameters()` (rows \
+                      fx, fy, fz, mx, my, mz in {S})",
+            }
+            {
+                name: mass_matrix,
+                with_payload: [mass_matrix_with_payload],
+                inputs: [q],
+                output: [JointMatrix m],
+                kind: JointSpace,
+                variants: [],
+                default: [mass_matrix],
+                doc: "The joint-space mass matrix M(q), symmetric positive definite: the joint \
+                      torques of a unit acceleration of each joint at rest, without gravity",
+            }
+            {
+                name: bias_torques,
+                with_payload: [bias_torques_with_payload],
+                inputs: [q, qd],
+                output: [JointVector bias],
+                kind: JointSpace,
+                variants: [],
+                default: [bias_torques],
+                doc: "Coriolis, centrifugal and gravity torques: `joint_torques(q, qd, 0)`",
+            }
+            {
+                name: gravity_torques,
+                with_payload: [gravity_torques_with_payload],
+                inputs: [q],
+                output: [JointVector g],
+                kind: JointSpace,
+                variants: [],
+                default: [gravity_torques],
+                doc: "The torques that hold the robot still against gravity: \
+                      `joint_torques(q, 0, 0)`",
+            }
+            {
+                name: forward_dynamics,
+                with_payload: [forward_dynamics_with_payload],
+                inputs: [q, qd, tau],
+                output: [JointVector qdd],
+                kind: JointSpace,
+                variants: [],
+                default: [forward_dynamics],
+                doc: "The joint accelerations that torques `tau` give (no friction): M(q)^-1 \
+                      (tau - bias_torques(q, qd)), by a straight-line LDL^T factorisation of M",
+            }
+            {
+                name: capsules,
+                with_payload: [],
+                inputs: [q],
+                output: [Capsules],
+                kind: Kinematics,
+                variants: [],
+                default: [],
+                doc: "Each link's capsule (from the robot file) in {S} at joint positions `q`, \
+                      `None` for links without one: the robot's surface for contact \
+                      localisation",
+            }
+            {
+                name: joint_axes,
+                with_payload: [],
+                inputs: [q],
+                output: [JointAxes],
+                kind: Kinematics,
+                variants: [],
+                default: [],
+                doc: "Each joint's axis in {S} at joint positions `q`: a force `F` at a point `p` \
+                      of a link that joint i moves gives it the torque \
+                      `joint_axes(q)[i].lever(p).dot(F)`",
+            }
+        }
+    };
+}
+
+/// What the trait computes where an implementation leaves a function out: generated types
+/// beyond the generator's joint limit, whose joint-space code would grow with the cube of the
+/// DOF. Each takes the payload, if any, and the function's inputs.
+pub mod defaults {
+    use crate::{Payload, RobotDynamics};
+
+    /// Joint torques with or without the payload.
+    fn torques<R: RobotDynamics<N> + ?Sized, const N: usize>(
+        robot: &R,
+        payload: Option<&Payload>,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> [f64; N] {
+        match payload {
+            Some(payload) => robot.joint_torques_with_payload(q, qd, qdd, payload),
+            None => robot.joint_torques(q, qd, qdd),
+        }
+    }
+
+    /// Column j of M is `torques(e_j) - gravity`: the robot at rest, joint j accelerating at 1.
+    #[allow(clippy::needless_range_loop)]
+    pub fn mass_matrix<R: RobotDynamics<N> + ?Sized, const N: usize>(
+        robot: &R,
+        payload: Option<&Payload>,
+        q: &[f64; N],
+    ) -> [[f64; N]; N] {
+        let gravity = match payload {
+            Some(payload) => robot.gravity_torques_with_payload(q, payload),
+            None => robot.gravity_torques(q),
+        };
+        let mut m = [[0.0; N]; N];
+        for j in 0..N {
+            let mut unit = [0.0; N];
+            unit[j] = 1.0;
+            let column = torques(robot, payload, q, &[0.0; N], &unit);
+            for i in j..N {
+                m[i][j] = column[i] - gravity[i];
+                m[j][i] = m[i][j];
+            }
+        }
+        m
+    }
+
+    /// `joint_torques(q, qd, 0)`.
+    pub fn bias_torques<R: RobotDynamics<N> + ?Sized, const N: usize>(
+        robot: &R,
+        payload: Option<&Payload>,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> [f64; N] {
+        torques(robot, payload, q, qd, &[0.0; N])
+    }
+
+    /// `joint_torques(q, 0, 0)`.
+    pub fn gravity_torques<R: RobotDynamics<N> + ?Sized, const N: usize>(
+        robot: &R,
+        payload: Option<&Payload>,
+        q: &[f64; N],
+    ) -> [f64; N] {
+        torques(robot, payload, q, &[0.0; N], &[0.0; N])
+    }
+
+    /// M(q)^-1 (tau - bias), by [`solve_ldl`](crate::ldl::solve_ldl).
+    pub fn forward_dynamics<R: RobotDynamics<N> + ?Sized, const N: usize>(
+        robot: &R,
+        payload: Option<&Payload>,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> [f64; N] {
+        let m = match payload {
+            Some(payload) => robot.mass_matrix_with_payload(q, payload),
+            None => robot.mass_matrix(q),
+        };
+        let bias = match payload {
+            Some(payload) => robot.bias_torques_with_payload(q, qd, payload),
+            None => robot.bias_torques(q, qd),
+        };
+        let rhs: [f64; N] = core::array::from_fn(|i| tau[i] - bias[i]);
+        crate::ldl::solve_ldl(&m, &rhs)
+    }
+}

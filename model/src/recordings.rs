@@ -1,0 +1,205 @@
+//! One function per row of the generated API's table (`dh_core::api`), written over any
+//! [`Scalar`]: with the generator's symbolic scalar it records the straight-line code that
+//! `dh_robot!` emits, with `f64` it is what [`RuntimeRobot`](crate::RuntimeRobot) evaluates.
+//! Each is named after its row and returns the row's outputs flat, in the order of its shape:
+//! a wrench as force then moment, matrices row by row, capsules and axes joint by joint (six
+//! values each, capsules only for links that have one).
+
+use crate::chain::Chain;
+use crate::joint_space::{self, Carried, MassMatrixMethod};
+use crate::kinematics::{capsule_points, joint_axis_values};
+use crate::model::Robot;
+use crate::newton_euler::{inverse_dynamics, inverse_dynamics_with_payload, Dynamics};
+use crate::scalar::Scalar;
+use dh_core::inertia::PARAMETERS;
+use std::cell::Cell;
+
+/// A row's inputs: joint vectors (zeros where the row has no such input) and the payload's ten
+/// parameters about {N} for a row's payload variant.
+#[derive(Clone, Debug)]
+pub struct Inputs<S> {
+    pub q: Vec<S>,
+    pub qd: Vec<S>,
+    pub qdd: Vec<S>,
+    pub tau: Vec<S>,
+    pub payload: Option<[S; PARAMETERS]>,
+}
+
+impl<S: Scalar> Inputs<S> {
+    /// Every joint vector zero, no payload.
+    pub fn zeros(dof: usize) -> Self {
+        let zeros = vec![S::zero(); dof];
+        Inputs {
+            q: zeros.clone(),
+            qd: zeros.clone(),
+            qdd: zeros.clone(),
+            tau: zeros,
+            payload: None,
+        }
+    }
+}
+
+/// Choices that change a recording's cost but not its values (to rounding): the generator
+/// records each and keeps the cheapest; the runtime model takes the defaults.
+#[derive(Debug, Default)]
+pub struct Options {
+    /// How many joints down from the flange a payload is regrouped.
+    pub payload_depth: usize,
+    /// How M(q) is computed.
+    pub mass_matrix: MassMatrixMethod,
+    /// Whether the recording read `mass_matrix`, so that trying the other methods can matter.
+    read_mass_matrix: Cell<bool>,
+}
+
+impl Options {
+    pub fn new(payload_depth: usize, mass_matrix: MassMatrixMethod) -> Self {
+        Options {
+            payload_depth,
+            mass_matrix,
+            read_mass_matrix: Cell::new(false),
+        }
+    }
+
+    /// Whether a recording with these options read the mass-matrix method.
+    pub fn read_mass_matrix(&self) -> bool {
+        self.read_mass_matrix.get()
+    }
+
+    fn method(&self) -> MassMatrixMethod {
+        self.read_mass_matrix.set(true);
+        self.mass_matrix
+    }
+}
+
+/// The payload, if any, with the depth it is regrouped to.
+fn carried<'a, S>(inputs: &'a Inputs<S>, options: &Options) -> Carried<'a, S> {
+    (inputs.payload.as_ref()).map(|parameters| (parameters, options.payload_depth))
+}
+
+fn recursion<S: Scalar>(chain: &Chain, inputs: &Inputs<S>, options: &Options) -> Dynamics<S> {
+    let Inputs { q, qd, qdd, .. } = inputs;
+    match &inputs.payload {
+        Some(p) => inverse_dynamics_with_payload(chain, q, qd, qdd, p, options.payload_depth),
+        None => inverse_dynamics(chain, q, qd, qdd),
+    }
+}
+
+fn wrench<S: Scalar>(d: &Dynamics<S>) -> Vec<S> {
+    d.force.iter().chain(d.moment.iter()).cloned().collect()
+}
+
+pub fn base_wrench<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    wrench(&recursion(chain, inputs, options))
+}
+
+/// `base_wrench` at rest: `qd` and `qdd` are zero.
+pub fn gravity_wrench<S: Scalar>(
+    robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    base_wrench(robot, chain, inputs, options)
+}
+
+pub fn joint_torques<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    recursion(chain, inputs, options).joint_torques
+}
+
+pub fn base_wrench_and_joint_torques<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    let d = recursion(chain, inputs, options);
+    let mut outputs = wrench(&d);
+    outputs.extend(d.joint_torques);
+    outputs
+}
+
+/// Six rows of ten, row by row.
+pub fn payload_regressor<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    _options: &Options,
+) -> Vec<S> {
+    let rows = crate::newton_euler::payload_regressor(chain, &inputs.q, &inputs.qd, &inputs.qdd);
+    rows.into_iter().flatten().collect()
+}
+
+/// Row by row.
+pub fn mass_matrix<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    let payload = carried(inputs, options);
+    joint_space::mass_matrix_by(options.method(), chain, &inputs.q, payload).concat()
+}
+
+pub fn bias_torques<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    joint_space::bias_torques(chain, &inputs.q, &inputs.qd, carried(inputs, options))
+}
+
+pub fn gravity_torques<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    joint_space::gravity_torques(chain, &inputs.q, carried(inputs, options))
+}
+
+pub fn forward_dynamics<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    let Inputs { q, qd, tau, .. } = inputs;
+    let payload = carried(inputs, options);
+    joint_space::forward_dynamics_by(options.method(), chain, q, qd, tau, payload)
+}
+
+/// Each capsule's end points, [from x, y, z, to x, y, z], for the links that have one.
+pub fn capsules<S: Scalar>(
+    robot: &Robot,
+    _chain: &Chain,
+    inputs: &Inputs<S>,
+    _options: &Options,
+) -> Vec<S> {
+    (capsule_points(robot, &inputs.q).into_iter())
+        .flatten()
+        .flatten()
+        .collect()
+}
+
+/// Each joint's axis: [point x, y, z, direction x, y, z].
+pub fn joint_axes<S: Scalar>(
+    robot: &Robot,
+    _chain: &Chain,
+    inputs: &Inputs<S>,
+    _options: &Options,
+) -> Vec<S> {
+    (joint_axis_values(robot, &inputs.q).into_iter())
+        .flatten()
+        .collect()
+}
