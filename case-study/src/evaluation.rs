@@ -12,12 +12,12 @@ use crate::batch::{base_wrenches, State};
 use crate::data::{Dataset, Row, Sample, Trial};
 use crate::measurement::{estimate, Measurement};
 use crate::{Robot, N};
-use dh_dynamics::model::identification::Identified;
 use dh_dynamics::model::kinematics::point_in_sensor_frame;
 use dh_dynamics::{
     fit_contact, locate_contact, CollisionMonitor, MonitorConfig, RobotDynamics, RuntimeRobot,
     Wrench,
 };
+use dh_identification::Identified;
 use nalgebra::Vector3;
 
 /// How often the case study replays each contact trial with fresh noise.
@@ -55,7 +55,7 @@ pub fn identify(
     seed: u64,
     every: usize,
 ) -> Result<Identified, String> {
-    use dh_dynamics::model::identification::{identify, Prior, Sample};
+    use dh_identification::{identify, Prior, Sample};
     let rows = data
         .identification
         .as_ref()

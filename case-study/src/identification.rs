@@ -16,11 +16,11 @@ use crate::evaluation::{
 };
 use crate::measurement::Measurement;
 use crate::N;
-use dh_dynamics::model::identification::{
+use dh_dynamics::{Robot, RuntimeRobot, Wrench};
+use dh_identification::log::{read_log, DerivativeFilter, Log};
+use dh_identification::{
     identify_log, residual_rms, residuals, LogIdentification, LogIdentificationConfig, Prior,
 };
-use dh_dynamics::model::log::{read_log, DerivativeFilter, Log};
-use dh_dynamics::{Robot, RuntimeRobot, Wrench};
 use std::fmt::Write as _;
 
 pub const IDENTIFICATION: &str =

@@ -82,8 +82,8 @@ fn the_true_parameters_reproduce_the_clean_simulation() {
     // newton (the controller's acceleration is not quite the robot's) where the file's leave
     // its weight error (hundreds of N in fz). A wrong frame or inertia convention in
     // `with_links` would not.
-    use dh_dynamics::model::identification::residual_rms;
-    use dh_dynamics::model::log::{Derivatives, Log};
+    use dh_identification::log::{Derivatives, Log};
+    use dh_identification::residual_rms;
     let file = kuka_model().unwrap();
     let data = load_collision(&format!("{IDENTIFICATION}/seed1")).unwrap();
     let truth = with_links(&file, data.simulated_links.as_deref().unwrap()).unwrap();

@@ -1,6 +1,6 @@
 //! `dh excite`: an excitation trajectory for identification, as CSV (`t, q1.., qd1.., qdd1..`).
 
-use dh_model::excitation::{design, ExcitationConfig};
+use dh_identification::excitation::{design, ExcitationConfig};
 use dh_model::Loaded;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;

@@ -2,8 +2,8 @@
 //! of the residuals before and after on the training part and on the held-out end, and the
 //! identified robot file.
 
-use dh_model::identification::{identify_log, LogIdentification, LogIdentificationConfig, Prior};
-use dh_model::log::{read_log, DerivativeFilter, Log};
+use dh_identification::log::{read_log, DerivativeFilter, Log};
+use dh_identification::{identify_log, LogIdentification, LogIdentificationConfig, Prior};
 use dh_model::robot_file::to_yaml;
 use dh_model::Loaded;
 use indicatif::ProgressBar;

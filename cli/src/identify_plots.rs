@@ -1,8 +1,8 @@
 //! `dh identify --plots DIR`: the held-out residuals over time, per axis, with the file's
 //! model and with the identified one, and the RMS per axis on both parts, as SVG and PNG.
 
-use dh_model::identification::{residuals, LogIdentification};
-use dh_model::log::{Log, WRENCH};
+use dh_identification::log::{Log, WRENCH};
+use dh_identification::{residuals, LogIdentification};
 use dh_model::Robot;
 use dh_plots::{write, Figure, Panel, Series, BLUE, GREEN, ORANGE, RED};
 use std::path::Path;

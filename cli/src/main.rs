@@ -124,7 +124,7 @@ fn main() -> ExitCode {
             candidates,
             seed,
         } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
-            let config = dh_model::excitation::ExcitationConfig {
+            let config = dh_identification::excitation::ExcitationConfig {
                 period,
                 harmonics,
                 candidates,

@@ -4,7 +4,7 @@
 //! the readings with that offset removed.
 
 use dh_core::{EstimatorConfig, Payload, PayloadEstimator, PayloadRegressor};
-use dh_model::log::Log;
+use dh_identification::log::Log;
 use dh_model::{payload_regressor, reference, Chain, Loaded};
 use nalgebra::{SMatrix, SVector};
 use std::fmt::Write as _;

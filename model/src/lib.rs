@@ -1,9 +1,9 @@
 //! The robot model at run time, shared by the compile-time generator (`dh-codegen`) and by
-//! tools that work with robots at run time (identification, conversion, the `dh` command):
-//! robot files in and out, the validated model in SI units, the Newton-Euler recursion written
-//! once over a scalar type (`f64` here; the generator's symbolic scalar records code from the
-//! same function), kinematics and identification. Its dependency tree holds no proc-macro
-//! machinery.
+//! tools that work with robots at run time (identification in `dh-identification`, conversion,
+//! the `dh` command): robot files in and out, the validated model in SI units, the Newton-Euler
+//! recursion written once over a scalar type (`f64` here; the generator's symbolic scalar
+//! records code from the same function), each generated function's recording, kinematics and
+//! the base parameters. Its dependency tree holds no proc-macro machinery.
 //!
 //! The robot-file format is described in `docs/robot-file.md` of the repository.
 
@@ -12,16 +12,13 @@ pub mod base_parameters;
 pub mod chain;
 mod description;
 pub mod diagnostics;
-pub mod excitation;
 pub mod frames;
-pub mod identification;
 pub mod joint_space;
 pub mod kinematics;
 mod loading;
-pub mod log;
 pub mod model;
 pub mod newton_euler;
-mod random;
+pub mod random;
 pub mod recordings;
 pub mod robot_file;
 mod runtime;

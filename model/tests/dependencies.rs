@@ -1,6 +1,6 @@
 //! The runtime model must not drag proc-macro machinery into tools that only identify or
-//! convert robots: its dependency tree (normal and build edges) holds no syn, quote,
-//! proc-macro2 or prettyplease.
+//! convert robots, nor log reading into the proc macro: its dependency tree (normal and build
+//! edges) holds no syn, quote, proc-macro2 or prettyplease, and no csv (`dh-identification`'s).
 
 use std::process::Command;
 
@@ -20,7 +20,15 @@ fn no_proc_macro_crates_in_the_runtime_model() {
     );
     let tree = String::from_utf8(output.stdout).unwrap();
     assert!(tree.lines().any(|l| l.starts_with("dh-core ")), "{tree}");
-    for forbidden in ["syn", "quote", "proc-macro2", "prettyplease", "dh-codegen"] {
+    for forbidden in [
+        "syn",
+        "quote",
+        "proc-macro2",
+        "prettyplease",
+        "dh-codegen",
+        "csv",
+        "dh-identification",
+    ] {
         let found: Vec<&str> = tree
             .lines()
             .filter(|line| line.split(' ').next() == Some(forbidden))

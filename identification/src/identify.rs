@@ -18,12 +18,14 @@ pub use workflow::{
     identify_log, residual_rms, residuals, LogIdentification, LogIdentificationConfig,
 };
 
-use crate::base_parameters::{base_parameters, full_name, full_parameters, full_regressors, BATCH};
-use crate::chain::{link_to_step_frame, BodyInertia, Chain};
-use crate::model::{Inertia, Link, Robot};
 use dh_core::inertia::{from_inertial_parameters, PARAMETERS};
 use dh_core::pseudo_inertia::Vector;
 use dh_core::Wrench;
+use dh_model::base_parameters::{
+    base_parameters, full_name, full_parameters, full_regressors, BATCH,
+};
+use dh_model::chain::{link_to_step_frame, BodyInertia, Chain};
+use dh_model::model::{Inertia, Link, Robot};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 /// Parameters per link: m, MSx, MSy, MSz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz.
@@ -151,7 +153,7 @@ fn body(p: &[f64]) -> BodyInertia {
 fn link_of(
     p: &[f64],
     frame: (Matrix3<f64>, Vector3<f64>),
-    capsule: Option<crate::model::Capsule>,
+    capsule: Option<dh_model::model::Capsule>,
 ) -> Result<Link, String> {
     let b = body(p);
     let (c, about_com) = b
@@ -403,8 +405,8 @@ pub fn identify<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::description::parse_robot;
-    use crate::newton_euler::reference;
+    use dh_model::newton_euler::reference;
+    use dh_model::parse_robot;
 
     fn two_link(text_mass: f64, com_x: f64) -> Robot {
         let text = format!(

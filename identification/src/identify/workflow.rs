@@ -4,11 +4,11 @@
 //! training part) and after (the identified model and offset).
 
 use super::{identify, Identified, Prior, Sample};
-use crate::chain::Chain;
 use crate::log::Log;
-use crate::model::Robot;
-use crate::newton_euler::reference;
 use dh_core::Wrench;
+use dh_model::chain::Chain;
+use dh_model::model::Robot;
+use dh_model::newton_euler::reference;
 
 /// How a log is split and weighed.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -5,10 +5,10 @@
 //! then a (1+1) evolution strategy around the best. Periodic, so a log of several periods
 //! can be averaged, and smooth, so that q, qd and qdd are exact functions of t.
 
-use crate::base_parameters::{base_parameters, full_regressors};
-use crate::chain::Chain;
-use crate::model::{JointKind, JointLimits, Robot};
-use crate::random::SplitMix;
+use dh_model::base_parameters::{base_parameters, full_regressors};
+use dh_model::chain::Chain;
+use dh_model::model::{JointKind, JointLimits, Robot};
+use dh_model::random::SplitMix;
 use nalgebra::DMatrix;
 
 /// Limits assumed where the robot file gives none (documented in `docs/identification.md`):
@@ -248,7 +248,7 @@ pub fn design(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::description::parse_robot;
+    use dh_model::parse_robot;
 
     #[test]
     fn the_trajectory_keeps_to_the_limits_and_its_derivatives_are_exact() {

@@ -3,9 +3,9 @@
 //! excitation log with 5 N / 5 N*m noise: on the held-out end of the log the residual falls to
 //! the noise.
 
-use dh_model::excitation::{design, ExcitationConfig};
-use dh_model::identification::{identify_log, LogIdentificationConfig, Prior};
-use dh_model::log::{read_log, DerivativeFilter};
+use dh_identification::excitation::{design, ExcitationConfig};
+use dh_identification::log::{read_log, DerivativeFilter};
+use dh_identification::{identify_log, LogIdentificationConfig, Prior};
 use dh_model::{reference, Chain, Robot};
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Normal};
