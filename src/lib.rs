@@ -31,16 +31,6 @@
 #[cfg(feature = "std")]
 extern crate std;
 
-pub mod collision;
-mod impulse_history;
-pub mod joint_monitor;
-pub mod localisation;
-mod surface;
-
-pub use collision::{
-    CollisionEvent, CollisionMonitor, ContactImpulse, Health, Limits, MonitorConfig, MonitorError,
-    PayloadChangeConfig, PayloadPhase, Status,
-};
 /// How generated functions take their AVX2 copy (`docs/variants.md`).
 pub use dh_core::dispatch;
 /// The linear-algebra crate of the value types (`Vector3`, `SMatrix`), re-exported so that
@@ -48,17 +38,17 @@ pub use dh_core::dispatch;
 pub use dh_core::nalgebra;
 pub use dh_core::trig;
 pub use dh_core::{
-    Axis, Capsule, EstimatorConfig, EstimatorError, FrictionError, FrictionEstimator, JointAxis,
-    JointFriction, Lanes, Payload, PayloadError, PayloadEstimate, PayloadEstimator,
-    PayloadRegressor, Real, RobotDynamics, Wrench,
+    Axis, Capsule, JointAxis, Lanes, Payload, PayloadError, PayloadRegressor, Real, RobotDynamics,
+    Wrench,
 };
-pub use impulse_history::ImpulseHistory;
-pub use joint_monitor::{
-    identify_friction, DriveSample, JointEvent, JointMonitor, JointMonitorConfig, JointStatus,
-};
-pub use localisation::{
-    fit_contact, fit_contact_on, fit_contact_with_joints, locate_contact, ContactEstimate,
-    ContactFit, JointImpulse, LineOfAction,
+pub use dh_monitor::{collision, joint_monitor, localisation};
+pub use dh_monitor::{
+    fit_contact, fit_contact_on, fit_contact_with_joints, identify_friction, locate_contact,
+    CollisionEvent, CollisionMonitor, ContactEstimate, ContactFit, ContactImpulse, DriveSample,
+    EstimatorConfig, EstimatorError, FrictionError, FrictionEstimator, Health, ImpulseHistory,
+    JointEvent, JointFriction, JointImpulse, JointMonitor, JointMonitorConfig, JointStatus, Limits,
+    LineOfAction, MonitorConfig, MonitorError, PayloadChangeConfig, PayloadEstimate,
+    PayloadEstimator, PayloadPhase, Status,
 };
 
 /// The runtime model: robot files read at run time, the f64 recursion, kinematics,

@@ -3,9 +3,10 @@
 //! sensor's offset, then the estimator of `dh-core` (physically possible by construction) on
 //! the readings with that offset removed.
 
-use dh_core::{EstimatorConfig, Payload, PayloadEstimator, PayloadRegressor};
+use dh_core::{Payload, PayloadRegressor};
 use dh_identification::log::Log;
 use dh_model::{payload_regressor, reference, Chain, Loaded};
+use dh_monitor::{EstimatorConfig, PayloadEstimator};
 use nalgebra::{SMatrix, SVector};
 use std::fmt::Write as _;
 

@@ -8,8 +8,6 @@
 //!   [`RobotDynamics`] trait, [`ldl`] (the one LDL^T solve).
 //! - Values: [`Wrench`] and [`Axis`], [`Payload`], [`Capsule`] and segment distances,
 //!   [`JointAxis`], [`inertia`] and [`pseudo_inertia`] (the physical-possibility rules).
-//! - Estimators that run beside a controller: [`PayloadEstimator`], [`FrictionEstimator`] with
-//!   [`JointFriction`].
 //! - What generated code runs on: [`Real`] (f64, f32 and [`Lanes`], SIMD across states),
 //!   [`trig`] (the branch-free sine and cosine kernel), [`dispatch`] (a body's copies per
 //!   instruction set, chosen once at run time), [`math`] (the float functions `core` lacks,
@@ -28,14 +26,12 @@ pub mod api;
 mod capsule;
 pub mod dispatch;
 mod dynamics;
-mod friction;
 pub mod inertia;
 mod joint_axis;
 mod lanes;
 pub mod ldl;
 pub mod math;
 mod payload;
-mod payload_estimation;
 pub mod pseudo_inertia;
 mod real;
 pub mod trig;
@@ -45,11 +41,9 @@ pub use nalgebra;
 
 pub use capsule::{nearest_on_segment, point_segment_distance, segment_distance, Capsule};
 pub use dynamics::{PayloadRegressor, RobotDynamics};
-pub use friction::{FrictionError, FrictionEstimator, JointFriction};
 pub use inertia::{check_inertia, InertiaProblem};
 pub use joint_axis::JointAxis;
 pub use lanes::Lanes;
 pub use payload::{Payload, PayloadError};
-pub use payload_estimation::{EstimatorConfig, EstimatorError, PayloadEstimate, PayloadEstimator};
 pub use real::Real;
 pub use wrench::{Axis, Wrench};

@@ -1,6 +1,7 @@
 //! The monitor's settings and plausibility limits.
 
 use super::{MonitorError, PayloadChangeConfig};
+use crate::detector::validate_debounce;
 
 /// Settings of a [`CollisionMonitor`](super::CollisionMonitor). [`MonitorConfig::default`] suits a 1 kHz loop and a
 /// sensor with a few newtons of noise.
@@ -191,24 +192,4 @@ impl MonitorConfig {
         }
         Ok(())
     }
-}
-
-/// The debounce and hysteresis settings that both monitors have: at least one sample each way,
-/// and a release ratio in (0, 1].
-pub(crate) fn validate_debounce(
-    debounce_samples: u32,
-    release_samples: u32,
-    release_ratio: f64,
-) -> Result<(), MonitorError> {
-    if debounce_samples == 0 || release_samples == 0 {
-        return Err(MonitorError::InvalidConfig(
-            "debounce_samples and release_samples must be >= 1",
-        ));
-    }
-    if !(release_ratio > 0.0 && release_ratio <= 1.0) {
-        return Err(MonitorError::InvalidConfig(
-            "release_ratio must be in (0, 1]",
-        ));
-    }
-    Ok(())
 }

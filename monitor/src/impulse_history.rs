@@ -2,6 +2,7 @@
 //! sensor's contact ([`crate::ContactImpulse`]) gives the interval, the joint observer's running
 //! impulse ([`crate::JointStatus::impulse`]) what the drives saw of it.
 
+use crate::ring::Ring;
 use crate::JointStatus;
 
 /// The last `CAP` samples' running joint impulse, kept without allocation. It must reach back
@@ -12,10 +13,8 @@ use crate::JointStatus;
 /// room.
 #[derive(Clone, Debug)]
 pub struct ImpulseHistory<const N: usize, const CAP: usize> {
-    /// (time, when the observer started, running impulse), oldest first from `next` once full.
-    entries: [(f64, f64, [f64; N]); CAP],
-    next: usize,
-    len: usize,
+    /// (time, when the observer started, running impulse).
+    entries: Ring<(f64, f64, [f64; N]), CAP>,
 }
 
 impl<const N: usize, const CAP: usize> Default for ImpulseHistory<N, CAP> {
@@ -27,30 +26,18 @@ impl<const N: usize, const CAP: usize> Default for ImpulseHistory<N, CAP> {
 impl<const N: usize, const CAP: usize> ImpulseHistory<N, CAP> {
     pub const fn new() -> Self {
         ImpulseHistory {
-            entries: [(0.0, 0.0, [0.0; N]); CAP],
-            next: 0,
-            len: 0,
+            entries: Ring::new((0.0, 0.0, [0.0; N])),
         }
     }
 
     /// Records an accepted sample's status (samples in time order).
     pub fn push(&mut self, t: f64, status: &JointStatus<N>) {
-        if CAP == 0 {
-            return;
-        }
-        self.entries[self.next] = (t, status.impulse_since, status.impulse);
-        self.next = (self.next + 1) % CAP;
-        self.len = (self.len + 1).min(CAP);
+        (self.entries).push((t, status.impulse_since, status.impulse));
     }
 
     /// Forgets every sample.
     pub fn clear(&mut self) {
-        self.len = 0;
-    }
-
-    /// The entries from the newest back.
-    fn newest_first(&self) -> impl Iterator<Item = &(f64, f64, [f64; N])> {
-        (1..=self.len).map(move |k| &self.entries[(self.next + CAP - k) % CAP])
+        self.entries.clear();
     }
 
     /// The joints' external impulse over the samples from `start` to `end` (inclusive, each
@@ -60,8 +47,8 @@ impl<const N: usize, const CAP: usize> ImpulseHistory<N, CAP> {
     /// them, the history does not reach back before `start`, or the observer started again in
     /// between (a reset, a gap).
     pub fn between(&self, start: f64, end: f64) -> Option<[f64; N]> {
-        let &(t, since, last) = self.newest_first().find(|e| e.0 <= end)?;
-        let &(_, since_before, before) = self.newest_first().find(|e| e.0 < start)?;
+        let &(t, since, last) = self.entries.newest_first().find(|e| e.0 <= end)?;
+        let &(_, since_before, before) = self.entries.newest_first().find(|e| e.0 < start)?;
         if t < start || since != since_before {
             return None;
         }

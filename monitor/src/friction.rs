@@ -5,7 +5,7 @@
 //! (m/s for prismatic joints), so that the model is continuous through rest, where a real
 //! joint's stiction lies anyway between -fc and fc.
 
-use crate::math::tanh;
+use dh_core::math::tanh;
 
 /// Friction in each of `N` joints: the drive torque spent on it at joint velocity `qd` is
 /// `viscous * qd + coulomb * tanh(qd / smooth)` (so `M qdd + h + friction(qd) = tau + tau_ext`).

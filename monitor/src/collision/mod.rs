@@ -15,14 +15,15 @@
 //! tells a controller whether it can detect right now.
 
 mod config;
-mod error;
 mod payload_change;
 
-pub(crate) use config::validate_debounce;
+pub use crate::error::{Input, MonitorError, Stage};
 pub use config::{Limits, MonitorConfig};
-pub use error::{Input, MonitorError, Stage};
 pub use payload_change::{PayloadChangeConfig, PayloadPhase};
 
+use crate::detector::{Debounce, Detector, Sample};
+use crate::input::{all_finite, check_input};
+use crate::ring::Ring;
 use crate::{Axis, Payload, PayloadEstimate, PayloadEstimator, RobotDynamics, Wrench};
 use dh_core::math::sqrt;
 use payload_change::PayloadChange;
@@ -96,17 +97,6 @@ pub struct Status {
 /// then is handed to the base later like the rest.
 const LEAD_SAMPLES: usize = 5;
 
-/// Where the monitor is between samples.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Phase {
-    /// Nothing above threshold: the bias follows slow drift.
-    Quiet,
-    /// This many samples in a row above threshold, fewer than the debounce.
-    Rising { samples: u32 },
-    /// A contact is raised; this many samples in a row have been quiet.
-    Contact { quiet_samples: u32 },
-}
-
 /// Whether the monitor can detect contacts right now, for a controller to poll.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Health {
@@ -133,41 +123,21 @@ struct State<const N: usize> {
     bias: Wrench,
     filtered: Wrench,
     last_time: Option<f64>,
-    phase: Phase,
+    /// Debounce and hysteresis; while quiet, the bias follows slow drift.
+    detector: Detector,
     /// First sample of the current (or last) run above threshold, s.
     onset: f64,
     impulse: [f64; 6],
     impulse_until_loud: [f64; 6],
-    /// The last samples' compensated wrench times their time step, oldest first at `recent_next`.
-    recent: [[f64; 6]; LEAD_SAMPLES],
-    /// Their times (infinite where no sample is held yet).
-    recent_times: [f64; LEAD_SAMPLES],
-    recent_next: usize,
+    /// The last samples' compensated wrench times their time step, and their times (zero and
+    /// infinite where no sample is held yet).
+    recent: Ring<([f64; 6], f64), LEAD_SAMPLES>,
     /// The earliest sample in the current (or last) run's integral, s.
     integrated_from: f64,
     pose_sum: [f64; N],
     weight_sum: f64,
     last_loud: f64,
     has_contact: bool,
-}
-
-fn all_finite(values: &[f64]) -> bool {
-    values.iter().all(|v| v.is_finite())
-}
-
-/// One input of a sample: every value finite, then every value within `limit` in magnitude.
-pub(crate) fn check_input(values: &[f64], input: Input, limit: f64) -> Result<(), MonitorError> {
-    if !all_finite(values) {
-        return Err(MonitorError::NonFinite(input));
-    }
-    if let Some(&value) = values.iter().find(|v| v.abs() > limit) {
-        return Err(MonitorError::Implausible {
-            input,
-            value,
-            limit,
-        });
-    }
-    Ok(())
 }
 
 impl<const N: usize> State<N> {
@@ -177,13 +147,11 @@ impl<const N: usize> State<N> {
             bias: Wrench::ZERO,
             filtered: Wrench::ZERO,
             last_time: None,
-            phase: Phase::Quiet,
+            detector: Detector::Quiet,
             onset: 0.0,
             impulse: [0.0; 6],
             impulse_until_loud: [0.0; 6],
-            recent: [[0.0; 6]; LEAD_SAMPLES],
-            recent_times: [f64::INFINITY; LEAD_SAMPLES],
-            recent_next: 0,
+            recent: Ring::new(([0.0; 6], f64::INFINITY)),
             integrated_from: 0.0,
             pose_sum: [0.0; N],
             weight_sum: 0.0,
@@ -202,7 +170,7 @@ impl<const N: usize> State<N> {
         }
         let impulse_finite = all_finite(&self.impulse)
             && all_finite(&self.impulse_until_loud)
-            && self.recent.iter().all(|r| all_finite(r))
+            && self.recent.slots().iter().all(|(r, _)| all_finite(r))
             && all_finite(&self.pose_sum)
             && self.weight_sum.is_finite();
         (!impulse_finite).then_some(Stage::Impulse)
@@ -226,22 +194,22 @@ impl<const N: usize> State<N> {
     fn reset(&mut self) {
         self.filtered = Wrench::ZERO;
         self.last_time = None;
-        self.phase = Phase::Quiet;
+        self.detector = Detector::Quiet;
         self.has_contact = false;
-        self.recent = [[0.0; 6]; LEAD_SAMPLES];
-        self.recent_times = [f64::INFINITY; LEAD_SAMPLES];
+        self.recent.clear();
     }
 
     fn start_run(&mut self) {
         // The lead-in: the samples before this one (`accumulate` adds this one).
         let mut lead = [0.0; 6];
-        for sample in &self.recent {
+        for (sample, _) in self.recent.slots() {
             for (l, x) in lead.iter_mut().zip(sample) {
                 *l += x;
             }
         }
         self.impulse = lead;
-        self.integrated_from = self.recent_times.iter().fold(self.onset, |a, &b| a.min(b));
+        let times = self.recent.slots().iter().map(|(_, t)| *t);
+        self.integrated_from = times.fold(self.onset, f64::min);
         self.impulse_until_loud = [0.0; 6];
         self.pose_sum = [0.0; N];
         self.weight_sum = 0.0;
@@ -344,28 +312,19 @@ impl<const N: usize> State<N> {
         let quiet = (0..6).all(|k| filtered[k].abs() < config.release_ratio * threshold[k]);
         let window = config.impulse_window;
         let mut event = None;
-        self.phase = match self.phase {
-            Phase::Contact { quiet_samples } => {
-                self.accumulate(window, &compensated, dt, q, t, quiet);
-                let quiet_samples = if quiet { quiet_samples + 1 } else { 0 };
-                if quiet_samples >= config.release_samples {
-                    Phase::Quiet
-                } else {
-                    Phase::Contact { quiet_samples }
+        let debounce = Debounce {
+            raise: config.debounce_samples,
+            release: config.release_samples,
+        };
+        match self.detector.step(above, quiet, debounce) {
+            Sample::Contact { .. } => self.accumulate(window, &compensated, dt, q, t, quiet),
+            Sample::Run { first, raised } => {
+                if first {
+                    self.onset = t;
+                    self.start_run();
                 }
-            }
-            phase if above => {
-                let before = match phase {
-                    Phase::Rising { samples } => samples,
-                    _ => {
-                        self.onset = t;
-                        self.start_run();
-                        0
-                    }
-                };
                 self.accumulate(window, &compensated, dt, q, t, quiet);
-                let samples = before + 1;
-                if samples >= config.debounce_samples {
+                if raised {
                     self.has_contact = true;
                     event = Some(CollisionEvent {
                         time: t,
@@ -374,12 +333,9 @@ impl<const N: usize> State<N> {
                         axis: Axis::ALL[axis],
                         ratio,
                     });
-                    Phase::Contact { quiet_samples: 0 }
-                } else {
-                    Phase::Rising { samples }
                 }
             }
-            _ => {
+            Sample::Quiet => {
                 let tau_bias = config.bias_time_constant;
                 if compensation.track_bias && tau_bias > 0.0 && dt > 0.0 {
                     let gain = dt / (tau_bias + dt);
@@ -389,16 +345,13 @@ impl<const N: usize> State<N> {
                     }
                     self.bias = Wrench::from_array(bias);
                 }
-                Phase::Quiet
             }
-        };
-        self.recent[self.recent_next] = compensated.map(|c| c * dt);
-        self.recent_times[self.recent_next] = t;
-        self.recent_next = (self.recent_next + 1) % LEAD_SAMPLES;
+        }
+        self.recent.push((compensated.map(|c| c * dt), t));
         Ok(Status {
             compensated: self.filtered,
             threshold: Wrench::from_array(threshold),
-            in_contact: matches!(self.phase, Phase::Contact { .. }),
+            in_contact: self.detector.in_contact(),
             event,
             payload_change: None,
             payload_adopted: None,
@@ -461,7 +414,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
     }
 
     pub fn in_contact(&self) -> bool {
-        matches!(self.state.phase, Phase::Contact { .. })
+        self.state.detector.in_contact()
     }
 
     /// Whether the monitor can detect contacts right now.

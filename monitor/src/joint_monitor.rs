@@ -21,7 +21,9 @@
 //! one whose results are not finite, is an error that changes nothing (a gap restarts the
 //! observer).
 
-use crate::collision::{check_input, validate_debounce, Input, MonitorError, Stage};
+use crate::detector::{validate_debounce, Debounce, Detector, Sample};
+use crate::error::{Input, MonitorError, Stage};
+use crate::input::check_input;
 use crate::{FrictionError, FrictionEstimator, JointFriction, Payload, RobotDynamics};
 
 /// Settings of a [`JointMonitor`].
@@ -158,9 +160,8 @@ struct Previous<const N: usize> {
 struct State<const N: usize> {
     previous: Option<Previous<N>>,
     residual: [f64; N],
-    /// Samples in a row above threshold (before a contact) or quiet (during one).
-    run: u32,
-    in_contact: bool,
+    /// Debounce and hysteresis on the residual.
+    detector: Detector,
     onset: f64,
     /// Per joint, the largest |residual| / threshold since the onset of the last contact.
     peak_ratio: [f64; N],
@@ -172,8 +173,7 @@ impl<const N: usize> State<N> {
     const NEW: Self = State {
         previous: None,
         residual: [0.0; N],
-        run: 0,
-        in_contact: false,
+        detector: Detector::Quiet,
         onset: 0.0,
         peak_ratio: [0.0; N],
         impulse: [0.0; N],
@@ -249,7 +249,7 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
     }
 
     pub fn in_contact(&self) -> bool {
-        self.state.in_contact
+        self.state.detector.in_contact()
     }
 
     /// The link the last contact touched (0-based, joint i moves link i + 1): the last joint
@@ -335,7 +335,7 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
         Ok(JointStatus {
             residual: next.residual,
             threshold,
-            in_contact: next.in_contact,
+            in_contact: next.detector.in_contact(),
             event,
             impulse: next.impulse,
             impulse_since: next.impulse_since,
@@ -360,36 +360,28 @@ impl<const N: usize> State<N> {
                 (0, 0.0),
                 |best, (i, r)| if r > best.1 { (i, r) } else { best },
             );
-        if self.in_contact {
-            for (peak, r) in self.peak_ratio.iter_mut().zip(ratios) {
-                *peak = peak.max(r);
+        let debounce = Debounce {
+            raise: c.debounce_samples,
+            release: c.release_samples,
+        };
+        let quiet = ratio < c.release_ratio;
+        let raised = match self.detector.step(ratio > 1.0, quiet, debounce) {
+            Sample::Quiet => return None,
+            Sample::Contact { .. } => false,
+            Sample::Run { first, raised } => {
+                if first {
+                    self.onset = t;
+                    self.peak_ratio = [0.0; N];
+                }
+                raised
             }
-            self.run = if ratio < c.release_ratio {
-                self.run + 1
-            } else {
-                0
-            };
-            if self.run >= c.release_samples {
-                (self.in_contact, self.run) = (false, 0);
-            }
-            return None;
-        }
-        if ratio <= 1.0 {
-            self.run = 0;
-            return None;
-        }
-        if self.run == 0 {
-            self.onset = t;
-            self.peak_ratio = [0.0; N];
-        }
+        };
         for (peak, r) in self.peak_ratio.iter_mut().zip(ratios) {
             *peak = peak.max(r);
         }
-        self.run += 1;
-        if self.run < c.debounce_samples {
+        if !raised {
             return None;
         }
-        (self.in_contact, self.run) = (true, 0);
         Some(JointEvent {
             time: t,
             onset: self.onset,

@@ -9,14 +9,14 @@
 //! is physically possible by construction: when the least-squares solution is not, the
 //! estimator solves the constrained problem (pseudo-inertia positive semi-definite).
 
-use crate::dynamics::{PayloadRegressor, RobotDynamics};
-use crate::inertia::PARAMETERS;
-use crate::math::sqrt;
-use crate::pseudo_inertia::{
-    clamp, coordinates, matrix_of, parameters_of, physically_possible, project, pseudo_inertia,
-};
 use crate::{Payload, PayloadError, Wrench};
 use core::fmt;
+use dh_core::inertia::PARAMETERS;
+use dh_core::math::sqrt;
+use dh_core::pseudo_inertia::{
+    clamp, coordinates, matrix_of, parameters_of, physically_possible, project, pseudo_inertia,
+};
+use dh_core::{PayloadRegressor, RobotDynamics};
 use nalgebra::{SMatrix, SVector};
 
 type Square = SMatrix<f64, PARAMETERS, PARAMETERS>;
