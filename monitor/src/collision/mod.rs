@@ -26,7 +26,7 @@ use crate::input::{all_finite, check_input};
 use crate::ring::Ring;
 use crate::{Axis, Payload, PayloadEstimate, PayloadEstimator, RobotDynamics, Wrench};
 use dh_core::math::sqrt;
-use payload_change::PayloadChange;
+use payload_change::{PayloadChange, Watch};
 
 /// A contact was raised.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -216,51 +216,63 @@ impl<const N: usize> State<N> {
         self.has_contact = false;
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn accumulate(
-        &mut self,
-        window: f64,
-        compensated: &[f64; 6],
-        dt: f64,
-        q: &[f64; N],
-        t: f64,
-        quiet: bool,
-    ) {
-        if t - self.onset > window {
+    /// Adds a sample of a run to its impulse and pose (up to `window` after the onset).
+    fn accumulate(&mut self, window: f64, compensated: &[f64; 6], r: &Reading<N>, quiet: bool) {
+        if r.t - self.onset > window {
             return;
         }
         for (i, c) in self.impulse.iter_mut().zip(compensated) {
-            *i += c * dt;
+            *i += c * r.dt;
         }
         let weight = sqrt(
             compensated[0] * compensated[0]
                 + compensated[1] * compensated[1]
                 + compensated[2] * compensated[2],
         );
-        for (p, x) in self.pose_sum.iter_mut().zip(q) {
+        for (p, x) in self.pose_sum.iter_mut().zip(r.q) {
             *p += weight * x;
         }
         self.weight_sum += weight;
         if !quiet {
             self.impulse_until_loud = self.impulse;
-            self.last_loud = t;
+            self.last_loud = r.t;
         }
     }
 
-    /// One sample, with `dt` since the last accepted one, on this state.
-    #[allow(clippy::too_many_arguments)]
+    /// One sample on this state: compensated, filtered, judged against the thresholds, and
+    /// handed to the detector.
     fn step<R: RobotDynamics<N>>(
         &mut self,
         robot: &R,
         config: &MonitorConfig,
         compensation: &Compensation,
-        t: f64,
-        dt: f64,
-        raw: &Wrench,
-        q: &[f64; N],
-        qd: &[f64; N],
-        qdd: &[f64; N],
+        r: &Reading<N>,
     ) -> Result<Status, MonitorError> {
+        let (compensated, dynamic) = self.compensate(robot, compensation, r)?;
+        let filtered = self.filter(config, &compensated, r);
+        let threshold = thresholds(config, compensation, &dynamic)?;
+        let judged = Judgement::of(config, &filtered, &threshold);
+        let event = self.detect(config, compensation, r, &compensated, &judged);
+        self.recent.push((compensated.map(|c| c * r.dt), r.t));
+        Ok(Status {
+            compensated: self.filtered,
+            threshold: Wrench::from_array(threshold),
+            in_contact: self.detector.in_contact(),
+            event,
+            payload_change: None,
+            payload_adopted: None,
+        })
+    }
+
+    /// `raw - bias - base_wrench` and the predicted wrench's dynamic part (what motion adds to
+    /// the static load), each `[fx, fy, fz, mx, my, mz]`.
+    fn compensate<R: RobotDynamics<N>>(
+        &self,
+        robot: &R,
+        compensation: &Compensation,
+        r: &Reading<N>,
+    ) -> Result<([f64; 6], [f64; 6]), MonitorError> {
+        let (q, qd, qdd) = (r.q, r.qd, r.qdd);
         let payload = &compensation.payload;
         // Without a payload the plain functions: the same numbers, fewer operations.
         let (predicted, still) = if *payload == Payload::NONE {
@@ -272,11 +284,22 @@ impl<const N: usize> State<N> {
             )
         };
         let dynamic = (predicted - still).to_array();
-        let compensated = (*raw - self.bias - predicted).to_array();
+        let compensated = (*r.raw - self.bias - predicted).to_array();
         if !all_finite(&compensated) || !all_finite(&dynamic) {
             return Err(MonitorError::NonFiniteResult(Stage::Compensation));
         }
-        let tau = config.filter_time_constant;
+        Ok((compensated, dynamic))
+    }
+
+    /// The first-order low-pass filter over the compensated wrench; the sample's time is the
+    /// last one's from now on.
+    fn filter(
+        &mut self,
+        config: &MonitorConfig,
+        compensated: &[f64; 6],
+        r: &Reading<N>,
+    ) -> [f64; 6] {
+        let (tau, dt) = (config.filter_time_constant, r.dt);
         // The filter starts from zero (what a tared sensor reads untouched), not from the first
         // sample: that would carry the full sensor noise into the first time constant.
         let gain = if tau == 0.0 { 1.0 } else { dt / (tau + dt) };
@@ -285,20 +308,107 @@ impl<const N: usize> State<N> {
             *y += gain * (x - *y);
         }
         self.filtered = Wrench::from_array(filtered);
-        self.last_time = Some(t);
+        self.last_time = Some(r.t);
+        filtered
+    }
 
-        let threshold: [f64; 6] = core::array::from_fn(|k| {
-            let base = if k < 3 {
-                config.force_threshold
-            } else {
-                config.moment_threshold
-            };
-            compensation.threshold_scale * (base + config.dynamic_fraction * dynamic[k].abs())
-                + compensation.extra_threshold[k]
-        });
-        if !all_finite(&threshold) {
-            return Err(MonitorError::NonFiniteResult(Stage::Threshold));
+    /// The detector's step and what it means here: a run's impulse and pose accumulated, a
+    /// contact raised, or, while quiet, the bias following slow drift.
+    fn detect(
+        &mut self,
+        config: &MonitorConfig,
+        compensation: &Compensation,
+        r: &Reading<N>,
+        compensated: &[f64; 6],
+        judged: &Judgement,
+    ) -> Option<CollisionEvent> {
+        let debounce = Debounce {
+            raise: config.debounce_samples,
+            release: config.release_samples,
+        };
+        let window = config.impulse_window;
+        match self.detector.step(judged.above, judged.quiet, debounce) {
+            Sample::Contact { .. } => self.accumulate(window, compensated, r, judged.quiet),
+            Sample::Run { first, raised } => {
+                if first {
+                    self.onset = r.t;
+                    self.start_run();
+                }
+                self.accumulate(window, compensated, r, judged.quiet);
+                if raised {
+                    self.has_contact = true;
+                    return Some(CollisionEvent {
+                        time: r.t,
+                        onset: self.onset,
+                        wrench: self.filtered,
+                        axis: Axis::ALL[judged.axis],
+                        ratio: judged.ratio,
+                    });
+                }
+            }
+            Sample::Quiet => {
+                let tau_bias = config.bias_time_constant;
+                if compensation.track_bias && tau_bias > 0.0 && r.dt > 0.0 {
+                    let gain = r.dt / (tau_bias + r.dt);
+                    let mut bias = self.bias.to_array();
+                    for (b, x) in bias.iter_mut().zip(compensated) {
+                        *b += gain * x;
+                    }
+                    self.bias = Wrench::from_array(bias);
+                }
+            }
         }
+        None
+    }
+}
+
+/// One sample as the monitor takes it: its time, the step since the last accepted one, the
+/// raw wrench and the joint state.
+#[derive(Clone, Copy)]
+struct Reading<'a, const N: usize> {
+    t: f64,
+    dt: f64,
+    raw: &'a Wrench,
+    q: &'a [f64; N],
+    qd: &'a [f64; N],
+    qdd: &'a [f64; N],
+}
+
+/// Each axis's threshold: the configured level, grown with the predicted dynamic wrench
+/// (inertial terms are the least certain part of a model) and by what the compensation adds.
+fn thresholds(
+    config: &MonitorConfig,
+    compensation: &Compensation,
+    dynamic: &[f64; 6],
+) -> Result<[f64; 6], MonitorError> {
+    let threshold: [f64; 6] = core::array::from_fn(|k| {
+        let base = if k < 3 {
+            config.force_threshold
+        } else {
+            config.moment_threshold
+        };
+        compensation.threshold_scale * (base + config.dynamic_fraction * dynamic[k].abs())
+            + compensation.extra_threshold[k]
+    });
+    if !all_finite(&threshold) {
+        return Err(MonitorError::NonFiniteResult(Stage::Threshold));
+    }
+    Ok(threshold)
+}
+
+/// The filtered wrench against the thresholds.
+struct Judgement {
+    /// The axis furthest above its threshold, and |value| / threshold there.
+    axis: usize,
+    ratio: f64,
+    /// Above threshold: on one axis, or on all together ([`MonitorConfig::combined_threshold`]).
+    above: bool,
+    /// Below the release level on every axis.
+    quiet: bool,
+}
+
+impl Judgement {
+    fn of(config: &MonitorConfig, filtered: &[f64; 6], threshold: &[f64; 6]) -> Judgement {
         let (axis, ratio) = (0..6)
             .map(|k| (k, filtered[k].abs() / threshold[k]))
             .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
@@ -308,54 +418,12 @@ impl<const N: usize> State<N> {
                 .sum::<f64>(),
         );
         let limit = config.combined_threshold;
-        let above = ratio > 1.0 || (limit > 0.0 && combined > limit);
-        let quiet = (0..6).all(|k| filtered[k].abs() < config.release_ratio * threshold[k]);
-        let window = config.impulse_window;
-        let mut event = None;
-        let debounce = Debounce {
-            raise: config.debounce_samples,
-            release: config.release_samples,
-        };
-        match self.detector.step(above, quiet, debounce) {
-            Sample::Contact { .. } => self.accumulate(window, &compensated, dt, q, t, quiet),
-            Sample::Run { first, raised } => {
-                if first {
-                    self.onset = t;
-                    self.start_run();
-                }
-                self.accumulate(window, &compensated, dt, q, t, quiet);
-                if raised {
-                    self.has_contact = true;
-                    event = Some(CollisionEvent {
-                        time: t,
-                        onset: self.onset,
-                        wrench: self.filtered,
-                        axis: Axis::ALL[axis],
-                        ratio,
-                    });
-                }
-            }
-            Sample::Quiet => {
-                let tau_bias = config.bias_time_constant;
-                if compensation.track_bias && tau_bias > 0.0 && dt > 0.0 {
-                    let gain = dt / (tau_bias + dt);
-                    let mut bias = self.bias.to_array();
-                    for (b, x) in bias.iter_mut().zip(compensated) {
-                        *b += gain * x;
-                    }
-                    self.bias = Wrench::from_array(bias);
-                }
-            }
+        Judgement {
+            axis,
+            ratio,
+            above: ratio > 1.0 || (limit > 0.0 && combined > limit),
+            quiet: (0..6).all(|k| filtered[k].abs() < config.release_ratio * threshold[k]),
         }
-        self.recent.push((compensated.map(|c| c * dt), t));
-        Ok(Status {
-            compensated: self.filtered,
-            threshold: Wrench::from_array(threshold),
-            in_contact: self.detector.in_contact(),
-            event,
-            payload_change: None,
-            payload_adopted: None,
-        })
     }
 }
 
@@ -591,6 +659,62 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         qd: &[f64; N],
         qdd: &[f64; N],
     ) -> Result<Status, MonitorError> {
+        self.check_sample(t, raw, q, qd, qdd)?;
+        let dt = self.time_step(t)?;
+        let settings = &self.config.payload_change;
+        let compensation = match self.change.as_mut() {
+            None => Compensation {
+                payload: self.payload,
+                threshold_scale: 1.0,
+                extra_threshold: [0.0; 6],
+                track_bias: true,
+            },
+            Some(change) => {
+                let unbiased = *raw - self.state.bias;
+                match change.watch(&self.robot, settings, t, &unbiased, (q, qd, qdd)) {
+                    Watch::Nothing(phase) => return Ok(self.state.watch_nothing(t, phase)),
+                    Watch::With(compensation) => compensation,
+                }
+            }
+        };
+        // On a copy: the sample is taken only if everything it produced is finite.
+        let mut next = self.state;
+        let reading = Reading {
+            t,
+            dt,
+            raw,
+            q,
+            qd,
+            qdd,
+        };
+        let mut status = next.step(&self.robot, &self.config, &compensation, &reading)?;
+        if let Some(stage) = next.non_finite() {
+            return Err(MonitorError::NonFiniteResult(stage));
+        }
+        self.state = next;
+        if let Some(change) = self.change.as_mut() {
+            let unbiased = *raw - self.state.bias;
+            status.payload_adopted =
+                change.observe(&self.robot, settings, &status, t, &unbiased, (q, qd, qdd));
+            status.payload_change = Some(change.phase);
+            if let Some(estimate) = status.payload_adopted {
+                self.payload = estimate.payload;
+                self.change = None;
+                status.payload_change = None;
+            }
+        }
+        Ok(status)
+    }
+
+    /// Every input of a sample finite and within its plausibility limit.
+    fn check_sample(
+        &self,
+        t: f64,
+        raw: &Wrench,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> Result<(), MonitorError> {
         let l = self.config.limits;
         if !t.is_finite() {
             return Err(MonitorError::NonFinite(Input::Time));
@@ -609,173 +733,33 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
                 (qd, Input::Velocity, l.velocity),
                 (qdd, Input::Acceleration, l.acceleration),
             ],
-        )?;
+        )
+    }
+
+    /// The step since the last accepted sample (zero for the first); a gap, either way,
+    /// starts over.
+    fn time_step(&mut self, t: f64) -> Result<f64, MonitorError> {
         let max = self.config.max_sample_gap;
-        let dt = match self.state.last_time {
+        match self.state.last_time {
             // Far back in time: the clock restarted, or the last sample's time was wrong. Either
             // way no later sample would be newer, so start over, as after a gap.
             Some(last) if last - t > max => {
                 self.state.reset();
-                return Err(MonitorError::Gap {
+                Err(MonitorError::Gap {
                     seconds: t - last,
                     max,
-                });
+                })
             }
-            Some(last) if t <= last => return Err(MonitorError::NotNewer { last, now: t }),
+            Some(last) if t <= last => Err(MonitorError::NotNewer { last, now: t }),
             Some(last) if t - last > max => {
                 self.state.reset();
-                return Err(MonitorError::Gap {
+                Err(MonitorError::Gap {
                     seconds: t - last,
                     max,
-                });
+                })
             }
-            Some(last) => t - last,
-            None => 0.0,
-        };
-        let settings = &self.config.payload_change;
-        let compensation = match self.change.as_mut() {
-            None => Compensation {
-                payload: self.payload,
-                threshold_scale: 1.0,
-                extra_threshold: [0.0; 6],
-                track_bias: true,
-            },
-            Some(change) => {
-                if change.phase == PayloadPhase::Announced {
-                    change.phase = PayloadPhase::Settling {
-                        until: t + settings.settle_time,
-                    };
-                }
-                match change.phase {
-                    PayloadPhase::Settling { until } if t < until => {
-                        // Nothing is watched: the time moves on, the filter and any contact
-                        // start afresh when the estimation begins.
-                        return Ok(self.state.watch_nothing(t, change.phase));
-                    }
-                    PayloadPhase::Settling { .. } => {
-                        change.phase = PayloadPhase::Estimating {
-                            since: t,
-                            samples: 0,
-                        };
-                        change.estimator.reset(&change.prior);
-                        change.running = change.prior;
-                        change.estimate = None;
-                    }
-                    _ => {}
-                }
-                // Until the first running estimate the prior may be far off (a release, a part
-                // of unknown mass): the samples only feed the estimator.
-                if let PayloadPhase::Estimating { since, samples } = change.phase {
-                    if samples < settings.reestimate_samples {
-                        let unbiased = *raw - self.state.bias;
-                        let mut samples = samples;
-                        if change
-                            .estimator
-                            .observe(&self.robot, q, qd, qdd, &unbiased)
-                            .is_ok()
-                        {
-                            samples += 1;
-                        }
-                        if samples == settings.reestimate_samples {
-                            if let Ok(estimate) = change.estimator.estimate() {
-                                change.running = estimate.payload;
-                                change.estimate = Some(estimate);
-                            }
-                        }
-                        change.phase = PayloadPhase::Estimating { since, samples };
-                        return Ok(self.state.watch_nothing(t, change.phase));
-                    }
-                }
-                // What the running estimate cannot yet tell along this motion widens the
-                // thresholds.
-                let extra = change.estimate.as_ref().map_or([0.0; 6], |estimate| {
-                    let y = self.robot.payload_regressor(q, qd, qdd);
-                    estimate
-                        .prediction_deviation(&y)
-                        .map(|d| settings.uncertainty_gate * d)
-                });
-                Compensation {
-                    payload: change.running,
-                    threshold_scale: settings.threshold_factor,
-                    extra_threshold: extra,
-                    track_bias: false,
-                }
-            }
-        };
-        // On a copy: the sample is taken only if everything it produced is finite.
-        let mut next = self.state;
-        let mut status = next.step(
-            &self.robot,
-            &self.config,
-            &compensation,
-            t,
-            dt,
-            raw,
-            q,
-            qd,
-            qdd,
-        )?;
-        if let Some(stage) = next.non_finite() {
-            return Err(MonitorError::NonFiniteResult(stage));
+            Some(last) => Ok(t - last),
+            None => Ok(0.0),
         }
-        self.state = next;
-        if let Some(change) = self.change.as_mut() {
-            status.payload_adopted = Self::estimate_payload(
-                &self.robot,
-                settings,
-                change,
-                &status,
-                t,
-                &(*raw - self.state.bias),
-                (q, qd, qdd),
-            );
-            status.payload_change = Some(change.phase);
-            if let Some(estimate) = status.payload_adopted {
-                self.payload = estimate.payload;
-                self.change = None;
-                status.payload_change = None;
-            }
-        }
-        Ok(status)
-    }
-
-    /// Feeds an accepted, contact-free sample to the estimator of a change in progress;
-    /// updates the running estimate and, once the estimation time is over, gives the estimate
-    /// to adopt.
-    fn estimate_payload(
-        robot: &R,
-        settings: &PayloadChangeConfig,
-        change: &mut PayloadChange,
-        status: &Status,
-        t: f64,
-        unbiased: &Wrench,
-        (q, qd, qdd): (&[f64; N], &[f64; N], &[f64; N]),
-    ) -> Option<PayloadEstimate> {
-        let PayloadPhase::Estimating { since, samples } = change.phase else {
-            return None;
-        };
-        // A contact's samples (and those rising towards one) stay out of the estimate.
-        let quiet = !status.in_contact && status.compensated.is_finite();
-        let above = (0..6).any(|k| status.compensated[k].abs() > status.threshold[k]);
-        let mut samples = samples;
-        if quiet
-            && !above
-            && change
-                .estimator
-                .observe(robot, q, qd, qdd, unbiased)
-                .is_ok()
-        {
-            samples += 1;
-            if samples % settings.reestimate_samples.max(1) == 0 {
-                if let Ok(estimate) = change.estimator.estimate() {
-                    change.running = estimate.payload;
-                }
-            }
-        }
-        change.phase = PayloadPhase::Estimating { since, samples };
-        if t - since >= settings.estimation_time && samples > 0 {
-            return change.estimator.estimate().ok();
-        }
-        None
     }
 }
