@@ -294,7 +294,7 @@ mm = counts.get("franka_panda", {}).get("mass_matrix")
 if panda_mm[0] and panda_mm[1] and six_angles and mm:
     goal_ns = panda_mm[1] / 5
     verdict = "meets" if panda_mm[0] <= goal_ns else "misses"
-    out.append(f"- The Panda's `mass_matrix` {verdict} issue 12's joint-space goal (5x Pinocchio) in this run's "
+    out.append(f"- The Panda's `mass_matrix` {verdict} the joint-space goal (5x Pinocchio) in this run's "
                f"adjacent timings: 5x its `crba` means {goal_ns:.0f} ns, against {panda_mm[0]:.0f} ns, of which "
                f"6 angles' sines and cosines take about {six_angles:.0f} ns in criterion's timing (Trigonometry "
                "above; a different method, so an estimate). Its "

@@ -1,4 +1,4 @@
-//! The generated joint-space functions (issue 12 §1) against the recursion they come from, a
+//! The generated joint-space functions against the recursion they come from, a
 //! runtime model's (composite bodies) and the trait's defaults (loops over `joint_torques`,
 //! what robots beyond the straight-line limit use): M qdd + bias = joint torques, M symmetric
 //! positive definite, forward dynamics inverts the joint torques, with and without a payload.

@@ -1,4 +1,4 @@
-//! The monitor carrying a payload (issue 10 §4): a known payload set by the controller, an
+//! The monitor carrying a payload: a known payload set by the controller, an
 //! announced grasp estimated and adopted, a contact during the change, and a grasp nobody
 //! announced. The "real robot" is the generated code with the payload attached (checked
 //! against Pinocchio and MuJoCo in tests/payload.rs), plus Gaussian sensor noise and, for

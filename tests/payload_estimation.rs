@@ -73,7 +73,7 @@ fn two_seconds_of_motion_give_mass_and_centre_of_mass() {
         estimate.standard_deviation[0],
         estimate.com_standard_deviation.map(|s| 1e3 * s)
     );
-    // Issue 10's goals: 0.5 % and 5 mm after 2 s of motion.
+    // The estimator's goals: 0.5 % and 5 mm after 2 s of motion.
     assert!(mass_error.abs() < 0.005, "{mass_error}");
     assert!(com_error < 0.005, "{com_error}");
     // The uncertainties are honest: every parameter within four standard deviations.

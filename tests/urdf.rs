@@ -10,7 +10,7 @@ use dh_dynamics::RobotDynamics;
 use support::Fixture;
 
 /// At most this far from each engine, relative to the quantity's largest magnitude over the
-/// fixture (issue 13 asks 1e-9).
+/// fixture (the goal for URDF input: 1e-9).
 const TOLERANCE: f64 = 1e-9;
 
 struct Entry {
@@ -239,7 +239,7 @@ fn generated_code_from_urdfs_matches_both_engines() {
 // (cli/tests/cli.rs keeps it up to date).
 dh_dynamics::dh_robot!("tests/urdf_robots/ur5_converted.yaml");
 
-/// Issue 13 section 2: the robot file `dh convert` writes compiles to the numbers of the
+/// The robot file `dh convert` writes compiles to the numbers of the
 /// URDF itself, within 1e-12 of each quantity's scale.
 #[test]
 fn converted_robot_file_compiles_to_the_urdfs_numbers() {
@@ -284,7 +284,7 @@ fn hand_written_ur5_is_the_urdf_robot() {
     compare("ur5_robot", 6, &both, TOLERANCE, &runtime(&robot));
 }
 
-/// Issue 13 section 5: code generated from a URDF costs what a hand-written D-H file of the
+/// Code generated from a URDF costs what a hand-written D-H file of the
 /// same robot costs, within 5 %, function by function (multiplications and additions).
 #[test]
 fn urdf_code_costs_what_hand_written_files_cost() {

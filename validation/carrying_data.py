@@ -1,5 +1,5 @@
 """Simulated data for evaluating payload estimation and collision detection while the KUKA
-(robots/kuka_kr1000.yaml) carries loads of 100 to 1000 kg (issue 10 §5).
+(robots/kuka_kr1000.yaml) carries loads of 100 to 1000 kg.
 
 Physics only, as collision_data.py (whose simulation this reuses: `Simulation`, `push` (a
 contact drawn where a pusher can reach it, then applied), the logged columns): MuJoCo, RK4 at 1 ms, computed-torque

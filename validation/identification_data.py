@@ -1,4 +1,4 @@
-"""Simulated data for evaluating identification (issue 11) on robots/kuka_kr1000.yaml.
+"""Simulated data for evaluating identification on robots/kuka_kr1000.yaml.
 
 The simulated robot differs from the file by more than the collision study's mismatch, drawn
 per seed (uniform): every link's mass by up to 5 %, its centre of mass by up to 20 mm (a

@@ -1,4 +1,4 @@
-"""Reference data for URDF robots (issue 13): base wrench, gravity wrench and joint torques at
+"""Reference data for URDF robots: base wrench, gravity wrench and joint torques at
 200 random joint states per file, by Pinocchio's own URDF parser and by MuJoCo's, as CSV
 (validation/fixtures/urdf/<stem>.csv), and validation/fixtures/urdf/index.json describing each
 chain.

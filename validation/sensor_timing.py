@@ -1,4 +1,4 @@
-"""Which acceleration the simulated sensor's readings belong to (issue 11's bound).
+"""Which acceleration the simulated sensor's readings belong to (the bound on identifying from positions alone).
 
 collision_data.py holds each drive torque over a 1 ms step and logs the sensor at the new
 instant under the torque applied from there on: the acceleration just after the torque steps.
