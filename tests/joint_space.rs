@@ -131,6 +131,27 @@ fn check<R: RobotDynamics<N> + Default, const N: usize>(file: &str) {
                 1e-12,
                 &format!("{what}: gravity torques"),
             );
+            // Coriolis and centrifugal torques are the bias torques less gravity's, from
+            // this model, the runtime model and the trait's defaults.
+            let defaults = TraitDefaults(&runtime);
+            let models: [(&dyn RobotDynamics<N>, &str); 3] = [
+                (&r, "generated"),
+                (&runtime, "runtime"),
+                (&defaults, "trait defaults"),
+            ];
+            let expected: Vec<f64> = (0..N).map(|i| bias[i] - gravity[i]).collect();
+            for (model, name) in models {
+                let coriolis = match carried {
+                    None => model.coriolis_torques(&q, &qd),
+                    Some(p) => model.coriolis_torques_with_payload(&q, &qd, p),
+                };
+                close(
+                    &coriolis,
+                    &expected,
+                    1e-12,
+                    &format!("{what}: {name} Coriolis torques"),
+                );
+            }
             // Forward dynamics gives back the accelerations.
             let fd = match carried {
                 None => r.forward_dynamics(&q, &qd, &tau),
@@ -138,7 +159,6 @@ fn check<R: RobotDynamics<N> + Default, const N: usize>(file: &str) {
             };
             close(&fd, &qdd, 1e-9, &format!("{what}: forward dynamics"));
             // A runtime model and the trait's defaults agree with the straight-line code.
-            let defaults = TraitDefaults(&runtime);
             let others: [(&dyn RobotDynamics<N>, &str); 2] =
                 [(&runtime, "runtime"), (&defaults, "trait defaults")];
             for (other, name) in others {
@@ -191,7 +211,8 @@ use support::Fixture;
 
 /// Every joint-space function against Pinocchio (`crba`, `nonLinearEffects`,
 /// `computeGeneralizedGravity`, `aba`) and MuJoCo (`mj_fullM`, `qfrc_bias`, `qacc`), without and
-/// with each row's payload: at most 1e-9 of each quantity's scale over the file.
+/// with each row's payload: at most 1e-9 of each quantity's scale over the file. The Coriolis
+/// torques are compared with each engine's nonlinear effects less its gravity.
 fn against_engines<R: RobotDynamics<N> + Default, const N: usize>(stem: &str) -> f64 {
     let r = R::default();
     let fixture = Fixture::load(&format!("joint_space/{stem}"));
@@ -223,18 +244,20 @@ fn against_engines<R: RobotDynamics<N> + Default, const N: usize>(stem: &str) ->
         )
         .unwrap();
         for (carrying, suffix) in [(false, ""), (true, "p")] {
-            let (m, nle, g, fd) = match carrying {
+            let (m, nle, g, fd, coriolis) = match carrying {
                 false => (
                     r.mass_matrix(&q),
                     r.bias_torques(&q, &qd),
                     r.gravity_torques(&q),
                     r.forward_dynamics(&q, &qd, &tau),
+                    r.coriolis_torques(&q, &qd),
                 ),
                 true => (
                     r.mass_matrix_with_payload(&q, &payload),
                     r.bias_torques_with_payload(&q, &qd, &payload),
                     r.gravity_torques_with_payload(&q, &payload),
                     r.forward_dynamics_with_payload(&q, &qd, &tau, &payload),
+                    r.coriolis_torques_with_payload(&q, &qd, &payload),
                 ),
             };
             for engine in ["pin", "mj"] {
@@ -257,6 +280,10 @@ fn against_engines<R: RobotDynamics<N> + Default, const N: usize>(stem: &str) ->
                     &fd,
                     fixture.columns(row, names(&format!("{prefix}aba"))),
                 );
+                let their_nle = fixture.columns(row, names(&format!("{prefix}nle")));
+                let their_g = fixture.columns(row, names(&format!("{prefix}g")));
+                let their_coriolis = their_nle.iter().zip(&their_g).map(|(n, g)| n - g);
+                add("coriolis", &coriolis, their_coriolis.collect());
             }
         }
     }

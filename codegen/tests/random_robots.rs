@@ -157,6 +157,13 @@ fn check_joint_space(
             close(&predicted, &tau, "M qdd + bias")
         }
         "bias_torques" => close(&b, &reference(qd, &zeros), "bias torques"),
+        "coriolis_torques" => {
+            // C qd + g is the bias, compared at the bias's scale (C qd itself may be zero).
+            let gravity = reference(&zeros, &zeros);
+            let coriolis = run(function, &tau);
+            let sum: Vec<f64> = coriolis.iter().zip(&gravity).map(|(c, g)| c + g).collect();
+            close(&sum, &reference(qd, &zeros), "Coriolis plus gravity torques")
+        }
         "gravity_torques" => close(
             &run(function, &tau),
             &reference(&zeros, &zeros),

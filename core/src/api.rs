@@ -112,6 +112,17 @@ macro_rules! robot_api {
                 doc: "Coriolis, centrifugal and gravity torques: `joint_torques(q, qd, 0)`",
             }
             {
+                name: coriolis_torques,
+                with_payload: [coriolis_torques_with_payload],
+                inputs: [q, qd],
+                output: [JointVector c],
+                kind: JointSpace,
+                variants: [],
+                default: [coriolis_torques],
+                doc: "Coriolis and centrifugal torques C(q, qd) qd: `bias_torques(q, qd)` without \
+                      gravity, what motion costs the drives beyond holding the robot up",
+            }
+            {
                 name: gravity_torques,
                 with_payload: [gravity_torques_with_payload],
                 inputs: [q],
@@ -213,6 +224,18 @@ pub mod defaults {
         qd: &[f64; N],
     ) -> [f64; N] {
         torques(robot, payload, q, qd, &[0.0; N])
+    }
+
+    /// `bias_torques - gravity_torques`.
+    pub fn coriolis_torques<R: RobotDynamics<N> + ?Sized, const N: usize>(
+        robot: &R,
+        payload: Option<&Payload>,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> [f64; N] {
+        let bias = torques(robot, payload, q, qd, &[0.0; N]);
+        let gravity = torques(robot, payload, q, &[0.0; N], &[0.0; N]);
+        core::array::from_fn(|i| bias[i] - gravity[i])
     }
 
     /// `joint_torques(q, 0, 0)`.

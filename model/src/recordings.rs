@@ -159,6 +159,21 @@ pub fn bias_torques<S: Scalar>(
     joint_space::bias_torques(chain, &inputs.q, &inputs.qd, carried(inputs, options))
 }
 
+/// The bias torques of the same robot without gravity.
+pub fn coriolis_torques<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    let weightless = Chain {
+        gravity: nalgebra::Vector3::zeros(),
+        ..chain.clone()
+    };
+    let payload = carried(inputs, options);
+    joint_space::bias_torques(&weightless, &inputs.q, &inputs.qd, payload)
+}
+
 pub fn gravity_torques<S: Scalar>(
     _robot: &Robot,
     chain: &Chain,
