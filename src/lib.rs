@@ -20,11 +20,24 @@
 //! relative to the calling crate's `Cargo.toml`. A `.urdf` path works too: the URDF's serial
 //! chain is converted exactly to modified D-H (`docs/urdf.md`).
 //!
+//! This crate is the front door; the work is done behind it (`docs/architecture.md`):
+//! `dh-macro` and `dh-codegen` turn the robot file into code at compile time, `dh-core` holds
+//! the trait and value types that code uses, `dh-monitor` the monitors that watch a running
+//! robot, and, with the `std` feature, `dh-model` the runtime model. Its modules:
+//!
+//! - [`generated`]: what `dh_robot!` generates, function by function;
+//! - [`collision`], [`joint_monitor`], [`localisation`]: the monitors on the base sensor and the
+//!   drives' torques, and where a contact was (re-exported from `dh-monitor`);
+//! - [`dispatch`], [`trig`]: how generated code picks its copy for the CPU, and its
+//!   trigonometry; [`nalgebra`]: the linear-algebra crate of the value types;
+//! - [`model`] (with `std`): robot files at run time, the runtime model, the robot-file writer.
+//!
 //! With `default-features = false` the crate is `#![no_std]`: generated code, [`Wrench`],
 //! [`RobotDynamics`], the [`CollisionMonitor`], the [`JointMonitor`] on the drives' torques and
 //! localisation, with `libm` for trigonometry.
 //! The `std` feature (default) adds the runtime model of `dh-model` ([`Robot`],
-//! [`RuntimeRobot`], identification, the robot-file writer).
+//! [`RuntimeRobot`], the robot-file writer); identification from logs is the
+//! `dh-identification` crate.
 
 #![no_std]
 
@@ -51,27 +64,64 @@ pub use dh_monitor::{
     PayloadEstimator, PayloadPhase, Status,
 };
 
-/// The runtime model: robot files read at run time, the f64 recursion, kinematics,
-/// identification and the robot-file writer.
+/// The runtime model: robot files read at run time, the recursion and each generated
+/// function's recording over f64, kinematics, base parameters and the robot-file writer.
 #[cfg(feature = "std")]
 pub use dh_model as model;
 #[cfg(feature = "std")]
 pub use dh_model::{FileError, Robot, RuntimeRobot};
 
 /// Generates a unit struct named after the robot file's `name` (UpperCamelCase) with `DOF`,
-/// `base_wrench`, `gravity_wrench`, `joint_torques`, `base_wrench_and_joint_torques`, each
-/// also `_with_payload` (a [`Payload`] on the last link), `payload_regressor` and `capsules`,
-/// and implements [`RobotDynamics`] for it. After the path, the options `f32` and `batch`
-/// add single-precision and batch variants of the Newton-Euler functions (`docs/variants.md`).
-/// The path may name a robot file (`docs/robot-file.md`), a URDF or a robot file that refers
-/// to one (`docs/urdf.md`). Any problem in the file is a compile error that names the file, the
-/// key or element, and the line.
+/// `NAME`, `JOINT_NAMES`, `TOTAL_MASS` and the straight-line functions listed in [`generated`]
+/// (with their operation counts in the type's documentation), and implements
+/// [`RobotDynamics`] for it. After the path, the options `f32` and `batch` add single-precision
+/// and batch variants of the Newton-Euler functions (`docs/variants.md`). The path may name a
+/// robot file (`docs/robot-file.md`), a URDF or a robot file that refers to one
+/// (`docs/urdf.md`). Any problem in the file is a compile error that names the file, the key or
+/// element, and the line.
 #[macro_export]
 macro_rules! dh_robot {
     ($($input:tt)*) => {
         $crate::__private::dh_robot_impl! { [$crate] $($input)* }
     };
 }
+
+/// This page: every function of the API table, for the documentation.
+macro_rules! document_generated_functions {
+    ($({
+        name: $name:ident,
+        with_payload: [$($with_payload:ident)?],
+        inputs: [$first:ident $(, $input:ident)*],
+        output: $output:tt,
+        kind: $kind:ident,
+        variants: [$($variant:ident),*],
+        default: $default:tt,
+        doc: $doc:literal,
+    })*) => {
+        /// What [`dh_robot!`] generates for a robot of `N` joints: associated functions of the
+        /// robot's type, each also a method of [`RobotDynamics`], every joint vector
+        /// `&[f64; N]` in SI units and every wrench in {S}. A function marked "payload" has a
+        /// variant of that name with `payload: &Payload` (fixed to the last link) as its last
+        /// argument; one marked `f32, batch` has `_f32` and `_batch` variants when the macro is
+        /// asked for them. The list is the API table of `dh_core::api`, from which the trait,
+        /// the runtime model and the generator are made. Beside them, for robots the
+        /// base-parameter analysis covers, the type has `base_wrench_regressor` with
+        /// `BASE_PARAMETERS`, `BASE_PARAMETER_NAMES` and `base_parameters()`, for
+        /// identification.
+        ///
+        $(
+            #[doc = concat!(
+                "- `", stringify!($name), "(", stringify!($first), $(", ", stringify!($input),)* ")`",
+                $("; payload: `", stringify!($with_payload), "`",)?
+                $("; `", stringify!($variant), "`",)*
+                ": ", $doc, "."
+            )]
+        )*
+        pub mod generated {}
+    };
+}
+
+dh_core::robot_api!(document_generated_functions);
 
 /// Paths that generated code uses, so that nothing in the caller's scope changes their
 /// meaning. Not part of the public API.
