@@ -162,7 +162,11 @@ fn check_joint_space(
             let gravity = reference(&zeros, &zeros);
             let coriolis = run(function, &tau);
             let sum: Vec<f64> = coriolis.iter().zip(&gravity).map(|(c, g)| c + g).collect();
-            close(&sum, &reference(qd, &zeros), "Coriolis plus gravity torques")
+            close(
+                &sum,
+                &reference(qd, &zeros),
+                "Coriolis plus gravity torques",
+            )
         }
         "gravity_torques" => close(
             &run(function, &tau),
