@@ -1,7 +1,9 @@
-//! Issue 12's evaluation alone (the full case study runs it too): `cargo run --release -p
-//! kuka-case-study --example fused [-- SECONDS REPEATS]`.
+//! The fused study (the base sensor and the drives' torques together) alone (the full case
+//! study runs it too): `cargo run --release -p kuka-case-study --example fused [-- SECONDS
+//! REPEATS]`.
 
-use kuka_case_study::{data, fused};
+use kuka_case_study::data;
+use kuka_case_study::studies::fused;
 
 fn main() {
     let mut args = std::env::args().skip(1);

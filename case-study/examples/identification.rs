@@ -1,15 +1,16 @@
-//! Issue 11's evaluation alone (the full case study runs it too): `cargo run --release -p
+//! The identification study alone (the full case study runs it too): `cargo run --release -p
 //! kuka-case-study --example identification`.
 
 fn main() {
     let result = kuka_case_study::data::kuka_model()
-        .and_then(|file| kuka_case_study::identification::IdentificationStudy::run(&file));
+        .and_then(|file| kuka_case_study::studies::identification::IdentificationStudy::run(&file));
     match result {
         Ok(study) => {
             study.print();
             println!(
                 "{}",
-                serde_json::to_string_pretty(&study.summary()).unwrap_or_default()
+                serde_json::to_string_pretty(&study.summary()["identification"])
+                    .unwrap_or_default()
             );
         }
         Err(e) => {

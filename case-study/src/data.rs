@@ -4,8 +4,13 @@
 //! - `validation/case_study/`: the MuJoCo simulation of the article's trajectory
 //!   (`kuka_simulation.csv`, every logged step's joint state and sensor wrench) and its joint
 //!   positions at 1 kHz (`kuka_encoder_1khz.csv`);
-//! - `validation/collision/` and `validation/collision/mismatch/`: simulated contacts
-//!   (`validation/collision_data.py`), as `.f32z` tables (compressed float32 rows, `f32z.rs`) indexed by `index.json`.
+//! - `validation/collision/`, `validation/collision/mismatch/`, `validation/collision/drives/`
+//!   and `validation/identification/`: simulated contacts and excitations
+//!   (`validation/collision_data.py`, `validation/identification_data.py`), as `.f32z` tables
+//!   (compressed float32 rows, [`crate::f32z`]) indexed by `index.json`;
+//! - `validation/collision/carrying/`: loads carried ([`carrying`]).
+
+pub mod carrying;
 
 use crate::N;
 use dh_dynamics::Wrench;

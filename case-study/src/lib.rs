@@ -1,26 +1,47 @@
-//! The source article's case study on the KUKA KR 1000 titan, against a MuJoCo simulation in
-//! the role of ADAMS (`validation/case_study.py` made the data; see its header for the
-//! trajectory, controller and integrator). The binary (`src/main.rs`) runs it; this library
-//! holds its parts, so that the tests in `tests/` can reach them:
+//! The source article's case study on the KUKA KR 1000 titan: the generated base-wrench
+//! compensation against a MuJoCo simulation in the role of ADAMS (the article's Table 2;
+//! `validation/case_study.py` made the data, see its header for the trajectory, controller and
+//! integrator), and the base force/torque sensor's collision monitor on simulated contacts.
+//! The binary (`src/main.rs`) runs every study, prints its figures, and writes `summary.json`,
+//! the identified robot file and the plots; this library holds the parts, so that the tests in
+//! `tests/` and the examples in `examples/` can reach them.
 //!
-//! - [`data`]: the committed recordings under `validation/` and the robot file;
-//! - [`measurement`]: the seeded sensor and encoder model, and the state estimated from
-//!   encoder positions;
-//! - [`evaluation`]: the compensation's errors (the article's Table 2), collision trials,
-//!   false positives, identification;
-//! - [`report`]: the printed tables and `summary.json`;
+//! The studies ([`studies`], each with `run`, `print` and `summary`):
+//! [`studies::compensation`], [`studies::collision`], [`studies::mismatch`],
+//! [`studies::identification`], [`studies::carrying`], [`studies::fused`].
+//!
+//! What they share:
+//!
+//! - [`data`]: the committed recordings under `validation/` and the robot file
+//!   ([`data::carrying`]: the carrying dataset);
+//! - [`f32z`]: the collision datasets' compressed table format;
+//! - [`batch`]: base wrenches of whole logs, eight states per call of the batch function;
+//! - [`measurement`]: the seeded sensor, encoder and drive models, and the state estimated
+//!   from encoder positions;
+//! - [`settings`]: the base monitor's settings the studies share, and how long they replay;
+//! - [`replay`]: the tare, one sample measured and fed to the monitor, the contact-free cycles
+//!   back to back;
+//! - [`contact`]: where a simulated contact really was, and whether a pusher could reach it;
+//! - [`detection`]: detection by the base sensor evaluated on a collision dataset, its figures
+//!   printed and summarised;
+//! - [`drives`]: the drives' side of fused detection;
+//! - [`stats`]: percentiles, fractions, maxima, root mean squares;
+//! - [`report`]: the files written and `summary.json` put together;
 //! - [`plots`]: the figures, as SVG and PNG.
 
 pub mod batch;
-pub mod carrying;
+pub mod contact;
 pub mod data;
-pub mod evaluation;
+pub mod detection;
+pub mod drives;
 pub mod f32z;
-pub mod fused;
-pub mod identification;
 pub mod measurement;
 pub mod plots;
+pub mod replay;
 pub mod report;
+pub mod settings;
+pub mod stats;
+pub mod studies;
 
 dh_dynamics::dh_robot!("../robots/kuka_kr1000.yaml", batch);
 

@@ -3,7 +3,9 @@
 
 use dh_dynamics::RuntimeRobot;
 use kuka_case_study::data::{self, kuka_model, load_collision};
-use kuka_case_study::evaluation::{self, evaluate, identified_model_config};
+use kuka_case_study::detection::evaluate;
+use kuka_case_study::settings::{exact_model_config, identified_model_config};
+use kuka_case_study::studies::mismatch::identify;
 use kuka_case_study::{Robot, N};
 
 #[test]
@@ -12,15 +14,7 @@ fn collision_detection_with_the_exact_model() {
     let data = load_collision(data::COLLISION).unwrap();
     // Each trial with two noise draws and a minute of contact-free replay here; the
     // binary runs eight draws and the hour.
-    let r = evaluate(
-        &Robot,
-        &data,
-        &model,
-        evaluation::exact_model_config(),
-        2026,
-        2,
-        60.0,
-    );
+    let r = evaluate(&Robot, &data, &model, exact_model_config(), 2026, 2, 60.0);
     // The goals met: detection, no false alarms, impacts detected within 10 ms.
     assert!(
         r.detection_rate(100.0).unwrap() >= 0.99,
@@ -54,7 +48,7 @@ fn identification_brings_the_mismatched_robot_back() {
     let model = kuka_model().unwrap();
     let data = load_collision(data::COLLISION_MISMATCH).unwrap();
     // Every 10th sample of the excitation here; the binary takes all of them.
-    let identified = evaluation::identify(&data, &model, 2029, 10).unwrap();
+    let identified = identify(&data, &model, 2029, 10).unwrap();
     // From hundreds of N*m down to the sensor's noise (5 N, 5 N*m) and a little.
     assert!(
         identified.rms_before[4] > 100.0,

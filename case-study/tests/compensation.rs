@@ -3,8 +3,8 @@
 
 use dh_dynamics::Wrench;
 use kuka_case_study::data::load_simulation;
-use kuka_case_study::evaluation::table2;
 use kuka_case_study::measurement::estimate;
+use kuka_case_study::studies::compensation::table2;
 use kuka_case_study::{Robot, AXES, N};
 
 #[test]

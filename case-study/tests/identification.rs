@@ -1,9 +1,9 @@
-//! Issue 11's evaluation on one simulated robot (seed 1, the one whose controller leaves the
+//! The identification study on one simulated robot (seed 1, the one whose controller leaves the
 //! largest residual); the binary runs all three seeds and the detection figures.
 
 use kuka_case_study::data::{kuka_model, load_collision, with_links};
-use kuka_case_study::identification::{fit_seed, LoggedState, IDENTIFICATION};
 use kuka_case_study::measurement::Measurement;
+use kuka_case_study::studies::identification::{fit_seed, LoggedState, IDENTIFICATION};
 
 #[test]
 fn identified_from_the_controllers_logs_predicts_held_out_cycles_as_the_true_parameters_do() {

@@ -1,20 +1,21 @@
-//! Issue 11's evaluation: the simulated KUKA differs from its file by masses +-5 %, centres of
-//! mass +-20 mm and inertias +-20 % (three seeds, `validation/identification_data.py`). Its
-//! 60 s excitation, read as the controller logs it (encoder positions, the raw sensor with
-//! noise, offset, drift and quantisation), goes through the code path of `dh identify` (the
-//! log read from CSV text, the constrained fit) twice: from a log of positions alone (qd and
-//! qdd estimated offline) and from one that also carries the controller's commanded velocity
-//! and feed-forward acceleration (what the monitor is handed online). The production cycles,
+//! Identification from the controller's logs, of a robot further off its file than the
+//! mismatched one: the simulated KUKA differs from its file by masses +-5 %, centres of mass
+//! +-20 mm and inertias +-20 % (three seeds, `validation/identification_data.py`). Its 60 s
+//! excitation, read as the controller logs it (encoder positions, the raw sensor with noise,
+//! offset, drift and quantisation), goes through the code path of `dh identify` (the log read
+//! from CSV text, the constrained fit) twice: from a log of positions alone (qd and qdd
+//! estimated offline) and from one that also carries the controller's commanded velocity and
+//! feed-forward acceleration (what the monitor is handed online). The production cycles,
 //! which the fits never saw, are held out and read both ways; the simulated robot's true
 //! parameters go through the same path, as the reference for what the parameters can do (the
-//! rest is the state the log hands over, which no parameters fix). Then
-//! collision detection with the identified models and the exact-model thresholds.
+//! rest is the state the log hands over, which no parameters fix). Then collision detection
+//! with the identified models and the exact-model thresholds.
 
 use crate::data::{load_collision, with_links, Dataset, Row};
-use crate::evaluation::{
-    evaluate, exact_model_config, identified_model_config, Results, HOUR, NOISE_REPEATS,
-};
+use crate::detection::{evaluate, DetectionResults};
 use crate::measurement::Measurement;
+use crate::settings::{exact_model_config, identified_model_config, HOUR, NOISE_REPEATS};
+use crate::stats::RootMeanSquare;
 use crate::N;
 use dh_dynamics::{Robot, RuntimeRobot, Wrench};
 use dh_identification::log::{read_log, DerivativeFilter, Log};
@@ -112,6 +113,21 @@ impl HeldOut {
             &mut self.true_parameters,
         ]
     }
+
+    /// The RMS over the rows of every part (each part's residual RMS and its rows).
+    fn pooled<'a>(parts: impl Iterator<Item = (&'a HeldOut, usize)> + Clone) -> HeldOut {
+        let mut pooled = HeldOut::default();
+        for (m, views) in pooled.each_mut().into_iter().enumerate() {
+            for state in LOGGED_STATES {
+                let mut rms = RootMeanSquare::default();
+                for (part, rows) in parts.clone() {
+                    rms.add(part.each()[m].get(state), rows as f64);
+                }
+                *views.get_mut(state) = rms.value();
+            }
+        }
+        pooled
+    }
 }
 
 /// One simulated robot's two identifications and their held-out residuals.
@@ -131,7 +147,7 @@ pub struct SeedResult {
     pub seed: u64,
     pub fits: SeedFits,
     /// Collision detection, in the order of [`Detection::ALL`].
-    pub detection: Vec<Results>,
+    pub detection: Vec<DetectionResults>,
 }
 
 pub struct IdentificationStudy {
@@ -232,9 +248,8 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
     let fits = [&fit, &fit_from_encoders];
     let true_offsets = training.each_ref().map(|log| offset_alone(&truth, log));
     // The held-out production cycles, measured by the same sensor (its noise draws go on; its
-    // drift is at each cycle's own time), read both ways.
-    let mut sums = HeldOut::default();
-    let mut count = 0usize;
+    // drift is at each cycle's own time), read both ways; each cycle's RMS and its rows.
+    let mut cycles = Vec::new();
     for (k, cycle) in data.free.iter().enumerate() {
         let held = logs(
             &format!("production_{k}.csv"),
@@ -243,6 +258,7 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
             PRODUCTION_CUTOFF_HZ,
         )?;
         let rows = cycle.len();
+        let mut rms = HeldOut::default();
         for (v, (state, log)) in LOGGED_STATES.into_iter().zip(&held).enumerate() {
             let models = [
                 (file, &fits[v].identified.file_offset),
@@ -253,28 +269,18 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
                 ),
                 (&truth, &true_offsets[v]),
             ];
-            for (views, (robot, offset)) in sums.each_mut().into_iter().zip(models) {
-                let rms = residual_rms(robot, offset, log, 0..rows);
-                for (s, r) in views.get_mut(state).iter_mut().zip(rms) {
-                    *s += r * r * rows as f64;
-                }
+            for (views, (robot, offset)) in rms.each_mut().into_iter().zip(models) {
+                *views.get_mut(state) = residual_rms(robot, offset, log, 0..rows);
             }
         }
-        count += rows;
-    }
-    let mut held_out = sums;
-    for views in held_out.each_mut() {
-        for state in LOGGED_STATES {
-            let v = views.get_mut(state);
-            *v = v.map(|s| (s / count.max(1) as f64).sqrt());
-        }
+        cycles.push((rms, rows));
     }
     Ok(SeedFits {
         fit,
         fit_from_encoders,
         truth,
-        held_out,
-        held_out_rows: count,
+        held_out: HeldOut::pooled(cycles.iter().map(|(rms, rows)| (rms, *rows))),
+        held_out_rows: cycles.iter().map(|(_, rows)| rows).sum(),
     })
 }
 
@@ -357,7 +363,7 @@ impl Detection {
 }
 
 impl SeedResult {
-    pub fn results(&self, which: Detection) -> &Results {
+    pub fn results(&self, which: Detection) -> &DetectionResults {
         let k = Detection::ALL.iter().position(|&d| d == which).unwrap_or(0);
         &self.detection[k]
     }
@@ -370,22 +376,11 @@ impl IdentificationStudy {
             let data = load_collision(&format!("{IDENTIFICATION}/seed{seed}"))?;
             seeds.push(seed_result(seed, &data, file)?);
         }
-        let total: usize = seeds.iter().map(|s| s.fits.held_out_rows).sum();
-        let mut held_out = HeldOut::default();
-        for (m, pooled) in held_out.each_mut().into_iter().enumerate() {
-            for state in LOGGED_STATES {
-                *pooled.get_mut(state) = std::array::from_fn(|a| {
-                    let sum: f64 = seeds
-                        .iter()
-                        .map(|s| {
-                            s.fits.held_out.each()[m].get(state)[a].powi(2)
-                                * s.fits.held_out_rows as f64
-                        })
-                        .sum();
-                    (sum / total.max(1) as f64).sqrt()
-                });
-            }
-        }
+        let held_out = HeldOut::pooled(
+            seeds
+                .iter()
+                .map(|s| (&s.fits.held_out, s.fits.held_out_rows)),
+        );
         Ok(IdentificationStudy { seeds, held_out })
     }
 
@@ -397,7 +392,7 @@ impl IdentificationStudy {
                 .by_force
                 .iter()
                 .filter(|f| f.force_n == 100.0)
-                .map(|f| f.ramp.1 + f.impact.1)
+                .map(|f| f.detections().trials)
                 .sum();
             (
                 h + r.detection_rate(100.0).unwrap_or(0.0) * trials as f64,
@@ -450,6 +445,7 @@ impl IdentificationStudy {
         })
     }
 
+    /// `summary.json`'s `identification`.
     pub fn summary(&self) -> serde_json::Value {
         let mut summary = serde_json::json!({
             "simulated_errors": "per link: mass +-5 %, centre of mass +-20 mm, principal moments +-20 %; sensor offset, noise 5 N / 5 N*m, drift, quantisation",
@@ -501,7 +497,7 @@ impl IdentificationStudy {
                 target.extend(fields);
             }
         }
-        summary
+        serde_json::json!({ "identification": summary })
     }
 
     pub fn print(&self) {

@@ -1,83 +1,30 @@
-//! Detection that fuses the base sensor with the drives' torques (issue 12): the simulated
-//! contacts of `validation/collision/drives/` (the same trajectories and contacts as the
-//! base-only evaluation, joint friction in the simulated robot, the drive torques logged),
-//! under the base sensor's measurement model and a drive model:
-//!
-//! [`DriveMeasurement`] (torque noise of 0.5 % of each joint's peak, 16-bit converters,
-//! velocities from motor encoders).
+//! Detection that fuses the base sensor with the drives' torques: the simulated contacts of
+//! `validation/collision/drives/` (the same trajectories and contacts as the base-only
+//! studies, joint friction in the simulated robot, the drive torques logged), under the base
+//! sensor's measurement model and the drives' ([`crate::drives`]).
 //!
 //! Friction is identified first from the dataset's contact-free excitation, as measured. The
-//! base monitor ([`crate::evaluation::exact_model_config`]) and the [`JointMonitor`] then run
+//! base monitor ([`crate::settings::exact_model_config`]) and the [`JointMonitor`] then run
 //! side by side on every sample: a contact is detected when either raises it; the joint
 //! residual isolates the touched link to the last responding joint or beyond, and the single
 //! force on those links' capsules that explains both the base impulse and the joints' impulse
 //! over the same interval ([`fit_contact_with_joints`]) gives the link and the point.
+//!
+//! [`JointMonitor`]: dh_dynamics::JointMonitor
 
-use crate::data::{Dataset, Row, Trial};
-use crate::evaluation::{
-    exact_model_config, monitor, percentile, reachable, trial_seed, true_contact,
-};
-use crate::measurement::{DriveMeasurement, Measurement, GEAR_RATIO, TORQUE_NOISE};
+use crate::contact::TrueContact;
+use crate::data::{Dataset, Trial};
+use crate::drives::{self, applied_acceleration_residuals, BaseResiduals, Monitors};
+use crate::measurement::{Measurement, GEAR_RATIO, TORQUE_NOISE};
+use crate::replay::{back_to_back, trial_seed};
+use crate::stats::{fraction, median, p95, Detections};
 use crate::{Robot, N};
 use dh_dynamics::{
-    fit_contact_on, fit_contact_with_joints, identify_friction, CollisionMonitor, ContactFit,
-    ContactImpulse, DriveSample, ImpulseHistory, JointFriction, JointImpulse, JointMonitor,
-    JointMonitorConfig, Payload,
+    fit_contact_on, fit_contact_with_joints, ContactFit, JointFriction, JointImpulse,
 };
 
 /// How often the case study replays each trial with fresh noise here.
 pub const FUSED_REPEATS: usize = 2;
-/// The joint monitor's settings for these drives: thresholds of 7 times the residual's noise
-/// (the torque noise through the observer's first-order filter, a = K dt / (1 + K dt):
-/// sigma sqrt(a / (2 - a))) plus 0.1 % of the drive torque for the friction's and the model's
-/// errors; a joint responds to a contact when its residual reaches its threshold.
-pub fn joint_config(peak: &[f64; N]) -> JointMonitorConfig<N> {
-    let gain = 50.0;
-    let a = gain * 1e-3 / (1.0 + gain * 1e-3);
-    JointMonitorConfig {
-        gain,
-        threshold: peak.map(|p| 7.0 * TORQUE_NOISE * p * (a / (2.0 - a)).sqrt()),
-        torque_fraction: 0.001,
-        debounce_samples: 2,
-        isolation_ratio: 1.0,
-        ..JointMonitorConfig::default()
-    }
-}
-
-/// Friction identified from the dataset's contact-free excitation as the drives measure it.
-pub fn identify(data: &Dataset, peak: &[f64; N], seed: u64) -> Result<JointFriction<N>, String> {
-    let rows = data
-        .identification
-        .as_ref()
-        .ok_or("the dataset has no identification run")?;
-    let mut drives = DriveMeasurement::new(seed, peak);
-    // (t, q, qd, tau) as measured.
-    type Measured = (f64, [f64; N], [f64; N], [f64; N]);
-    let measured: Vec<Measured> = rows
-        .iter()
-        .map(|r| {
-            let d = r.drive.as_ref().ok_or("a row without drive columns")?;
-            let q = Measurement::encoder(&r.q);
-            Ok((
-                r.t,
-                q,
-                drives.velocity(&r.q, &d.qd, 1e-3),
-                drives.torque(&d.tau),
-            ))
-        })
-        .collect::<Result<_, String>>()?;
-    identify_friction(
-        &Robot,
-        &Payload::NONE,
-        measured
-            .iter()
-            .map(|(t, q, qd, tau)| DriveSample { t: *t, q, qd, tau }),
-        0.01,
-        100,
-        0.002,
-    )
-    .map_err(|e| e.to_string())
-}
 
 /// How long after the detection the joint residuals are watched for isolating the link, s.
 pub const ISOLATION_WINDOW: f64 = 0.1;
@@ -85,8 +32,9 @@ pub const ISOLATION_WINDOW: f64 = 0.1;
 /// What the fused evaluation measured.
 #[derive(Default)]
 pub struct FusedResults {
-    /// (detected, trials) of the 100 N contacts, fused and by the joint residual alone.
-    pub detected_100n: (usize, usize),
+    /// The 100 N contacts, fused.
+    pub detected_100n: Detections,
+    /// Of them, those the joint residual raised.
     pub detected_100n_joint_only: usize,
     /// Delays of the detected 100 N contacts, ms: fused (ramps and impacts together).
     pub delays_100n: Vec<f64>,
@@ -120,9 +68,9 @@ pub struct Outcome {
 }
 
 impl Outcome {
-    fn of(fit: &ContactFit, truth: &nalgebra::Vector3<f64>, trial: &Trial) -> Self {
+    fn of(fit: &ContactFit, truth: &TrueContact, trial: &Trial) -> Self {
         Outcome {
-            error_mm: (fit.point - truth).norm() * 1e3,
+            error_mm: truth.error_mm(&fit.point),
             right_link: fit.link + 1 == trial.link,
         }
     }
@@ -141,10 +89,14 @@ impl Localised {
 
 impl FusedResults {
     pub fn detection_rate_100n(&self) -> f64 {
-        self.detected_100n.0 as f64 / self.detected_100n.1.max(1) as f64
+        self.detected_100n.rate()
+    }
+    /// Of the 100 N contacts, the fraction the joint residual raised.
+    pub fn joint_only_rate_100n(&self) -> f64 {
+        fraction(self.detected_100n_joint_only, self.detected_100n.trials)
     }
     pub fn delay_ms_p95(&self) -> Option<f64> {
-        percentile(&mut self.delays_100n.clone(), 95.0)
+        p95(&self.delays_100n)
     }
     /// The median error of the contacts that `keep` selects, of the fit both impulses give or
     /// (`base_only`) of the base impulse's.
@@ -153,16 +105,16 @@ impl FusedResults {
         keep: impl Fn(&Localised) -> bool,
         base_only: bool,
     ) -> Option<f64> {
-        let mut errors: Vec<f64> = (self.localised.iter().filter(|l| keep(l)))
+        let errors: Vec<f64> = (self.localised.iter().filter(|l| keep(l)))
             .map(|l| l.outcome(base_only).error_mm)
             .collect();
-        percentile(&mut errors, 50.0)
+        median(&errors)
     }
     /// The fraction of the contacts that `keep` selects localised on the right link.
     pub fn right_link_fraction(&self, keep: impl Fn(&Localised) -> bool, base_only: bool) -> f64 {
         let kept = || self.localised.iter().filter(|l| keep(l));
         let right = kept().filter(|l| l.outcome(base_only).right_link).count();
-        right as f64 / kept().count().max(1) as f64
+        fraction(right, kept().count())
     }
     /// On how many contacts the joints' impulse brought the fit nearer, and on how many
     /// farther, than the base impulse's alone.
@@ -175,113 +127,6 @@ impl FusedResults {
         };
         (count(true), count(false))
     }
-}
-
-/// Both monitors of one run, tared on the first cycle's rest.
-struct Monitors {
-    base: CollisionMonitor<Robot, N>,
-    joint: JointMonitor<Robot, N>,
-    sensor: Measurement,
-    drives: DriveMeasurement,
-    /// Each joint's peak drive torque (its noise is a fraction of it).
-    peak: [f64; N],
-    /// The joint observer's running impulse over the last half second.
-    history: Box<ImpulseHistory<N, 512>>,
-}
-
-impl Monitors {
-    fn new(seed: u64, peak: &[f64; N], friction: JointFriction<N>, rest: &[Row]) -> Self {
-        let mut sensor = Measurement::new(seed);
-        let base = monitor(Robot, exact_model_config(), rest, &mut sensor);
-        Monitors {
-            base,
-            joint: JointMonitor::new(Robot, joint_config(peak), friction).expect("valid settings"),
-            sensor,
-            drives: DriveMeasurement::new(seed ^ 0x5eed, peak),
-            peak: *peak,
-            history: Box::default(),
-        }
-    }
-
-    /// The recorded cycles are not continuous with each other: the observer and the velocity
-    /// estimate start again at each (the base monitor carries on).
-    fn new_recording(&mut self) {
-        self.joint.reset();
-        self.drives.restart();
-    }
-
-    /// The base monitor's contact impulse and the joints' impulse over the same samples.
-    fn impulses(&self) -> Option<(ContactImpulse<N>, Option<[f64; N]>)> {
-        let c = self.base.contact_impulse()?;
-        Some((c, self.history.between(c.integrated_from, c.end)))
-    }
-
-    /// One sample at time t: whether either monitor raised a contact, and each joint's
-    /// |residual| / threshold.
-    fn update(&mut self, t: f64, row: &Row) -> (bool, bool, [f64; N]) {
-        let d = row.drive.expect("the drives dataset");
-        let raw = self.sensor.sensor(&row.wrench, t);
-        let q = Measurement::encoder(&row.q);
-        let qd = self.drives.velocity(&row.q, &d.qd, 1e-3);
-        let tau = self.drives.torque(&d.tau);
-        let base = self
-            .base
-            .update(t, &raw, &q, &row.qd, &row.qdd)
-            .is_ok_and(|s| s.event.is_some());
-        let (joint, ratios) = match self.joint.update(t, &q, &qd, &tau) {
-            Ok(s) => {
-                self.history.push(t, &s);
-                (
-                    s.event.is_some(),
-                    std::array::from_fn(|i| s.residual[i].abs() / s.threshold[i]),
-                )
-            }
-            Err(_) => (false, [0.0; N]),
-        };
-        (base, joint, ratios)
-    }
-}
-
-/// What the base compensation is left with on the contact-free cycles (clean sensor, RMS per
-/// axis) with the accelerations the controller hands it (`qdd_ff`, at `qd_cmd`), and with the
-/// accelerations the measured drive torques give at the drives' velocities,
-/// `forward_dynamics(q, qd, tau - friction(qd) + r)` (r: the joint residual, the contact's
-/// torque), which would show the base a contact's whole wrench once the observer has
-/// converged, instead of after the servo's response.
-pub fn applied_acceleration_residuals(
-    data: &Dataset,
-    peak: &[f64; N],
-    friction: JointFriction<N>,
-    seed: u64,
-) -> ([f64; 6], [f64; 6]) {
-    let mut joint = JointMonitor::new(Robot, joint_config(peak), friction).expect("valid settings");
-    let mut drives = DriveMeasurement::new(seed, peak);
-    let (mut commanded, mut applied, mut count) = ([0.0; 6], [0.0; 6], 0.0f64);
-    for cycle in &data.free {
-        joint.reset();
-        drives.restart();
-        for row in cycle {
-            let d = row.drive.expect("the drives dataset");
-            let q = Measurement::encoder(&row.q);
-            let qd = drives.velocity(&row.q, &d.qd, 1e-3);
-            let tau = drives.torque(&d.tau);
-            let Ok(status) = joint.update(row.t, &q, &qd, &tau) else {
-                continue;
-            };
-            let f = friction.torque(&qd);
-            let net: [f64; N] = std::array::from_fn(|i| tau[i] - f[i] + status.residual[i]);
-            let qdd = Robot::forward_dynamics(&q, &qd, &net);
-            let with_applied = row.wrench - Robot::base_wrench(&q, &qd, &qdd);
-            let with_commanded = row.wrench - Robot::base_wrench(&q, &row.qd, &row.qdd);
-            for k in 0..6 {
-                applied[k] += with_applied.to_array()[k].powi(2);
-                commanded[k] += with_commanded.to_array()[k].powi(2);
-            }
-            count += 1.0;
-        }
-    }
-    let rms = |s: [f64; 6]| s.map(|v| (v / count.max(1.0)).sqrt());
-    (rms(commanded), rms(applied))
 }
 
 /// Every trial `repeats` times with fresh noise, and the contact-free cycles for
@@ -304,21 +149,13 @@ pub fn evaluate_fused(
         }
     }
     let mut m = Monitors::new(seed ^ 0xf00d, peak, friction, rest);
-    let mut t = 0.0;
-    'hour: loop {
-        for cycle in &data.free {
+    r.collision_free_seconds = back_to_back(&data.free, free_seconds, |sample| {
+        if sample.starts_cycle {
             m.new_recording();
-            for row in cycle {
-                t += 1e-3;
-                let (base, joint, _) = m.update(t, row);
-                r.false_positives += usize::from(base || joint);
-            }
-            if t >= free_seconds {
-                break 'hour;
-            }
         }
-    }
-    r.collision_free_seconds = t;
+        let s = m.update(sample.t, sample.row);
+        r.false_positives += usize::from(s.base || s.joint);
+    });
     r
 }
 
@@ -329,17 +166,17 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
     // Per joint, the largest |residual| / threshold within ISOLATION_WINDOW of the detection.
     let mut peak = [0.0f64; N];
     for row in &trial.rows {
-        let (base, joint, ratios) = m.update(row.t, row);
+        let s = m.update(row.t, row);
         if fused.is_some_and(|d: f64| row.t - trial.onset <= d + ISOLATION_WINDOW) {
-            for (p, r) in peak.iter_mut().zip(ratios) {
+            for (p, r) in peak.iter_mut().zip(s.ratios) {
                 *p = p.max(r);
             }
         }
-        if (base || joint) && row.t + 1e-9 < trial.onset {
+        if (s.base || s.joint) && row.t + 1e-9 < trial.onset {
             r.trial_false_alarms += 1;
-        } else if base || joint {
+        } else if s.base || s.joint {
             fused.get_or_insert(row.t - trial.onset);
-            if joint {
+            if s.joint {
                 joint_only.get_or_insert(row.t - trial.onset);
             }
         }
@@ -348,8 +185,7 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
         }
     }
     if trial.peak_n == 100.0 {
-        r.detected_100n.1 += 1;
-        r.detected_100n.0 += usize::from(fused.is_some());
+        r.detected_100n.add(fused.is_some());
         r.detected_100n_joint_only += usize::from(joint_only.is_some());
         if let Some(delay) = fused {
             r.delays_100n.push(delay * 1e3);
@@ -363,18 +199,19 @@ fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mu
     // gives it no torque); the base impulse's fit chooses among them.
     let isolation = m.joint.config().isolation_ratio;
     let responding = peak.iter().rposition(|&p| p >= isolation).unwrap_or(0);
-    let Some((contact, joint_impulse)) = impulse.or_else(|| m.impulses()) else {
+    let Some(impulses) = impulse.or_else(|| m.impulses()) else {
         return;
     };
     let candidates: [bool; N] = std::array::from_fn(|i| i >= responding);
-    let (truth, push) = true_contact(robot, &contact.pose, trial);
-    // As in the base-only evaluation: a contact that no pusher could reach at the impulse's
-    // pose (the robot has moved into its path) is left out.
-    if !reachable(&contact.pose, trial.link, &truth, &push) {
+    let contact = impulses.base;
+    let truth = TrueContact::at(robot, &contact.pose, trial);
+    // As in the base-only studies: a contact that no pusher could reach at the impulse's pose
+    // (the robot has moved into its path) is left out.
+    if !truth.reachable(&contact.pose, trial.link) {
         r.unreachable += 1;
         return;
     }
-    let Some(impulse) = joint_impulse else {
+    let Some(impulse) = impulses.joints else {
         r.without_joint_impulse += 1;
         return;
     };
@@ -405,9 +242,8 @@ pub struct FusedStudy {
     pub friction: JointFriction<N>,
     pub results: FusedResults,
     pub repeats: usize,
-    /// [`applied_acceleration_residuals`]: commanded, applied.
-    pub residual_commanded: [f64; 6],
-    pub residual_applied: [f64; 6],
+    /// [`applied_acceleration_residuals`].
+    pub base_residuals: BaseResiduals,
 }
 
 fn numbers<const K: usize>(value: &serde_json::Value, what: &str) -> Result<[f64; K], String> {
@@ -421,8 +257,16 @@ fn numbers<const K: usize>(value: &serde_json::Value, what: &str) -> Result<[f64
         .map_err(|_| format!("drives/index.json: {what} is not {K} numbers"))
 }
 
+/// The relative errors of the identified friction: the worst joint's, viscous and Coulomb.
+#[derive(Clone, Copy, Debug)]
+pub struct FrictionError {
+    pub viscous: f64,
+    pub coulomb: f64,
+}
+
 impl FusedStudy {
-    /// Friction identified, then every trial `repeats` times and `free_seconds` contact-free.
+    /// Friction identified, then every trial `repeats` times and `free_seconds` contact-free,
+    /// against `robot` (the robot file's model) as the truth.
     pub fn run(
         robot: &dh_dynamics::Robot,
         repeats: usize,
@@ -444,32 +288,30 @@ impl FusedStudy {
         )
         .map_err(|e| e.to_string())?;
         let data = crate::data::load_collision(dir)?;
-        let friction = identify(&data, &peak, 2041)?;
+        let friction = drives::identify(&data, &peak, 2041)?;
         let results = evaluate_fused(&data, robot, &peak, friction, 2042, repeats, free_seconds);
-        let (residual_commanded, residual_applied) =
-            applied_acceleration_residuals(&data, &peak, friction, 2043);
+        let base_residuals = applied_acceleration_residuals(&data, &peak, friction, 2043);
         Ok(FusedStudy {
             peak,
             true_friction,
             friction,
             results,
             repeats,
-            residual_commanded,
-            residual_applied,
+            base_residuals,
         })
     }
 
     /// The largest relative error of the identified friction, viscous and Coulomb.
-    pub fn friction_error(&self) -> (f64, f64) {
+    pub fn friction_error(&self) -> FrictionError {
         let worst = |a: &[f64; N], b: &[f64; N]| {
             (0..N)
                 .map(|i| (a[i] - b[i]).abs() / b[i].abs())
                 .fold(0.0, f64::max)
         };
-        (
-            worst(&self.friction.viscous, &self.true_friction.viscous),
-            worst(&self.friction.coulomb, &self.true_friction.coulomb),
-        )
+        FrictionError {
+            viscous: worst(&self.friction.viscous, &self.true_friction.viscous),
+            coulomb: worst(&self.friction.coulomb, &self.true_friction.coulomb),
+        }
     }
 
     pub fn print(&self) {
@@ -478,18 +320,18 @@ impl FusedStudy {
             "\nFused detection (base sensor + drive torques), {} noise draws per trial",
             self.repeats
         );
-        let (v, c) = self.friction_error();
+        let error = self.friction_error();
         println!(
             "  friction identified: viscous {:?} N*m*s/rad, Coulomb {:?} N*m (worst errors {:.1} %, {:.1} %)",
             self.friction.viscous.map(|x| (x * 1000.0).round() / 1000.0),
             self.friction.coulomb.map(|x| (x * 1000.0).round() / 1000.0),
-            100.0 * v,
-            100.0 * c
+            100.0 * error.viscous,
+            100.0 * error.coulomb
         );
         println!(
             "  100 N detected {:.1} % (joint residual alone {:.1} %), delay p95 {:.1} ms",
             100.0 * r.detection_rate_100n(),
-            100.0 * r.detected_100n_joint_only as f64 / r.detected_100n.1.max(1) as f64,
+            100.0 * r.joint_only_rate_100n(),
             r.delay_ms_p95().unwrap_or(f64::NAN)
         );
         println!(
@@ -499,8 +341,8 @@ impl FusedStudy {
         let show = |v: &[f64; 6]| v.map(|x| format!("{x:.1}")).join(" ");
         println!(
             "  base residual RMS contact-free (clean sensor), commanded qdd: {}\n    with the applied torques' qdd: {}",
-            show(&self.residual_commanded),
-            show(&self.residual_applied)
+            show(&self.base_residuals.commanded),
+            show(&self.base_residuals.applied)
         );
         for (what, base_only) in [("both impulses", false), ("base impulse alone", true)] {
             let median = |keep: &dyn Fn(&Localised) -> bool| {
@@ -524,33 +366,30 @@ impl FusedStudy {
             r.unreachable
         );
     }
-}
 
-impl FusedStudy {
     /// `summary.json`'s `collision_fused`: the keys of `collision`'s figures plus `right_link`
     /// (`localisation_error_mm_median` over every force, as there; the goal's 100 N figure
     /// beside it), and the same contacts' fit of the base impulse alone.
     pub fn summary(&self) -> serde_json::Value {
         let r = &self.results;
-        let (v, c) = self.friction_error();
+        let error = self.friction_error();
         let (nearer, farther) = r.nearer_and_farther_with_joints();
-        serde_json::json!({
+        let at_100n = |l: &Localised| l.peak_n == 100.0;
+        serde_json::json!({ "collision_fused": {
             "detection_rate_100n": r.detection_rate_100n(),
-            "detection_rate_100n_joint_residual_alone":
-                r.detected_100n_joint_only as f64 / r.detected_100n.1.max(1) as f64,
+            "detection_rate_100n_joint_residual_alone": r.joint_only_rate_100n(),
             "delay_ms_p95": r.delay_ms_p95(),
             "false_positives": r.false_positives,
             "collision_free_seconds": r.collision_free_seconds,
             "false_alarms_before_onset_in_trials": r.trial_false_alarms,
             "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, false),
-            "localisation_error_mm_median_100n":
-                r.localisation_error_mm_median(|l| l.peak_n == 100.0, false),
+            "localisation_error_mm_median_100n": r.localisation_error_mm_median(at_100n, false),
             "localisation_error_mm_median_100n_ramps":
-                r.localisation_error_mm_median(|l| l.peak_n == 100.0 && !l.impact, false),
+                r.localisation_error_mm_median(|l| at_100n(l) && !l.impact, false),
             "localisation_error_mm_median_100n_impacts":
-                r.localisation_error_mm_median(|l| l.peak_n == 100.0 && l.impact, false),
+                r.localisation_error_mm_median(|l| at_100n(l) && l.impact, false),
             "right_link": r.right_link_fraction(|_| true, false),
-            "right_link_100n": r.right_link_fraction(|l| l.peak_n == 100.0, false),
+            "right_link_100n": r.right_link_fraction(at_100n, false),
             "joint_impulse_brought_the_fit_nearer_and_farther": [nearer, farther],
             "localised_contacts": r.localised.len(),
             "unreachable_contacts_left_out": r.unreachable,
@@ -558,27 +397,26 @@ impl FusedStudy {
             "localised_by": "the single force on the capsules that explains the base impulse and the joints' impulse together",
             "base_impulse_alone": {
                 "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, true),
-                "localisation_error_mm_median_100n":
-                    r.localisation_error_mm_median(|l| l.peak_n == 100.0, true),
+                "localisation_error_mm_median_100n": r.localisation_error_mm_median(at_100n, true),
                 "right_link": r.right_link_fraction(|_| true, true),
-                "right_link_100n": r.right_link_fraction(|l| l.peak_n == 100.0, true),
+                "right_link_100n": r.right_link_fraction(at_100n, true),
             },
             "base_residual_rms_contact_free": {
-                "commanded_acceleration": self.residual_commanded.to_vec(),
-                "applied_torque_acceleration": self.residual_applied.to_vec(),
+                "commanded_acceleration": self.base_residuals.commanded.to_vec(),
+                "applied_torque_acceleration": self.base_residuals.applied.to_vec(),
             },
             "noise_repeats": self.repeats,
             "friction_identified": {
                 "viscous_nm_s_per_rad": self.friction.viscous.to_vec(),
                 "coulomb_nm": self.friction.coulomb.to_vec(),
-                "worst_error_viscous": v,
-                "worst_error_coulomb": c,
+                "worst_error_viscous": error.viscous,
+                "worst_error_coulomb": error.coulomb,
             },
             "drives": {
                 "torque_noise_of_peak": TORQUE_NOISE,
                 "peak_torque_nm": self.peak.to_vec(),
                 "gear_ratio": GEAR_RATIO,
             },
-        })
+        }})
     }
 }

@@ -1,0 +1,21 @@
+//! The case study as studies, one module each, with one convention: `run` computes the study's
+//! result, `print` writes its tables and lines to standard output, and `summary` gives its part
+//! of `summary.json`, an object of top-level keys that [`crate::report::summary_text`] merges
+//! with the other studies' parts.
+//!
+//! - [`compensation`]: the compensation's errors against the simulated sensor, the article's
+//!   Table 2;
+//! - [`collision`]: detection by the base sensor with the exact model;
+//! - [`mismatch`]: the same on a robot that differs from its file, with raised thresholds and
+//!   with the model identified from it;
+//! - [`identification`]: identification from the controller's logs of robots further off
+//!   their file, held-out residuals, detection with the identified models;
+//! - [`carrying`]: payloads announced, estimated and adopted, contacts while carrying;
+//! - [`fused`]: detection fusing the base sensor with the drives' torques.
+
+pub mod carrying;
+pub mod collision;
+pub mod compensation;
+pub mod fused;
+pub mod identification;
+pub mod mismatch;
