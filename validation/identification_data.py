@@ -18,7 +18,7 @@ evaluation loads them the same way):
   trials.f32z          100 N contacts, ramps and impacts, on the production trajectories.
 
 The sensor model (noise, offset, drift, quantisation) and encoder quantisation are applied by
-the Rust evaluation from a seed (case-study/src/identification.rs).
+the Rust evaluation from a seed (case-study/src/studies/identification.rs).
 
     python identification_data.py [--seeds 1 2 3] [--trials-per-case N] [--out DIR]
 """
