@@ -503,7 +503,7 @@ impl IdentificationStudy {
     pub fn print(&self) {
         let axes = |v: &[f64; 6]| v.map(|x| format!("{x:8.2}")).join(" ");
         let h = &self.held_out;
-        println!("\n== Identification (issue 11): KUKA 5 % / 20 mm / 20 % off its file, 3 seeds, 60 s excitation");
+        println!("\n== Identification from the controller's logs: KUKA 5 % / 20 mm / 20 % off its file, 3 seeds, 60 s excitation");
         for (state, title) in [
             (
                 LoggedState::Controller,
