@@ -12,6 +12,7 @@
 //! `constrained.rs`), not projected afterwards.
 
 mod constrained;
+mod normal_equations;
 pub mod workflow;
 
 pub use workflow::{
@@ -21,12 +22,11 @@ pub use workflow::{
 use dh_core::inertia::{from_inertial_parameters, PARAMETERS};
 use dh_core::pseudo_inertia::Vector;
 use dh_core::Wrench;
-use dh_model::base_parameters::{
-    base_parameters, full_name, full_parameters, full_regressors, BATCH,
-};
+use dh_model::base_parameters::{base_parameters, full_name, full_parameters};
 use dh_model::chain::{link_to_step_frame, BodyInertia, Chain};
 use dh_model::model::{Inertia, Link, Robot};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use normal_equations::DataSums;
 
 /// Parameters per link: m, MSx, MSy, MSz, Jxx, Jxy, Jxz, Jyy, Jyz, Jzz.
 const PER_LINK: usize = PARAMETERS;
@@ -52,11 +52,6 @@ pub struct Prior {
     /// The sensor's noise per sample and axis (N and N*m): weighs the data against the prior.
     pub sensor_sigma: f64,
 }
-
-/// Beyond these magnitudes a sample is no robot's: |q| rad (m), |qd| rad/s, |qdd| rad/s^2,
-/// each wrench component N (N*m). Refused before solving, so that an absurd sample cannot
-/// turn the solution into NaN.
-const SAMPLE_LIMITS: [f64; 4] = [1e4, 1e4, 1e6, 1e10];
 
 impl Prior {
     /// Every setting finite and positive, or which one is not.
@@ -191,109 +186,68 @@ pub fn identify<'a>(
 ) -> Result<Identified, String> {
     prior.validate()?;
     let chain = Chain::without_regrouping(robot);
-    let n = chain.steps.len();
-    let bodies = n + 1;
-    let full = PER_LINK * bodies;
-    let unknowns = full + 6;
     let nominal = full_parameters(&chain);
-    // Normal equations of the data, accumulated sample by sample, and the sums the residual
-    // RMS needs: (W x - y)^2 = x^T (W^T W) x - 2 x^T W^T y + y^T y, per axis.
-    let mut normal = DMatrix::<f64>::zeros(unknowns, unknowns);
-    let mut rhs = DVector::<f64>::zeros(unknowns);
-    let mut per_axis: Vec<(DMatrix<f64>, DVector<f64>, f64)> = (0..6)
-        .map(|_| {
-            (
-                DMatrix::zeros(unknowns, unknowns),
-                DVector::zeros(unknowns),
-                0.0,
-            )
-        })
-        .collect();
-    let mut count = 0usize;
-    let mut column = DVector::<f64>::zeros(unknowns);
-    let mut row = DMatrix::<f64>::zeros(6, unknowns);
+    let sums = DataSums::accumulate(&chain, samples)?;
+    let file_offset = sums.offset_alone(&nominal);
+    let rms_before = sums.rms(&unknowns_of(&nominal, &file_offset));
+    let problem = regularised_problem(&chain, &sums, prior, &nominal);
+    let (solution, constrained) = physically_possible_solution(&problem)?;
+    let rms_after = sums.rms(&solution);
+    let (identified, massless) = identified_robot(robot, &solution, &problem.fixed)?;
+    let full = sums.full;
+    let statistics = base_statistics(robot, &problem.data_normal, &nominal, &solution, full);
+    Ok(Identified {
+        robot: identified,
+        sensor_offset: Wrench::from_array(core::array::from_fn(|a| solution[full + a])),
+        file_offset: Wrench::from_array(file_offset),
+        rms_before,
+        rms_after,
+        samples: sums.count,
+        massless,
+        base: statistics.base,
+        unseen: statistics.unseen,
+        condition_number: statistics.condition_number,
+        constrained,
+    })
+}
+
+/// The unknowns' vector: the full parameters, then the sensor offset.
+fn unknowns_of(full_parameters: &[f64], offset: &[f64; 6]) -> DVector<f64> {
+    let full = full_parameters.len();
+    let mut x = DVector::zeros(full + 6);
+    x.rows_mut(0, full)
+        .copy_from(&DVector::from_column_slice(full_parameters));
     for a in 0..6 {
-        row[(a, full + a)] = 1.0;
+        x[full + a] = offset[a];
     }
-    // The regressors of BATCH samples at a time (one pass of the recursion on lanes), then
-    // each sample's rank-one updates of the sums in place.
-    let mut pending: Vec<([Vec<f64>; 3], [f64; 6])> = Vec::with_capacity(BATCH);
-    let mut accumulate = |pending: &mut Vec<([Vec<f64>; 3], [f64; 6])>| {
-        let regressors = full_regressors(&chain, pending.len(), |k| pending[k].0.clone());
-        for (w, (_, wrench)) in regressors.iter().zip(pending.iter()) {
-            row.view_mut((0, 0), (6, full)).copy_from(w);
-            for (a, (axis_normal, axis_rhs, axis_square)) in per_axis.iter_mut().enumerate() {
-                column.copy_from(&row.row(a).transpose());
-                axis_normal.ger(1.0, &column, &column, 1.0);
-                axis_rhs.axpy(wrench[a], &column, 1.0);
-                *axis_square += wrench[a] * wrench[a];
-            }
-        }
-        count += pending.len();
-        pending.clear();
-    };
-    for (index, sample) in samples.into_iter().enumerate() {
-        if sample.q.len() != n || sample.qd.len() != n || sample.qdd.len() != n {
-            return Err(format!("sample {index} has not {n} joint values"));
-        }
-        let wrench = sample.wrench.to_array();
-        let parts: [(&str, &[f64], f64); 4] = [
-            ("q", sample.q, SAMPLE_LIMITS[0]),
-            ("qd", sample.qd, SAMPLE_LIMITS[1]),
-            ("qdd", sample.qdd, SAMPLE_LIMITS[2]),
-            ("wrench", &wrench, SAMPLE_LIMITS[3]),
-        ];
-        for (what, values, limit) in parts {
-            if let Some(v) = values.iter().find(|v| !v.is_finite() || v.abs() > limit) {
-                return Err(format!(
-                    "sample {index}: {what} holds {v:e}, which is not finite or beyond {limit:e}"
-                ));
-            }
-        }
-        pending.push((
-            [sample.q.to_vec(), sample.qd.to_vec(), sample.qdd.to_vec()],
-            wrench,
-        ));
-        if pending.len() == BATCH {
-            accumulate(&mut pending);
-        }
-    }
-    accumulate(&mut pending);
-    if count == 0 {
-        return Err("no samples".into());
-    }
-    for (axis_normal, axis_rhs, _) in &per_axis {
-        normal += axis_normal;
-        rhs += axis_rhs;
-    }
-    let rms = |x: &DVector<f64>| -> [f64; 6] {
-        core::array::from_fn(|a| {
-            let (m, r, y2) = &per_axis[a];
-            let square = (x.transpose() * m * x)[0] - 2.0 * x.dot(r) + y2;
-            (square.max(0.0) / count as f64).sqrt()
-        })
-    };
-    // Before: the file's model with the offset alone fitted (the mean residual).
-    let mut before = DVector::zeros(unknowns);
-    before
-        .rows_mut(0, full)
-        .copy_from(&DVector::from_column_slice(&nominal));
-    let mut offset_alone = [0.0; 6];
-    for (a, (m, r, _)) in per_axis.iter().enumerate() {
-        let predicted: f64 = (0..full).map(|k| m[(full + a, k)] * nominal[k]).sum();
-        offset_alone[a] = (r[full + a] - predicted) / count as f64;
-    }
-    for a in 0..6 {
-        before[full + a] = offset_alone[a];
-    }
-    let rms_before = rms(&before);
-    // The data weighed by the sensor's variance, and the prior towards the file.
+    x
+}
+
+/// The least-squares problem with the prior: minimise x^T H x - 2 x^T g over the unknowns.
+struct RegularisedProblem {
+    /// The data's part of H (their information about the unknowns), weighed by the sensor's
+    /// variance.
+    data_normal: DMatrix<f64>,
+    hessian: DMatrix<f64>,
+    gradient: DVector<f64>,
+    /// Per body (the base first): massless in the file, so held there.
+    fixed: Vec<bool>,
+}
+
+/// The data weighed by the sensor's variance, and the prior towards the file.
+fn regularised_problem(
+    chain: &Chain,
+    sums: &DataSums,
+    prior: &Prior,
+    nominal: &[f64],
+) -> RegularisedProblem {
+    let (normal, rhs) = sums.total();
     let sigma2 = prior.sensor_sigma * prior.sensor_sigma;
     let data_normal = &normal / sigma2;
     let mut hessian = data_normal.clone();
     let mut gradient = &rhs / sigma2;
     let base_body = chain.base.clone().unwrap_or_else(BodyInertia::zero);
-    let mut fixed = vec![false; bodies];
+    let mut fixed = vec![false; chain.steps.len() + 1];
     for (b, held) in fixed.iter_mut().enumerate() {
         let body_inertia = if b == 0 {
             &base_body
@@ -308,25 +262,47 @@ pub fn identify<'a>(
             gradient[i] += weight * nominal[i];
         }
     }
-    let mut solution = hessian
+    RegularisedProblem {
+        data_normal,
+        hessian,
+        gradient,
+        fixed,
+    }
+}
+
+/// The problem's minimiser, solved again under the constraint when it has a physically
+/// impossible body (with the constrained solve's steps).
+fn physically_possible_solution(
+    problem: &RegularisedProblem,
+) -> Result<(DVector<f64>, Option<usize>), String> {
+    let solution = problem
+        .hessian
         .clone()
         .cholesky()
         .ok_or("the identification's normal equations are singular")?
-        .solve(&gradient);
-    let possible = |x: &DVector<f64>, b: usize| {
+        .solve(&problem.gradient);
+    let fixed = &problem.fixed;
+    let possible = |b: usize| {
         fixed[b]
             || dh_core::pseudo_inertia::physically_possible(&Vector::from_iterator(
-                x.rows(PER_LINK * b, PER_LINK).iter().copied(),
+                solution.rows(PER_LINK * b, PER_LINK).iter().copied(),
             ))
     };
-    let mut constrained_steps = None;
-    if (0..bodies).any(|b| !possible(&solution, b)) {
-        let (x, steps) = constrained::constrained_solution(&hessian, &solution, bodies, &fixed);
-        solution = x;
-        constrained_steps = Some(steps);
+    if (0..fixed.len()).all(possible) {
+        return Ok((solution, None));
     }
-    let rms_after = rms(&solution);
-    // The identified robot: each body back in its link frame.
+    let (x, steps) =
+        constrained::constrained_solution(&problem.hessian, &solution, fixed.len(), fixed);
+    Ok((x, Some(steps)))
+}
+
+/// The robot with each identified body back in its link frame, and the joints whose link
+/// stays massless.
+fn identified_robot(
+    robot: &Robot,
+    solution: &DVector<f64>,
+    fixed: &[bool],
+) -> Result<(Robot, Vec<String>), String> {
     let mut identified = robot.clone();
     let mut massless = Vec::new();
     if !fixed[0] {
@@ -338,7 +314,7 @@ pub fn identify<'a>(
         .map_err(|e| format!("base link: {e}"))?;
         identified.base = Some(base);
     }
-    for i in 0..n {
+    for i in 0..fixed.len() - 1 {
         if fixed[i + 1] {
             massless.push(robot.joints[i].name.clone());
             continue;
@@ -351,31 +327,32 @@ pub fn identify<'a>(
         )
         .map_err(|e| format!("{}: {e}", robot.joints[i].name))?;
     }
-    // What the data fix: the base parameters, their spread, and the excitation's condition.
+    Ok((identified, massless))
+}
+
+/// What the data fix: the base parameters with their spread, those the sensor does not see,
+/// and the excitation's condition.
+struct BaseStatistics {
+    base: Vec<IdentifiedBase>,
+    unseen: Vec<String>,
+    condition_number: f64,
+}
+
+fn base_statistics(
+    robot: &Robot,
+    data_normal: &DMatrix<f64>,
+    nominal: &[f64],
+    solution: &DVector<f64>,
+    full: usize,
+) -> BaseStatistics {
     let analysis = base_parameters(robot);
     let kept = analysis.kept();
     let information = DMatrix::from_fn(kept.len(), kept.len(), |r, k| {
         data_normal[(kept[r], kept[k])]
     });
-    let scale: Vec<f64> = (0..kept.len())
-        .map(|k| information[(k, k)].sqrt().max(1e-300))
-        .collect();
-    let scaled = DMatrix::from_fn(kept.len(), kept.len(), |r, k| {
-        information[(r, k)] / (scale[r] * scale[k])
-    });
-    let eigen = scaled.symmetric_eigenvalues();
-    let condition_number = (eigen.max() / eigen.min().max(0.0)).sqrt();
-    let deviation = information
-        .clone()
-        .try_inverse()
-        .map(|inverse| {
-            (0..kept.len())
-                .map(|k| inverse[(k, k)].max(0.0).sqrt())
-                .collect::<Vec<_>>()
-        })
-        .unwrap_or_else(|| vec![f64::INFINITY; kept.len()]);
+    let deviation = standard_deviations(&information);
     let identified_full: Vec<f64> = solution.iter().take(full).copied().collect();
-    let (file_beta, found_beta) = (analysis.values(&nominal), analysis.values(&identified_full));
+    let (file_beta, found_beta) = (analysis.values(nominal), analysis.values(&identified_full));
     let base = analysis
         .formulas()
         .into_iter()
@@ -387,19 +364,39 @@ pub fn identify<'a>(
             standard_deviation: deviation[k],
         })
         .collect();
-    Ok(Identified {
-        robot: identified,
-        sensor_offset: Wrench::from_array(core::array::from_fn(|a| solution[full + a])),
-        file_offset: Wrench::from_array(offset_alone),
-        rms_before,
-        rms_after,
-        samples: count,
-        massless,
+    BaseStatistics {
         base,
         unseen: analysis.unseen.iter().map(|&k| full_name(k)).collect(),
-        condition_number,
-        constrained: constrained_steps,
-    })
+        condition_number: condition_number(&information),
+    }
+}
+
+/// The condition number of an information matrix, its columns scaled to unit norm.
+fn condition_number(information: &DMatrix<f64>) -> f64 {
+    let size = information.nrows();
+    let scale: Vec<f64> = (0..size)
+        .map(|k| information[(k, k)].sqrt().max(1e-300))
+        .collect();
+    let scaled = DMatrix::from_fn(size, size, |r, k| {
+        information[(r, k)] / (scale[r] * scale[k])
+    });
+    let eigen = scaled.symmetric_eigenvalues();
+    (eigen.max() / eigen.min().max(0.0)).sqrt()
+}
+
+/// One standard deviation of each parameter from the information alone (infinite when it
+/// is singular).
+fn standard_deviations(information: &DMatrix<f64>) -> Vec<f64> {
+    let size = information.nrows();
+    information
+        .clone()
+        .try_inverse()
+        .map(|inverse| {
+            (0..size)
+                .map(|k| inverse[(k, k)].max(0.0).sqrt())
+                .collect::<Vec<_>>()
+        })
+        .unwrap_or_else(|| vec![f64::INFINITY; size])
 }
 
 #[cfg(test)]
