@@ -74,131 +74,20 @@ pub fn read_log(
     dof: usize,
     filter: &DerivativeFilter,
 ) -> Result<Log, LogError> {
-    let error = |line: Option<usize>, message: String| LogError {
-        file: file.to_owned(),
-        line,
-        message,
-    };
+    let at = Located { file };
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_reader(text.strip_prefix('\u{feff}').unwrap_or(text).as_bytes());
     let header: Vec<String> = reader
         .headers()
-        .map_err(|e| error(Some(1), format!("unreadable header: {e}")))?
+        .map_err(|e| at.error(Some(1), format!("unreadable header: {e}")))?
         .iter()
         .map(str::to_owned)
         .collect();
-    let find = |name: &str| header.iter().position(|h| h == name);
-    let joints = |prefix: &str| -> Vec<Option<usize>> {
-        (1..=dof).map(|i| find(&format!("{prefix}{i}"))).collect()
-    };
-    let mut missing: Vec<String> = Vec::new();
-    let t_column = find("t");
-    if t_column.is_none() {
-        missing.push("t".into());
-    }
-    let q_columns = joints("q");
-    for (i, c) in q_columns.iter().enumerate() {
-        if c.is_none() {
-            missing.push(format!("q{}", i + 1));
-        }
-    }
-    let wrench_columns: Vec<Option<usize>> = WRENCH.iter().map(|w| find(w)).collect();
-    for (w, c) in WRENCH.iter().zip(&wrench_columns) {
-        if c.is_none() {
-            missing.push((*w).to_owned());
-        }
-    }
-    if !missing.is_empty() {
-        return Err(error(
-            Some(1),
-            format!(
-                "the header lacks {} (the robot has {dof} joints; columns are found by name: t, q1..q{dof}, fx, fy, fz, mx, my, mz, optionally qd1..qd{dof} and qdd1..qdd{dof})",
-                missing.join(", ")
-            ),
-        ));
-    }
-    let optional = |prefix: &str| -> Result<Option<Vec<usize>>, LogError> {
-        let found = joints(prefix);
-        match found.iter().filter(|c| c.is_some()).count() {
-            0 => Ok(None),
-            k if k == dof => Ok(Some(found.into_iter().flatten().collect())),
-            _ => Err(error(
-                Some(1),
-                format!(
-                    "the header has some of {prefix}1..{prefix}{dof} but not all: give all or none"
-                ),
-            )),
-        }
-    };
-    let (qd_columns, qdd_columns) = (optional("qd")?, optional("qdd")?);
-    if qd_columns.is_none() && qdd_columns.is_some() {
-        return Err(error(
-            Some(1),
-            "the header has qdd but not qd: give qd too, or neither (both are then estimated from q)".into(),
-        ));
-    }
-    let q_columns: Vec<usize> = q_columns.into_iter().flatten().collect();
-    let wrench_columns: Vec<usize> = wrench_columns.into_iter().flatten().collect();
-    let t_column = t_column.unwrap_or(0);
-    let mut log = Log {
-        t: Vec::new(),
-        q: Vec::new(),
-        qd: Vec::new(),
-        qdd: Vec::new(),
-        wrench: Vec::new(),
-        lines: Vec::new(),
-        estimated: match (&qd_columns, &qdd_columns) {
-            (Some(_), Some(_)) => Derivatives::Logged,
-            (Some(_), None) => Derivatives::Acceleration,
-            _ => Derivatives::Both,
-        },
-    };
-    for record in reader.records() {
-        let record = record.map_err(|e| {
-            let line = e.position().map(|p| p.line() as usize);
-            error(line, format!("unreadable row: {e}"))
-        })?;
-        let line = record.position().map_or(0, |p| p.line() as usize);
-        let value = |column: usize| -> Result<f64, LogError> {
-            let text = record.get(column).unwrap_or("");
-            match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => Ok(v),
-                _ => Err(error(
-                    Some(line),
-                    format!(
-                        "column `{}`: `{text}` is not a finite number",
-                        header[column]
-                    ),
-                )),
-            }
-        };
-        let values = |columns: &[usize]| -> Result<Vec<f64>, LogError> {
-            columns.iter().map(|&c| value(c)).collect()
-        };
-        let t = value(t_column)?;
-        if let Some(&previous) = log.t.last() {
-            if t <= previous {
-                return Err(error(
-                    Some(line),
-                    format!("t = {t} s does not increase (the row before has {previous} s)"),
-                ));
-            }
-        }
-        log.t.push(t);
-        log.q.push(values(&q_columns)?);
-        if let Some(columns) = &qd_columns {
-            log.qd.push(values(columns)?);
-        }
-        if let Some(columns) = &qdd_columns {
-            log.qdd.push(values(columns)?);
-        }
-        let w = values(&wrench_columns)?;
-        log.wrench.push(core::array::from_fn(|a| w[a]));
-        log.lines.push(line);
-    }
+    let columns = Columns::find(&header, dof, &at)?;
+    let mut log = read_rows(&mut reader, &columns, &at)?;
     if log.t.len() < 3 {
-        return Err(error(
+        return Err(at.error(
             None,
             format!(
                 "{} rows; identification needs many (a log of the robot moving)",
@@ -206,19 +95,191 @@ pub fn read_log(
             ),
         ));
     }
-    if log.estimated != Derivatives::Logged {
-        let dt = uniform_step(&log).map_err(|(line, message)| error(Some(line), message))?;
-        let cutoff = filter.cutoff_hz.min(0.4 / dt);
-        if log.estimated == Derivatives::Both {
-            let (qd, qdd) = differentiate(&log.q, dt, cutoff, true);
-            log.qd = qd;
-            log.qdd = qdd;
-        } else {
-            let (qdd, _) = differentiate(&log.qd, dt, cutoff, false);
-            log.qdd = qdd;
+    estimate_derivatives(&mut log, filter, &at)?;
+    Ok(log)
+}
+
+/// Makes the errors of one file.
+struct Located<'a> {
+    file: &'a str,
+}
+
+impl Located<'_> {
+    fn error(&self, line: Option<usize>, message: String) -> LogError {
+        LogError {
+            file: self.file.to_owned(),
+            line,
+            message,
         }
     }
+}
+
+/// Where each of the log's quantities is among its columns.
+struct Columns<'h> {
+    header: &'h [String],
+    t: usize,
+    q: Vec<usize>,
+    qd: Option<Vec<usize>>,
+    qdd: Option<Vec<usize>>,
+    wrench: Vec<usize>,
+}
+
+impl<'h> Columns<'h> {
+    /// The columns by name, or what the header lacks.
+    fn find(header: &'h [String], dof: usize, at: &Located) -> Result<Self, LogError> {
+        let find = |name: &str| header.iter().position(|h| h == name);
+        let joints = |prefix: &str| -> Vec<Option<usize>> {
+            (1..=dof).map(|i| find(&format!("{prefix}{i}"))).collect()
+        };
+        let mut missing: Vec<String> = Vec::new();
+        let t_column = find("t");
+        if t_column.is_none() {
+            missing.push("t".into());
+        }
+        let q_columns = joints("q");
+        for (i, c) in q_columns.iter().enumerate() {
+            if c.is_none() {
+                missing.push(format!("q{}", i + 1));
+            }
+        }
+        let wrench_columns: Vec<Option<usize>> = WRENCH.iter().map(|w| find(w)).collect();
+        for (w, c) in WRENCH.iter().zip(&wrench_columns) {
+            if c.is_none() {
+                missing.push((*w).to_owned());
+            }
+        }
+        if !missing.is_empty() {
+            return Err(at.error(
+                Some(1),
+                format!(
+                    "the header lacks {} (the robot has {dof} joints; columns are found by name: t, q1..q{dof}, fx, fy, fz, mx, my, mz, optionally qd1..qd{dof} and qdd1..qdd{dof})",
+                    missing.join(", ")
+                ),
+            ));
+        }
+        let optional = |prefix: &str| -> Result<Option<Vec<usize>>, LogError> {
+            let found = joints(prefix);
+            match found.iter().filter(|c| c.is_some()).count() {
+                0 => Ok(None),
+                k if k == dof => Ok(Some(found.into_iter().flatten().collect())),
+                _ => Err(at.error(
+                    Some(1),
+                    format!(
+                        "the header has some of {prefix}1..{prefix}{dof} but not all: give all or none"
+                    ),
+                )),
+            }
+        };
+        let (qd_columns, qdd_columns) = (optional("qd")?, optional("qdd")?);
+        if qd_columns.is_none() && qdd_columns.is_some() {
+            return Err(at.error(
+                Some(1),
+                "the header has qdd but not qd: give qd too, or neither (both are then estimated from q)".into(),
+            ));
+        }
+        Ok(Columns {
+            header,
+            t: t_column.unwrap_or(0),
+            q: q_columns.into_iter().flatten().collect(),
+            qd: qd_columns,
+            qdd: qdd_columns,
+            wrench: wrench_columns.into_iter().flatten().collect(),
+        })
+    }
+
+    /// Which derivatives the columns leave to estimate.
+    fn estimated(&self) -> Derivatives {
+        match (&self.qd, &self.qdd) {
+            (Some(_), Some(_)) => Derivatives::Logged,
+            (Some(_), None) => Derivatives::Acceleration,
+            _ => Derivatives::Both,
+        }
+    }
+}
+
+/// Every row, each value a finite number and t increasing; the derivatives not logged are
+/// left empty.
+fn read_rows(
+    reader: &mut csv::Reader<&[u8]>,
+    columns: &Columns,
+    at: &Located,
+) -> Result<Log, LogError> {
+    let mut log = Log {
+        t: Vec::new(),
+        q: Vec::new(),
+        qd: Vec::new(),
+        qdd: Vec::new(),
+        wrench: Vec::new(),
+        lines: Vec::new(),
+        estimated: columns.estimated(),
+    };
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            let line = e.position().map(|p| p.line() as usize);
+            at.error(line, format!("unreadable row: {e}"))
+        })?;
+        let line = record.position().map_or(0, |p| p.line() as usize);
+        let value = |column: usize| -> Result<f64, LogError> {
+            let text = record.get(column).unwrap_or("");
+            match text.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(at.error(
+                    Some(line),
+                    format!(
+                        "column `{}`: `{text}` is not a finite number",
+                        columns.header[column]
+                    ),
+                )),
+            }
+        };
+        let values = |columns: &[usize]| -> Result<Vec<f64>, LogError> {
+            columns.iter().map(|&c| value(c)).collect()
+        };
+        let t = value(columns.t)?;
+        if let Some(&previous) = log.t.last() {
+            if t <= previous {
+                return Err(at.error(
+                    Some(line),
+                    format!("t = {t} s does not increase (the row before has {previous} s)"),
+                ));
+            }
+        }
+        log.t.push(t);
+        log.q.push(values(&columns.q)?);
+        if let Some(qd) = &columns.qd {
+            log.qd.push(values(qd)?);
+        }
+        if let Some(qdd) = &columns.qdd {
+            log.qdd.push(values(qdd)?);
+        }
+        let w = values(&columns.wrench)?;
+        log.wrench.push(core::array::from_fn(|a| w[a]));
+        log.lines.push(line);
+    }
     Ok(log)
+}
+
+/// Fills in the derivatives the log does not have, from q (or qd), if its samples are
+/// evenly spaced.
+fn estimate_derivatives(
+    log: &mut Log,
+    filter: &DerivativeFilter,
+    at: &Located,
+) -> Result<(), LogError> {
+    if log.estimated == Derivatives::Logged {
+        return Ok(());
+    }
+    let dt = uniform_step(log).map_err(|(line, message)| at.error(Some(line), message))?;
+    let cutoff = filter.cutoff_hz.min(0.4 / dt);
+    if log.estimated == Derivatives::Both {
+        let (qd, qdd) = differentiate(&log.q, dt, cutoff, true);
+        log.qd = qd;
+        log.qdd = qdd;
+    } else {
+        let (qdd, _) = differentiate(&log.qd, dt, cutoff, false);
+        log.qdd = qdd;
+    }
+    Ok(())
 }
 
 /// The sampling step, if the samples are evenly spaced (within 1 % of the median step).
