@@ -134,6 +134,122 @@ fn merge_leading_trig(statements: Vec<Statement>) -> Vec<Statement> {
     merged
 }
 
+/// A node's operands.
+fn operands(op: Op) -> Vec<Id> {
+    match op {
+        Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
+        Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => vec![a],
+        Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => vec![],
+    }
+}
+
+/// How often each node is read: by the needed nodes and as an output.
+fn use_counts(graph: &Graph, needed: &[bool], outputs: &[Id]) -> Vec<u32> {
+    let mut uses = vec![0u32; graph.len()];
+    for id in (0..graph.len()).filter(|&i| needed[i]) {
+        for operand in operands(graph.op(id as Id)) {
+            uses[operand as usize] += 1;
+        }
+    }
+    for &o in outputs {
+        uses[o as usize] += 1;
+    }
+    uses
+}
+
+/// For each node, the name of its first named user: a node that must be bound but has no
+/// name of its own is named after it, as a part (ids are a topological order: every user has
+/// a larger id).
+fn part_owners(graph: &Graph, needed: &[bool], recorded: &Recorded) -> Vec<Option<String>> {
+    let mut owner: Vec<Option<String>> = vec![None; graph.len()];
+    for (&o, name) in recorded.outputs.iter().zip(&recorded.output_names) {
+        owner[o as usize].get_or_insert_with(|| name.clone());
+    }
+    for id in (0..graph.len()).rev().filter(|&i| needed[i]) {
+        let Some(name) = graph
+            .name(id as Id)
+            .map(str::to_owned)
+            .or_else(|| owner[id].clone())
+        else {
+            continue;
+        };
+        // Later (smaller-id) users overwrite: the first user in the body wins.
+        for child in operands(graph.op(id as Id)) {
+            owner[child as usize] = Some(name.clone());
+        }
+    }
+    owner
+}
+
+/// The name each bound node gets (`None`: written inline): its own, or a part of its owner's,
+/// made unique. Named, shared and trigonometric nodes are bound; inputs and constants never.
+fn bound_names(
+    graph: &Graph,
+    needed: &[bool],
+    uses: &[u32],
+    owners: &[Option<String>],
+) -> Vec<Option<String>> {
+    let mut taken = HashSet::new();
+    let mut parts = std::collections::HashMap::<String, usize>::new();
+    let mut names = vec![None; graph.len()];
+    for id in (0..graph.len()).filter(|&i| needed[i]) {
+        let op = graph.op(id as Id);
+        if matches!(
+            op,
+            Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_)
+        ) {
+            continue;
+        }
+        let hint = graph.name(id as Id);
+        let trig = matches!(op, Op::Sin(_) | Op::Cos(_));
+        if hint.is_none() && uses[id] <= 1 && !trig {
+            continue;
+        }
+        let base = match hint {
+            Some(h) => h.to_owned(),
+            None => {
+                let whole = owners[id].clone().unwrap_or_else(|| "v".to_owned());
+                let k = parts.entry(whole.clone()).or_insert(0);
+                *k += 1;
+                format!("{whole}_p{k}")
+            }
+        };
+        let mut name = base.clone();
+        let mut k = 2;
+        while !taken.insert(name.clone()) {
+            name = format!("{base}_{k}");
+            k += 1;
+        }
+        names[id] = Some(name);
+    }
+    names
+}
+
+/// Which of `q`, `qd`, `qdd`, the payload's parameters and `tau` the needed nodes read.
+fn inputs_used(graph: &Graph, needed: &[bool]) -> [bool; 5] {
+    let mut used = [false; 5];
+    for id in (0..graph.len()).filter(|&id| needed[id]) {
+        if let Op::Input(input) = graph.op(id as Id) {
+            used[input.argument()] = true;
+        }
+    }
+    used
+}
+
+/// The robot's named constants the needed nodes read, in order of first use.
+fn constants_used(graph: &Graph, needed: &[bool]) -> Vec<(String, f64)> {
+    let mut constants: Vec<(String, f64)> = Vec::new();
+    for id in (0..graph.len()).filter(|&id| needed[id]) {
+        if let Op::Param(i) | Op::NegParam(i) = graph.op(id as Id) {
+            let (name, value) = graph.param(i);
+            if !constants.iter().any(|(n, _)| n == name) {
+                constants.push((name.to_owned(), value));
+            }
+        }
+    }
+    constants
+}
+
 struct FunctionBody<'g> {
     graph: &'g Graph,
     names: Vec<Option<String>>,
@@ -145,82 +261,30 @@ impl FunctionBody<'_> {
     fn build(recorded: &Recorded, fuse: bool) -> Body {
         let graph = recorded.graph.borrow();
         let needed = graph.reachable(&recorded.outputs);
-        let mut uses = vec![0u32; graph.len()];
-        for id in (0..graph.len()).filter(|&i| needed[i]) {
-            match graph.op(id as Id) {
-                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
-                    uses[a as usize] += 1;
-                    uses[b as usize] += 1;
-                }
-                Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => uses[a as usize] += 1,
-                Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => {}
-            }
-        }
-        for &o in &recorded.outputs {
-            uses[o as usize] += 1;
-        }
-        // A node that must be bound but has no name of its own is named after its first
-        // named user (ids are a topological order: every user has a larger id), as a part.
-        let mut owner: Vec<Option<String>> = vec![None; graph.len()];
-        for (&o, name) in recorded.outputs.iter().zip(&recorded.output_names) {
-            owner[o as usize].get_or_insert_with(|| name.clone());
-        }
-        for id in (0..graph.len()).rev().filter(|&i| needed[i]) {
-            let Some(name) = graph
-                .name(id as Id)
-                .map(str::to_owned)
-                .or_else(|| owner[id].clone())
-            else {
-                continue;
-            };
-            let children = match graph.op(id as Id) {
-                Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
-                Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => vec![a],
-                Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => vec![],
-            };
-            // Later (smaller-id) users overwrite: the first user in the body wins.
-            for child in children {
-                owner[child as usize] = Some(name.clone());
-            }
-        }
-        let mut taken = HashSet::new();
-        let mut parts = std::collections::HashMap::<String, usize>::new();
-        let mut names = vec![None; graph.len()];
-        for id in (0..graph.len()).filter(|&i| needed[i]) {
-            let op = graph.op(id as Id);
-            if matches!(
-                op,
-                Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_)
-            ) {
-                continue;
-            }
-            let hint = graph.name(id as Id);
-            let trig = matches!(op, Op::Sin(_) | Op::Cos(_));
-            if hint.is_none() && uses[id] <= 1 && !trig {
-                continue;
-            }
-            let base = match hint {
-                Some(h) => h.to_owned(),
-                None => {
-                    let whole = owner[id].clone().unwrap_or_else(|| "v".to_owned());
-                    let k = parts.entry(whole.clone()).or_insert(0);
-                    *k += 1;
-                    format!("{whole}_p{k}")
-                }
-            };
-            let mut name = base.clone();
-            let mut k = 2;
-            while !taken.insert(name.clone()) {
-                name = format!("{base}_{k}");
-                k += 1;
-            }
-            names[id] = Some(name);
-        }
+        let uses = use_counts(&graph, &needed, &recorded.outputs);
+        let owners = part_owners(&graph, &needed, recorded);
         let body = FunctionBody {
             graph: &graph,
-            names,
+            names: bound_names(&graph, &needed, &uses, &owners),
             fuse,
         };
+        let statements = merge_leading_trig(body.statements(&needed));
+        let outputs = recorded
+            .outputs
+            .iter()
+            .map(|&o| body.render(o, Precedence::Sum))
+            .collect();
+        Body {
+            constants: constants_used(&graph, &needed),
+            statements,
+            outputs,
+            inputs_used: inputs_used(&graph, &needed),
+        }
+    }
+
+    /// The `let`s of every bound node, in id order but trigonometry first.
+    fn statements(&self, needed: &[bool]) -> Vec<Statement> {
+        let graph = self.graph;
         let mut statements = Vec::new();
         let mut done = vec![false; graph.len()];
         // Library calls clobber every float register: make them first, while nothing else is
@@ -228,79 +292,57 @@ impl FunctionBody<'_> {
         // argument needs other bound nodes (a joint offset that is no quarter turn needs only
         // q and a constant) keeps its place.
         let trig_first: Vec<usize> = (0..graph.len())
-            .filter(|&id| needed[id] && matches!(graph.op(id as Id), Op::Sin(x) | Op::Cos(x) if body.depends_only_on_inputs(x)))
+            .filter(|&id| needed[id] && matches!(graph.op(id as Id), Op::Sin(x) | Op::Cos(x) if self.depends_only_on_inputs(x)))
             .collect();
-        let mut inputs_used = [false; 5];
         for id in trig_first.iter().copied().chain(0..graph.len()) {
-            if needed[id] {
-                if let Op::Input(input) = graph.op(id as Id) {
-                    inputs_used[input.argument()] = true;
-                }
-            }
-            if done[id] || body.names[id].is_none() {
+            if done[id] || self.names[id].is_none() {
                 continue;
             }
             done[id] = true;
-            let name = body.names[id].as_deref().unwrap_or_default();
-            match graph.op(id as Id) {
-                Op::Sin(x) | Op::Cos(x) => {
-                    let argument = body.render(x, Precedence::Sum);
-                    let partner = (0..graph.len()).find(|&j| {
-                        j != id
-                            && needed[j]
-                            && matches!((graph.op(id as Id), graph.op(j as Id)),
-                                (Op::Sin(a), Op::Cos(b)) | (Op::Cos(a), Op::Sin(b)) if a == b)
-                    });
-                    match partner {
-                        Some(j) => {
-                            done[j] = true;
-                            let other = body.names[j].as_deref().unwrap_or_default();
-                            let (s, c) = if matches!(graph.op(id as Id), Op::Sin(_)) {
-                                (name, other)
-                            } else {
-                                (other, name)
-                            };
-                            statements.push(Statement::SinCos {
-                                sin: s.to_owned(),
-                                cos: c.to_owned(),
-                                argument,
-                            });
-                        }
-                        None => statements.push(Statement::Trig {
-                            name: name.to_owned(),
-                            cosine: matches!(graph.op(id as Id), Op::Cos(_)),
-                            argument,
-                        }),
-                    }
-                }
-                _ => {
-                    statements.push(Statement::Let {
-                        name: name.to_owned(),
-                        value: body.render_op(id as Id).0,
-                    });
+            let name = self.names[id].as_deref().unwrap_or_default();
+            statements.push(match graph.op(id as Id) {
+                Op::Sin(x) | Op::Cos(x) => self.trig_statement(id, x, needed, &mut done),
+                _ => Statement::Let {
+                    name: name.to_owned(),
+                    value: self.render_op(id as Id).0,
+                },
+            });
+        }
+        statements
+    }
+
+    /// The sine or cosine `id` of `x`, with the other function of `x` in one call when the
+    /// body needs it too (marked done).
+    fn trig_statement(&self, id: usize, x: Id, needed: &[bool], done: &mut [bool]) -> Statement {
+        let graph = self.graph;
+        let name = self.names[id].as_deref().unwrap_or_default();
+        let argument = self.render(x, Precedence::Sum);
+        let partner = (0..graph.len()).find(|&j| {
+            j != id
+                && needed[j]
+                && matches!((graph.op(id as Id), graph.op(j as Id)),
+                    (Op::Sin(a), Op::Cos(b)) | (Op::Cos(a), Op::Sin(b)) if a == b)
+        });
+        match partner {
+            Some(j) => {
+                done[j] = true;
+                let other = self.names[j].as_deref().unwrap_or_default();
+                let (s, c) = if matches!(graph.op(id as Id), Op::Sin(_)) {
+                    (name, other)
+                } else {
+                    (other, name)
+                };
+                Statement::SinCos {
+                    sin: s.to_owned(),
+                    cos: c.to_owned(),
+                    argument,
                 }
             }
-        }
-        let statements = merge_leading_trig(statements);
-        let outputs = recorded
-            .outputs
-            .iter()
-            .map(|&o| body.render(o, Precedence::Sum))
-            .collect();
-        let mut constants: Vec<(String, f64)> = Vec::new();
-        for id in (0..graph.len()).filter(|&id| needed[id]) {
-            if let Op::Param(i) | Op::NegParam(i) = graph.op(id as Id) {
-                let (name, value) = graph.param(i);
-                if !constants.iter().any(|(n, _)| n == name) {
-                    constants.push((name.to_owned(), value));
-                }
-            }
-        }
-        Body {
-            constants,
-            statements,
-            outputs,
-            inputs_used,
+            None => Statement::Trig {
+                name: name.to_owned(),
+                cosine: matches!(graph.op(id as Id), Op::Cos(_)),
+                argument,
+            },
         }
     }
 
