@@ -4,6 +4,8 @@
 //! parameters about one frame add); a second moving branch is an error that names its branch
 //! point, unless the robot file locks it.
 
+mod index;
+
 use super::pose::{axis_rotation, Pose};
 use super::xml::{located, Document, Joint as XmlJoint, JointType, Shape};
 use super::{JointPosition, UrdfOptions};
@@ -12,6 +14,7 @@ use crate::chain::BodyInertia;
 use crate::diagnostics::KeyPath;
 use crate::diagnostics::{Location, Problem};
 use crate::model::{Capsule, Inertia, JointKind, JointLimits, Link as ModelLink};
+use index::{index, path_to, roots};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 
@@ -87,97 +90,15 @@ pub fn serial_chain(
         return Err(problems);
     }
     let root = roots(&tree, document_at)?;
-    let tip_path = match &options.tip {
-        Some(tip) => {
-            if !tree.links.contains_key(tip.as_str()) {
-                return Err(vec![Problem::at(
-                    &KeyPath::root().key("tip"),
-                    format!(
-                        "the tip `{tip}` is no link of the URDF; its links are {}",
-                        names(document.links.iter().map(|l| l.name.as_str()))
-                    ),
-                )]);
-            }
-            Some(path_to(&tree, tip))
-        }
-        None => None,
+    let tip_path = tip_path(&tree, options)?;
+    let walk = Walk {
+        tree: &tree,
+        root,
+        tip_path: tip_path.as_deref(),
+        tip: options.tip.as_deref().unwrap_or(""),
     };
-    // Walk the bodies from the root: each body takes its reference link and all that is
-    // rigidly attached; a moving joint out of it starts the next body.
-    let mut bodies = Vec::new();
-    let mut joints = Vec::new();
-    let mut reference = root;
-    loop {
-        let (body, moving) = collect_body(&tree, reference, &mut problems);
-        let next: Vec<&XmlJoint> = match &tip_path {
-            Some(path) => {
-                let (on, off): (Vec<&XmlJoint>, Vec<&XmlJoint>) = moving
-                    .into_iter()
-                    .partition(|j| path.contains(&j.name.as_str()));
-                if !off.is_empty() {
-                    problems.push(located(
-                        off[0].at,
-                        format!(
-                            "joint{} {} move{} but lie{} off the chain from `{root}` to the tip `{}`; the base sensor carries every link, so lock {} in the robot file (`locked:`)",
-                            plural(off.len()),
-                            names(off.iter().map(|j| j.name.as_str())),
-                            if off.len() == 1 { "s" } else { "" },
-                            if off.len() == 1 { "s" } else { "" },
-                            options.tip.as_deref().unwrap_or(""),
-                            if off.len() == 1 { "it" } else { "them" }
-                        ),
-                    ));
-                }
-                on
-            }
-            None => moving,
-        };
-        bodies.push(body);
-        match next.as_slice() {
-            [] => break,
-            [joint] => {
-                let Some(chain_joint) = chain_joint(&bodies, joint, &mut problems) else {
-                    break;
-                };
-                joints.push(chain_joint);
-                reference = joint.child.as_str();
-            }
-            several => {
-                let at: Vec<&str> = several.iter().map(|j| j.parent.as_str()).collect();
-                problems.push(located(
-                    several[1].at,
-                    format!(
-                        "the URDF branches at link `{}`: joints {} both move (a tree, not one chain); write a robot file that refers to this URDF and locks the joints of every branch but one (`locked:`)",
-                        at[1],
-                        names(several.iter().map(|j| j.name.as_str()))
-                    ),
-                ));
-                break;
-            }
-        }
-    }
-    for (link, capsule) in &options.capsules {
-        let key = KeyPath::root().key("capsules").key(link);
-        match bodies.iter().position(|b| b.pose_of(link).is_some()) {
-            Some(0) => problems.push(Problem::at(
-                &key,
-                format!("`{link}` belongs to the root body, which does not move; only moving links have capsules"),
-            )),
-            Some(i) => {
-                let body = &mut bodies[i];
-                let pose = *body.pose_of(link).unwrap_or(&Pose::identity());
-                body.capsule = Some(Capsule {
-                    from: pose.point(&capsule.from),
-                    to: pose.point(&capsule.to),
-                    radius: capsule.radius,
-                });
-            }
-            None => problems.push(Problem::at(
-                &key,
-                format!("no link `{link}` in the chain from `{root}` to the tip"),
-            )),
-        }
-    }
+    let (mut bodies, joints) = walk.bodies_and_joints(&mut problems);
+    attach_capsules(&mut bodies, options, root, &mut problems);
     if !problems.is_empty() {
         return Err(problems);
     }
@@ -201,194 +122,138 @@ pub fn serial_chain(
     })
 }
 
-fn index<'a>(
-    document: &'a Document,
-    options: &'a UrdfOptions,
-    problems: &mut Vec<Problem>,
-) -> Tree<'a> {
-    let mut links = HashMap::new();
-    for (i, link) in document.links.iter().enumerate() {
-        if links.insert(link.name.as_str(), i).is_some() {
-            problems.push(located(
-                link.at,
-                format!(
-                    "a second <link name=\"{}\">; link names must be unique",
-                    link.name
-                ),
-            ));
-        }
+/// The joints from the root to the tip the options name, if they name one.
+fn tip_path<'a>(
+    tree: &Tree<'a>,
+    options: &UrdfOptions,
+) -> Result<Option<Vec<&'a str>>, Vec<Problem>> {
+    let Some(tip) = &options.tip else {
+        return Ok(None);
+    };
+    if !tree.links.contains_key(tip.as_str()) {
+        return Err(vec![Problem::at(
+            &KeyPath::root().key("tip"),
+            format!(
+                "the tip `{tip}` is no link of the URDF; its links are {}",
+                names(tree.document.links.iter().map(|l| l.name.as_str()))
+            ),
+        )]);
     }
-    let mut children: HashMap<&str, Vec<&XmlJoint>> = HashMap::new();
-    let mut parent: HashMap<&str, &XmlJoint> = HashMap::new();
-    let mut seen = HashMap::new();
-    for joint in &document.joints {
-        if seen.insert(joint.name.as_str(), ()).is_some() {
-            problems.push(located(
-                joint.at,
-                format!(
-                    "a second <joint name=\"{}\">; joint names must be unique",
-                    joint.name
-                ),
-            ));
-        }
-        for (role, link) in [("parent", &joint.parent), ("child", &joint.child)] {
-            if !links.contains_key(link.as_str()) {
-                problems.push(located(
-                    joint.at,
-                    format!(
-                        "<joint name=\"{}\">: its {role} `{link}` is no <link> of the file",
-                        joint.name
-                    ),
-                ));
+    Ok(Some(path_to(tree, tip)))
+}
+
+/// The walk over the bodies from the root, along the path to the tip when there is one.
+struct Walk<'t, 'a> {
+    tree: &'t Tree<'a>,
+    root: &'a str,
+    tip_path: Option<&'t [&'a str]>,
+    /// The tip as the options name it, for messages.
+    tip: &'t str,
+}
+
+impl<'a> Walk<'_, 'a> {
+    /// Each body takes its reference link and all that is rigidly attached; the moving joint
+    /// out of it starts the next body.
+    fn bodies_and_joints(&self, problems: &mut Vec<Problem>) -> (Vec<Body>, Vec<ChainJoint>) {
+        let mut bodies = Vec::new();
+        let mut joints = Vec::new();
+        let mut reference = self.root;
+        loop {
+            let (body, moving) = collect_body(self.tree, reference, problems);
+            let next = self.on_the_path(moving, problems);
+            bodies.push(body);
+            match next.as_slice() {
+                [] => break,
+                [joint] => {
+                    let Some(chain_joint) = chain_joint(&bodies, joint, problems) else {
+                        break;
+                    };
+                    joints.push(chain_joint);
+                    reference = joint.child.as_str();
+                }
+                several => {
+                    problems.push(branch_problem(several));
+                    break;
+                }
             }
         }
-        if joint.parent == joint.child {
+        (bodies, joints)
+    }
+
+    /// The moving joints that lie on the path to the tip (all, without a tip); the others
+    /// are a problem.
+    fn on_the_path(
+        &self,
+        moving: Vec<&'a XmlJoint>,
+        problems: &mut Vec<Problem>,
+    ) -> Vec<&'a XmlJoint> {
+        let Some(path) = self.tip_path else {
+            return moving;
+        };
+        let (on, off): (Vec<&XmlJoint>, Vec<&XmlJoint>) = moving
+            .into_iter()
+            .partition(|j| path.contains(&j.name.as_str()));
+        if !off.is_empty() {
             problems.push(located(
-                joint.at,
+                off[0].at,
                 format!(
-                    "<joint name=\"{}\">: the link `{}` is its own parent (a loop)",
-                    joint.name, joint.child
+                    "joint{} {} move{} but lie{} off the chain from `{}` to the tip `{}`; the base sensor carries every link, so lock {} in the robot file (`locked:`)",
+                    plural(off.len()),
+                    names(off.iter().map(|j| j.name.as_str())),
+                    if off.len() == 1 { "s" } else { "" },
+                    if off.len() == 1 { "s" } else { "" },
+                    self.root,
+                    self.tip,
+                    if off.len() == 1 { "it" } else { "them" }
                 ),
             ));
         }
-        if let Some(first) = parent.insert(joint.child.as_str(), joint) {
-            problems.push(located(
-                joint.at,
-                format!(
-                    "<joint name=\"{}\">: link `{}` is already the child of joint `{}`; a link has one parent in a URDF (two make a loop)",
-                    joint.name, joint.child, first.name
-                ),
-            ));
-        }
-        children
-            .entry(joint.parent.as_str())
-            .or_default()
-            .push(joint);
-    }
-    let mut locked = HashMap::new();
-    for (name, position) in &options.locked {
-        let key = KeyPath::root().key("locked").key(name);
-        match document.joints.iter().find(|j| &j.name == name) {
-            None => problems.push(Problem::at(
-                &key,
-                {
-                    let joints: Vec<&str> = document.joints.iter().map(|j| j.name.as_str()).collect();
-                    let hint = crate::description::closest(name, &joints)
-                        .map(|j| format!(" (did you mean `{j}`?)"))
-                        .unwrap_or_default();
-                    format!(
-                        "`locked` names joint `{name}`, which the URDF does not have{hint}; its joints are {}",
-                        names(joints.iter().copied())
-                    )
-                },
-            )),
-            Some(joint) if !movable(joint.kind) => problems.push(Problem::at(
-                &key,
-                format!(
-                    "`locked` names joint `{name}`, a {} joint: only revolute, continuous and prismatic joints can be locked at a position",
-                    joint.kind.as_str()
-                ),
-            )),
-            Some(_) => {
-                locked.insert(name.as_str(), *position);
-            }
-        }
-    }
-    Tree {
-        document,
-        links,
-        children,
-        parent,
-        locked,
+        on
     }
 }
 
-fn movable(kind: JointType) -> bool {
-    matches!(
-        kind,
-        JointType::Revolute | JointType::Continuous | JointType::Prismatic
+/// Two or more moving joints out of one body: a tree, not one chain.
+fn branch_problem(several: &[&XmlJoint]) -> Problem {
+    let at: Vec<&str> = several.iter().map(|j| j.parent.as_str()).collect();
+    located(
+        several[1].at,
+        format!(
+            "the URDF branches at link `{}`: joints {} both move (a tree, not one chain); write a robot file that refers to this URDF and locks the joints of every branch but one (`locked:`)",
+            at[1],
+            names(several.iter().map(|j| j.name.as_str()))
+        ),
     )
 }
 
-/// The one link that is no joint's child.
-fn roots<'a>(tree: &Tree<'a>, document_at: Location) -> Result<&'a str, Vec<Problem>> {
-    let roots: Vec<&str> = tree
-        .document
-        .links
-        .iter()
-        .map(|l| l.name.as_str())
-        .filter(|l| !tree.parent.contains_key(l))
-        .collect();
-    match roots.as_slice() {
-        [root] => {
-            // Every link must hang from the root: links on a cycle have parents but no root.
-            let unreached: Vec<&str> = tree
-                .document
-                .links
-                .iter()
-                .map(|l| l.name.as_str())
-                .filter(|l| !reaches_root(tree, l, root))
-                .collect();
-            if unreached.is_empty() {
-                Ok(root)
-            } else {
-                Err(vec![located(
-                    tree.document.link(unreached[0]).map_or(document_at, |l| l.at),
-                    format!(
-                        "link{} {} hang{} on a loop of joints, not from the root `{root}`",
-                        plural(unreached.len()),
-                        names(unreached.iter().copied()),
-                        if unreached.len() == 1 { "s" } else { "" }
-                    ),
-                )])
+/// Each capsule the options give, on the moving body its link belongs to.
+fn attach_capsules(
+    bodies: &mut [Body],
+    options: &UrdfOptions,
+    root: &str,
+    problems: &mut Vec<Problem>,
+) {
+    for (link, capsule) in &options.capsules {
+        let key = KeyPath::root().key("capsules").key(link);
+        match bodies.iter().position(|b| b.pose_of(link).is_some()) {
+            Some(0) => problems.push(Problem::at(
+                &key,
+                format!("`{link}` belongs to the root body, which does not move; only moving links have capsules"),
+            )),
+            Some(i) => {
+                let body = &mut bodies[i];
+                let pose = *body.pose_of(link).unwrap_or(&Pose::identity());
+                body.capsule = Some(Capsule {
+                    from: pose.point(&capsule.from),
+                    to: pose.point(&capsule.to),
+                    radius: capsule.radius,
+                });
             }
-        }
-        [] => Err(vec![located(
-            document_at,
-            if tree.document.links.is_empty() {
-                "the URDF has no <link>".to_owned()
-            } else {
-                "every link is some joint's child: the joints form a loop and there is no root link"
-                    .to_owned()
-            },
-        )]),
-        several => Err(vec![located(
-            tree.document.link(several[1]).map_or(document_at, |l| l.at),
-            format!(
-                "the URDF holds {} separate trees: links {} are no joint's child; a robot has one root link",
-                several.len(),
-                names(several.iter().copied())
-            ),
-        )]),
-    }
-}
-
-fn reaches_root(tree: &Tree, link: &str, root: &str) -> bool {
-    let mut current = link;
-    for _ in 0..=tree.document.links.len() {
-        if current == root {
-            return true;
-        }
-        match tree.parent.get(current) {
-            Some(joint) => current = joint.parent.as_str(),
-            None => return false,
+            None => problems.push(Problem::at(
+                &key,
+                format!("no link `{link}` in the chain from `{root}` to the tip"),
+            )),
         }
     }
-    false
-}
-
-/// The joints from the root to `tip`.
-fn path_to<'a>(tree: &Tree<'a>, tip: &str) -> Vec<&'a str> {
-    let mut path = Vec::new();
-    let mut current = tip;
-    while let Some(joint) = tree.parent.get(current) {
-        path.push(joint.name.as_str());
-        current = joint.parent.as_str();
-        if path.len() > tree.document.joints.len() {
-            break;
-        }
-    }
-    path
 }
 
 /// Whether a joint of the tree joins its child rigidly to its parent, and with which
