@@ -57,23 +57,87 @@ pub fn to_dh(
     sensor_in_root: &Pose,
 ) -> Result<Converted, String> {
     let n = chain.joints.len();
-    // Body frames and joint lines at q = 0, in the root frame.
-    let mut body_poses = vec![Pose::identity()];
-    let mut lines = Vec::with_capacity(n);
-    for joint in &chain.joints {
-        let parent = body_poses[body_poses.len() - 1];
-        let frame = parent.then(&joint.frame);
-        lines.push((frame.origin, frame.rotation * joint.axis));
-        body_poses.push(frame);
+    let zero = ZeroConfiguration::of(chain);
+    let frames = dh_frames(&zero.lines, &zero.tip);
+    let mut joints = Vec::with_capacity(n);
+    for (i, joint) in chain.joints.iter().enumerate() {
+        let row = dh_row(&frames[i], &frames[i + 1])
+            .ok_or_else(|| format!(
+                "joint `{}`: the D-H row found does not rebuild its frame (a bug in the URDF conversion)",
+                joint.name
+            ))?;
+        let target = frames[i + 1].pose();
+        let body_in_frame = target.inverse().then(&zero.body_poses[i + 1]);
+        joints.push(Joint {
+            name: joint.name.clone(),
+            kind: joint.kind,
+            alpha: row.alpha,
+            a: row.a,
+            d: row.d,
+            theta: row.theta,
+            link: moving_link(&chain.bodies[i + 1], &body_in_frame),
+            limits: joint.limits,
+        });
     }
-    let tip = chain
-        .bodies
-        .last()
-        .and_then(|b| b.pose_of(&chain.tip))
-        .map(|p| body_poses[n].then(p))
-        .unwrap_or(body_poses[n]);
+    let base_frame = frames[0].pose();
+    let root_in_base = base_frame.inverse();
+    let base = link_in(&chain.bodies[0], &root_in_base);
+    let sensor_in_base = root_in_base.then(sensor_in_root);
+    let sensor = sensor_pose(&sensor_in_base);
+    if (sensor.rotation() - sensor_in_base.rotation).amax() > 1e-12 {
+        return Err(
+            "the sensor pose found does not rebuild the root frame (a bug in the URDF conversion)"
+                .into(),
+        );
+    }
+    Ok(Converted {
+        sensor,
+        gravity: root_in_base.rotation * gravity,
+        base: (base.mass > 0.0).then_some(base),
+        joints,
+        tip_in_flange: frames[n].pose().inverse().then(&zero.tip),
+    })
+}
 
-    let mut frames = Vec::with_capacity(n + 1);
+/// The chain at q = 0, in the root frame.
+struct ZeroConfiguration {
+    /// Each body's frame, the root body's first.
+    body_poses: Vec<Pose>,
+    /// Each joint's line: a point and the unit direction.
+    lines: Vec<(Vector3<f64>, Vector3<f64>)>,
+    /// The tip link's frame.
+    tip: Pose,
+}
+
+impl ZeroConfiguration {
+    fn of(chain: &SerialChain) -> Self {
+        let n = chain.joints.len();
+        let mut body_poses = vec![Pose::identity()];
+        let mut lines = Vec::with_capacity(n);
+        for joint in &chain.joints {
+            let parent = body_poses[body_poses.len() - 1];
+            let frame = parent.then(&joint.frame);
+            lines.push((frame.origin, frame.rotation * joint.axis));
+            body_poses.push(frame);
+        }
+        let tip = chain
+            .bodies
+            .last()
+            .and_then(|b| b.pose_of(&chain.tip))
+            .map(|p| body_poses[n].then(p))
+            .unwrap_or(body_poses[n]);
+        ZeroConfiguration {
+            body_poses,
+            lines,
+            tip,
+        }
+    }
+}
+
+/// D-H frames {0} to {N} on the joint lines: {0} nearest the root frame, each next one on
+/// the common normal, {N} nearest the tip's frame.
+fn dh_frames(lines: &[(Vector3<f64>, Vector3<f64>)], tip: &Pose) -> Vec<Frame> {
+    let mut frames = Vec::with_capacity(lines.len() + 1);
     let (p1, u1) = lines[0];
     let root = Pose::identity();
     frames.push(Frame {
@@ -99,76 +163,55 @@ pub fn to_dh(
         };
         frames.push(frame);
     }
+    frames
+}
 
-    let mut joints = Vec::with_capacity(n);
-    for (i, joint) in chain.joints.iter().enumerate() {
-        let (from, to) = (&frames[i], &frames[i + 1]);
-        let alpha = Angle::from_radians(f64::atan2(
-            from.z.cross(&to.z).dot(&from.x),
-            from.z.dot(&to.z),
-        ));
-        let theta = Angle::from_radians(f64::atan2(
-            from.x.cross(&to.x).dot(&to.z),
-            from.x.dot(&to.x),
-        ));
-        let step = to.origin - from.origin;
-        let a = snap_length(step.dot(&from.x));
-        let d = snap_length(step.dot(&to.z));
-        // The row must rebuild the frame found.
-        let rebuilt = from.pose().then(&Pose {
-            rotation: rot_x_of(alpha) * rot_z_of(theta),
-            origin: Vector3::new(a, 0.0, 0.0) + rot_x_of(alpha) * Vector3::new(0.0, 0.0, d),
-        });
-        let target = to.pose();
-        let scale = 1.0 + target.origin.norm();
-        if (rebuilt.rotation - target.rotation).amax() > 1e-9
-            || (rebuilt.origin - target.origin).amax() > 1e-9 * scale
-        {
-            return Err(format!(
-                "joint `{}`: the D-H row found does not rebuild its frame (a bug in the URDF conversion)",
-                joint.name
-            ));
-        }
-        let body = &chain.bodies[i + 1];
-        joints.push(Joint {
-            name: joint.name.clone(),
-            kind: joint.kind,
-            alpha,
-            a,
-            d,
-            theta,
-            link: {
-                let body_in_frame = target.inverse().then(&body_poses[i + 1]);
-                let mut link = link_in(body, &body_in_frame);
-                link.capsule = body.capsule.as_ref().map(|c| Capsule {
-                    from: body_in_frame.point(&c.from),
-                    to: body_in_frame.point(&c.to),
-                    radius: c.radius,
-                });
-                link
-            },
-            limits: joint.limits,
-        });
-    }
+/// One row of the D-H table.
+struct DhRow {
+    alpha: Angle,
+    a: f64,
+    d: f64,
+    theta: Angle,
+}
 
-    let base_frame = frames[0].pose();
-    let root_in_base = base_frame.inverse();
-    let base = link_in(&chain.bodies[0], &root_in_base);
-    let sensor_in_base = root_in_base.then(sensor_in_root);
-    let sensor = sensor_pose(&sensor_in_base);
-    if (sensor.rotation() - sensor_in_base.rotation).amax() > 1e-12 {
-        return Err(
-            "the sensor pose found does not rebuild the root frame (a bug in the URDF conversion)"
-                .into(),
-        );
+/// The row from frame `from` to frame `to`, if it rebuilds `to`.
+fn dh_row(from: &Frame, to: &Frame) -> Option<DhRow> {
+    let alpha = Angle::from_radians(f64::atan2(
+        from.z.cross(&to.z).dot(&from.x),
+        from.z.dot(&to.z),
+    ));
+    let theta = Angle::from_radians(f64::atan2(
+        from.x.cross(&to.x).dot(&to.z),
+        from.x.dot(&to.x),
+    ));
+    let step = to.origin - from.origin;
+    let a = snap_length(step.dot(&from.x));
+    let d = snap_length(step.dot(&to.z));
+    // The row must rebuild the frame found.
+    let rebuilt = from.pose().then(&Pose {
+        rotation: rot_x_of(alpha) * rot_z_of(theta),
+        origin: Vector3::new(a, 0.0, 0.0) + rot_x_of(alpha) * Vector3::new(0.0, 0.0, d),
+    });
+    let target = to.pose();
+    let scale = 1.0 + target.origin.norm();
+    if (rebuilt.rotation - target.rotation).amax() > 1e-9
+        || (rebuilt.origin - target.origin).amax() > 1e-9 * scale
+    {
+        return None;
     }
-    Ok(Converted {
-        sensor,
-        gravity: root_in_base.rotation * gravity,
-        base: (base.mass > 0.0).then_some(base),
-        joints,
-        tip_in_flange: frames[n].pose().inverse().then(&tip),
-    })
+    Some(DhRow { alpha, a, d, theta })
+}
+
+/// A moving body as the link of its D-H frame (`body_in_frame`: the body's frame there),
+/// capsule included.
+fn moving_link(body: &Body, body_in_frame: &Pose) -> Link {
+    let mut link = link_in(body, body_in_frame);
+    link.capsule = body.capsule.as_ref().map(|c| Capsule {
+        from: body_in_frame.point(&c.from),
+        to: body_in_frame.point(&c.to),
+        radius: c.radius,
+    });
+    link
 }
 
 /// The point of the line (p, u) nearest to `point`.
