@@ -3,6 +3,7 @@
 //! uses DejaVu Sans embedded from the `dejavu` crate (registered with plotters' `ab_glyph`
 //! font support), so that no system font is needed.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -104,29 +105,59 @@ fn style(s: &Series) -> ShapeStyle {
     s.colour.stroke_width(2)
 }
 
+/// The figure: its title and legend at the top, then the panels on their grid.
 fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure) -> Result<(), String> {
-    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let (width, _) = root.dim_in_pixel();
-    root.fill(&WHITE).map_err(e)?;
+    root.fill(&WHITE).map_err(message::<DB>)?;
     let legend: &[Series] = figure.panels.first().map_or(&[], |p| &p.series);
     let placed = legend_layout(&root, legend, width)?;
     let legend_rows = placed.last().map_or(0, |p| p.0 + 1);
     let header = TITLE_HEIGHT + legend_rows * LEGEND_ROW + 8;
     let (top, body) = root.split_vertically(header);
+    draw_title(&top, &figure.title, width)?;
+    draw_legend(&top, legend, &placed)?;
+    let rows = figure.panels.len().div_ceil(figure.columns);
+    let cells = body.split_evenly((rows, figure.columns));
+    for (cell, panel) in cells.iter().zip(&figure.panels) {
+        draw_panel(cell, panel)?;
+    }
+    root.present().map_err(message::<DB>)
+}
+
+/// A drawing error as text.
+fn message<DB: DrawingBackend>(e: DrawingAreaErrorKind<DB::ErrorType>) -> String {
+    e.to_string()
+}
+
+/// The figure's title, centred at the top.
+fn draw_title<DB: DrawingBackend>(
+    top: &DrawingArea<DB, Shift>,
+    title: &str,
+    width: u32,
+) -> Result<(), String> {
     top.draw(&Text::new(
-        figure.title.clone(),
+        title.to_owned(),
         (width as i32 / 2, 10),
         (FONT, 22)
             .into_font()
             .style(FontStyle::Bold)
-            .into_text_style(&top)
+            .into_text_style(top)
             .pos(plotters::style::text_anchor::Pos::new(
                 plotters::style::text_anchor::HPos::Center,
                 plotters::style::text_anchor::VPos::Top,
             )),
     ))
-    .map_err(e)?;
-    for (s, &(row, x)) in legend.iter().zip(&placed) {
+    .map_err(message::<DB>)
+}
+
+/// Each series' swatch and name, where `legend_layout` placed it.
+fn draw_legend<DB: DrawingBackend>(
+    top: &DrawingArea<DB, Shift>,
+    legend: &[Series],
+    placed: &[(u32, i32)],
+) -> Result<(), String> {
+    let e = message::<DB>;
+    for (s, &(row, x)) in legend.iter().zip(placed) {
         let y = TITLE_HEIGHT as i32 + (row * LEGEND_ROW) as i32 + LEGEND_ROW as i32 / 2;
         let swatch = [(x, y), (x + LEGEND_SWATCH, y)];
         if s.dashed {
@@ -144,7 +175,7 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure) -> Re
         top.draw(&Text::new(
             s.name.clone(),
             (x + LEGEND_SWATCH + 8, y),
-            (FONT, 17).into_font().into_text_style(&top).pos(
+            (FONT, 17).into_font().into_text_style(top).pos(
                 plotters::style::text_anchor::Pos::new(
                     plotters::style::text_anchor::HPos::Left,
                     plotters::style::text_anchor::VPos::Center,
@@ -153,87 +184,116 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure) -> Re
         ))
         .map_err(e)?;
     }
-    let rows = figure.panels.len().div_ceil(figure.columns);
-    let cells = body.split_evenly((rows, figure.columns));
-    for (cell, panel) in cells.iter().zip(&figure.panels) {
-        let points = panel.series.iter().flat_map(|s| s.points.iter());
-        let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-        for &(x, y) in points {
-            x0 = x0.min(x);
-            x1 = x1.max(x);
-            y0 = y0.min(y);
-            y1 = y1.max(y);
-        }
-        if x0 > x1 {
-            continue;
-        }
-        let pad = ((y1 - y0) * 0.08).max(1e-12 * y1.abs().max(1.0));
-        let (y0, y1) = (y0 - pad, y1 + pad);
-        let mut chart = ChartBuilder::on(cell)
-            .caption(&panel.title, (FONT, 18).into_font().style(FontStyle::Bold))
-            .margin_top(6)
-            .margin_left(10)
-            .margin_right(24)
-            .margin_bottom(6)
-            .x_label_area_size(48)
-            .y_label_area_size(86)
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(e)?;
-        chart
-            .configure_mesh()
-            .x_labels(6)
-            .y_labels(6)
-            .x_label_formatter(&|v| label(*v))
-            .y_label_formatter(&|v| label(*v))
-            .label_style((FONT, 14))
-            .axis_desc_style((FONT, 15))
-            .x_desc(panel.x_label.as_str())
-            .y_desc(panel.y_label.as_str())
-            .bold_line_style(RGBColor(0xdd, 0xdd, 0xdd))
-            .light_line_style(TRANSPARENT)
-            .draw()
-            .map_err(e)?;
-        for s in &panel.series {
-            if s.dashed {
-                chart
-                    .draw_series(DashedLineSeries::new(
-                        s.points.iter().copied(),
-                        8,
-                        5,
-                        style(s),
-                    ))
-                    .map_err(e)?;
-            } else {
-                chart
-                    .draw_series(LineSeries::new(s.points.iter().copied(), style(s)))
-                    .map_err(e)?;
-            }
-            if s.markers {
-                chart
-                    .draw_series(
-                        s.points
-                            .iter()
-                            .map(|&p| Circle::new(p, 4, s.colour.filled())),
-                    )
-                    .map_err(e)?;
-            }
-        }
-        // The plotting area's frame.
-        let (xr, yr) = (chart.x_range(), chart.y_range());
-        chart
-            .draw_series(std::iter::once(PathElement::new(
-                [
-                    (xr.start, yr.start),
-                    (xr.end, yr.start),
-                    (xr.end, yr.end),
-                    (xr.start, yr.end),
-                    (xr.start, yr.start),
-                ],
-                BLACK.stroke_width(1),
-            )))
-            .map_err(e)?;
+    Ok(())
+}
+
+/// The smallest and largest x and y of the panel's points, `None` if it has none.
+fn data_range(panel: &Panel) -> Option<(f64, f64, f64, f64)> {
+    let points = panel.series.iter().flat_map(|s| s.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, y) in points {
+        x0 = x0.min(x);
+        x1 = x1.max(x);
+        y0 = y0.min(y);
+        y1 = y1.max(y);
     }
-    root.present().map_err(e)
+    if x0 > x1 {
+        None
+    } else {
+        Some((x0, x1, y0, y1))
+    }
+}
+
+/// One chart in its cell: axes over the data (y padded), the curves, and a frame; nothing
+/// for a panel without points.
+fn draw_panel<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+) -> Result<(), String> {
+    let e = message::<DB>;
+    let Some((x0, x1, y0, y1)) = data_range(panel) else {
+        return Ok(());
+    };
+    let pad = ((y1 - y0) * 0.08).max(1e-12 * y1.abs().max(1.0));
+    let (y0, y1) = (y0 - pad, y1 + pad);
+    let mut chart = ChartBuilder::on(cell)
+        .caption(&panel.title, (FONT, 18).into_font().style(FontStyle::Bold))
+        .margin_top(6)
+        .margin_left(10)
+        .margin_right(24)
+        .margin_bottom(6)
+        .x_label_area_size(48)
+        .y_label_area_size(86)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    chart
+        .configure_mesh()
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&|v| label(*v))
+        .y_label_formatter(&|v| label(*v))
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .bold_line_style(RGBColor(0xdd, 0xdd, 0xdd))
+        .light_line_style(TRANSPARENT)
+        .draw()
+        .map_err(e)?;
+    draw_curves(&mut chart, &panel.series)?;
+    draw_frame(&mut chart)
+}
+
+/// A panel's chart: f64 on both axes.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Each series as a line, solid or dashed, with its points marked if it asks for it.
+fn draw_curves<DB: DrawingBackend>(chart: &mut Chart<DB>, series: &[Series]) -> Result<(), String> {
+    let e = message::<DB>;
+    for s in series {
+        if s.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(
+                    s.points.iter().copied(),
+                    8,
+                    5,
+                    style(s),
+                ))
+                .map_err(e)?;
+        } else {
+            chart
+                .draw_series(LineSeries::new(s.points.iter().copied(), style(s)))
+                .map_err(e)?;
+        }
+        if s.markers {
+            chart
+                .draw_series(
+                    s.points
+                        .iter()
+                        .map(|&p| Circle::new(p, 4, s.colour.filled())),
+                )
+                .map_err(e)?;
+        }
+    }
+    Ok(())
+}
+
+/// The plotting area's frame.
+fn draw_frame<DB: DrawingBackend>(chart: &mut Chart<DB>) -> Result<(), String> {
+    let (xr, yr) = (chart.x_range(), chart.y_range());
+    chart
+        .draw_series(std::iter::once(PathElement::new(
+            [
+                (xr.start, yr.start),
+                (xr.end, yr.start),
+                (xr.end, yr.end),
+                (xr.start, yr.end),
+                (xr.start, yr.start),
+            ],
+            BLACK.stroke_width(1),
+        )))
+        .map_err(message::<DB>)?;
+    Ok(())
 }
 
 /// Writes `figure` as `{name}.svg` and `{name}.png` in `out`.
