@@ -26,6 +26,25 @@ pub fn write_figures(
     log: &Log,
 ) -> Result<Vec<String>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut written = Vec::new();
+    write(
+        dir,
+        "identification_residuals",
+        &residual_figure(file_robot, result, log),
+    )?;
+    written.push(
+        dir.join("identification_residuals.svg")
+            .display()
+            .to_string(),
+    );
+    write(dir, "identification_rms", &rms_figure(result))?;
+    written.push(dir.join("identification_rms.svg").display().to_string());
+    Ok(written)
+}
+
+/// The held-out residuals over time, one panel per axis, with the file's model and with the
+/// identified one.
+fn residual_figure(file_robot: &Robot, result: &LogIdentification, log: &Log) -> Figure {
     let id = &result.identified;
     let held_out = result.training_rows..log.t.len();
     let before = residuals(file_robot, &id.file_offset, log, held_out.clone());
@@ -54,8 +73,7 @@ pub fn write_figures(
             ],
         })
         .collect();
-    let mut written = Vec::new();
-    let residual_figure = Figure {
+    Figure {
         title: format!(
             "{}: raw - offset - predicted base wrench on the held-out rows",
             file_robot.name
@@ -63,13 +81,11 @@ pub fn write_figures(
         panels,
         columns: 2,
         cell: (620, 300),
-    };
-    write(dir, "identification_residuals", &residual_figure)?;
-    written.push(
-        dir.join("identification_residuals.svg")
-            .display()
-            .to_string(),
-    );
+    }
+}
+
+/// The RMS per axis on both parts, before and after: forces and moments.
+fn rms_figure(result: &LogIdentification) -> Figure {
     let bars = |name: &str, colour, dashed, values: &[f64; 6], first: usize| Series {
         name: name.into(),
         colour,
@@ -118,13 +134,10 @@ pub fn write_figures(
             ),
         ],
     };
-    let rms_figure = Figure {
+    Figure {
         title: "Residual RMS per axis, before and after identification".into(),
         panels: vec![rms_panel("forces", 0), rms_panel("moments", 3)],
         columns: 2,
         cell: (620, 340),
-    };
-    write(dir, "identification_rms", &rms_figure)?;
-    written.push(dir.join("identification_rms.svg").display().to_string());
-    Ok(written)
+    }
 }
