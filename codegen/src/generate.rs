@@ -84,8 +84,39 @@ pub fn generate(
     variants: Variants,
     krate: &TokenStream,
 ) -> TokenStream {
+    let generated = record_and_render(robot);
+    let mut e = Emitter::new(krate, &robot.type_name, Some(robot.dof()));
+    e.robot = Some(robot);
+    let mut functions = emit_functions(&mut e, &generated, variants);
+    let mut docs = type_doc(robot, source, &generated);
+    if let Some((tokens, counts, count)) = emit_base_regressor(robot, krate) {
+        docs.push(format!(
+            "- `base_wrench_regressor` ({count} base parameters): {counts}"
+        ));
+        functions.push(tokens);
+    }
+    docs.push(String::new());
+    docs.extend(LEGEND.iter().map(|line| (*line).to_owned()));
+    let methods = generated
+        .iter()
+        .map(|g| e.trait_method(g.function, None))
+        .collect();
+    // What a larger robot leaves out, the trait's defaults compute.
+    debug_assert!(
+        Function::all().all(|f| f.row.has_default || generated.iter().any(|g| g.function == f))
+    );
+    let items = TypeItems {
+        docs,
+        functions,
+        methods,
+    };
+    robot_type(&e, robot, source, &items)
+}
+
+/// Every function the robot has, recorded and rendered.
+fn record_and_render(robot: &Robot) -> Vec<Generated> {
     let chain = Chain::new(robot);
-    let generated: Vec<Generated> = generated_functions(robot)
+    generated_functions(robot)
         .map(|function| {
             let recorded = record(robot, &chain, function);
             let counts = recorded.count();
@@ -96,35 +127,43 @@ pub fn generate(
                 counts,
             }
         })
-        .collect();
-    let mut e = Emitter::new(krate, &robot.type_name, Some(robot.dof()));
-    e.robot = Some(robot);
+        .collect()
+}
+
+/// Each function's method (and its variants' copies), with its body emitted into `e`.
+fn emit_functions(
+    e: &mut Emitter,
+    generated: &[Generated],
+    variants: Variants,
+) -> Vec<TokenStream> {
     let mut functions = Vec::new();
-    for g in &generated {
-        let part_of = part_of(g.function, &generated);
-        functions.push(emit_function(
-            &mut e, g.function, &g.body, &g.counts, part_of,
-        ));
+    for g in generated {
+        let part_of = part_of(g.function, generated);
+        functions.push(emit_function(e, g.function, &g.body, &g.counts, part_of));
         if has_variants(g.function) {
             for scalar in variants.scalars() {
-                functions.push(emit_variant(&mut e, g.function, &g.body, scalar, part_of));
+                functions.push(emit_variant(e, g.function, &g.body, scalar, part_of));
             }
         }
     }
-    let mut docs = type_doc(robot, source, &generated);
-    if let Some((tokens, counts, count)) = emit_base_regressor(robot, krate) {
-        docs.push(format!(
-            "- `base_wrench_regressor` ({count} base parameters): {counts}"
-        ));
-        functions.push(tokens);
-    }
-    docs.push(String::new());
-    docs.extend(LEGEND.iter().map(|line| (*line).to_owned()));
-    let methods = generated.iter().map(|g| e.trait_method(g.function, None));
-    // What a larger robot leaves out, the trait's defaults compute.
-    debug_assert!(
-        Function::all().all(|f| f.row.has_default || generated.iter().any(|g| g.function == f))
-    );
+    functions
+}
+
+/// What goes into the robot's type: its doc lines, its methods, its trait methods.
+struct TypeItems {
+    docs: Vec<String>,
+    functions: Vec<TokenStream>,
+    methods: Vec<TokenStream>,
+}
+
+/// The unit struct with its doc, constants and methods, the bodies, the `RobotDynamics`
+/// impl, and the rebuild tracking.
+fn robot_type(e: &Emitter, robot: &Robot, source: &Source, items: &TypeItems) -> TokenStream {
+    let TypeItems {
+        docs,
+        functions,
+        methods,
+    } = items;
     let p = &e.p;
     let type_name = quote::format_ident!("{}", robot.type_name);
     let joint_names = robot.joints.iter().map(|j| j.name.as_str());
