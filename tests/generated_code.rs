@@ -376,7 +376,7 @@ fn check_joint_axes<R: RobotDynamics<N> + Default, const N: usize>(path: &str) {
             let what = format!("{path} joint {}", i + 1);
             assert_eq!(
                 axis.revolute,
-                robot.joints[i].kind == dh_model::model::JointKind::Revolute
+                robot.joints[i].kind == dh_model::JointKind::Revolute
             );
             let direction = rt * body.axis;
             assert_close(

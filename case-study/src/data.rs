@@ -208,7 +208,7 @@ pub fn with_links(
     for (joint, link) in robot.joints.iter_mut().zip(links) {
         joint.link.mass = link.mass;
         joint.link.com = link.com;
-        joint.link.inertia = dh_dynamics::model::model::Inertia::from_matrix(&link.inertia);
+        joint.link.inertia = dh_dynamics::model::Inertia::from_matrix(&link.inertia);
     }
     Ok(robot)
 }

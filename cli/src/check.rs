@@ -1,6 +1,6 @@
 //! `dh check`: what a robot is, in a few lines: joints, masses and the generated code's cost.
 
-use dh_model::model::JointKind;
+use dh_model::JointKind;
 use dh_model::Loaded;
 use std::fmt::Write as _;
 

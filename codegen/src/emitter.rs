@@ -6,7 +6,7 @@
 use crate::api::{Function, Output};
 use crate::emit::Scalar;
 use crate::tokens::parameter;
-use dh_model::model::JointKind;
+use dh_model::JointKind;
 use dh_model::Robot;
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote, ToTokens};

@@ -156,11 +156,17 @@ pub fn record_with(
             false => vec![Expr::Const(0.0); n],
         }
     };
+    let (q, qd, qdd, tau) = (
+        joint_vector("q", Input::Q),
+        joint_vector("qd", Input::Qd),
+        joint_vector("qdd", Input::Qdd),
+        joint_vector("tau", Input::Tau),
+    );
     let inputs = Inputs {
-        q: joint_vector("q", Input::Q),
-        qd: joint_vector("qd", Input::Qd),
-        qdd: joint_vector("qdd", Input::Qdd),
-        tau: joint_vector("tau", Input::Tau),
+        q: &q,
+        qd: &qd,
+        qdd: &qdd,
+        tau: &tau,
         payload: (function.with_payload())
             .then(|| std::array::from_fn(|k| Expr::input(&graph, Input::Payload(k)))),
     };

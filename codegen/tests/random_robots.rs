@@ -7,7 +7,7 @@ use dh_codegen::parse_robot;
 use dh_codegen::symbolic::Input;
 use dh_codegen::{record, Function};
 use dh_core::Payload;
-use dh_model::joint_space::{self, MassMatrixMethod};
+use dh_model::joint_space::{self, Carried, MassMatrixMethod};
 use dh_model::{reference, reference_with_payload, Chain};
 mod support;
 use proptest::prelude::*;
@@ -234,7 +234,8 @@ proptest! {
                 for depth in std::iter::once(None).chain(depths) {
                     let [bias, torques] = if depth.is_some() { &carrying } else { &plain };
                     for method in MassMatrixMethod::ALL {
-                        let m = joint_space::mass_matrix_by(method, &chain, &q, depth.map(|d| (&pl, d)));
+                        let carried = depth.map(|depth| Carried { parameters: &pl, depth });
+                        let m = joint_space::mass_matrix_by(method, &chain, &q, carried);
                         let predicted: Vec<f64> = (0..n)
                             .map(|i| bias[i] + (0..n).map(|j| m[i][j] * qdd[j]).sum::<f64>())
                             .collect();

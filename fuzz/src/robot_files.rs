@@ -3,8 +3,8 @@
 //! with anchors and aliases where a mutation puts them).
 
 use dh_codegen::{generate, record, Function, Source};
-use dh_model::model::{JointKind, Link, Robot};
 use dh_model::{reference, Chain};
+use dh_model::{JointKind, Link, Robot};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::panic::{catch_unwind, AssertUnwindSafe};

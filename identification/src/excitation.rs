@@ -7,8 +7,8 @@
 
 use dh_model::base_parameters::{base_parameters, full_regressors};
 use dh_model::chain::Chain;
-use dh_model::model::{JointKind, JointLimits, Robot};
 use dh_model::random::SplitMix;
+use dh_model::{JointKind, JointLimits, Robot};
 use nalgebra::DMatrix;
 
 /// Limits assumed where the robot file gives none (documented in `docs/identification.md`):

@@ -24,7 +24,7 @@ use dh_core::pseudo_inertia::Vector;
 use dh_core::Wrench;
 use dh_model::base_parameters::{base_parameters, full_name, full_parameters};
 use dh_model::chain::{link_to_step_frame, BodyInertia, Chain};
-use dh_model::model::{Inertia, Link, Robot};
+use dh_model::{Inertia, Link, Robot};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use normal_equations::DataSums;
 
@@ -148,7 +148,7 @@ fn body(p: &[f64]) -> BodyInertia {
 fn link_of(
     p: &[f64],
     frame: (Matrix3<f64>, Vector3<f64>),
-    capsule: Option<dh_model::model::Capsule>,
+    capsule: Option<dh_model::Capsule>,
 ) -> Result<Link, String> {
     let b = body(p);
     let (c, about_com) = b

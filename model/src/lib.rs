@@ -7,35 +7,41 @@
 //!
 //! The robot-file format is described in `docs/robot-file.md` of the repository.
 
+//! Folders by concern: `robot_file/` (read, write, the YAML front end), `urdf/` (the URDF
+//! reader and its exact conversion), `algorithms/` (over any scalar). Beside them: the
+//! validated model (`robot`, its types at the crate's root), `loading` (the one entry point
+//! for robot files, URDFs and files that refer to URDFs), `reading` (what both readers share),
+//! `diagnostics` (located problems), `runtime` ([`RuntimeRobot`]), `angle`, `scalar`, `random`.
+
+mod algorithms;
 pub mod angle;
-pub mod base_parameters;
-pub mod chain;
-mod description;
 pub mod diagnostics;
-pub mod frames;
-pub mod joint_space;
-pub mod kinematics;
 mod loading;
-pub mod model;
-pub mod newton_euler;
 pub mod random;
-pub mod recordings;
+mod reading;
+mod robot;
 pub mod robot_file;
 mod runtime;
 pub mod scalar;
 pub mod urdf;
-mod yaml;
 
-pub use chain::Chain;
-pub use description::{
-    check_size, declared_type, parse_robot, read_document, RobotFile, UrdfReference, MAX_REPORTED,
+pub use algorithms::{
+    base_parameters, chain, frames, joint_space, kinematics, newton_euler, recordings,
 };
+pub use chain::Chain;
 pub use diagnostics::FileError;
 pub use loading::{is_urdf, load_robot, Loaded};
-pub use model::Robot;
 pub use newton_euler::{
     inverse_dynamics, inverse_dynamics_with_payload, link_regressors, payload_regressor, reference,
     reference_with_payload, Dynamics,
+};
+pub use reading::MAX_JOINTS;
+pub use robot::{
+    inertia_problem, type_name_of, Capsule, Convention, Inertia, Joint, JointKind, JointLimits,
+    Link, Robot, SensorPose, STANDARD_GRAVITY,
+};
+pub use robot_file::read::{
+    check_size, declared_type, parse_robot, read_document, RobotFile, UrdfReference, MAX_REPORTED,
 };
 pub use runtime::{DofMismatch, RuntimeRobot};
 pub use scalar::Scalar;

@@ -2,9 +2,9 @@
 //! URDF (format 1.1). The one entry point of the macro, the runtime model and the `dh` tool,
 //! so that all three read the same files the same way.
 
-use crate::description::{check_size, locate_all, read_document, RobotFile};
 use crate::diagnostics::{FileError, KeyPath, Problem};
-use crate::model::Robot;
+use crate::robot::Robot;
+use crate::robot_file::read::{check_size, locate_all, read_document, RobotFile};
 use crate::urdf::{parse_urdf, Conversion, UrdfOptions};
 use std::path::{Path, PathBuf};
 

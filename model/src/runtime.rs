@@ -3,8 +3,8 @@
 
 use crate::chain::Chain;
 use crate::diagnostics::FileError;
-use crate::model::{JointKind, Robot};
 use crate::recordings::{self, Inputs, Options};
+use crate::robot::{JointKind, Robot};
 use dh_core::inertia::PARAMETERS;
 use dh_core::{Capsule, JointAxis, Payload, PayloadRegressor, RobotDynamics, Wrench};
 use std::fmt;
@@ -23,7 +23,7 @@ impl Robot {
 
     /// Validates the text of a robot file; `file` names it in messages.
     pub fn parse(file: &str, text: &str) -> Result<Robot, FileError> {
-        crate::description::parse_robot(file, text)
+        crate::robot_file::read::parse_robot(file, text)
     }
 
     /// Validates the text of a robot file; messages name it `<string>`. (Also `str::parse`,
@@ -191,8 +191,9 @@ macro_rules! runtime_robot_dynamics {
     };
     (@method $name:ident [$($input:ident),*] $output:tt) => {
         fn $name(&self, $($input: &[f64; N]),*) -> dh_core::__api_output_type!($output, N) {
-            let mut inputs = Inputs::zeros(N);
-            $(inputs.$input = $input.to_vec();)*
+            let zeros = [0.0; N];
+            let mut inputs = Inputs::zeros(&zeros);
+            $(inputs.$input = $input;)*
             let outputs = recordings::$name(&self.robot, &self.chain, &inputs, &Options::default());
             FromOutputs::from_outputs(&outputs, &self.robot)
         }
@@ -204,8 +205,9 @@ macro_rules! runtime_robot_dynamics {
             $($input: &[f64; N],)*
             payload: &Payload,
         ) -> dh_core::__api_output_type!($output, N) {
-            let mut inputs = Inputs::zeros(N);
-            $(inputs.$input = $input.to_vec();)*
+            let zeros = [0.0; N];
+            let mut inputs = Inputs::zeros(&zeros);
+            $(inputs.$input = $input;)*
             inputs.payload = Some(payload.parameters());
             let outputs = recordings::$name(&self.robot, &self.chain, &inputs, &Options::default());
             FromOutputs::from_outputs(&outputs, &self.robot)

@@ -1,7 +1,7 @@
 //! The example in the format reference (`docs/robot-file.md`) is a valid robot file that means
 //! what the page says.
 
-use dh_model::model::Convention;
+use dh_model::Convention;
 use dh_model::Robot;
 
 #[test]

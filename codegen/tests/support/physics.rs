@@ -3,7 +3,7 @@
 //! of mass, velocities from the geometric Jacobian, potential energy, momentum.
 #![allow(dead_code)]
 
-use dh_model::model::{Convention, JointKind, Link, Robot};
+use dh_model::{Convention, JointKind, Link, Robot};
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 fn rot_x(a: f64) -> Matrix4<f64> {

@@ -7,8 +7,8 @@ use super::{identify, Identified, Prior, Sample};
 use crate::log::Log;
 use dh_core::Wrench;
 use dh_model::chain::Chain;
-use dh_model::model::Robot;
 use dh_model::newton_euler::reference;
+use dh_model::Robot;
 
 /// How a log is split and weighed.
 #[derive(Clone, Copy, Debug, PartialEq)]

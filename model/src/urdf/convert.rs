@@ -15,7 +15,7 @@ use super::LENGTH_TOLERANCE_M;
 use crate::angle::Angle;
 use crate::chain::BodyInertia;
 use crate::frames::{rot_x_of, rot_z_of};
-use crate::model::{Capsule, Inertia, Joint, Link, SensorPose};
+use crate::robot::{Capsule, Inertia, Joint, Link, SensorPose};
 use nalgebra::{Matrix3, Vector3};
 
 /// Sines of angles below this are taken as parallel lines.

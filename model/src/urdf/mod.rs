@@ -11,7 +11,7 @@ mod xml;
 pub use pose::Pose;
 
 use crate::diagnostics::{FileError, Location, Problem};
-use crate::model::{type_name_of, Capsule, Convention, Robot, STANDARD_GRAVITY};
+use crate::robot::{type_name_of, Capsule, Convention, Robot, STANDARD_GRAVITY};
 use nalgebra::Vector3;
 
 /// URDF angles within this of a multiple of pi/2 are taken as that multiple: files write pi/2
@@ -98,13 +98,13 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
             },
         )])
     })?;
-    if chain.joints.len() > crate::description::MAX_JOINTS {
+    if chain.joints.len() > crate::reading::MAX_JOINTS {
         return Err(fail(vec![xml::located(
             robot_at,
             format!(
                 "the chain has {} moving joints; at most {} are supported",
                 chain.joints.len(),
-                crate::description::MAX_JOINTS
+                crate::reading::MAX_JOINTS
             ),
         )]));
     }
@@ -182,8 +182,8 @@ mod tests {
         // x1 = z1 x z2 = y_root and alpha1 turns z1 (up) into z2 (x_root): +90 degrees.
         assert_eq!((j1.a, j1.d, j1.alpha.quarter_turns()), (0.0, 0.5, Some(0)));
         assert_eq!(j2.alpha.quarter_turns(), Some(1));
-        assert_eq!(j2.kind, crate::model::JointKind::Prismatic);
-        assert_eq!(robot.sensor, crate::model::SensorPose::identity());
+        assert_eq!(j2.kind, crate::robot::JointKind::Prismatic);
+        assert_eq!(robot.sensor, crate::robot::SensorPose::identity());
         assert!(robot.base.is_none(), "a massless root link makes no base");
         assert_eq!(robot.total_mass(), 3.0);
     }

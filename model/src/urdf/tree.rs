@@ -13,7 +13,7 @@ use crate::angle::Angle;
 use crate::chain::BodyInertia;
 use crate::diagnostics::KeyPath;
 use crate::diagnostics::{Location, Problem};
-use crate::model::{Capsule, Inertia, JointKind, JointLimits, Link as ModelLink};
+use crate::robot::{Capsule, Inertia, JointKind, JointLimits, Link as ModelLink};
 use index::{index, path_to, roots};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;

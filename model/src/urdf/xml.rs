@@ -4,9 +4,9 @@
 //! spheres. Meshes, materials, transmissions and extension elements (`<gazebo>`,
 //! `<ros2_control>`) are never looked at.
 
-use crate::description::half_unit_of_last_digit;
 use crate::diagnostics::{KeyPath, Location, Problem};
-use crate::model::Inertia;
+use crate::reading::half_unit_of_last_digit;
+use crate::robot::Inertia;
 use nalgebra::Vector3;
 
 /// An `<origin xyz rpy>`: the child frame's position and roll, pitch, yaw in the parent's.
@@ -378,7 +378,7 @@ impl<'a, 'input> Reader<'a, 'input> {
             yz,
         };
         if complete {
-            if let Some(why) = crate::model::inertia_problem(&inertia, rounding) {
+            if let Some(why) = crate::robot::inertia_problem(&inertia, rounding) {
                 self.problem(
                     inertia_node,
                     format!("{}: the inertia is impossible: {why}", describe(link)),

@@ -123,7 +123,7 @@ fn locked_joints<'a>(
                 &key,
                 {
                     let joints: Vec<&str> = document.joints.iter().map(|j| j.name.as_str()).collect();
-                    let hint = crate::description::closest(name, &joints)
+                    let hint = crate::reading::closest(name, &joints)
                         .map(|j| format!(" (did you mean `{j}`?)"))
                         .unwrap_or_default();
                     format!(

@@ -6,9 +6,10 @@
 
 use crate::angle::Angle;
 use crate::diagnostics::{FileError, KeyPath, Problem};
-use crate::model::{type_name_of, Robot};
+use crate::reading::closest;
+use crate::robot::{type_name_of, Robot};
+use crate::robot_file::yaml::{self, Node};
 use crate::urdf::UrdfOptions;
-use crate::yaml::{self, Node};
 
 mod sections;
 mod urdf_reference;
@@ -118,9 +119,6 @@ pub(crate) fn locate_all(text: &str, mut problems: Vec<Problem>) -> Vec<Problem>
     }
     problems
 }
-
-/// The largest robot supported, in joints: `tests/large_robot.rs` builds one in debug.
-pub const MAX_JOINTS: usize = 256;
 
 /// At most this many problems of one file are reported (with a count of the rest).
 pub const MAX_REPORTED: usize = 20;
@@ -317,54 +315,12 @@ impl Reader {
     }
 }
 
-/// Half a unit in the last significant digit of `v` as written, taken from its shortest
-/// decimal form (what a file that wrote it would hold; trailing zeros are not seen, so
-/// `0.500` counts as `0.5`): 0.00167 -> 5e-6.
-pub(crate) fn half_unit_of_last_digit(v: f64) -> f64 {
-    if v == 0.0 || !v.is_finite() {
-        return 0.0;
-    }
-    // `{:e}` is the shortest round-trip form: `1.67e-3`.
-    let text = format!("{:e}", v.abs());
-    let Some((mantissa, exponent)) = text.split_once('e') else {
-        return 0.0;
-    };
-    let digits = mantissa.chars().filter(char::is_ascii_digit).count() as i32;
-    let exponent: i32 = exponent.parse().unwrap_or(0);
-    0.5 * 10f64.powi(exponent - (digits - 1))
-}
-
 fn list(words: &[&str]) -> String {
     words
         .iter()
         .map(|w| format!("`{w}`"))
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-/// The allowed word a misspelt one most likely meant: at most two edits away.
-pub(crate) fn closest<'a>(word: &str, allowed: &[&'a str]) -> Option<&'a str> {
-    allowed
-        .iter()
-        .map(|a| (edit_distance(word, a), *a))
-        .filter(|(d, _)| *d <= 2)
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, a)| a)
-}
-
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut previous = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let substitution = previous + usize::from(ca != *cb);
-            previous = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(previous + 1);
-        }
-    }
-    row[b.len()]
 }
 
 /// Refuses a file larger than the parser takes before it is read into memory.

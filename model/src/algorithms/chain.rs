@@ -4,7 +4,7 @@
 
 use crate::angle::Angle;
 use crate::frames::{angle_sin_cos, joint_sin_cos, rot_x_of, rot_z_of, SensorFrame, StepRotation};
-use crate::model::{Convention, JointKind, Link, Robot};
+use crate::robot::{Convention, JointKind, Link, Robot};
 use crate::scalar::{c, constant_matrix, mat_mul, mat_vec, Scalar};
 use nalgebra::{Matrix3, Vector3};
 

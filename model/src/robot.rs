@@ -187,15 +187,13 @@ pub fn type_name_of(name: &str) -> Result<String, String> {
     }
 }
 
-pub use dh_core::inertia::ROUNDING_CAP;
-
 /// Why an inertia tensor about the COM is physically impossible, if it is (the rule of
 /// `dh_core::check_inertia`, which payloads share). Point masses (all zero) and thin rods (one
 /// principal moment zero, the other two equal) are allowed.
 ///
 /// `rounding` is how far the principal moments may be off because the file rounded the
 /// entries (half a unit in each one's last digit, summed): a violation smaller than that, up to
-/// [`ROUNDING_CAP`] of the largest moment, is accepted (a thin plate written
+/// [`ROUNDING_CAP`](dh_core::inertia::ROUNDING_CAP) of the largest moment, is accepted (a thin plate written
 /// `xx: 0.000833, yy: 0.000833, zz: 0.00167`), a larger one refused.
 pub fn inertia_problem(inertia: &Inertia, rounding: f64) -> Option<String> {
     dh_core::check_inertia(&inertia.matrix(), rounding)

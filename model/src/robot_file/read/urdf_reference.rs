@@ -4,8 +4,8 @@
 
 use super::{Fields, Reader, UrdfReference};
 use crate::diagnostics::KeyPath;
+use crate::robot_file::yaml::Node;
 use crate::urdf::{JointPosition, Pose, UrdfOptions};
-use crate::yaml::Node;
 use nalgebra::Vector3;
 
 /// The keys of a file that refers to a URDF.

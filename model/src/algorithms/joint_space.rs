@@ -7,20 +7,41 @@
 use crate::angle::Angle;
 use crate::chain::{moved_parameters, Chain, Parameters};
 use crate::frames::{rot_x_of, StepRotation};
-use crate::model::JointKind;
 use crate::newton_euler::{inverse_dynamics, inverse_dynamics_with_payload, link_parameters};
+use crate::robot::JointKind;
 use crate::scalar::{cross, Scalar};
 use dh_core::inertia::PARAMETERS;
 use dh_core::ldl::{factor_ldl, solve_factored};
 use nalgebra::{Matrix3, Vector3};
 
-/// A payload's ten parameters about {N} and the depth it is regrouped to (see
-/// [`inverse_dynamics_with_payload`]); `None`: nothing carried.
-pub type Carried<'a, S> = Option<(&'a [S; PARAMETERS], usize)>;
+/// A payload fixed to the last link: its ten parameters about {N} and the depth it is
+/// regrouped to (see [`inverse_dynamics_with_payload`]).
+#[derive(Debug)]
+pub struct Carried<'a, S> {
+    pub parameters: &'a [S; PARAMETERS],
+    pub depth: usize,
+}
 
-fn torques<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S], payload: Carried<S>) -> Vec<S> {
+// By hand: `S` itself need not be `Copy` (the symbolic scalar is not) for the reference to be.
+impl<S> Clone for Carried<'_, S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S> Copy for Carried<'_, S> {}
+
+fn torques<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    payload: Option<Carried<S>>,
+) -> Vec<S> {
     match payload {
-        Some((p, depth)) => inverse_dynamics_with_payload(chain, q, qd, qdd, p, depth),
+        Some(Carried { parameters, depth }) => {
+            inverse_dynamics_with_payload(chain, q, qd, qdd, parameters, depth)
+        }
         None => inverse_dynamics(chain, q, qd, qdd),
     }
     .joint_torques
@@ -34,7 +55,7 @@ fn torques<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], qdd: &[S], payload: Carr
 /// origin). The entries above the diagonal are computed and mirrored, so M is exactly
 /// symmetric. The regrouped parameters of generated code give the same M: they give the
 /// same torques for every motion.
-pub fn mass_matrix<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Vec<Vec<S>> {
+pub fn mass_matrix<S: Scalar>(chain: &Chain, q: &[S], payload: Option<Carried<S>>) -> Vec<Vec<S>> {
     mass_matrix_by(MassMatrixMethod::CompositeBodies, chain, q, payload)
 }
 
@@ -64,7 +85,7 @@ pub fn mass_matrix_by<S: Scalar>(
     method: MassMatrixMethod,
     chain: &Chain,
     q: &[S],
-    payload: Carried<S>,
+    payload: Option<Carried<S>>,
 ) -> Vec<Vec<S>> {
     match method {
         MassMatrixMethod::CompositeBodies => composite_bodies(chain, q, payload),
@@ -74,7 +95,11 @@ pub fn mass_matrix_by<S: Scalar>(
 
 /// Of each column only the entries on and below the diagonal are taken (they need only the
 /// links from joint j out) and mirrored, so M is exactly symmetric.
-fn unit_accelerations<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Vec<Vec<S>> {
+fn unit_accelerations<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    payload: Option<Carried<S>>,
+) -> Vec<Vec<S>> {
     let n = chain.dof();
     let mut still = chain.clone();
     still.gravity = Vector3::zeros();
@@ -92,7 +117,7 @@ fn unit_accelerations<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) ->
     m
 }
 
-fn composite_bodies<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Vec<Vec<S>> {
+fn composite_bodies<S: Scalar>(chain: &Chain, q: &[S], payload: Option<Carried<S>>) -> Vec<Vec<S>> {
     let n = chain.dof();
     assert!(q.len() == n, "joint state of the wrong length");
     // Step i's frame (joint frame i + 1 in joint frame i) for i >= 1: nothing is carried
@@ -186,12 +211,17 @@ fn in_parent_frame<S: Scalar>(
 }
 
 /// Coriolis, centrifugal and gravity torques: the joint torques at zero acceleration.
-pub fn bias_torques<S: Scalar>(chain: &Chain, q: &[S], qd: &[S], payload: Carried<S>) -> Vec<S> {
+pub fn bias_torques<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    payload: Option<Carried<S>>,
+) -> Vec<S> {
     torques(chain, q, qd, &vec![S::zero(); chain.dof()], payload)
 }
 
 /// The torques that hold the robot still against gravity.
-pub fn gravity_torques<S: Scalar>(chain: &Chain, q: &[S], payload: Carried<S>) -> Vec<S> {
+pub fn gravity_torques<S: Scalar>(chain: &Chain, q: &[S], payload: Option<Carried<S>>) -> Vec<S> {
     let zeros = vec![S::zero(); chain.dof()];
     torques(chain, q, &zeros, &zeros, payload)
 }
@@ -204,7 +234,7 @@ pub fn forward_dynamics<S: Scalar>(
     q: &[S],
     qd: &[S],
     tau: &[S],
-    payload: Carried<S>,
+    payload: Option<Carried<S>>,
 ) -> Vec<S> {
     forward_dynamics_by(
         MassMatrixMethod::CompositeBodies,
@@ -223,7 +253,7 @@ pub fn forward_dynamics_by<S: Scalar>(
     q: &[S],
     qd: &[S],
     tau: &[S],
-    payload: Carried<S>,
+    payload: Option<Carried<S>>,
 ) -> Vec<S> {
     let n = chain.dof();
     let m = mass_matrix_by(method, chain, q, payload);

@@ -1,14 +1,15 @@
 //! The sections of a D-H robot file, read into the model: the top-level keys, the units,
 //! the sensor, the joints with their limits and links, the inertias and the capsules.
 
-use super::{half_unit_of_last_digit, Reader, MAX_JOINTS};
+use super::Reader;
 use crate::angle::Angle;
 use crate::diagnostics::KeyPath;
-use crate::model::{
+use crate::reading::{half_unit_of_last_digit, MAX_JOINTS};
+use crate::robot::{
     inertia_problem, type_name_of, Capsule, Convention, Inertia, Joint, JointKind, JointLimits,
     Link, Robot, SensorPose, STANDARD_GRAVITY,
 };
-use crate::yaml::Node;
+use crate::robot_file::yaml::Node;
 use nalgebra::Vector3;
 
 impl Reader {

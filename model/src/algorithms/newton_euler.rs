@@ -10,7 +10,7 @@
 use crate::chain::{moved_parameters, split_invariant, step_placement, Chain, Parameters};
 use crate::frames::StepRotation;
 use crate::joint_space::Carried;
-use crate::model::JointKind;
+use crate::robot::JointKind;
 use crate::scalar::{c, constant_vector, cross, mat_vec, named, Scalar};
 use dh_core::inertia::PARAMETERS;
 use nalgebra::{Matrix3, Vector3};
@@ -313,8 +313,11 @@ fn payload_shares<S: Scalar>(
 /// parameters, with a payload's share (regrouped over the last `depth` joints) added: the
 /// bodies the recursion moves, for the mass matrix's composite bodies. The base's share of a
 /// payload is left out: nothing joint-space sees it.
-pub(crate) fn link_parameters<S: Scalar>(chain: &Chain, payload: Carried<S>) -> Vec<Parameters<S>> {
-    let shares = payload.map(|(p, depth)| payload_shares(chain, p, depth));
+pub(crate) fn link_parameters<S: Scalar>(
+    chain: &Chain,
+    payload: Option<Carried<S>>,
+) -> Vec<Parameters<S>> {
+    let shares = payload.map(|c| payload_shares(chain, c.parameters, c.depth));
     (0..chain.dof())
         .map(|i| link_with_share(chain, i, shares.as_ref().and_then(|s| s.links[i].as_ref())))
         .collect()

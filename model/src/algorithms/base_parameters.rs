@@ -9,9 +9,9 @@
 //! that W pi = W_B beta with beta = pi_B + K pi_D: the base parameters.
 
 use crate::chain::Chain;
-use crate::model::Robot;
 use crate::newton_euler::link_regressors;
 use crate::random::SplitMix;
+use crate::robot::Robot;
 use dh_core::inertia::PARAMETERS;
 use nalgebra::{DMatrix, DVector};
 
@@ -299,8 +299,8 @@ pub fn base_parameters(robot: &Robot) -> BaseParameters {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::description::parse_robot;
     use crate::newton_euler::reference;
+    use crate::robot_file::read::parse_robot;
 
     /// One joint about the vertical through the sensor's origin, on a base link: by hand, the
     /// sensor sees the weight (both bodies' masses together: M0 + M1), the base link's first

@@ -8,31 +8,31 @@
 use crate::chain::Chain;
 use crate::joint_space::{self, Carried, MassMatrixMethod};
 use crate::kinematics::{capsule_points, joint_axis_values};
-use crate::model::Robot;
 use crate::newton_euler::{inverse_dynamics, inverse_dynamics_with_payload, Dynamics};
+use crate::robot::Robot;
 use crate::scalar::Scalar;
 use dh_core::inertia::PARAMETERS;
 use std::cell::Cell;
 
 /// A row's inputs: joint vectors (zeros where the row has no such input) and the payload's ten
-/// parameters about {N} for a row's payload variant.
+/// parameters about {N} for a row's payload variant. Borrowed, so that the runtime model
+/// evaluates a row without allocating its inputs.
 #[derive(Clone, Debug)]
-pub struct Inputs<S> {
-    pub q: Vec<S>,
-    pub qd: Vec<S>,
-    pub qdd: Vec<S>,
-    pub tau: Vec<S>,
+pub struct Inputs<'a, S> {
+    pub q: &'a [S],
+    pub qd: &'a [S],
+    pub qdd: &'a [S],
+    pub tau: &'a [S],
     pub payload: Option<[S; PARAMETERS]>,
 }
 
-impl<S: Scalar> Inputs<S> {
-    /// Every joint vector zero, no payload.
-    pub fn zeros(dof: usize) -> Self {
-        let zeros = vec![S::zero(); dof];
+impl<'a, S: Scalar> Inputs<'a, S> {
+    /// Every joint vector `zeros` (which must be zero), no payload.
+    pub fn zeros(zeros: &'a [S]) -> Self {
         Inputs {
-            q: zeros.clone(),
-            qd: zeros.clone(),
-            qdd: zeros.clone(),
+            q: zeros,
+            qd: zeros,
+            qdd: zeros,
             tau: zeros,
             payload: None,
         }
@@ -72,8 +72,11 @@ impl Options {
 }
 
 /// The payload, if any, with the depth it is regrouped to.
-fn carried<'a, S>(inputs: &'a Inputs<S>, options: &Options) -> Carried<'a, S> {
-    (inputs.payload.as_ref()).map(|parameters| (parameters, options.payload_depth))
+fn carried<'a, S>(inputs: &'a Inputs<S>, options: &Options) -> Option<Carried<'a, S>> {
+    (inputs.payload.as_ref()).map(|parameters| Carried {
+        parameters,
+        depth: options.payload_depth,
+    })
 }
 
 fn recursion<S: Scalar>(chain: &Chain, inputs: &Inputs<S>, options: &Options) -> Dynamics<S> {
@@ -135,7 +138,7 @@ pub fn payload_regressor<S: Scalar>(
     inputs: &Inputs<S>,
     _options: &Options,
 ) -> Vec<S> {
-    let rows = crate::newton_euler::payload_regressor(chain, &inputs.q, &inputs.qd, &inputs.qdd);
+    let rows = crate::newton_euler::payload_regressor(chain, inputs.q, inputs.qd, inputs.qdd);
     rows.into_iter().flatten().collect()
 }
 
@@ -147,7 +150,7 @@ pub fn mass_matrix<S: Scalar>(
     options: &Options,
 ) -> Vec<S> {
     let payload = carried(inputs, options);
-    joint_space::mass_matrix_by(options.method(), chain, &inputs.q, payload).concat()
+    joint_space::mass_matrix_by(options.method(), chain, inputs.q, payload).concat()
 }
 
 pub fn bias_torques<S: Scalar>(
@@ -156,7 +159,7 @@ pub fn bias_torques<S: Scalar>(
     inputs: &Inputs<S>,
     options: &Options,
 ) -> Vec<S> {
-    joint_space::bias_torques(chain, &inputs.q, &inputs.qd, carried(inputs, options))
+    joint_space::bias_torques(chain, inputs.q, inputs.qd, carried(inputs, options))
 }
 
 /// The bias torques of the same robot without gravity.
@@ -171,7 +174,7 @@ pub fn coriolis_torques<S: Scalar>(
         ..chain.clone()
     };
     let payload = carried(inputs, options);
-    joint_space::bias_torques(&weightless, &inputs.q, &inputs.qd, payload)
+    joint_space::bias_torques(&weightless, inputs.q, inputs.qd, payload)
 }
 
 pub fn gravity_torques<S: Scalar>(
@@ -180,7 +183,7 @@ pub fn gravity_torques<S: Scalar>(
     inputs: &Inputs<S>,
     options: &Options,
 ) -> Vec<S> {
-    joint_space::gravity_torques(chain, &inputs.q, carried(inputs, options))
+    joint_space::gravity_torques(chain, inputs.q, carried(inputs, options))
 }
 
 pub fn forward_dynamics<S: Scalar>(
@@ -201,7 +204,7 @@ pub fn capsules<S: Scalar>(
     inputs: &Inputs<S>,
     _options: &Options,
 ) -> Vec<S> {
-    (capsule_points(robot, &inputs.q).into_iter())
+    (capsule_points(robot, inputs.q).into_iter())
         .flatten()
         .flatten()
         .collect()
@@ -214,7 +217,7 @@ pub fn joint_axes<S: Scalar>(
     inputs: &Inputs<S>,
     _options: &Options,
 ) -> Vec<S> {
-    (joint_axis_values(robot, &inputs.q).into_iter())
+    (joint_axis_values(robot, inputs.q).into_iter())
         .flatten()
         .collect()
 }

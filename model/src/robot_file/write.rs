@@ -3,7 +3,7 @@
 //! number written so that reading it gives the same f64.
 
 use crate::angle::Angle;
-use crate::model::{JointKind, Link, Robot};
+use crate::robot::{JointKind, Link, Robot};
 use nalgebra::Vector3;
 use std::fmt::Write as _;
 
@@ -129,7 +129,7 @@ pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
 }
 
 /// Format 1.1 limits, in degrees (revolute) or metres, as the file's units say.
-fn limits(out: &mut String, joint: &crate::model::Joint) {
+fn limits(out: &mut String, joint: &crate::robot::Joint) {
     let l = &joint.limits;
     if l.is_empty() {
         return;
@@ -154,7 +154,7 @@ fn limits(out: &mut String, joint: &crate::model::Joint) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::description::parse_robot;
+    use crate::robot_file::read::parse_robot;
     use proptest::prelude::*;
 
     proptest! {

@@ -4,7 +4,7 @@
 //! frame {S}.
 
 use crate::angle::Angle;
-use crate::model::SensorPose;
+use crate::robot::SensorPose;
 use crate::scalar::{c, constant_matrix, constant_vector, cross, mat_vec, Scalar};
 use nalgebra::{Matrix3, Vector3};
 

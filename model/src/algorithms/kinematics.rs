@@ -3,7 +3,7 @@
 //! generated `capsules` function returns for contact localisation.
 
 use crate::frames::{angle_sin_cos, joint_sin_cos, rot_x, rot_z, SensorFrame};
-use crate::model::{Convention, JointKind, Robot};
+use crate::robot::{Convention, JointKind, Robot};
 use crate::scalar::{c, constant_vector, mat_mul, mat_vec, named, Scalar};
 use nalgebra::{Matrix3, Vector3};
 
