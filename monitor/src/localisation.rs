@@ -280,11 +280,78 @@ fn fit<const L: usize>(
     }
     // No allocation. About 0.2 ms for the KUKA (benches/collision.rs): run it once, when a
     // contact's impulse is complete, not every cycle.
-    let sheets: [Option<Sheet>; L] = capsules.map(|c| c.as_ref().and_then(Sheet::new));
-    // A candidate that fits better than `to_beat`, pushes into the surface and can be reached.
-    let evaluate = |link: usize, sheet: &Sheet, s: f64, around: Vector3<f64>, to_beat: f64| {
+    let search = Search {
+        sheets: capsules.map(|c| c.as_ref().and_then(Sheet::new)),
+        force: f,
+        moment: m,
+        joints,
+    };
+    let mut best_per_link: [Option<Cell>; L] = [None; L];
+    for (link, sheet) in search.sheets.iter().enumerate() {
+        if let Some(sheet) = sheet.as_ref().filter(|_| candidates[link]) {
+            best_per_link[link] = search.coarse(link, sheet);
+        }
+    }
+    // Refine the best cells of the two best links by shrinking pattern search, then keep the
+    // better: the coarse grid may rank two links' minima wrongly.
+    let mut ranked: [(f64, usize); L] = core::array::from_fn(|i| (misfit_of(&best_per_link[i]), i));
+    // Ties keep link order, as a stable sort would (core has only the unstable one).
+    ranked.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    let mut best: Option<Cell> = None;
+    for (link, cell) in ranked
+        .iter()
+        .take(2)
+        .filter_map(|&(_, i)| best_per_link[i].map(|b| (i, b)))
+    {
+        let Some(sheet) = search.sheets[link].as_ref() else {
+            continue;
+        };
+        best = better(best, search.refine(link, sheet, cell));
+    }
+    best.map(|b| b.0)
+}
+
+/// Grid cells along and around each capsule's sheet in the coarse search.
+const ALONG: usize = 24;
+const AROUND: usize = 24;
+
+/// A candidate fit with where it lies on its sheet: along, and the angle around.
+type Cell = (ContactFit, f64, f64);
+
+fn misfit_of(cell: &Option<Cell>) -> f64 {
+    cell.as_ref().map_or(f64::INFINITY, |c| c.0.misfit)
+}
+
+/// The better of the best so far and a candidate (the earlier on a tie).
+fn better(best: Option<Cell>, candidate: Cell) -> Option<Cell> {
+    match best {
+        Some(b) if b.0.misfit <= candidate.0.misfit => Some(b),
+        _ => Some(candidate),
+    }
+}
+
+/// What a contact fit searches over: the links' sheets and the wrench (and the joints'
+/// impulse) to explain.
+struct Search<'a, const L: usize> {
+    sheets: [Option<Sheet>; L],
+    force: Vector3<f64>,
+    moment: Vector3<f64>,
+    joints: Option<&'a JointImpulse<L>>,
+}
+
+impl<const L: usize> Search<'_, L> {
+    /// A candidate that fits better than `to_beat`, pushes into the surface and can be
+    /// reached.
+    fn evaluate(
+        &self,
+        link: usize,
+        sheet: &Sheet,
+        s: f64,
+        around: Vector3<f64>,
+        to_beat: f64,
+    ) -> Option<ContactFit> {
         let (point, normal) = sheet.at_around(s, around);
-        let (force, misfit) = best_force(&point, &f, &m, link, joints);
+        let (force, misfit) = best_force(&point, &self.force, &self.moment, link, self.joints);
         // Written to refuse NaN too (weights so large that the joints' rows overflow).
         if !(misfit < to_beat && force.dot(&normal) < 0.0) {
             return None;
@@ -292,7 +359,7 @@ fn fit<const L: usize>(
         // The pusher comes in along the force: the point and the path before it keep clear
         // of every other link (its own capsule is convex and pushed into, so the path leaves it).
         let approach = point - force.normalize() * APPROACH_LENGTH;
-        let reachable = sheets.iter().enumerate().all(|(i, other)| {
+        let reachable = self.sheets.iter().enumerate().all(|(i, other)| {
             i == link
                 || other
                     .as_ref()
@@ -305,22 +372,10 @@ fn fit<const L: usize>(
             force,
             misfit,
         })
-    };
-    let misfit_of =
-        |b: &Option<(ContactFit, f64, f64)>| b.as_ref().map_or(f64::INFINITY, |b| b.0.misfit);
-    let better =
-        |best: Option<(ContactFit, f64, f64)>, candidate: (ContactFit, f64, f64)| match best {
-            Some(b) if b.0.misfit <= candidate.0.misfit => Some(b),
-            _ => Some(candidate),
-        };
-    const ALONG: usize = 24;
-    const AROUND: usize = 24;
-    let mut best: Option<(ContactFit, f64, f64)> = None;
-    let mut best_per_link: [Option<(ContactFit, f64, f64)>; L] = [None; L];
-    for (link, sheet) in sheets.iter().enumerate() {
-        let Some(sheet) = sheet.as_ref().filter(|_| candidates[link]) else {
-            continue;
-        };
+    }
+
+    /// The best cell of a link's coarse grid.
+    fn coarse(&self, link: usize, sheet: &Sheet) -> Option<Cell> {
         let mut link_best = None;
         let arounds: [Vector3<f64>; AROUND] = core::array::from_fn(|j| {
             sheet.around(core::f64::consts::TAU * j as f64 / AROUND as f64)
@@ -328,38 +383,29 @@ fn fit<const L: usize>(
         for i in 0..=ALONG {
             let s = sheet.span() * i as f64 / ALONG as f64;
             for (j, around) in arounds.iter().enumerate() {
-                if let Some(fit) = evaluate(link, sheet, s, *around, misfit_of(&link_best)) {
+                if let Some(fit) = self.evaluate(link, sheet, s, *around, misfit_of(&link_best)) {
                     let phi = core::f64::consts::TAU * j as f64 / AROUND as f64;
                     link_best = better(link_best, (fit, s, phi));
                 }
             }
         }
-        best_per_link[link] = link_best;
+        link_best
     }
-    // Refine the best cells of the two best links by shrinking pattern search, then keep the
-    // better: the coarse grid may rank two links' minima wrongly.
-    let mut ranked: [(f64, usize); L] = core::array::from_fn(|i| (misfit_of(&best_per_link[i]), i));
-    // Ties keep link order, as a stable sort would (core has only the unstable one).
-    ranked.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    for (link, (fit, mut s, mut phi)) in ranked
-        .iter()
-        .take(2)
-        .filter_map(|&(_, i)| best_per_link[i].map(|b| (i, b)))
-    {
-        let Some(sheet) = sheets[link].as_ref() else {
-            continue;
-        };
+
+    /// A cell refined by shrinking pattern search, down to steps of a micrometre and a
+    /// microradian.
+    fn refine(&self, link: usize, sheet: &Sheet, (fit, mut s, mut phi): Cell) -> Cell {
         let mut current = fit;
         let (mut ds, mut dphi) = (
             sheet.span() / ALONG as f64,
             core::f64::consts::TAU / AROUND as f64,
         );
-        // Down to steps of a micrometre and a microradian.
         while ds > 1e-6 || dphi > 1e-6 {
             let mut moved = false;
             for (ks, kp) in [(1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)] {
                 let (s2, p2) = ((s + ks * ds).clamp(0.0, sheet.span()), phi + kp * dphi);
-                if let Some(fit) = evaluate(link, sheet, s2, sheet.around(p2), current.misfit) {
+                if let Some(fit) = self.evaluate(link, sheet, s2, sheet.around(p2), current.misfit)
+                {
                     (current, s, phi, moved) = (fit, s2, p2, true);
                 }
             }
@@ -368,9 +414,8 @@ fn fit<const L: usize>(
                 dphi *= 0.5;
             }
         }
-        best = better(best, (current, s, phi));
+        (current, s, phi)
     }
-    best.map(|b| b.0)
 }
 
 #[cfg(test)]
