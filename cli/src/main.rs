@@ -1,6 +1,12 @@
-//! `dh`: the command-line tool of dh-dynamics (`docs/cli.md`). Every command reads robots the
-//! way `dh_robot!` does (robot files, URDFs, robot files that refer to URDFs) and reports a
-//! bad input as `file:line:column: what is wrong`, with exit code 1.
+//! `dh`: the command-line tool of dh-dynamics (`docs/cli.md`), the user's handle on every
+//! stage of the pipeline (`docs/architecture.md`) without writing Rust. Every command reads
+//! robots the way `dh_robot!` does (robot files, URDFs, robot files that refer to URDFs) and
+//! reports a bad input as `file:line:column: what is wrong`, with exit code 1.
+//!
+//! One module per command: `check` (validate and count operations), `expand` (the generated
+//! code), `convert` (a URDF to a robot file), `excite` (an excitation trajectory), `identify`
+//! (a robot file from a log, with `identify_plots` for its figures), `payload` (what the robot
+//! carries, from a log).
 
 mod check;
 mod convert;
