@@ -102,8 +102,8 @@ macro_rules! document_generated_functions {
         /// robot's type, each also a method of [`RobotDynamics`], every joint vector
         /// `&[f64; N]` in SI units and every wrench in {S}. A function marked "payload" has a
         /// variant of that name with `payload: &Payload` (fixed to the last link) as its last
-        /// argument; one marked `f32, batch` has `_f32` and `_batch` variants when the macro is
-        /// asked for them. The list is the API table of `dh_core::api`, from which the trait,
+        /// argument; one marked `` `f32`; `batch` `` has `_f32` and `_batch` variants when the
+        /// macro is asked for them. The list is the API table of `dh_core::api`, from which the trait,
         /// the runtime model and the generator are made. Beside them, for robots the
         /// base-parameter analysis covers, the type has `base_wrench_regressor` with
         /// `BASE_PARAMETERS`, `BASE_PARAMETER_NAMES` and `base_parameters()`, for

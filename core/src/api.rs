@@ -16,15 +16,18 @@
 //! - `variants`: `f32, batch` where `dh_robot!(.., f32, batch)` also emits `<name>_f32` and
 //!   `<name>_batch`;
 //! - `default`: the function of [`defaults`] that the trait falls back on, where there is one;
-//!
-//! Every field is present in every row, in this order; the optional ones in brackets, empty
-//! where absent, so that each reader matches a row with one pattern.
 //! - `doc`: its documentation, for the trait and for generated code alike.
 //!
-//! Three crates read it: this one defines the trait and its `&R` impl from it, `dh-model`
-//! implements the trait for its runtime model from it (each row's recording, over `f64`), and
-//! `dh-codegen` renders the generated functions, their trait impl and the stub for a robot file
-//! with errors from it. Adding a function is a row here, its recording in `dh-model`, and tests.
+//! Every field is present in every row, in this order; lists and the fields that may be
+//! absent (`with_payload`, `variants`, `default`) are in brackets, empty where absent, so
+//! that each reader matches a row with one pattern.
+//!
+//! Its readers (`docs/architecture.md`): this crate defines the trait and its `&R` impl from
+//! it; `dh-model` implements the trait for its runtime model (each row's recording, over
+//! `f64`); `dh-codegen` renders the generated functions, their trait impl and the stub for a
+//! robot file with errors; the facade lists the rows in `dh_dynamics::generated`; a test
+//! builds a model with only the required methods. Adding a function is a row here, its
+//! recording in `dh-model` (`algorithms/recordings.rs`), and tests.
 
 /// Calls `$callback! { rows }` with the table of the generated API (see the [module
 /// docs](crate::api)).
