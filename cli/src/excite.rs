@@ -22,6 +22,7 @@ pub fn run(loaded: &Loaded, out: &Path, options: &Options) -> Result<String, Str
             options.rate
         ));
     }
+    let rows = rows(options)?;
     let robot = &loaded.robot;
     let bar = ProgressBar::new(options.config.candidates as u64);
     bar.set_style(
@@ -38,7 +39,6 @@ pub fn run(loaded: &Loaded, out: &Path, options: &Options) -> Result<String, Str
         header.extend((1..=n).map(|i| format!("{prefix}{i}")));
     }
     writer.write_record(&header).map_err(|e| e.to_string())?;
-    let rows = (options.seconds * options.rate).round() as usize + 1;
     for k in 0..rows {
         let t = k as f64 / options.rate;
         let [q, qd, qdd] = found.excitation.state(t);
@@ -85,4 +85,28 @@ pub fn run(loaded: &Loaded, out: &Path, options: &Options) -> Result<String, Str
         "The trajectory starts at q(0), moving: bring the robot there and up to speed before logging."
     );
     Ok(report)
+}
+
+/// The most rows `dh excite` writes: about three hours at 1 kHz, a file of some gigabytes.
+const MAX_ROWS: f64 = 1e7;
+
+/// How many rows `--seconds` at `--rate` make, within [`MAX_ROWS`].
+fn rows(options: &Options) -> Result<usize, String> {
+    let rows = (options.seconds * options.rate).round() + 1.0;
+    if rows > MAX_ROWS {
+        return Err(format!(
+            "--seconds {} at --rate {} Hz makes {rows:.3e} rows; at most {MAX_ROWS:.0e} are written (a shorter log, or a lower rate)",
+            shown(options.seconds),
+            shown(options.rate)
+        ));
+    }
+    Ok(rows as usize)
+}
+
+/// A number as a user would write it: in full, or with an exponent once it is large.
+fn shown(v: f64) -> String {
+    match v.abs() >= 1e6 {
+        true => format!("{v:e}"),
+        false => format!("{v}"),
+    }
 }

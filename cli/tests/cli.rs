@@ -203,6 +203,23 @@ fn write_log(truth: &Robot, trajectory: &str, payload: Option<&dh_core::Payload>
 }
 
 #[test]
+fn a_log_too_long_to_write_is_refused_before_any_work() {
+    let out = std::env::temp_dir().join(format!("dh-cli-long-{}.csv", std::process::id()));
+    let (ok, _, errors) = dh(&[
+        "excite",
+        "robots/kuka_kr1000.yaml",
+        "--seconds",
+        "1e300",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(errors.contains("--seconds 1e300 at --rate"), "{errors}");
+    assert!(errors.contains("rows; at most 1e7 are written"), "{errors}");
+    assert!(!out.exists(), "nothing is written");
+}
+
+#[test]
 fn excite_identify_and_payload_from_logs() {
     let dir = std::env::temp_dir().join(format!("dh-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

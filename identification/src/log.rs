@@ -125,8 +125,10 @@ struct Columns<'h> {
 }
 
 impl<'h> Columns<'h> {
-    /// The columns by name, or what the header lacks.
+    /// The columns by name, or what the header lacks (or holds twice, or holds for joints
+    /// the robot does not have).
     fn find(header: &'h [String], dof: usize, at: &Located) -> Result<Self, LogError> {
+        check_names(header, dof, at)?;
         let find = |name: &str| header.iter().position(|h| h == name);
         let joints = |prefix: &str| -> Vec<Option<usize>> {
             (1..=dof).map(|i| find(&format!("{prefix}{i}"))).collect()
@@ -195,6 +197,73 @@ impl<'h> Columns<'h> {
             _ => Derivatives::Both,
         }
     }
+}
+
+/// A joint column's prefix and joint number (`qd3` is ("qd", 3)), for the columns the reader
+/// knows.
+fn joint_column(name: &str) -> Option<(&str, usize)> {
+    let digits = name.find(|c: char| c.is_ascii_digit())?;
+    let (prefix, number) = name.split_at(digits);
+    let known = ["q", "qd", "qdd", "tau"].contains(&prefix);
+    (known && number.chars().all(|c| c.is_ascii_digit()))
+        .then(|| number.parse().ok())
+        .flatten()
+        .map(|joint| (prefix, joint))
+}
+
+/// No column the reader uses may be named twice (which one would it take?), and no joint
+/// column may belong to a joint the robot lacks (a log of another robot).
+fn check_names(header: &[String], dof: usize, at: &Located) -> Result<(), LogError> {
+    let read = |name: &str| name == "t" || WRENCH.contains(&name) || joint_column(name).is_some();
+    for (k, name) in header.iter().enumerate() {
+        let again = header[k + 1..].iter().position(|other| other == name);
+        if let (true, Some(offset)) = (read(name), again) {
+            return Err(at.error(
+                Some(1),
+                format!(
+                    "the header names `{name}` twice (columns {} and {}): keep one",
+                    k + 1,
+                    k + 2 + offset
+                ),
+            ));
+        }
+    }
+    let beyond: Vec<&str> = (header.iter())
+        .filter(|name| joint_column(name).is_some_and(|(_, joint)| joint == 0 || joint > dof))
+        .map(String::as_str)
+        .collect();
+    if !beyond.is_empty() {
+        return Err(at.error(
+            Some(1),
+            format!(
+                "the header has {} but the robot has {dof} joints (numbered 1..{dof}): is this a log of another robot?",
+                beyond.join(", ")
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The filter's cut-off must be a frequency the log can show: positive and finite, and above
+/// one period over the whole log (slower, the filter would smooth the motion itself away).
+fn check_cutoff(cutoff_hz: f64, log: &Log, at: &Located) -> Result<(), LogError> {
+    let span = log.t.last().copied().unwrap_or(0.0) - log.t.first().copied().unwrap_or(0.0);
+    let slowest = 1.0 / span;
+    if !(cutoff_hz.is_finite() && cutoff_hz > 0.0) {
+        return Err(at.error(
+            None,
+            format!("the derivative filter's cut-off must be a positive number of Hz, found {cutoff_hz}"),
+        ));
+    }
+    if cutoff_hz < slowest {
+        return Err(at.error(
+            None,
+            format!(
+                "the derivative filter's cut-off of {cutoff_hz} Hz is slower than one period over the whole log ({span} s, {slowest:.3e} Hz): it would smooth the motion away"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Every row, each value a finite number and t increasing; the derivatives not logged are
@@ -271,6 +340,7 @@ fn estimate_derivatives(
     }
     let dt = uniform_step(log).map_err(|(line, message)| at.error(Some(line), message))?;
     let cutoff = filter.cutoff_hz.min(0.4 / dt);
+    check_cutoff(filter.cutoff_hz, log, at)?;
     if log.estimated == Derivatives::Both {
         let (qd, qdd) = differentiate(&log.q, dt, cutoff, true);
         log.qd = qd;
@@ -375,7 +445,13 @@ fn extension(x: &[f64], pad: usize) -> Vec<f64> {
 /// rest nor lose their acceleration): no phase lag, twice the attenuation.
 pub fn zero_phase_low_pass(x: &[f64], dt: f64, cutoff: f64) -> Vec<f64> {
     let n = x.len();
-    let pad = (n - 1).min(3 * ((1.0 / (cutoff * dt)).ceil() as usize).max(6));
+    if n == 0 {
+        return Vec::new();
+    }
+    // Three periods of the cut-off (at least 18 samples), at most the signal: in floating
+    // point, so that a cut-off far below the signal's rate cannot overflow the count.
+    let periods = 3.0 * (1.0 / (cutoff * dt)).ceil().max(6.0);
+    let pad = periods.min((n - 1) as f64) as usize;
     let reversed: Vec<f64> = x.iter().rev().copied().collect();
     let mut extended = Vec::with_capacity(n + 2 * pad);
     extended.extend(extension(x, pad).into_iter().rev());
@@ -406,6 +482,77 @@ pub fn zero_phase_low_pass(x: &[f64], dt: f64, cutoff: f64) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn columns_the_reader_would_drop_are_errors_naming_them() {
+        let filter = DerivativeFilter::default();
+        let good = log_text(100, 100.0, false);
+        // A second `fz`: which one is the force?
+        let twice = good.replacen("mz,note", "mz,fz", 1);
+        let e = read_log("a.csv", &twice, 2, &filter)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("a.csv:1: the header names `fz` twice (columns 6 and 10)"),
+            "{e}"
+        );
+        // An extra column the reader does not use may repeat.
+        let notes = good
+            .replacen("mz,note", "mz,note,note", 1)
+            .replace(",x\n", ",x,y\n");
+        assert!(read_log("a.csv", &notes, 2, &filter).is_ok());
+        // A log with more joints than the robot: q3 would be ignored.
+        let three = good
+            .replacen("q2,", "q2,q3,", 1)
+            .lines()
+            .enumerate()
+            .map(|(k, line)| match k {
+                0 => line.to_owned(),
+                _ => line.replacen(",1,2,3,4,5,6,", ",0.1,1,2,3,4,5,6,", 1),
+            })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let e = read_log("a.csv", &three, 2, &filter)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("a.csv:1: the header has q3 but the robot has 2 joints"),
+            "{e}"
+        );
+        let zero = good.replacen("note", "qd0", 1);
+        let e = read_log("a.csv", &zero, 2, &filter)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("the header has qd0 but the robot has 2 joints"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn a_cutoff_the_log_cannot_show_is_an_error() {
+        let good = log_text(100, 100.0, false);
+        for cutoff in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            let e = read_log("a.csv", &good, 2, &DerivativeFilter { cutoff_hz: cutoff })
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with("a.csv: the derivative filter's cut-off must be a positive"),
+                "{cutoff}: {e}"
+            );
+        }
+        // Slower than one period over the log's 0.99 s: the motion would be smoothed away.
+        for cutoff in [1e-30, 0.5] {
+            let e = read_log("a.csv", &good, 2, &DerivativeFilter { cutoff_hz: cutoff })
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("would smooth the motion away"), "{cutoff}: {e}");
+        }
+        assert!(read_log("a.csv", &good, 2, &DerivativeFilter { cutoff_hz: 2.0 }).is_ok());
+        // The filter itself takes any input without overflowing.
+        assert!(zero_phase_low_pass(&[], 0.01, 5.0).is_empty());
+        assert_eq!(zero_phase_low_pass(&[2.0], 0.01, 1e-30), vec![2.0]);
+    }
 
     fn log_text(rows: usize, rate: f64, with_rates: bool) -> String {
         let mut text = String::from(if with_rates {
