@@ -4,7 +4,7 @@ use dh_identification::excitation::{design, ExcitationConfig};
 use dh_model::Loaded;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 pub struct Options {
     pub seconds: f64,
@@ -23,6 +23,8 @@ pub fn run(loaded: &Loaded, out: &Path, options: &Options) -> Result<String, Str
         ));
     }
     let rows = rows(options)?;
+    let inputs: Vec<&Path> = loaded.files.iter().map(PathBuf::as_path).collect();
+    crate::output::refuse_inputs(out, &inputs)?;
     let robot = &loaded.robot;
     let bar = ProgressBar::new(options.config.candidates as u64);
     bar.set_style(
@@ -33,26 +35,29 @@ pub fn run(loaded: &Loaded, out: &Path, options: &Options) -> Result<String, Str
     let found = design(robot, &options.config, |k| bar.set_position(k as u64))?;
     bar.finish_and_clear();
     let n = robot.dof();
-    let mut writer = csv::Writer::from_path(out).map_err(|e| format!("{}: {e}", out.display()))?;
-    let mut header = vec!["t".to_owned()];
-    for prefix in ["q", "qd", "qdd"] {
-        header.extend((1..=n).map(|i| format!("{prefix}{i}")));
-    }
-    writer.write_record(&header).map_err(|e| e.to_string())?;
-    for k in 0..rows {
-        let t = k as f64 / options.rate;
-        let [q, qd, qdd] = found.excitation.state(t);
-        let record: Vec<String> = std::iter::once(t)
-            .chain(q)
-            .chain(qd)
-            .chain(qdd)
-            .map(|v| v.to_string())
-            .collect();
-        writer.write_record(&record).map_err(|e| e.to_string())?;
-    }
-    writer
-        .flush()
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    let shown = |e: csv::Error| format!("{}: {e}", out.display());
+    crate::output::write_atomically(out, |file| {
+        let mut writer = csv::Writer::from_writer(file);
+        let mut header = vec!["t".to_owned()];
+        for prefix in ["q", "qd", "qdd"] {
+            header.extend((1..=n).map(|i| format!("{prefix}{i}")));
+        }
+        writer.write_record(&header).map_err(shown)?;
+        for k in 0..rows {
+            let t = k as f64 / options.rate;
+            let [q, qd, qdd] = found.excitation.state(t);
+            let record: Vec<String> = std::iter::once(t)
+                .chain(q)
+                .chain(qd)
+                .chain(qdd)
+                .map(|v| v.to_string())
+                .collect();
+            writer.write_record(&record).map_err(shown)?;
+        }
+        writer
+            .flush()
+            .map_err(|e| format!("{}: {e}", out.display()))
+    })?;
     let mut report = String::new();
     let _ = writeln!(
         report,

@@ -8,7 +8,8 @@ use dh_model::robot_file::to_yaml;
 use dh_model::Loaded;
 use indicatif::ProgressBar;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
 
 pub fn read(loaded: &Loaded, path: &Path, cutoff: f64) -> Result<Log, String> {
     let shown = path.to_string_lossy();
@@ -35,6 +36,10 @@ pub fn run(
     cutoff: f64,
     plots: Option<&Path>,
 ) -> Result<String, String> {
+    let inputs: Vec<&Path> = std::iter::once(log_path)
+        .chain(loaded.files.iter().map(PathBuf::as_path))
+        .collect();
+    crate::output::refuse_inputs(out, &inputs)?;
     let spinner = ProgressBar::new_spinner();
     spinner.set_message(format!("reading {}", log_path.display()));
     let log = read(loaded, log_path, cutoff)?;
@@ -56,8 +61,10 @@ pub fn run(
         result.held_out_rows
     );
     let name = format!("{}_identified", loaded.robot.name);
-    std::fs::write(out, to_yaml(robot, &name, &description))
-        .map_err(|e| format!("{}: {e}", out.display()))?;
+    let text = to_yaml(robot, &name, &description);
+    crate::output::write_atomically(out, |file| {
+        (file.write_all(text.as_bytes())).map_err(|e| format!("{}: {e}", out.display()))
+    })?;
     let mut text = report(&result, &log, out);
     if let Some(dir) = plots {
         let written = crate::identify_plots::write_figures(dir, &loaded.robot, &result, &log)?;

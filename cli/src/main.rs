@@ -6,13 +6,15 @@
 //! One module per command: `check` (validate and count operations), `expand` (the generated
 //! code), `convert` (a URDF to a robot file), `excite` (an excitation trajectory), `identify`
 //! (a robot file from a log, with `identify_plots` for its figures), `payload` (what the robot
-//! carries, from a log).
+//! carries, from a log); `output` writes a command's file, never over an input and whole or
+//! not at all.
 
 mod check;
 mod convert;
 mod excite;
 mod identify;
 mod identify_plots;
+mod output;
 mod payload;
 
 use clap::{Parser, Subcommand};

@@ -203,7 +203,7 @@ fn write_log(truth: &Robot, trajectory: &str, payload: Option<&dh_core::Payload>
 }
 
 #[test]
-fn a_log_too_long_to_write_is_refused_before_any_work() {
+fn outputs_too_long_or_over_an_input_are_refused_before_any_work() {
     let out = std::env::temp_dir().join(format!("dh-cli-long-{}.csv", std::process::id()));
     let (ok, _, errors) = dh(&[
         "excite",
@@ -217,6 +217,19 @@ fn a_log_too_long_to_write_is_refused_before_any_work() {
     assert!(errors.contains("--seconds 1e300 at --rate"), "{errors}");
     assert!(errors.contains("rows; at most 1e7 are written"), "{errors}");
     assert!(!out.exists(), "nothing is written");
+    let (ok, _, errors) = dh(&[
+        "excite",
+        "robots/kuka_kr1000.yaml",
+        "--seconds",
+        "1",
+        "--out",
+        "robots/kuka_kr1000.yaml",
+    ]);
+    assert!(!ok);
+    assert!(
+        errors.contains("--out robots/kuka_kr1000.yaml is the input"),
+        "{errors}"
+    );
 }
 
 #[test]
@@ -313,6 +326,20 @@ fn excite_identify_and_payload_from_logs() {
         .parse()
         .unwrap();
     assert!((mass - 400.0).abs() < 0.5, "{report}");
+    // An output over an input is refused, and the input is untouched.
+    let before = std::fs::read_to_string(&log).unwrap();
+    for over in [log.to_str().unwrap(), "robots/kuka_kr1000.yaml"] {
+        let (ok, _, errors) = dh(&[
+            "identify",
+            "robots/kuka_kr1000.yaml",
+            log.to_str().unwrap(),
+            "--out",
+            over,
+        ]);
+        assert!(!ok);
+        assert!(errors.contains("refusing to write over it"), "{errors}");
+    }
+    assert_eq!(std::fs::read_to_string(&log).unwrap(), before);
     // A bad row names its line.
     let mut broken = std::fs::read_to_string(&log).unwrap();
     broken = broken.replacen("\n0.1,", "\n0.1,oops,", 1);
