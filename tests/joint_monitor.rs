@@ -338,3 +338,46 @@ fn the_joints_impulse_over_the_base_impulses_samples_is_its_jacobian_transpose()
         fit.point
     );
 }
+
+/// A stale or a future-stamped sample in the middle of a contact is refused and changes
+/// nothing: the contact and the running impulse go on, and the contact is not raised again.
+#[test]
+fn a_lone_stale_or_future_sample_changes_nothing() {
+    let mut monitor = JointMonitor::new(
+        turntable(),
+        JointMonitorConfig::default(),
+        JointFriction::NONE,
+    )
+    .unwrap();
+    // At rest with 50 N*m the dynamics do not explain: a contact.
+    let mut raised = 0;
+    for k in 0..200 {
+        let t = k as f64 * 1e-3;
+        let status = monitor.update(t, &[0.0], &[0.0], &[50.0]).unwrap();
+        raised += usize::from(status.event.is_some());
+        if k == 150 {
+            assert!(monitor.in_contact());
+            let before = format!("{:?}", status);
+            for outlier in [t - 0.020, t + 1.0] {
+                assert!(matches!(
+                    monitor.update(outlier, &[0.0], &[0.0], &[50.0]),
+                    Err(MonitorError::Gap { .. })
+                ));
+                assert!(monitor.in_contact());
+            }
+            // The next sample in line goes on from where the contact was.
+            let next = monitor.update(t + 1e-3, &[0.0], &[0.0], &[50.0]).unwrap();
+            assert!(
+                next.in_contact && next.event.is_none(),
+                "{before} -> {next:?}"
+            );
+            assert!(
+                next.impulse[0].abs() > status.impulse[0].abs(),
+                "the impulse goes on"
+            );
+            raised += usize::from(next.event.is_some());
+            break;
+        }
+    }
+    assert_eq!(raised, 1, "the contact was raised once");
+}

@@ -251,3 +251,45 @@ proptest! {
         prop_assert!(raises_a_push_after(&mut monitor, t.max(0.0) + 1.0));
     }
 }
+
+/// A stale or a future-stamped sample in the middle of a contact is refused and changes
+/// nothing: the contact and its impulse go on, and the contact is not raised a second time.
+/// Only a sample that continues from such a one (a real gap) starts over.
+#[test]
+fn a_lone_stale_or_future_sample_changes_nothing() {
+    let mut monitor = tared(MonitorConfig::default());
+    let push = Wrench::from_arrays([200.0, 0.0, 0.0], [0.0, 300.0, 0.0]);
+    let mut raised = 0;
+    let mut t = 0.0;
+    for k in 0..150 {
+        t = k as f64 * DT;
+        let raw = if k >= 50 { at_rest() + push } else { at_rest() };
+        let status = monitor.update(t, &raw, &Q, &ZERO, &ZERO).unwrap();
+        raised += usize::from(status.event.is_some());
+        if k == 120 {
+            assert!(monitor.in_contact());
+            let impulse = monitor.contact_impulse();
+            for outlier in [t - 0.020, t + 1.0] {
+                assert!(matches!(
+                    monitor.update(outlier, &raw, &Q, &ZERO, &ZERO),
+                    Err(MonitorError::Gap { .. })
+                ));
+                assert!(monitor.in_contact());
+                assert_eq!(monitor.contact_impulse(), impulse);
+                assert_eq!(monitor.health(), Health::Detecting);
+            }
+        }
+    }
+    assert_eq!(raised, 1, "the contact was raised once");
+    assert!(monitor.in_contact());
+    // A real gap: the sample after it continues from it, and the monitor starts over there.
+    let raw = at_rest() + push;
+    assert!(matches!(
+        monitor.update(t + 1.0, &raw, &Q, &ZERO, &ZERO),
+        Err(MonitorError::Gap { .. })
+    ));
+    monitor
+        .update(t + 1.0 + DT, &raw, &Q, &ZERO, &ZERO)
+        .unwrap();
+    assert!(!monitor.in_contact(), "a new run after the gap");
+}

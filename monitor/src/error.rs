@@ -29,8 +29,9 @@ pub enum Stage {
     Observer,
 }
 
-/// Why a sample or a setting was refused. A refused sample changes no state, with one
-/// documented exception: [`MonitorError::Gap`].
+/// Why a sample or a setting was refused. A refused sample changes no state: detection,
+/// filters and any contact are as they were ([`MonitorError::Gap`] says how a real gap is
+/// told from a lone outlier).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum MonitorError {
     /// An input held NaN or an infinity.
@@ -48,8 +49,10 @@ pub enum MonitorError {
     /// repeated).
     NotNewer { last: f64, now: f64 },
     /// More than the gap limit since the last sample (`seconds` > 0), or further back in time
-    /// than it (`seconds` < 0: the clock restarted): the filter and the debounce state were
-    /// reset, and the next sample starts a new run, whatever its time.
+    /// than it (`seconds` < 0). The sample changes nothing: a lone stale or future-stamped one
+    /// is forgotten when the next sample in line comes. When the next sample instead continues
+    /// from it (newer, within the limit), the gap was real (a stall, a restarted clock): the
+    /// monitor starts over there, filter, debounce and contact afresh.
     Gap { seconds: f64, max: f64 },
     /// A setting is out of range: which one.
     InvalidConfig(&'static str),

@@ -18,12 +18,12 @@
 //!
 //! The same error discipline as the [`CollisionMonitor`](crate::CollisionMonitor): no
 //! allocation, and a sample with a non-finite or implausible input, a stale or late one, or
-//! one whose results are not finite, is an error that changes nothing (a gap restarts the
+//! one whose results are not finite, is an error that changes nothing (a real gap restarts the
 //! observer).
 
 use crate::detector::{validate_debounce, Debounce, Detector, Sample};
 use crate::error::{Input, MonitorError, Stage};
-use crate::input::check_input;
+use crate::input::{check_input, timing, Timing};
 use crate::{FrictionError, FrictionEstimator, JointFriction, Payload, RobotDynamics};
 
 /// Settings of a [`JointMonitor`].
@@ -207,6 +207,9 @@ pub struct JointMonitor<R, const N: usize> {
     friction: JointFriction<N>,
     payload: Payload,
     state: State<N>,
+    /// A refused sample past the gap limit, until the next tells a lone outlier from a real
+    /// gap (`input::timing`).
+    gap_from: Option<f64>,
 }
 
 impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
@@ -224,6 +227,7 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
             friction,
             payload: Payload::NONE,
             state: State::NEW,
+            gap_from: None,
         })
     }
 
@@ -263,6 +267,7 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
     /// Forgets the last sample and any contact: the next sample starts the observer again.
     pub fn reset(&mut self) {
         self.state = State::NEW;
+        self.gap_from = None;
     }
 
     /// One sample: time, joint positions and velocities, and the torque the drives apply from
@@ -283,19 +288,14 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
         ] {
             check_input(values, input, limit)?;
         }
-        let dt = match self.state.previous {
-            Some(p) if t <= p.t && p.t - t <= c.max_sample_gap => {
-                return Err(MonitorError::NotNewer { last: p.t, now: t })
-            }
-            Some(p) if (t - p.t).abs() > c.max_sample_gap => {
+        let last = self.state.previous.map(|p| p.t);
+        let dt = match timing(last, t, c.max_sample_gap, &mut self.gap_from)? {
+            Timing::Next(dt) => dt,
+            Timing::First => 0.0,
+            Timing::Restart => {
                 self.state = State::NEW;
-                return Err(MonitorError::Gap {
-                    seconds: t - p.t,
-                    max: c.max_sample_gap,
-                });
+                0.0
             }
-            Some(p) => t - p.t,
-            None => 0.0,
         };
         let mass = self.robot.mass_matrix_with_payload(q, &self.payload);
         let bias = self.robot.bias_torques_with_payload(q, qd, &self.payload);

@@ -22,7 +22,7 @@ pub use crate::error::{Input, MonitorError, Stage};
 pub use config::{Limits, MonitorConfig};
 pub use payload_change::{PayloadChangeConfig, PayloadPhase};
 
-use crate::input::check_input;
+use crate::input::{check_input, timing, Timing};
 use crate::{Axis, Payload, PayloadEstimate, PayloadEstimator, RobotDynamics, Wrench};
 use payload_change::{PayloadChange, Watch};
 use state::{Compensation, Reading, State};
@@ -122,6 +122,9 @@ pub struct CollisionMonitor<R, const N: usize> {
     /// Samples refused in a row since the last accepted one (diagnostics only: detection
     /// never depends on it).
     refused_in_a_row: u32,
+    /// A refused sample past the gap limit, until the next tells a lone outlier from a real
+    /// gap (`input::timing`).
+    gap_from: Option<f64>,
 }
 
 impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
@@ -135,6 +138,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
             payload: Payload::NONE,
             change: None,
             refused_in_a_row: 0,
+            gap_from: None,
         })
     }
 
@@ -302,6 +306,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
     pub fn reset(&mut self) {
         self.state.reset();
         self.refused_in_a_row = 0;
+        self.gap_from = None;
     }
 
     /// One control cycle: time `t` (s), the raw sensor wrench in {S}, and the joint state.
@@ -407,30 +412,19 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         )
     }
 
-    /// The step since the last accepted sample (zero for the first); a gap, either way,
-    /// starts over.
+    /// The step since the last accepted sample (zero for the first, and for the first after
+    /// a real gap, where the state starts over).
     fn time_step(&mut self, t: f64) -> Result<f64, MonitorError> {
         let max = self.config.max_sample_gap;
-        match self.state.last_time {
-            // Far back in time: the clock restarted, or the last sample's time was wrong. Either
-            // way no later sample would be newer, so start over, as after a gap.
-            Some(last) if last - t > max => {
-                self.state.reset();
-                Err(MonitorError::Gap {
-                    seconds: t - last,
-                    max,
-                })
-            }
-            Some(last) if t <= last => Err(MonitorError::NotNewer { last, now: t }),
-            Some(last) if t - last > max => {
-                self.state.reset();
-                Err(MonitorError::Gap {
-                    seconds: t - last,
-                    max,
-                })
-            }
-            Some(last) => Ok(t - last),
-            None => Ok(0.0),
-        }
+        Ok(
+            match timing(self.state.last_time, t, max, &mut self.gap_from)? {
+                Timing::Next(dt) => dt,
+                Timing::First => 0.0,
+                Timing::Restart => {
+                    self.state.reset();
+                    0.0
+                }
+            },
+        )
     }
 }
