@@ -1,7 +1,7 @@
 //! Random sample streams for the collision monitor: no sequence may leave it unable to raise a
 //! 200 N push on sane samples, and its bias stays finite.
 
-use dh_dynamics::{CollisionMonitor, MonitorConfig, MonitorError, RobotDynamics, Wrench};
+use dh_dynamics::{CollisionMonitor, MonitorConfig, RobotDynamics, Wrench};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};
@@ -101,7 +101,9 @@ pub fn run(budget: Duration, seed: u64) -> Report {
                 "update t {time} raw {raw:?} q {q:?} qd {qd:?} qdd {qdd:?} -> {result:?}"
             ));
             match result {
-                Ok(_) | Err(MonitorError::Gap { .. }) => t = time,
+                // A refused sample, a gap's included, changes nothing: the stream goes on from
+                // the last sample accepted (one that continues from a gap is accepted).
+                Ok(_) => t = time,
                 Err(_) if monitor.bias() != before => {
                     report.findings.push(format!(
                         "a refused sample changed the bias:\n{}",
