@@ -9,10 +9,10 @@ use std::path::Path;
 /// The options from the command line; `--lock JOINT=POSITION` in rad or m.
 pub fn options(
     tip: Option<String>,
-    locked: &[String],
+    items: &[String],
     name: Option<String>,
 ) -> Result<UrdfOptions, String> {
-    let locked = locked
+    let locked = items
         .iter()
         .map(|item| {
             let (joint, value) = item
@@ -32,7 +32,21 @@ pub fn options(
                 },
             ))
         })
-        .collect::<Result<_, String>>()?;
+        .collect::<Result<Vec<_>, String>>()?;
+    // One position per joint: the last of two would win without a word.
+    for (k, (joint, _)) in locked.iter().enumerate() {
+        if locked[k + 1..].iter().any(|(other, _)| other == joint) {
+            let given: Vec<String> = (locked.iter().zip(items))
+                .filter(|((j, _), _)| j == joint)
+                .map(|(_, item)| format!("--lock {item}"))
+                .collect();
+            return Err(format!(
+                "--lock {joint} is given {} times ({}): lock each joint once",
+                given.len(),
+                given.join(", ")
+            ));
+        }
+    }
     Ok(UrdfOptions {
         tip,
         locked,

@@ -203,6 +203,23 @@ fn write_log(truth: &Robot, trajectory: &str, payload: Option<&dh_core::Payload>
 }
 
 #[test]
+fn a_joint_locked_twice_is_an_error_naming_both() {
+    let (ok, _, errors) = dh(&[
+        "convert",
+        "validation/urdf/ur_description/ur5_robot.urdf",
+        "--lock",
+        "wrist_3_joint=0",
+        "--lock",
+        "wrist_3_joint=1",
+    ]);
+    assert!(!ok);
+    assert!(
+        errors.contains("--lock wrist_3_joint is given 2 times (--lock wrist_3_joint=0, --lock wrist_3_joint=1)"),
+        "{errors}"
+    );
+}
+
+#[test]
 fn outputs_too_long_or_over_an_input_are_refused_before_any_work() {
     let out = std::env::temp_dir().join(format!("dh-cli-long-{}.csv", std::process::id()));
     let (ok, _, errors) = dh(&[

@@ -212,6 +212,17 @@ mod tests {
         let nan = ARM.replace("xyz=\"0.3 0 0\"", "xyz=\"0.3 nan 0\"");
         assert!(error(&nan, &no_options).contains("`nan` is not a finite number"));
         assert!(error("<robt name=\"a\"/>", &no_options).contains("a URDF's is <robot>"));
+        let mimic = ARM.replace("<axis xyz=\"1 0 0\"/>", "<axis xyz=\"1 0 0\"/><mimic/>");
+        let e = error(&mimic, &no_options);
+        assert!(
+            e.contains("<joint name=\"j2\">: it has a <mimic> that names no joint"),
+            "{e}"
+        );
+        let named = ARM.replace(
+            "<axis xyz=\"1 0 0\"/>",
+            "<axis xyz=\"1 0 0\"/><mimic joint=\"j1\"/>",
+        );
+        assert!(error(&named, &no_options).contains("it mimics joint `j1`"));
     }
 
     #[test]

@@ -334,14 +334,19 @@ fn collect_body<'a>(
                             joint.kind.as_str()
                         ),
                     )),
-                    _ if joint.mimic.is_some() => problems.push(located(
-                        joint.at,
-                        format!(
-                            "<joint name=\"{}\">: it mimics joint `{}`; mimic joints are not supported (lock it in a robot file that refers to this URDF)",
-                            joint.name,
-                            joint.mimic.as_deref().unwrap_or("?")
-                        ),
-                    )),
+                    _ if joint.mimic.is_some() => {
+                        let mimics = match joint.mimic.as_deref() {
+                            Some("") => "it has a <mimic> that names no joint (`joint=` is missing)".to_owned(),
+                            other => format!("it mimics joint `{}`", other.unwrap_or_default()),
+                        };
+                        problems.push(located(
+                            joint.at,
+                            format!(
+                                "<joint name=\"{}\">: {mimics}; mimic joints are not supported (lock it in a robot file that refers to this URDF)",
+                                joint.name
+                            ),
+                        ))
+                    }
                     _ => moving.push(*joint),
                 },
             }

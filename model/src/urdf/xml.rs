@@ -98,7 +98,7 @@ pub struct Joint {
     /// As written (URDF's default `1 0 0` when absent); not yet normalised.
     pub axis: Vector3<f64>,
     pub axis_at: Location,
-    /// The joint it mimics, if it has `<mimic>`.
+    /// The joint it mimics, if it has `<mimic>` (empty when `<mimic>` names none).
     pub mimic: Option<String>,
     /// `<limit lower upper velocity>`, each optional (`effort` is not read).
     pub limit: [Option<f64>; 3],
@@ -461,7 +461,7 @@ impl<'a, 'input> Reader<'a, 'input> {
         };
         let mimic = self
             .child(node, "mimic")
-            .map(|m| m.attribute("joint").unwrap_or("?").to_owned());
+            .map(|m| m.attribute("joint").unwrap_or_default().to_owned());
         let mut limit = [None; 3];
         if let Some(element) = self.child(node, "limit") {
             for (slot, key) in limit.iter_mut().zip(["lower", "upper", "velocity"]) {
