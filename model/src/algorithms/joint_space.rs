@@ -7,7 +7,9 @@
 use crate::angle::Angle;
 use crate::chain::{moved_parameters, Chain, Parameters};
 use crate::frames::{rot_x_of, StepRotation};
-use crate::newton_euler::{inverse_dynamics, inverse_dynamics_with_payload, link_parameters};
+use crate::newton_euler::{
+    inverse_dynamics, inverse_dynamics_with_payload, link_parameters, Dynamics,
+};
 use crate::robot::JointKind;
 use crate::scalar::{cross, Scalar};
 use dh_core::inertia::PARAMETERS;
@@ -31,6 +33,22 @@ impl<S> Clone for Carried<'_, S> {
 
 impl<S> Copy for Carried<'_, S> {}
 
+/// One pass of the recursion, carrying the payload if there is one.
+pub(crate) fn dynamics<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    payload: Option<Carried<S>>,
+) -> Dynamics<S> {
+    match payload {
+        Some(Carried { parameters, depth }) => {
+            inverse_dynamics_with_payload(chain, q, qd, qdd, parameters, depth)
+        }
+        None => inverse_dynamics(chain, q, qd, qdd),
+    }
+}
+
 fn torques<S: Scalar>(
     chain: &Chain,
     q: &[S],
@@ -38,13 +56,7 @@ fn torques<S: Scalar>(
     qdd: &[S],
     payload: Option<Carried<S>>,
 ) -> Vec<S> {
-    match payload {
-        Some(Carried { parameters, depth }) => {
-            inverse_dynamics_with_payload(chain, q, qd, qdd, parameters, depth)
-        }
-        None => inverse_dynamics(chain, q, qd, qdd),
-    }
-    .joint_torques
+    dynamics(chain, q, qd, qdd, payload).joint_torques
 }
 
 /// M(q), row by row, by the composite-rigid-body algorithm: each joint's composite body (its

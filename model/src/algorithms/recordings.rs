@@ -8,7 +8,7 @@
 use crate::chain::Chain;
 use crate::joint_space::{self, Carried, MassMatrixMethod};
 use crate::kinematics::{capsule_points, joint_axis_values};
-use crate::newton_euler::{inverse_dynamics, inverse_dynamics_with_payload, Dynamics};
+use crate::newton_euler::Dynamics;
 use crate::robot::Robot;
 use crate::scalar::Scalar;
 use dh_core::inertia::PARAMETERS;
@@ -80,11 +80,8 @@ fn carried<'a, S>(inputs: &'a Inputs<S>, options: &Options) -> Option<Carried<'a
 }
 
 fn recursion<S: Scalar>(chain: &Chain, inputs: &Inputs<S>, options: &Options) -> Dynamics<S> {
-    let Inputs { q, qd, qdd, .. } = inputs;
-    match &inputs.payload {
-        Some(p) => inverse_dynamics_with_payload(chain, q, qd, qdd, p, options.payload_depth),
-        None => inverse_dynamics(chain, q, qd, qdd),
-    }
+    let payload = carried(inputs, options);
+    joint_space::dynamics(chain, inputs.q, inputs.qd, inputs.qdd, payload)
 }
 
 fn wrench<S: Scalar>(d: &Dynamics<S>) -> Vec<S> {
