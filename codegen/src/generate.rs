@@ -62,11 +62,12 @@ struct Generated {
 /// wrench needs every link's force and moment anyway, so the torques come for free and the
 /// compiler drops them).
 fn part_of(function: Function, generated: &[Generated]) -> Option<Function> {
+    if function.row.output != Output::Wrench {
+        return None;
+    }
     let counts = generated.iter().find(|g| g.function == function)?.counts;
-    (function.row.output == Output::Wrench)
-        .then(|| generated.iter())
-        .into_iter()
-        .flatten()
+    generated
+        .iter()
         .find(|whole| {
             whole.function.row.output == Output::WrenchAndTorques
                 && whole.function.payload == function.payload

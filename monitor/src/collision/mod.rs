@@ -392,16 +392,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
         qdd: &[f64; N],
     ) -> Result<(), MonitorError> {
         let l = self.config.limits;
-        if !t.is_finite() {
-            return Err(MonitorError::NonFinite(Input::Time));
-        }
-        if t.abs() > l.time {
-            return Err(MonitorError::Implausible {
-                input: Input::Time,
-                value: t,
-                limit: l.time,
-            });
-        }
+        check_input(&[t], Input::Time, l.time)?;
         self.check(
             raw,
             &[
