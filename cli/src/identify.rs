@@ -3,7 +3,9 @@
 //! identified robot file.
 
 use dh_identification::log::{read_log, DerivativeFilter, Log};
-use dh_identification::{identify_log, LogIdentification, LogIdentificationConfig, Prior};
+use dh_identification::{
+    identify_log, IdentifyOptions, LogIdentification, LogIdentificationConfig, Prior, Seen,
+};
 use dh_model::robot_file::to_yaml;
 use dh_model::Loaded;
 use indicatif::ProgressBar;
@@ -27,31 +29,55 @@ fn axes(values: &[f64; 6]) -> String {
     values.map(|v| format!("{v:9.3}")).join(" ")
 }
 
+/// How `dh identify` runs, from its arguments.
+pub struct Options {
+    pub held_out: f64,
+    /// One value, two (forces, moments) or six; none: estimated.
+    pub sigma: Vec<f64>,
+    pub total_mass: Option<f64>,
+    pub cutoff: f64,
+    pub plots: Option<PathBuf>,
+}
+
+/// `--sigma` as six values per axis, or `None` to estimate them.
+fn noise(sigma: &[f64]) -> Result<Option<[f64; 6]>, String> {
+    match *sigma {
+        [] => Ok(None),
+        [all] => Ok(Some([all; 6])),
+        [force, moment] => Ok(Some([force, force, force, moment, moment, moment])),
+        [fx, fy, fz, mx, my, mz] => Ok(Some([fx, fy, fz, mx, my, mz])),
+        _ => Err(format!(
+            "--sigma takes one value, two (forces, moments) or six (fx..mz), found {}",
+            sigma.len()
+        )),
+    }
+}
+
 pub fn run(
     loaded: &Loaded,
     log_path: &Path,
     out: &Path,
-    held_out: f64,
-    sigma: f64,
-    cutoff: f64,
-    plots: Option<&Path>,
+    options: &Options,
 ) -> Result<String, String> {
     let inputs: Vec<&Path> = std::iter::once(log_path)
         .chain(loaded.files.iter().map(PathBuf::as_path))
         .collect();
     crate::output::refuse_inputs(out, &inputs)?;
-    let spinner = ProgressBar::new_spinner();
-    spinner.set_message(format!("reading {}", log_path.display()));
-    let log = read(loaded, log_path, cutoff)?;
-    spinner.set_message(format!("identifying from {} rows", log.t.len()));
     let config = LogIdentificationConfig {
-        held_out,
-        prior: Prior {
-            sensor_sigma: sigma,
-            ..Prior::default()
+        held_out: options.held_out,
+        options: IdentifyOptions {
+            prior: Prior::default(),
+            noise: noise(&options.sigma)?,
+            total_mass: options.total_mass,
         },
     };
-    let result = identify_log(&loaded.robot, &log, &config)?;
+    config.options.validate()?;
+    let spinner = ProgressBar::new_spinner();
+    spinner.set_message(format!("reading {}", log_path.display()));
+    let log = read(loaded, log_path, options.cutoff)?;
+    spinner.set_message(format!("identifying from {} rows", log.t.len()));
+    let result = identify_log(&loaded.robot, &log, &config)
+        .map_err(|e| format!("{}: {e}", log_path.display()))?;
     spinner.finish_and_clear();
     let robot = &result.identified.robot;
     let description = format!(
@@ -65,15 +91,24 @@ pub fn run(
     crate::output::write_atomically(out, |file| {
         (file.write_all(text.as_bytes())).map_err(|e| format!("{}: {e}", out.display()))
     })?;
-    let mut text = report(&result, &log, out);
-    if let Some(dir) = plots {
+    let mut text = report(&result, &log, out, options.sigma.is_empty());
+    if let Some(dir) = &options.plots {
         let written = crate::identify_plots::write_figures(dir, &loaded.robot, &result, &log)?;
         let _ = writeln!(text, "Figures: {}", written.join(", "));
     }
     Ok(text)
 }
 
-fn report(result: &LogIdentification, log: &Log, out: &Path) -> String {
+/// A list, or "none".
+fn listed(items: &[String], separator: &str) -> String {
+    if items.is_empty() {
+        "none".to_owned()
+    } else {
+        items.join(separator)
+    }
+}
+
+fn report(result: &LogIdentification, log: &Log, out: &Path, estimated: bool) -> String {
     let id = &result.identified;
     let mut text = String::new();
     let _ = writeln!(text, "Identified robot file: {}", out.display());
@@ -84,61 +119,94 @@ fn report(result: &LogIdentification, log: &Log, out: &Path) -> String {
     );
     let _ = writeln!(
         text,
-        "Residual RMS per axis (N, N*m)      fx        fy        fz        mx        my        mz"
+        "Noise per axis ({}): {}",
+        if estimated {
+            "estimated from what the fit leaves"
+        } else {
+            "as given"
+        },
+        axes(&id.noise)
     );
     let _ = writeln!(
         text,
-        "  training, file model    {}",
-        axes(&result.training_before)
+        "Residual RMS per axis (N, N*m)        fx        fy        fz        mx        my        mz"
     );
+    let mut rows = vec![
+        ("training, file model    ", &result.training_before),
+        ("training, identified    ", &result.training_after),
+        ("training, least squares ", &id.rms_least_squares),
+    ];
+    if result.held_out_rows > 0 {
+        rows.extend([
+            ("held out, file model    ", &result.held_out_before),
+            ("held out, identified    ", &result.held_out_after),
+            ("held out, least squares ", &result.held_out_least_squares),
+        ]);
+    }
+    for (label, values) in rows {
+        let _ = writeln!(text, "  {label}  {}", axes(values));
+    }
     let _ = writeln!(
         text,
-        "  training, identified    {}",
-        axes(&result.training_after)
-    );
-    let _ = writeln!(
-        text,
-        "  held out, file model    {}",
-        axes(&result.held_out_before)
-    );
-    let _ = writeln!(
-        text,
-        "  held out, identified    {}",
-        axes(&result.held_out_after)
+        "  (least squares: the identifiable subset fitted freely, no prior and no physical \
+         constraint: what the data allow)"
     );
     let _ = writeln!(
         text,
         "Sensor offset: {}",
         axes(&id.sensor_offset.to_array())
     );
+    let identified = id.base.len() - id.held().count();
     let _ = writeln!(
         text,
-        "Condition number of the stacked base regressor (columns scaled): {:.1}",
+        "Condition number of the identifiable subset ({identified} of {} base parameters, with the offsets; columns scaled): {:.1}",
+        id.base.len(),
         id.condition_number
     );
     match id.constrained {
         Some(steps) => {
-            let _ = writeln!(text, "Physical consistency: the least-squares solution had an impossible body; the constrained problem was solved ({steps} steps)");
+            let _ = writeln!(text, "Physical consistency: the fit had an impossible body; solved under the constraint ({steps} Newton steps)");
         }
         None => {
             let _ = writeln!(
                 text,
-                "Physical consistency: every body of the least-squares solution is possible"
+                "Physical consistency: every body of the fit is possible"
             );
         }
     }
     let _ = writeln!(
         text,
-        "Base parameters ({}): file, identified, standard deviation from the data",
+        "Base parameters ({}): file, identified, least squares, standard deviation from the data",
         id.base.len()
     );
     for (k, b) in id.base.iter().enumerate() {
+        let spread = match &b.seen {
+            Seen::Identified { standard_deviation } => format!("{standard_deviation:>10.2e}"),
+            Seen::Confounded { .. } => "    held (offset)".to_owned(),
+            Seen::NotExcited => "    held (not excited)".to_owned(),
+        };
         let _ = writeln!(
             text,
-            "  beta[{k}] = {:<60} {:>12.5} {:>12.5} {:>10.2e}",
-            b.formula, b.file, b.identified, b.standard_deviation
+            "  beta[{k}] = {:<60} {:>12.5} {:>12.5} {:>12.5} {spread}",
+            b.formula, b.file, b.identified, b.least_squares
         );
     }
+    let _ = writeln!(
+        text,
+        "Confounded with the sensor offset (no log can separate them):\n  {}",
+        listed(&id.confounded(), "\n  ")
+    );
+    let not_excited: Vec<String> = id
+        .base
+        .iter()
+        .filter(|b| b.seen == Seen::NotExcited)
+        .map(|b| b.formula.clone())
+        .collect();
+    let _ = writeln!(
+        text,
+        "Not excited by this log apart from the others (kept at the file's values; move more joints): {}",
+        listed(&not_excited, "; ")
+    );
     let weak: Vec<String> = id
         .weakly_identified()
         .iter()
@@ -146,12 +214,8 @@ fn report(result: &LogIdentification, log: &Log, out: &Path) -> String {
         .collect();
     let _ = writeln!(
         text,
-        "Weakly excited (standard deviation over 10 %, held near the file by the prior): {}",
-        if weak.is_empty() {
-            "none".to_owned()
-        } else {
-            weak.join("; ")
-        }
+        "Weakly excited (standard deviation over 10 %; the prior has a say): {}",
+        listed(&weak, "; ")
     );
     let _ = writeln!(
         text,
@@ -160,7 +224,7 @@ fn report(result: &LogIdentification, log: &Log, out: &Path) -> String {
     );
     let _ = writeln!(
         text,
-        "Seen only in the combinations above (each split as the file splits it): every parameter after the first in a base parameter's formula"
+        "Seen only in the combinations above (each split as the file splits it, or as the prior prefers): every parameter after the first in a base parameter's formula"
     );
     if !id.massless.is_empty() {
         let _ = writeln!(

@@ -77,9 +77,14 @@ enum Command {
         /// Fraction of the log, at its end, held out of the fit.
         #[arg(long, default_value_t = 0.25)]
         held_out: f64,
-        /// Sensor noise per sample and axis (N, N*m).
-        #[arg(long, default_value_t = 5.0)]
-        sigma: f64,
+        /// The sensor's noise per sample: one value for every axis, two (forces in N, moments
+        /// in N*m) or six (fx..mz). Default: estimated from what the fit leaves, per axis.
+        #[arg(long, value_delimiter = ',', num_args = 1..)]
+        sigma: Vec<f64>,
+        /// The robot's total mass, kg, if it was weighed: a base sensor cannot tell it from an
+        /// Fz offset, so without it the file's total mass is kept.
+        #[arg(long)]
+        total_mass: Option<f64>,
         /// Cut-off of the zero-phase filter when qd or qdd are estimated, Hz.
         #[arg(long, default_value_t = 20.0)]
         cutoff: f64,
@@ -155,6 +160,7 @@ fn main() -> ExitCode {
             out,
             held_out,
             sigma,
+            total_mass,
             cutoff,
             plots,
         } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
@@ -162,10 +168,13 @@ fn main() -> ExitCode {
                 &loaded,
                 &log,
                 &out,
-                held_out,
-                sigma,
-                cutoff,
-                plots.as_deref(),
+                &identify::Options {
+                    held_out,
+                    sigma,
+                    total_mass,
+                    cutoff,
+                    plots,
+                },
             )
         }),
         Command::Payload {

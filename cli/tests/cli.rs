@@ -289,6 +289,8 @@ fn excite_identify_and_payload_from_logs() {
         identified.to_str().unwrap(),
         "--sigma",
         "2",
+        "--total-mass",
+        &truth.total_mass().to_string(),
         "--plots",
         dir.join("figures").to_str().unwrap(),
     ]);
@@ -321,9 +323,15 @@ fn excite_identify_and_payload_from_logs() {
         .collect();
     assert!(values.iter().all(|&v| v < 1.2 * 2.0), "{report}");
     assert!(report.contains("Not identifiable"), "{report}");
+    // The base cannot weigh the robot (its weight reads as an Fz offset): the report says so,
+    // and the declared total mass is what the identified file has.
+    assert!(
+        report.contains("the total mass (M0 + M1 + M2 + M3 + M4 + M5 + M6) and the Fz offset: only their sum is seen"),
+        "{report}"
+    );
     // The identified file is a robot file dh (and so dh_robot!) reads.
     let again = Robot::from_path(&identified).unwrap();
-    assert!((again.total_mass() - truth.total_mass()).abs() < 0.01 * truth.total_mass());
+    assert!((again.total_mass() - truth.total_mass()).abs() < 1e-9 * truth.total_mass());
     // A payload of 400 kg, 0.2 m out along z of {N}.
     let payload =
         dh_core::Payload::new(400.0, [0.0, 0.05, 0.2], [20.0, 20.0, 10.0, 0.0, 0.0, 0.0]).unwrap();

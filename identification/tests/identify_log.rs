@@ -5,7 +5,7 @@
 
 use dh_identification::excitation::{design, ExcitationConfig};
 use dh_identification::log::{read_log, DerivativeFilter};
-use dh_identification::{identify_log, LogIdentificationConfig, Prior};
+use dh_identification::{identify_log, LogIdentificationConfig};
 use dh_model::{reference, Chain, Robot};
 use rand::{Rng, SeedableRng};
 use rand_distr::{Distribution, Normal};
@@ -81,10 +81,7 @@ fn held_out_residual_falls_to_the_noise() {
     let log = read_log("excitation.csv", &text, 6, &DerivativeFilter::default()).unwrap();
     let config = LogIdentificationConfig {
         held_out: 0.25,
-        prior: Prior {
-            sensor_sigma: 5.0,
-            ..Prior::default()
-        },
+        ..LogIdentificationConfig::default()
     };
     let result = identify_log(&robot, &log, &config).unwrap();
     println!(

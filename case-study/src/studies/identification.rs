@@ -20,7 +20,8 @@ use crate::N;
 use dh_dynamics::{Robot, RuntimeRobot, Wrench};
 use dh_identification::log::{read_log, DerivativeFilter, Log};
 use dh_identification::{
-    identify_log, residual_rms, residuals, LogIdentification, LogIdentificationConfig, Prior,
+    identify_log, residual_rms, residuals, IdentifyOptions, LogIdentification,
+    LogIdentificationConfig,
 };
 use std::fmt::Write as _;
 
@@ -235,10 +236,7 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
     )?;
     let config = LogIdentificationConfig {
         held_out: 0.0,
-        prior: Prior {
-            sensor_sigma: Measurement::SIGMA[0],
-            ..Prior::default()
-        },
+        options: IdentifyOptions::default(),
     };
     let [fit, fit_from_encoders] = training
         .each_ref()

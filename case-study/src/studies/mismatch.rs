@@ -39,7 +39,7 @@ pub fn identify(
     seed: u64,
     every: usize,
 ) -> Result<Identified, String> {
-    use dh_identification::{identify, Prior, Sample};
+    use dh_identification::{identify, IdentifyOptions, Sample};
     let rows = data
         .identification
         .as_ref()
@@ -65,11 +65,7 @@ pub fn identify(
         qdd: &m.row.qdd,
         wrench: m.wrench,
     });
-    let prior = Prior {
-        sensor_sigma: Measurement::SIGMA[0],
-        ..Prior::default()
-    };
-    identify(model, samples, &prior)
+    identify(model, samples, &IdentifyOptions::default())
 }
 
 impl MismatchStudy {

@@ -1,88 +1,290 @@
-//! The identification's constrained least squares: minimise (x - s)^T H (x - s) over the full
-//! parameters x of every body (and the sensor offset, free) with each body physically possible
-//! (pseudo-inertia positive semi-definite): accelerated projected gradient (FISTA) in each
-//! body's pseudo-inertia coordinates, where the constraint is a cone and projection an
-//! eigenvalue clamp, as the payload estimator does for one body. Convex, so it converges to the
-//! constrained optimum; bounded in steps, so its cost is too.
+//! Physically consistent least squares: minimise 1/2 |D d - c|^2 + 1/2 |L d|^2 over the
+//! unknowns d (each body's ten parameters' change from the file, then free unknowns), subject
+//! to linear equalities E d = e (what is held) and every free body's pseudo-inertia positive
+//! semi-definite. A log-det barrier is followed down its central path by Newton steps (Wensing,
+//! Kim and Slotine's constraint, solved as an interior point would). Each Newton step is itself
+//! a least-squares problem, the data, the prior and the barrier's square root stacked, solved
+//! by QR: the barrier's Hessian tr(P^-1 E_k P^-1 E_l) is |C^-1 E C^-T|^2 with P = C C^T. So
+//! an ill-conditioned excitation costs digits once, not twice, and steps do not stall where
+//! the data are sharp and the prior is soft (a first-order method's weakness).
 
+use super::square_root::triangular_factor;
 use dh_core::inertia::PARAMETERS;
-use dh_core::pseudo_inertia::{
-    clamp, coordinates, matrix_of, parameters_of, pseudo_inertia, Vector,
-};
-use nalgebra::{DMatrix, DVector};
+use dh_core::pseudo_inertia::{coordinates, pseudo_inertia, Vector};
+use nalgebra::{Cholesky, DMatrix, DVector, Matrix4, U4};
 
-/// At most this many steps.
-const STEPS: usize = 20_000;
+/// Newton steps per barrier weight, and barrier weights, at most.
+const NEWTON_STEPS: usize = 60;
+const BARRIER_STAGES: usize = 30;
 
-/// The constrained minimiser; `bodies` blocks of ten come first in x, then free unknowns.
-/// `fixed` bodies (massless in the file) are left at `start`'s values.
-pub fn constrained_solution(
-    hessian: &DMatrix<f64>,
-    solution: &DVector<f64>,
-    bodies: usize,
-    fixed: &[bool],
-) -> (DVector<f64>, usize) {
-    let size = solution.len();
-    // T: coordinates -> parameters, block by block (identity for the free unknowns).
-    let block: DMatrix<f64> = DMatrix::from_fn(PARAMETERS, PARAMETERS, |r, k| {
-        let mut unit = Vector::zeros();
-        unit[k] = 1.0;
-        parameters_of(&matrix_of(&unit))[r]
+/// The problem; the first `bodies.len()` blocks of ten unknowns are bodies.
+pub struct Problem<'a> {
+    pub data: &'a DMatrix<f64>,
+    pub target: &'a DVector<f64>,
+    /// The diagonal of L (zero where there is no prior).
+    pub prior: &'a DVector<f64>,
+    pub equalities: &'a DMatrix<f64>,
+    pub equal_to: &'a DVector<f64>,
+    /// Each body's parameters in the file (d = 0).
+    pub nominal: &'a [Vector],
+    /// Whether each body is under the constraint (a held body is held by the equalities).
+    pub free: &'a [bool],
+}
+
+pub struct Solution {
+    pub delta: DVector<f64>,
+    /// Newton steps taken under the barrier, or `None` when the least-squares solution was
+    /// already physically possible.
+    pub barrier_steps: Option<usize>,
+}
+
+/// The affine set E d = e as a particular point and an orthonormal basis of its directions.
+fn affine_set(problem: &Problem) -> (DVector<f64>, DMatrix<f64>) {
+    let n = problem.data.ncols();
+    let e = problem.equalities;
+    if e.nrows() == 0 {
+        return (DVector::zeros(n), DMatrix::identity(n, n));
+    }
+    let svd = e.clone().svd(true, true);
+    let tolerance = 1e-12 * svd.singular_values.max().max(f64::MIN_POSITIVE);
+    let particular = svd
+        .solve(problem.equal_to, tolerance)
+        .unwrap_or_else(|_| DVector::zeros(n));
+    let pseudo_inverse = svd
+        .pseudo_inverse(tolerance)
+        .unwrap_or_else(|_| DMatrix::zeros(n, e.nrows()));
+    let projector = DMatrix::identity(n, n) - pseudo_inverse * e;
+    let eigen = projector.symmetric_eigen();
+    let directions: Vec<DVector<f64>> = (0..n)
+        .filter(|&k| eigen.eigenvalues[k] > 0.5)
+        .map(|k| eigen.eigenvectors.column(k).clone_owned())
+        .collect();
+    let basis = if directions.is_empty() {
+        DMatrix::zeros(n, 0)
+    } else {
+        DMatrix::from_columns(&directions)
+    };
+    (particular, basis)
+}
+
+/// Each free body's pseudo-inertia at d, relaxed by its margin.
+struct Barrier {
+    /// (body, margin): the barrier keeps P + margin I positive definite. The margin is a hair
+    /// (1e-10 of the file's body), or the file's own violation where its body is impossible
+    /// by rounding, so that the file is a strictly feasible start.
+    bodies: Vec<(usize, f64)>,
+    /// The pseudo-inertia of each parameter's unit vector (P is linear in the parameters).
+    units: [Matrix4<f64>; PARAMETERS],
+}
+
+impl Barrier {
+    fn new(problem: &Problem) -> Barrier {
+        let bodies = problem
+            .free
+            .iter()
+            .enumerate()
+            .filter(|&(_, &free)| free)
+            .map(|(b, _)| {
+                let eigen = pseudo_inertia(&problem.nominal[b]).symmetric_eigenvalues();
+                let margin = (1e-10 * eigen.max().abs()).max(-1.5 * eigen.min());
+                (b, margin.max(f64::MIN_POSITIVE))
+            })
+            .collect();
+        Barrier {
+            bodies,
+            units: core::array::from_fn(|k| {
+                let mut unit = Vector::zeros();
+                unit[k] = 1.0;
+                pseudo_inertia(&unit)
+            }),
+        }
+    }
+
+    /// Body b's relaxed pseudo-inertia at d.
+    fn matrix(&self, problem: &Problem, d: &DVector<f64>, b: usize, margin: f64) -> Matrix4<f64> {
+        let p = problem.nominal[b] + d.fixed_rows::<PARAMETERS>(PARAMETERS * b);
+        pseudo_inertia(&p) + Matrix4::identity() * margin
+    }
+
+    /// The Cholesky factor of every body's relaxed pseudo-inertia, or `None` outside.
+    fn factors(&self, problem: &Problem, d: &DVector<f64>) -> Option<Vec<Cholesky<f64, U4>>> {
+        self.bodies
+            .iter()
+            .map(|&(b, margin)| self.matrix(problem, d, b, margin).cholesky())
+            .collect()
+    }
+
+    /// -sum log det, from the factors.
+    fn value(factors: &[Cholesky<f64, U4>]) -> f64 {
+        factors
+            .iter()
+            .map(|f| -2.0 * f.l().diagonal().iter().map(|v| v.ln()).sum::<f64>())
+            .sum()
+    }
+}
+
+fn quadratic(problem: &Problem, d: &DVector<f64>) -> f64 {
+    let data = (problem.data * d - problem.target).norm_squared();
+    let prior = problem.prior.component_mul(d).norm_squared();
+    0.5 * (data + prior)
+}
+
+/// The step over the basis minimising the stacked rows `[rows | right]` (QR), zero where a
+/// direction has no curvature.
+fn least_squares_step(rows: &DMatrix<f64>, right: &DVector<f64>) -> DVector<f64> {
+    let dim = rows.ncols();
+    let mut augmented = DMatrix::zeros(rows.nrows(), dim + 1);
+    augmented.columns_mut(0, dim).copy_from(rows);
+    augmented.column_mut(dim).copy_from(right);
+    let r = triangular_factor(&augmented);
+    let largest = (0..dim).fold(0.0f64, |m, k| m.max(r[(k, k)].abs()));
+    let mut x = DVector::zeros(dim);
+    for k in (0..dim).rev() {
+        let diagonal = r[(k, k)];
+        if diagonal.abs() <= 1e-14 * largest {
+            continue;
+        }
+        let mut v = r[(k, dim)];
+        for j in k + 1..dim {
+            v -= r[(k, j)] * x[j];
+        }
+        x[k] = v / diagonal;
+    }
+    x
+}
+
+/// The data's and the prior's rows over the basis, and their right side at d.
+fn quadratic_rows(
+    problem: &Problem,
+    basis: &DMatrix<f64>,
+    d: &DVector<f64>,
+) -> (DMatrix<f64>, DVector<f64>) {
+    let data = problem.data * basis;
+    let with_prior: Vec<usize> = (0..problem.prior.len())
+        .filter(|&k| problem.prior[k] > 0.0)
+        .collect();
+    let rows = data.nrows() + with_prior.len();
+    let mut a = DMatrix::zeros(rows, basis.ncols());
+    let mut b = DVector::zeros(rows);
+    a.rows_mut(0, data.nrows()).copy_from(&data);
+    b.rows_mut(0, data.nrows())
+        .copy_from(&(problem.target - problem.data * d));
+    for (i, &k) in with_prior.iter().enumerate() {
+        let row = data.nrows() + i;
+        let weight = problem.prior[k];
+        a.row_mut(row).copy_from(&(basis.row(k) * weight));
+        b[row] = -weight * d[k];
+    }
+    (a, b)
+}
+
+/// The constrained minimiser.
+pub fn solve(problem: &Problem) -> Result<Solution, String> {
+    let (particular, basis) = affine_set(problem);
+    let barrier = Barrier::new(problem);
+    // Without the constraint first: when every body is possible, that is the answer.
+    let (a, b) = quadratic_rows(problem, &basis, &particular);
+    let free_solution = &particular + &basis * least_squares_step(&a, &b);
+    let possible = barrier.bodies.iter().all(|&(body, _)| {
+        dh_core::pseudo_inertia::physically_possible(
+            &(problem.nominal[body] + free_solution.fixed_rows::<PARAMETERS>(PARAMETERS * body)),
+        )
     });
-    let mut t = DMatrix::<f64>::identity(size, size);
-    for b in 0..bodies {
-        t.view_mut((PARAMETERS * b, PARAMETERS * b), (PARAMETERS, PARAMETERS))
-            .copy_from(&block);
+    if possible {
+        return Ok(Solution {
+            delta: free_solution,
+            barrier_steps: None,
+        });
     }
-    let h = t.transpose() * hessian * &t;
-    // The largest eigenvalue, a little over: the step is 1/L.
-    let lipschitz = 1.05 * h.symmetric_eigenvalues().max();
-    let body = |x: &DVector<f64>, b: usize| -> Vector {
-        Vector::from_iterator(x.rows(PARAMETERS * b, PARAMETERS).iter().copied())
-    };
-    let to_coordinates = |p: &DVector<f64>| -> DVector<f64> {
-        let mut z = p.clone();
-        for b in 0..bodies {
-            let c = coordinates(&clamp(&pseudo_inertia(&body(p, b))));
-            z.rows_mut(PARAMETERS * b, PARAMETERS).copy_from(&c);
-        }
-        z
-    };
-    let start = to_coordinates(solution);
-    let feasible = |z: &DVector<f64>| -> DVector<f64> {
-        let mut out = z.clone();
-        for (b, &held) in fixed.iter().enumerate().take(bodies) {
-            let block = if held {
-                body(&start, b)
-            } else {
-                coordinates(&clamp(&matrix_of(&body(z, b))))
-            };
-            out.rows_mut(PARAMETERS * b, PARAMETERS).copy_from(&block);
-        }
-        out
-    };
-    if !(lipschitz.is_finite() && lipschitz > 0.0) {
-        return (&t * &start, 0);
-    }
-    let target = solution.clone();
-    let gradient = |z: &DVector<f64>| t.transpose() * (hessian * (&t * z - &target));
-    let mut x = start.clone();
-    let mut y = x.clone();
-    let mut step = 1.0f64;
+    let mut d = particular;
+    let mut factors = barrier.factors(problem, &d).ok_or(
+        "the held parameters (a declared total mass, massless links) leave the file's bodies \
+         physically impossible",
+    )?;
+    let degree = 4.0 * barrier.bodies.len() as f64;
+    let mut mu = (quadratic(problem, &d) / degree).max(1e-3);
     let mut steps = 0;
-    for _ in 0..STEPS {
-        steps += 1;
-        let next = feasible(&(&y - gradient(&y) / lipschitz));
-        let next_step = 0.5 * (1.0 + (1.0 + 4.0 * step * step).sqrt());
-        y = &next + (&next - &x) * ((step - 1.0) / next_step);
-        let moved = (&next - &x).norm();
-        x = next;
-        step = next_step;
-        if moved <= 1e-12 * x.norm().max(1e-300) {
+    for _ in 0..BARRIER_STAGES {
+        for _ in 0..NEWTON_STEPS {
+            let (mut a, mut b) = quadratic_rows(problem, &basis, &d);
+            let root = mu.sqrt();
+            let dim = basis.ncols();
+            let extra = PARAMETERS * barrier.bodies.len();
+            let top = a.nrows();
+            a = a.resize_vertically(top + extra, 0.0);
+            b = b.resize_vertically(top + extra, 0.0);
+            let identity = coordinates(&Matrix4::identity());
+            for (i, (&(body, _), factor)) in barrier.bodies.iter().zip(&factors).enumerate() {
+                let inverse_l = factor
+                    .l()
+                    .try_inverse()
+                    .ok_or("a pseudo-inertia factor is singular")?;
+                // Column k: C^-1 E_k C^-T in coordinates; over the basis via body b's rows.
+                let block = DMatrix::from_fn(PARAMETERS, PARAMETERS, |r, k| {
+                    coordinates(&(inverse_l * barrier.units[k] * inverse_l.transpose()))[r]
+                });
+                let over_basis = block * basis.rows(PARAMETERS * body, PARAMETERS) * root;
+                a.view_mut((top + PARAMETERS * i, 0), (PARAMETERS, dim))
+                    .copy_from(&over_basis);
+                b.rows_mut(top + PARAMETERS * i, PARAMETERS)
+                    .copy_from(&(identity * root));
+            }
+            let direction = &basis * least_squares_step(&a, &b);
+            // The directional derivative of the objective along the step.
+            let gradient_along = {
+                let data = (problem.data * &d - problem.target).dot(&(problem.data * &direction));
+                let prior = problem
+                    .prior
+                    .component_mul(&d)
+                    .dot(&problem.prior.component_mul(&direction));
+                let log_det: f64 = barrier
+                    .bodies
+                    .iter()
+                    .zip(&factors)
+                    .map(|(&(body, _), factor)| {
+                        let change = pseudo_inertia(
+                            &direction
+                                .fixed_rows::<PARAMETERS>(PARAMETERS * body)
+                                .into_owned(),
+                        );
+                        (factor.inverse() * change).trace()
+                    })
+                    .sum();
+                data + prior - mu * log_det
+            };
+            if -gradient_along <= 1e-10 {
+                break;
+            }
+            let objective = quadratic(problem, &d) + mu * Barrier::value(&factors);
+            let mut t = 1.0;
+            let mut accepted = false;
+            while t > 1e-12 {
+                let candidate = &d + &direction * t;
+                if let Some(f) = barrier.factors(problem, &candidate) {
+                    let value = quadratic(problem, &candidate) + mu * Barrier::value(&f);
+                    if value <= objective + 0.25 * t * gradient_along {
+                        d = candidate;
+                        factors = f;
+                        accepted = true;
+                        break;
+                    }
+                }
+                t *= 0.5;
+            }
+            steps += 1;
+            if !accepted {
+                break;
+            }
+        }
+        if degree * mu < 1e-6 {
             break;
         }
+        mu *= 0.1;
     }
-    (&t * x, steps)
+    Ok(Solution {
+        delta: d,
+        barrier_steps: Some(steps),
+    })
 }
 
 #[cfg(test)]
@@ -91,32 +293,76 @@ mod tests {
     use dh_core::pseudo_inertia::physically_possible;
 
     /// An impossible body (a disc whose largest moment breaks the triangle inequality) and a
-    /// free unknown: the constrained optimum is possible, no worse than the plain clamp, and
-    /// leaves the free unknown where the unconstrained solution had it.
+    /// free unknown: the constrained optimum is possible, no worse than the plain projection,
+    /// leaves the free unknown where the data have it, and lies on the boundary (the data pull
+    /// outside).
     #[test]
-    fn the_constrained_optimum_is_possible_and_beats_the_clamp() {
-        let mut s = DVector::zeros(PARAMETERS + 1);
-        // m = 2, h = 0, J = diag(0.1, 0.1, 0.3): 0.3 > 0.1 + 0.1.
-        for (k, v) in [(0, 2.0), (4, 0.1), (7, 0.1), (9, 0.3), (10, 7.0)] {
-            s[k] = v;
-        }
+    fn the_constrained_optimum_is_possible_and_beats_the_projection() {
+        // The file: m = 2, J = diag(0.2, 0.2, 0.3) (possible). The data ask for J_zz = 0.5.
+        let nominal = Vector::from([2.0, 0.0, 0.0, 0.0, 0.2, 0.0, 0.0, 0.2, 0.0, 0.3]);
+        let wanted = [(0, 0.0), (4, -0.1), (7, -0.1), (9, 0.2), (10, 7.0)];
         let weights = DVector::from_fn(PARAMETERS + 1, |k, _| 1.0 + k as f64);
-        let h = DMatrix::from_diagonal(&weights);
-        let (x, steps) = constrained_solution(&h, &s, 1, &[false]);
-        let body = Vector::from_iterator(x.rows(0, PARAMETERS).iter().copied());
-        assert!(physically_possible(&body), "{body:?}");
-        assert!((x[10] - 7.0).abs() < 1e-9 && steps < STEPS);
-        let cost = |p: &DVector<f64>| ((p - &s).transpose() * &h * (p - &s))[0];
-        let mut clamped = s.clone();
-        let projected = dh_core::pseudo_inertia::project(&Vector::from_iterator(
-            s.rows(0, PARAMETERS).iter().copied(),
-        ));
-        clamped.rows_mut(0, PARAMETERS).copy_from(&projected);
+        let data = DMatrix::from_diagonal(&weights);
+        let mut target = DVector::zeros(PARAMETERS + 1);
+        for (k, v) in wanted {
+            target[k] = weights[k] * v;
+        }
+        let problem = Problem {
+            data: &data,
+            target: &target,
+            prior: &DVector::zeros(PARAMETERS + 1),
+            equalities: &DMatrix::zeros(0, PARAMETERS + 1),
+            equal_to: &DVector::zeros(0),
+            nominal: &[nominal],
+            free: &[true],
+        };
+        let solution = solve(&problem).unwrap();
+        assert!(solution.barrier_steps.is_some());
+        let d = &solution.delta;
+        let body = nominal + d.fixed_rows::<PARAMETERS>(0);
+        // Possible to within the barrier's hair.
+        let smallest = pseudo_inertia(&body).symmetric_eigenvalues().min();
+        assert!(smallest > -1e-9 && smallest < 1e-5, "{smallest}");
+        assert!((d[10] - 7.0).abs() < 1e-9);
+        let cost = |x: &DVector<f64>| (&data * x - &target).norm_squared();
+        let mut projected = d.clone();
+        let wanted_body =
+            nominal + Vector::from_iterator((0..PARAMETERS).map(|k| target[k] / weights[k]));
+        let onto = dh_core::pseudo_inertia::project(&wanted_body);
+        projected
+            .rows_mut(0, PARAMETERS)
+            .copy_from(&(onto - nominal));
+        assert!(physically_possible(&onto));
         assert!(
-            cost(&x) <= cost(&clamped) + 1e-12,
+            cost(d) <= cost(&projected) + 1e-9,
             "{} vs {}",
-            cost(&x),
-            cost(&clamped)
+            cost(d),
+            cost(&projected)
         );
+    }
+
+    /// Held by an equality, a parameter keeps its value; the rest follows the data.
+    #[test]
+    fn equalities_hold() {
+        let nominal = Vector::from([2.0, 0.0, 0.0, 0.0, 0.2, 0.0, 0.0, 0.2, 0.0, 0.3]);
+        let data = DMatrix::identity(PARAMETERS, PARAMETERS);
+        let mut target = DVector::zeros(PARAMETERS);
+        target[0] = 0.5;
+        target[4] = 0.01;
+        let mut equalities = DMatrix::zeros(1, PARAMETERS);
+        equalities[(0, 0)] = 1.0;
+        let problem = Problem {
+            data: &data,
+            target: &target,
+            prior: &DVector::zeros(PARAMETERS),
+            equalities: &equalities,
+            equal_to: &DVector::from_element(1, 0.25),
+            nominal: &[nominal],
+            free: &[true],
+        };
+        let solution = solve(&problem).unwrap();
+        assert!((solution.delta[0] - 0.25).abs() < 1e-12);
+        assert!((solution.delta[4] - 0.01).abs() < 1e-12);
+        assert!(solution.barrier_steps.is_none());
     }
 }

@@ -1,9 +1,10 @@
 //! Identification from a robot's log, as `dh identify` runs it: the log's first part trains,
 //! its last part (never seen by the fit) tells how well the identified model predicts; both
 //! parts report the residual before (the file's model, the offset fitted alone on the
-//! training part) and after (the identified model and offset).
+//! training part), after (the identified model and offset), and that of plain least squares
+//! on the same rows (what the constraints and the prior cost, or save).
 
-use super::{identify, Identified, Prior, Sample};
+use super::{identify, prediction_rms, Identified, IdentifyOptions, Sample};
 use crate::log::Log;
 use dh_core::Wrench;
 use dh_model::chain::Chain;
@@ -15,14 +16,14 @@ use dh_model::Robot;
 pub struct LogIdentificationConfig {
     /// The fraction of the log, at its end, held out of the fit (0 to 0.9).
     pub held_out: f64,
-    pub prior: Prior,
+    pub options: IdentifyOptions,
 }
 
 impl Default for LogIdentificationConfig {
     fn default() -> Self {
         LogIdentificationConfig {
             held_out: 0.25,
-            prior: Prior::default(),
+            options: IdentifyOptions::default(),
         }
     }
 }
@@ -37,6 +38,7 @@ pub struct LogIdentification {
     pub training_after: [f64; 6],
     pub held_out_before: [f64; 6],
     pub held_out_after: [f64; 6],
+    pub held_out_least_squares: [f64; 6],
 }
 
 /// `raw - offset - base_wrench` of `robot` at rows `range` of the log, `[fx, fy, fz, mx, my,
@@ -90,13 +92,13 @@ pub fn identify_log(
     let rows = log.t.len();
     let training = ((rows as f64) * (1.0 - config.held_out)).round() as usize;
     let training = training.clamp(1, rows);
-    let samples = (0..training).map(|k| Sample {
+    let sample = |k: usize| Sample {
         q: &log.q[k],
         qd: &log.qd[k],
         qdd: &log.qdd[k],
         wrench: Wrench::from_array(log.wrench[k]),
-    });
-    let identified = identify(robot, samples, &config.prior).map_err(|e| {
+    };
+    let identified = identify(robot, (0..training).map(sample), &config.options).map_err(|e| {
         // Sample indices are rows of the log: name the file line.
         match e
             .strip_prefix("sample ")
@@ -109,13 +111,24 @@ pub fn identify_log(
             None => e,
         }
     })?;
-    let held_out = training..rows;
+    let (held_out_before, held_out_after, held_out_least_squares) = if training < rows {
+        let fits = [
+            &identified.file_fit(),
+            &identified.fit(),
+            &identified.least_squares,
+        ];
+        let rms = prediction_rms(robot, (training..rows).map(sample), &fits)?;
+        (rms[0], rms[1], rms[2])
+    } else {
+        ([0.0; 6], [0.0; 6], [0.0; 6])
+    };
     Ok(LogIdentification {
-        // The fit's own sums give the training part's residuals.
+        // The fit's own factors give the training part's residuals.
         training_before: identified.rms_before,
         training_after: identified.rms_after,
-        held_out_before: residual_rms(robot, &identified.file_offset, log, held_out.clone()),
-        held_out_after: residual_rms(&identified.robot, &identified.sensor_offset, log, held_out),
+        held_out_before,
+        held_out_after,
+        held_out_least_squares,
         training_rows: training,
         held_out_rows: rows - training,
         identified,

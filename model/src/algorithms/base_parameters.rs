@@ -26,6 +26,10 @@ const STATES: usize = 24;
 /// A column is kept when what the kept ones leave of it is at least this fraction of it.
 const INDEPENDENT: f64 = 1e-7;
 
+/// The random states' seed: fixed, so that the analysis (and the generated code) is the same
+/// on every machine.
+const SEED: u64 = 0x5eed_0013;
+
 /// Coefficients below this are rounding of zero.
 const NEGLIGIBLE: f64 = 1e-10;
 
@@ -224,16 +228,15 @@ fn preference(bodies: usize) -> Vec<usize> {
     order
 }
 
-/// The base parameters of `robot` (its chain without regrouping).
-pub fn base_parameters(robot: &Robot) -> BaseParameters {
-    let chain = Chain::without_regrouping(robot);
+/// The full regressor stacked over `states` seeded random states (6 rows each; angles over
+/// almost a whole turn, speeds to 2, accelerations to 5): what the base-parameter analysis and
+/// the identification's confounding analysis read.
+pub fn random_stacked_regressor(chain: &Chain, states: usize, seed: u64) -> DMatrix<f64> {
     let n = chain.steps.len();
-    let bodies = n + 1;
-    let columns = PARAMETERS * bodies;
-    let mut random = SplitMix(0x5eed_0013);
-    let states = STATES.max(2 * columns / 6 + 8);
+    let columns = PARAMETERS * (n + 1);
+    let mut random = SplitMix(seed);
     let mut stacked = DMatrix::zeros(6 * states, columns);
-    let regressors = full_regressors(&chain, states, |_| {
+    let regressors = full_regressors(chain, states, |_| {
         let q: Vec<f64> = (0..n).map(|_| random.uniform(-3.1, 3.1)).collect();
         let qd: Vec<f64> = (0..n).map(|_| random.uniform(-2.0, 2.0)).collect();
         let qdd: Vec<f64> = (0..n).map(|_| random.uniform(-5.0, 5.0)).collect();
@@ -242,34 +245,61 @@ pub fn base_parameters(robot: &Robot) -> BaseParameters {
     for (s, w) in regressors.iter().enumerate() {
         stacked.view_mut((6 * s, 0), (6, columns)).copy_from(w);
     }
-    let norms: Vec<f64> = (0..columns).map(|k| stacked.column(k).norm()).collect();
-    let largest = norms.iter().fold(0.0f64, |m, v| m.max(*v));
-    let unseen: Vec<usize> = (0..columns)
-        .filter(|&k| norms[k] <= 1e-12 * largest.max(f64::MIN_POSITIVE))
-        .collect();
-    // Greedy selection with an orthonormal basis of the kept columns (Gram-Schmidt twice).
+    stacked
+}
+
+/// Greedy selection of independent columns of `matrix`, offered in `order`: a column is kept
+/// when what the kept ones leave of it (Gram-Schmidt twice against their orthonormal basis)
+/// is more than `tolerance` of its norm. Returns the kept and the dependent columns, each in
+/// the order offered; a zero column counts as dependent.
+pub fn independent_columns(
+    matrix: &DMatrix<f64>,
+    order: impl IntoIterator<Item = usize>,
+    tolerance: f64,
+) -> (Vec<usize>, Vec<usize>) {
     let mut basis: Vec<DVector<f64>> = Vec::new();
     let mut kept = Vec::new();
     let mut dependent = Vec::new();
-    for k in preference(bodies) {
-        if unseen.contains(&k) {
+    for k in order {
+        let norm = matrix.column(k).norm();
+        if norm == 0.0 || !norm.is_finite() {
+            dependent.push(k);
             continue;
         }
-        let column = stacked.column(k) / norms[k];
-        let mut rest = column.clone_owned();
+        let mut rest = matrix.column(k) / norm;
         for _ in 0..2 {
             for b in &basis {
                 let along = b.dot(&rest);
                 rest -= b * along;
             }
         }
-        if rest.norm() > INDEPENDENT {
+        if rest.norm() > tolerance {
             basis.push(&rest / rest.norm());
             kept.push(k);
         } else {
             dependent.push(k);
         }
     }
+    (kept, dependent)
+}
+
+/// The base parameters of `robot` (its chain without regrouping).
+pub fn base_parameters(robot: &Robot) -> BaseParameters {
+    let chain = Chain::without_regrouping(robot);
+    let n = chain.steps.len();
+    let bodies = n + 1;
+    let columns = PARAMETERS * bodies;
+    let states = STATES.max(2 * columns / 6 + 8);
+    let stacked = random_stacked_regressor(&chain, states, SEED);
+    let norms: Vec<f64> = (0..columns).map(|k| stacked.column(k).norm()).collect();
+    let largest = norms.iter().fold(0.0f64, |m, v| m.max(*v));
+    let unseen: Vec<usize> = (0..columns)
+        .filter(|&k| norms[k] <= 1e-12 * largest.max(f64::MIN_POSITIVE))
+        .collect();
+    let offered = preference(bodies)
+        .into_iter()
+        .filter(|k| !unseen.contains(k));
+    let (kept, dependent) = independent_columns(&stacked, offered, INDEPENDENT);
     // Each dependent column as a combination of the kept ones: W_B K = W_D.
     let w_b = DMatrix::from_columns(&kept.iter().map(|&k| stacked.column(k)).collect::<Vec<_>>());
     let qr = w_b.qr();
