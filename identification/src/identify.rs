@@ -8,8 +8,9 @@
 //! 1. The data, streamed into each axis's square-root information (`square_root.rs`), what the
 //!    file's model leaves of the readings as the target: bounded memory, orthogonal rounding.
 //! 2. What can be known (`identifiability.rs`): base parameters the offset hides at every
-//!    state (the total weight as an Fz offset), and those this log does not excite apart. Both
-//!    are held at the file's values (or a declared total mass); the rest is identified.
+//!    state (the total weight as an Fz offset), held at the file's values (or a declared total
+//!    mass); and those this log does not excite apart, which the least-squares fit holds at
+//!    the file's values and the robot file leaves to the prior. The rest is identified.
 //! 3. Each axis weighed by its noise, estimated from what the fit leaves and iterated: plain
 //!    least squares of the identifiable subset, with each parameter's standard deviation.
 //! 4. The robot file: every body's ten parameters, the data and a prior towards the file
@@ -131,7 +132,9 @@ pub enum Seen {
     /// The sensor offset along these axes reads the same at every state: only their sum is
     /// seen, in any log. Kept at the file's value (or the declared total mass).
     Confounded { offsets: Vec<usize> },
-    /// This log does not excite it apart from the others: kept at the file's value.
+    /// This log does not excite it apart from the others: the least-squares fit keeps the
+    /// file's value, the robot file the prior's (near the file's, where the constraint
+    /// allows). Another log, moving more joints, could fix it.
     NotExcited,
 }
 
@@ -211,7 +214,7 @@ impl Identified {
             .collect()
     }
 
-    /// Base parameters held at the file's values, for either reason.
+    /// Base parameters the data do not fix (confounded, or not excited by this log).
     pub fn held(&self) -> impl Iterator<Item = &IdentifiedBase> {
         self.base
             .iter()
@@ -405,7 +408,8 @@ pub fn identify<'a>(
     for c in &confounded {
         held[c.parameter] = true;
     }
-    let floor = 1e-9 * rms_before.iter().fold(1e-300f64, |m, v| m.max(*v));
+    // Noise-free (simulated) readings leave rounding: a floor keeps the weights finite.
+    let floor = (1e-9 * rms_before.iter().fold(0.0f64, |m, v| m.max(*v))).max(1e-12);
     let mut sigma = options
         .noise
         .unwrap_or_else(|| noise_of(&before, count, 6, floor));
@@ -434,10 +438,10 @@ pub fn identify<'a>(
         .filter(|&&c| c >= 6)
         .map(|&c| c - 6)
         .collect();
-    for (j, h) in held.iter_mut().enumerate() {
-        *h = !identified_columns.contains(&j);
-    }
-    // The robot file: bodies under the prior and the constraint, the held ones held.
+    // The robot file: bodies under the prior and the constraint, the confounded ones held
+    // (the offset takes what they would explain). Those this log does not excite are left to
+    // the prior: holding them too would ask the identified ones to absorb the file's errors
+    // in them, which a physically possible body often cannot.
     let bodies = bodies(&chain);
     let fixed: Vec<bool> = bodies.iter().map(|b| b.mass == 0.0).collect();
     let solution = physical_solution(
@@ -476,7 +480,7 @@ pub fn identify<'a>(
                 Some(c) => Seen::Confounded {
                     offsets: c.axes.clone(),
                 },
-                None if held[j] => Seen::NotExcited,
+                None if !identified_columns.contains(&j) => Seen::NotExcited,
                 None => Seen::Identified {
                     standard_deviation: fit.deviation[6 + j],
                 },
@@ -508,7 +512,7 @@ struct PhysicalInputs<'a> {
     bodies: &'a [BodyInertia],
     /// Per body: massless in the file, so held there.
     fixed: &'a [bool],
-    /// Per base parameter: held at the file's value.
+    /// Per base parameter: held at the file's value (the confounded ones).
     held: &'a [bool],
     nominal: &'a [f64],
     prior: &'a Prior,

@@ -11,11 +11,12 @@
 use super::square_root::triangular_factor;
 use dh_core::inertia::PARAMETERS;
 use dh_core::pseudo_inertia::{coordinates, pseudo_inertia, Vector};
+use dh_model::base_parameters::independent_columns;
 use nalgebra::{Cholesky, DMatrix, DVector, Matrix4, U4};
 
 /// Newton steps per barrier weight, and barrier weights, at most.
 const NEWTON_STEPS: usize = 60;
-const BARRIER_STAGES: usize = 30;
+const BARRIER_STAGES: usize = 40;
 
 /// The problem; the first `bodies.len()` blocks of ten unknowns are bodies.
 pub struct Problem<'a> {
@@ -38,40 +39,45 @@ pub struct Solution {
     pub barrier_steps: Option<usize>,
 }
 
-/// The affine set E d = e as a particular point and an orthonormal basis of its directions.
+/// The affine set E d = e as a particular point and an orthonormal basis of its directions:
+/// with E's independent rows E_I, the full Q of the QR factorisation of [E_I^T | I] has
+/// range(E_I^T) in its first columns and the null space of E in the rest, orthogonal to
+/// rounding.
 fn affine_set(problem: &Problem) -> (DVector<f64>, DMatrix<f64>) {
     let n = problem.data.ncols();
-    let e = problem.equalities;
-    if e.nrows() == 0 {
+    let transposed = problem.equalities.transpose();
+    let (rows, _) = independent_columns(&transposed, 0..transposed.ncols(), 1e-10);
+    let m = rows.len();
+    if m == 0 {
         return (DVector::zeros(n), DMatrix::identity(n, n));
     }
-    let svd = e.clone().svd(true, true);
-    let tolerance = 1e-12 * svd.singular_values.max().max(f64::MIN_POSITIVE);
-    let particular = svd
-        .solve(problem.equal_to, tolerance)
-        .unwrap_or_else(|_| DVector::zeros(n));
-    let pseudo_inverse = svd
-        .pseudo_inverse(tolerance)
-        .unwrap_or_else(|_| DMatrix::zeros(n, e.nrows()));
-    let projector = DMatrix::identity(n, n) - pseudo_inverse * e;
-    let eigen = projector.symmetric_eigen();
-    let directions: Vec<DVector<f64>> = (0..n)
-        .filter(|&k| eigen.eigenvalues[k] > 0.5)
-        .map(|k| eigen.eigenvectors.column(k).clone_owned())
-        .collect();
-    let basis = if directions.is_empty() {
-        DMatrix::zeros(n, 0)
-    } else {
-        DMatrix::from_columns(&directions)
-    };
-    (particular, basis)
+    let mut augmented = DMatrix::zeros(n, m + n);
+    for (k, &r) in rows.iter().enumerate() {
+        augmented.column_mut(k).copy_from(&transposed.column(r));
+    }
+    augmented
+        .columns_mut(m, n)
+        .copy_from(&DMatrix::identity(n, n));
+    let qr = augmented.qr();
+    let q = qr.q();
+    let r = qr.r();
+    // d = Q_1 y with R_11^T y = e_I: the particular point in range(E_I^T).
+    let upper = r.view((0, 0), (m, m)).clone_owned();
+    let e = DVector::from_iterator(m, rows.iter().map(|&k| problem.equal_to[k]));
+    let y = upper
+        .transpose()
+        .solve_lower_triangular(&e)
+        .unwrap_or_else(|| DVector::zeros(m));
+    let particular = q.columns(0, m) * y;
+    (particular, q.columns(m, n - m).clone_owned())
 }
 
 /// Each free body's pseudo-inertia at d, relaxed by its margin.
 struct Barrier {
-    /// (body, margin): the barrier keeps P + margin I positive definite. The margin is a hair
-    /// (1e-10 of the file's body), or the file's own violation where its body is impossible
-    /// by rounding, so that the file is a strictly feasible start.
+    /// (body, margin): the barrier keeps P + margin I positive definite. The margin is zero
+    /// where the file's body is strictly possible; where it lies on the boundary (a point mass,
+    /// a rod) or beyond it by rounding, a hair (1e-10 of the body) or the file's own violation,
+    /// so that the file is a strictly feasible start.
     bodies: Vec<(usize, f64)>,
     /// The pseudo-inertia of each parameter's unit vector (P is linear in the parameters).
     units: [Matrix4<f64>; PARAMETERS],
@@ -86,8 +92,13 @@ impl Barrier {
             .filter(|&(_, &free)| free)
             .map(|(b, _)| {
                 let eigen = pseudo_inertia(&problem.nominal[b]).symmetric_eigenvalues();
-                let margin = (1e-10 * eigen.max().abs()).max(-1.5 * eigen.min());
-                (b, margin.max(f64::MIN_POSITIVE))
+                let (smallest, largest) = (eigen.min(), eigen.max().abs());
+                let margin = if smallest > 1e-12 * largest {
+                    0.0
+                } else {
+                    (1e-10 * largest).max(-1.5 * smallest)
+                };
+                (b, margin)
             })
             .collect();
         Barrier {
@@ -201,8 +212,13 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
         "the held parameters (a declared total mass, massless links) leave the file's bodies \
          physically impossible",
     )?;
+    // The barrier's weight starts at the file's excess over the unconstrained optimum (per
+    // unit of the barrier's degree) and falls until the gap it leaves, degree * mu, is a
+    // millionth of a unit of chi-square (or of rounding, on noise-free data).
     let degree = 4.0 * barrier.bodies.len() as f64;
-    let mut mu = (quadratic(problem, &d) / degree).max(1e-3);
+    let optimum = quadratic(problem, &free_solution);
+    let mut mu = ((quadratic(problem, &d) - optimum) / degree).max(1e-3);
+    let gap = 1e-6f64.max(1e-12 * optimum);
     let mut steps = 0;
     for _ in 0..BARRIER_STAGES {
         for _ in 0..NEWTON_STEPS {
@@ -252,10 +268,10 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
                     .sum();
                 data + prior - mu * log_det
             };
-            if -gradient_along <= 1e-10 {
+            let objective = quadratic(problem, &d) + mu * Barrier::value(&factors);
+            if -gradient_along <= 1e-3 * gap + 1e-13 * objective.abs() {
                 break;
             }
-            let objective = quadratic(problem, &d) + mu * Barrier::value(&factors);
             let mut t = 1.0;
             let mut accepted = false;
             while t > 1e-12 {
@@ -276,10 +292,10 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
                 break;
             }
         }
-        if degree * mu < 1e-6 {
+        if degree * mu < gap {
             break;
         }
-        mu *= 0.1;
+        mu *= 0.05;
     }
     Ok(Solution {
         delta: d,
