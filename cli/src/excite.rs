@@ -1,10 +1,28 @@
 //! `dh excite`: an excitation trajectory for identification, as CSV (`t, q1.., qd1.., qdd1..`).
 
-use dh_identification::excitation::{design, ExcitationConfig};
+use dh_identification::excitation::{self, design, ExcitationConfig};
 use dh_model::Loaded;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+
+/// `--criterion`: what the search optimises (both figures are reported either way).
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum Criterion {
+    /// The smallest condition number of the stacked base regressor, columns scaled.
+    Condition,
+    /// The largest log-determinant of the base parameters' information matrix.
+    DOptimal,
+}
+
+impl From<Criterion> for excitation::Criterion {
+    fn from(criterion: Criterion) -> Self {
+        match criterion {
+            Criterion::Condition => excitation::Criterion::ConditionNumber,
+            Criterion::DOptimal => excitation::Criterion::DOptimal,
+        }
+    }
+}
 
 pub struct Options {
     pub seconds: f64,
@@ -68,10 +86,24 @@ pub fn run(loaded: &Loaded, out: &Path, options: &Options) -> Result<String, Str
         options.config.period,
         options.config.harmonics
     );
+    let optimised = match options.config.criterion {
+        excitation::Criterion::ConditionNumber => "the condition number (--criterion condition)",
+        excitation::Criterion::DOptimal => "the log-determinant (--criterion d-optimal)",
+    };
     let _ = writeln!(
         report,
-        "condition number of the stacked base regressor ({} base parameters, columns scaled): {:.1} (best random candidate {:.1})",
-        found.base_parameters, found.condition_number, found.first_condition_number
+        "the base regressor stacked over one period ({} base parameters), optimised for {optimised}:",
+        found.base_parameters
+    );
+    let _ = writeln!(
+        report,
+        "  condition number (columns scaled): {:.1} (best random candidate {:.1})",
+        found.condition_number, found.first_condition_number
+    );
+    let _ = writeln!(
+        report,
+        "  log-determinant of the information per state / P (unscaled, SI): {:.3} (best random candidate {:.3})",
+        found.log_det_per_parameter, found.first_log_det_per_parameter
     );
     for (joint, (low, high, velocity, acceleration)) in robot.joints.iter().zip(&found.limits) {
         let default = if joint.limits.is_empty() {

@@ -44,7 +44,8 @@ enum Command {
     /// Print the code `dh_robot!` generates for a robot, formatted.
     Expand { robot: PathBuf },
     /// Write an excitation trajectory for identification (CSV: t, q, qd, qdd), within the
-    /// joints' limits, optimised for the condition of the base regressor.
+    /// joints' limits, optimised for the condition number of the base regressor or for the
+    /// information it carries (`--criterion`).
     Excite {
         robot: PathBuf,
         /// Length of the trajectory, s.
@@ -65,6 +66,10 @@ enum Command {
         candidates: usize,
         #[arg(long, default_value_t = 1)]
         seed: u64,
+        /// What the search optimises; both figures are reported. d-optimal where the condition
+        /// number stays large (past about 1e8 its gradients are lost in rounding).
+        #[arg(long, value_enum, default_value_t = excite::Criterion::Condition)]
+        criterion: excite::Criterion,
     },
     /// Identify the robot's inertial parameters and the sensor's offset from a log; write the
     /// identified robot file and report residuals on training and held-out rows.
@@ -131,12 +136,14 @@ fn main() -> ExitCode {
             harmonics,
             candidates,
             seed,
+            criterion,
         } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
             let config = dh_identification::excitation::ExcitationConfig {
                 period,
                 harmonics,
                 candidates,
                 seed,
+                criterion: criterion.into(),
                 ..Default::default()
             };
             excite::run(

@@ -249,6 +249,79 @@ fn outputs_too_long_or_over_an_input_are_refused_before_any_work() {
     );
 }
 
+/// The figure and the best random candidate's from the report line starting with `label`.
+fn figures(report: &str, label: &str) -> (f64, f64) {
+    let line = report
+        .lines()
+        .find_map(|l| l.trim_start().strip_prefix(label))
+        .unwrap_or_else(|| panic!("no `{label}` in {report}"));
+    let (value, first) = line.split_once(" (best random candidate ").unwrap();
+    (
+        value.parse().unwrap(),
+        first.trim_end_matches(')').parse().unwrap(),
+    )
+}
+
+#[test]
+fn excite_by_either_criterion_reports_both_figures() {
+    let out = std::env::temp_dir().join(format!("dh-cli-criterion-{}.csv", std::process::id()));
+    let excite = |criterion: &str| {
+        dh(&[
+            "excite",
+            "robots/kuka_kr1000.yaml",
+            "--seconds",
+            "2",
+            "--rate",
+            "10",
+            "--candidates",
+            "4",
+            "--criterion",
+            criterion,
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let condition = "condition number (columns scaled): ";
+    let log_det = "log-determinant of the information per state / P (unscaled, SI): ";
+    let (ok, by_condition, errors) = excite("condition");
+    assert!(ok, "{errors}");
+    assert!(
+        by_condition.contains("optimised for the condition number (--criterion condition)"),
+        "{by_condition}"
+    );
+    let (ok, d_optimal, errors) = excite("d-optimal");
+    assert!(ok, "{errors}");
+    assert!(
+        d_optimal.contains("optimised for the log-determinant (--criterion d-optimal)"),
+        "{d_optimal}"
+    );
+    assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 22);
+    let (number, first_number) = figures(&d_optimal, condition);
+    assert!(
+        number.is_finite() && number >= 1.0 && first_number >= 1.0,
+        "{d_optimal}"
+    );
+    // Both draw the same random candidates; each keeps the best by its own figure.
+    let (value, first_value) = figures(&d_optimal, log_det);
+    let (other_value, other_first_value) = figures(&by_condition, log_det);
+    assert!(value.is_finite() && value >= first_value, "{d_optimal}");
+    assert!(
+        first_value >= other_first_value,
+        "{d_optimal}{by_condition}"
+    );
+    assert!(other_value.is_finite());
+    assert!(figures(&by_condition, condition).1 <= first_number);
+    std::fs::remove_file(&out).unwrap();
+    let (ok, _, errors) = excite("bogus");
+    assert!(!ok);
+    assert!(
+        errors.contains("invalid value 'bogus' for '--criterion <CRITERION>'")
+            && errors.contains("[possible values: condition, d-optimal]"),
+        "{errors}"
+    );
+    assert!(!out.exists(), "nothing is written");
+}
+
 #[test]
 fn excite_identify_and_payload_from_logs() {
     let dir = std::env::temp_dir().join(format!("dh-cli-test-{}", std::process::id()));
@@ -268,7 +341,7 @@ fn excite_identify_and_payload_from_logs() {
     ]);
     assert!(ok, "{errors}");
     assert!(
-        report.contains("condition number of the stacked base regressor"),
+        report.contains("condition number (columns scaled): "),
         "{report}"
     );
     let file = Robot::from_path(root().join("robots/kuka_kr1000.yaml")).unwrap();
