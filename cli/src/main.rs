@@ -67,7 +67,7 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
         /// What the search optimises; both figures are reported. d-optimal where the condition
-        /// number stays large (past about 1e8 its gradients are lost in rounding).
+        /// number stays large (past about 1e8 its gradients are numerically useless).
         #[arg(long, value_enum, default_value_t = excite::Criterion::Condition)]
         criterion: excite::Criterion,
     },

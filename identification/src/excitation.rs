@@ -36,8 +36,9 @@ pub enum Criterion {
     #[default]
     ConditionNumber,
     /// Maximise the log-determinant of the base parameters' information matrix: the smallest
-    /// confidence ellipsoid, so standard deviations small overall. Still a useful figure to
-    /// climb where the condition number's gradients are lost in rounding (past about 1e8).
+    /// confidence ellipsoid, so standard deviations small overall. It credits information
+    /// gained in every direction, where the condition number sees only the weakest one (past
+    /// about 1e8, at rounding level, its gradients are numerically useless).
     DOptimal,
 }
 
