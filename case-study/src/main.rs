@@ -14,6 +14,7 @@
 
 use kuka_case_study::settings::HOUR;
 use kuka_case_study::studies::carrying::CarryingStudy;
+use kuka_case_study::studies::clean_logs::CleanLogStudy;
 use kuka_case_study::studies::collision::CollisionStudy;
 use kuka_case_study::studies::compensation::CompensationStudy;
 use kuka_case_study::studies::fused::{FusedStudy, FUSED_REPEATS};
@@ -59,14 +60,15 @@ fn run() -> Result<(), String> {
         let sensor = (|| -> Result<_, String> {
             let collision = CollisionStudy::run(&robot)?;
             let mismatch = MismatchStudy::run(&robot)?;
-            Ok((collision, mismatch, CarryingStudy::run()?))
+            let clean_logs = CleanLogStudy::run()?;
+            Ok((collision, mismatch, CarryingStudy::run()?, clean_logs))
         })();
         let drives = drives
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
         (drives, sensor)
     });
-    let (collision, mismatch, carrying) = sensor?;
+    let (collision, mismatch, carrying, clean_logs) = sensor?;
     let (identification, fused) = drives?;
 
     collision.print(&mismatch);
@@ -79,6 +81,7 @@ fn run() -> Result<(), String> {
     plots::write_all(&out, &compensation, &collision, &mismatch)?;
     carrying.print();
     identification.print();
+    clean_logs.print();
     fused.print();
     let summary = report::summary_text([
         compensation.summary(),
@@ -86,6 +89,7 @@ fn run() -> Result<(), String> {
         mismatch.summary(),
         carrying.summary(),
         identification.summary(),
+        clean_logs.summary(),
         fused.summary(),
     ])?;
     report::write(&out, "summary.json", &summary)?;

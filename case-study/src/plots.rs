@@ -76,6 +76,7 @@ fn over_time(
         points: (c.samples.iter().zip(values))
             .map(|(s, w)| (s.t, w.to_array()[axis]))
             .collect(),
+        error_bars: Vec::new(),
     }
 }
 
@@ -94,6 +95,7 @@ fn six_axes(
                 x_label: "time [s]".into(),
                 y_label: format!("{} [{}]", AXES[axis], unit(axis)),
                 series: series(axis),
+                categories: Vec::new(),
             })
             .collect(),
         columns: 3,
@@ -186,6 +188,7 @@ fn detection_rate(curves: &[Curve]) -> Figure {
                 (f.force_n, 100.0 * rate)
             })
             .collect(),
+        error_bars: Vec::new(),
     };
     Figure {
         title: "Collision detection rate against contact force (ramps and impacts)".into(),
@@ -194,6 +197,7 @@ fn detection_rate(curves: &[Curve]) -> Figure {
             x_label: "peak contact force [N]".into(),
             y_label: "detected [%]".into(),
             series: curves.iter().map(rate).collect(),
+            categories: Vec::new(),
         }],
         columns: 1,
         cell: (900, 480),

@@ -204,7 +204,7 @@ fn report(result: &LogIdentification, log: &Log, out: &Path, estimated: bool) ->
         .collect();
     let _ = writeln!(
         text,
-        "Not excited by this log apart from the others (kept at the file's values; move more joints): {}",
+        "Not excited by this log apart from the others (least squares keeps the file's values, the identified file the prior's; move more joints): {}",
         listed(&not_excited, "; ")
     );
     let weak: Vec<String> = id

@@ -1,10 +1,11 @@
 //! `dh identify --plots DIR`: the held-out residuals over time, per axis, with the file's
-//! model and with the identified one, and the RMS per axis on both parts, as SVG and PNG.
+//! model and with the identified one; the RMS per axis on both parts, with least squares
+//! beside; and each base parameter's change with its standard deviation; as SVG and PNG.
 
 use dh_identification::log::{Log, WRENCH};
 use dh_identification::{residuals, LogIdentification};
 use dh_model::Robot;
-use dh_plots::{write, Figure, Panel, Series, BLUE, GREEN, ORANGE, RED};
+use dh_plots::{write, Figure, Panel, RGBColor, Series, BLUE, GREEN, GREY, ORANGE, PURPLE, RED};
 use std::path::Path;
 
 /// At most this many points per curve: a long log is thinned evenly (every k-th row).
@@ -39,6 +40,16 @@ pub fn write_figures(
     );
     write(dir, "identification_rms", &rms_figure(result))?;
     written.push(dir.join("identification_rms.svg").display().to_string());
+    write(
+        dir,
+        "identification_base_parameters",
+        &base_parameter_figure(result),
+    )?;
+    written.push(
+        dir.join("identification_base_parameters.svg")
+            .display()
+            .to_string(),
+    );
     Ok(written)
 }
 
@@ -61,6 +72,7 @@ fn residual_figure(file_robot: &Robot, result: &LogIdentification, log: &Log) ->
             .step_by(every)
             .map(|(k, r)| (log.t[k], r[axis]))
             .collect(),
+        error_bars: Vec::new(),
     };
     let panels = (0..6)
         .map(|axis| Panel {
@@ -71,6 +83,7 @@ fn residual_figure(file_robot: &Robot, result: &LogIdentification, log: &Log) ->
                 curve("file model", RED, &before, axis),
                 curve("identified model", BLUE, &after, axis),
             ],
+            categories: Vec::new(),
         })
         .collect();
     Figure {
@@ -84,60 +97,121 @@ fn residual_figure(file_robot: &Robot, result: &LogIdentification, log: &Log) ->
     }
 }
 
-/// The RMS per axis on both parts, before and after: forces and moments.
+/// The RMS per axis on both parts, before and after, for the identified file and least
+/// squares: forces and moments, the axes as categories; each series a little apart from the
+/// next, so that none hides another where they agree.
 fn rms_figure(result: &LogIdentification) -> Figure {
-    let bars = |name: &str, colour, dashed, values: &[f64; 6], first: usize| Series {
-        name: name.into(),
-        colour,
-        dashed,
-        markers: true,
-        points: (first..first + 3)
-            .map(|axis| ((axis + 1) as f64, values[axis]))
-            .collect(),
-    };
+    let id = &result.identified;
+    let mut parts: Vec<(&str, RGBColor, &[f64; 6])> = vec![
+        ("training, file model", ORANGE, &result.training_before),
+        ("training, identified", GREEN, &result.training_after),
+        ("training, least squares", PURPLE, &id.rms_least_squares),
+    ];
+    if result.held_out_rows > 0 {
+        parts.extend([
+            ("held out, file model", RED, &result.held_out_before),
+            ("held out, identified", BLUE, &result.held_out_after),
+            (
+                "held out, least squares",
+                GREY,
+                &result.held_out_least_squares,
+            ),
+        ]);
+    }
+    let count = parts.len() as f64;
     let rms_panel = |title: &str, first: usize| Panel {
         title: title.into(),
-        x_label: format!(
-            "axis ({} = {})",
-            WRENCH[first..first + 3].join(", "),
-            ["1, 2, 3", "4, 5, 6"][first / 3]
-        ),
+        x_label: "axis".into(),
         y_label: format!("RMS [{}]", unit(first)),
-        series: vec![
-            bars(
-                "training, file model",
-                ORANGE,
-                true,
-                &result.training_before,
-                first,
-            ),
-            bars(
-                "training, identified",
-                GREEN,
-                true,
-                &result.training_after,
-                first,
-            ),
-            bars(
-                "held out, file model",
-                RED,
-                false,
-                &result.held_out_before,
-                first,
-            ),
-            bars(
-                "held out, identified",
-                BLUE,
-                false,
-                &result.held_out_after,
-                first,
-            ),
-        ],
+        series: parts
+            .iter()
+            .enumerate()
+            .map(|(i, &(name, colour, values))| Series {
+                name: name.into(),
+                colour,
+                dashed: false,
+                markers: true,
+                points: (0..3)
+                    .map(|k| {
+                        let dodge = 0.09 * (i as f64 - 0.5 * (count - 1.0));
+                        (k as f64 + dodge, values[first + k])
+                    })
+                    .collect(),
+                error_bars: Vec::new(),
+            })
+            .collect(),
+        categories: WRENCH[first..first + 3]
+            .iter()
+            .map(|s| s.to_string())
+            .collect(),
     };
     Figure {
         title: "Residual RMS per axis, before and after identification".into(),
         panels: vec![rms_panel("forces", 0), rms_panel("moments", 3)],
         columns: 2,
         cell: (620, 340),
+    }
+}
+
+/// Each base parameter's change from the file, relative to its size, with one standard
+/// deviation from the data as an error bar: the identified file's and least squares'. Those
+/// the data do not fix are drawn apart, without a bar.
+fn base_parameter_figure(result: &LogIdentification) -> Figure {
+    let id = &result.identified;
+    let scale = |b: &dh_identification::IdentifiedBase| {
+        b.file
+            .abs()
+            .max(b.identified.abs())
+            .max(b.standard_deviation().unwrap_or(0.0))
+            .max(f64::MIN_POSITIVE)
+    };
+    let series = |name: &str,
+                  colour,
+                  held: bool,
+                  value: fn(&dh_identification::IdentifiedBase) -> f64,
+                  dodge: f64| {
+        let chosen: Vec<(usize, &dh_identification::IdentifiedBase)> = id
+            .base
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.standard_deviation().is_none() == held)
+            .collect();
+        Series {
+            name: name.into(),
+            colour,
+            dashed: false,
+            markers: true,
+            points: chosen
+                .iter()
+                .map(|&(k, b)| (k as f64 + dodge, 100.0 * (value(b) - b.file) / scale(b)))
+                .collect(),
+            error_bars: chosen
+                .iter()
+                .map(|&(_, b)| 100.0 * b.standard_deviation().unwrap_or(0.0) / scale(b))
+                .collect(),
+        }
+    };
+    Figure {
+        title: "Base parameters: change from the file, with one standard deviation from the data"
+            .into(),
+        panels: vec![Panel {
+            title: "change relative to the parameter's size".into(),
+            x_label: "base parameter (beta[k] as dh identify lists them)".into(),
+            y_label: "change [%]".into(),
+            series: vec![
+                series("identified file", BLUE, false, |b| b.identified, -0.15),
+                series("least squares", PURPLE, false, |b| b.least_squares, 0.15),
+                series(
+                    "held (confounded or not excited)",
+                    RED,
+                    true,
+                    |b| b.identified,
+                    0.0,
+                ),
+            ],
+            categories: (0..id.base.len()).map(|k| k.to_string()).collect(),
+        }],
+        columns: 1,
+        cell: (1400, 460),
     }
 }

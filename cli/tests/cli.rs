@@ -369,12 +369,20 @@ fn excite_identify_and_payload_from_logs() {
     ]);
     assert!(ok, "{errors}");
     // The figures: the held-out residuals of both models per axis, and the RMS per axis.
-    for name in ["identification_residuals", "identification_rms"] {
+    // and each base parameter's change with its standard deviation.
+    for (name, legend) in [
+        (
+            "identification_residuals",
+            ["identified model", "file model"],
+        ),
+        ("identification_rms", ["least squares", "file model"]),
+        (
+            "identification_base_parameters",
+            ["least squares", "held (confounded"],
+        ),
+    ] {
         let svg = std::fs::read_to_string(dir.join("figures").join(format!("{name}.svg"))).unwrap();
-        assert!(
-            svg.contains("identified") && svg.contains("file model"),
-            "{name}"
-        );
+        assert!(legend.iter().all(|l| svg.contains(l)), "{name}");
         assert!(
             dir.join("figures")
                 .join(format!("{name}.png"))

@@ -18,6 +18,7 @@ pub const ORANGE: RGBColor = RGBColor(0xe8, 0x73, 0x0c);
 pub const RED: RGBColor = RGBColor(0xb0, 0x30, 0x2c);
 pub const GREEN: RGBColor = RGBColor(0x2e, 0x8b, 0x3c);
 pub const PURPLE: RGBColor = RGBColor(0x8a, 0x4f, 0xb0);
+pub const GREY: RGBColor = RGBColor(0x55, 0x55, 0x55);
 
 /// One curve.
 pub struct Series {
@@ -27,6 +28,8 @@ pub struct Series {
     /// Whether to mark each point (for curves through few points).
     pub markers: bool,
     pub points: Vec<(f64, f64)>,
+    /// Half-widths of error bars, one per point (none when empty).
+    pub error_bars: Vec<f64>,
 }
 
 /// One chart.
@@ -35,6 +38,9 @@ pub struct Panel {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<Series>,
+    /// Names of x = 0, 1, 2, ...: the x-axis is categories, not numbers, and each series is
+    /// drawn as markers only (a line between categories would mean nothing). Empty: numbers.
+    pub categories: Vec<String>,
 }
 
 /// Panels on a grid of `columns`, each `cell` pixels, under a title and a legend of the
@@ -189,18 +195,32 @@ fn draw_legend<DB: DrawingBackend>(
 
 /// The smallest and largest x and y of the panel's points, `None` if it has none.
 fn data_range(panel: &Panel) -> Option<(f64, f64, f64, f64)> {
-    let points = panel.series.iter().flat_map(|s| s.points.iter());
     let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for &(x, y) in points {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
+    for s in &panel.series {
+        for (k, &(x, y)) in s.points.iter().enumerate() {
+            let bar = s.error_bars.get(k).copied().unwrap_or(0.0).abs();
+            x0 = x0.min(x);
+            x1 = x1.max(x);
+            y0 = y0.min(y - bar);
+            y1 = y1.max(y + bar);
+        }
     }
     if x0 > x1 {
         None
-    } else {
+    } else if panel.categories.is_empty() {
         Some((x0, x1, y0, y1))
+    } else {
+        Some((-0.5, panel.categories.len() as f64 - 0.5, y0, y1))
+    }
+}
+
+/// The category at x, if x is one's position.
+fn category(categories: &[String], x: f64) -> String {
+    let k = x.round();
+    if (x - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < categories.len() {
+        categories[k as usize].clone()
+    } else {
+        String::new()
     }
 }
 
@@ -226,11 +246,23 @@ fn draw_panel<DB: DrawingBackend>(
         .y_label_area_size(86)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(e)?;
+    let categorical = !panel.categories.is_empty();
+    let x_label = |v: &f64| {
+        if categorical {
+            category(&panel.categories, *v)
+        } else {
+            label(*v)
+        }
+    };
     chart
         .configure_mesh()
-        .x_labels(6)
+        .x_labels(if categorical {
+            panel.categories.len() + 1
+        } else {
+            6
+        })
         .y_labels(6)
-        .x_label_formatter(&|v| label(*v))
+        .x_label_formatter(&x_label)
         .y_label_formatter(&|v| label(*v))
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
@@ -240,17 +272,47 @@ fn draw_panel<DB: DrawingBackend>(
         .light_line_style(TRANSPARENT)
         .draw()
         .map_err(e)?;
-    draw_curves(&mut chart, &panel.series)?;
+    draw_curves(&mut chart, &panel.series, categorical)?;
     draw_frame(&mut chart)
 }
 
 /// A panel's chart: f64 on both axes.
 type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
-/// Each series as a line, solid or dashed, with its points marked if it asks for it.
-fn draw_curves<DB: DrawingBackend>(chart: &mut Chart<DB>, series: &[Series]) -> Result<(), String> {
+/// Each series as a line, solid or dashed, with its points marked if it asks for it (over
+/// categories: markers only), and its error bars.
+fn draw_curves<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    series: &[Series],
+    categorical: bool,
+) -> Result<(), String> {
     let e = message::<DB>;
     for s in series {
+        for (&(x, y), &bar) in s.points.iter().zip(&s.error_bars) {
+            let cap = 0.08;
+            let lines = [
+                vec![(x, y - bar), (x, y + bar)],
+                vec![(x - cap, y - bar), (x + cap, y - bar)],
+                vec![(x - cap, y + bar), (x + cap, y + bar)],
+            ];
+            chart
+                .draw_series(
+                    lines
+                        .into_iter()
+                        .map(|l| PathElement::new(l, s.colour.stroke_width(1))),
+                )
+                .map_err(e)?;
+        }
+        if categorical {
+            chart
+                .draw_series(
+                    s.points
+                        .iter()
+                        .map(|&p| Circle::new(p, 4, s.colour.filled())),
+                )
+                .map_err(e)?;
+            continue;
+        }
         if s.dashed {
             chart
                 .draw_series(DashedLineSeries::new(

@@ -8,12 +8,15 @@
 //! - [`collision`]: detection by the base sensor with the exact model;
 //! - [`mismatch`]: the same on a robot that differs from its file, with raised thresholds and
 //!   with the model identified from it;
+//! - [`clean_logs`]: identification on clean logs of two arms against plain least squares on
+//!   the same rows, and what a base sensor cannot see;
 //! - [`identification`]: identification from the controller's logs of robots further off
 //!   their file, held-out residuals, detection with the identified models;
 //! - [`carrying`]: payloads announced, estimated and adopted, contacts while carrying;
 //! - [`fused`]: detection fusing the base sensor with the drives' torques.
 
 pub mod carrying;
+pub mod clean_logs;
 pub mod collision;
 pub mod compensation;
 pub mod fused;
