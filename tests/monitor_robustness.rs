@@ -210,7 +210,10 @@ proptest! {
     #[test]
     fn no_sequence_of_samples_blinds_the_monitor(samples in prop::collection::vec(sample(), 1..40)) {
         let mut monitor = tared(MonitorConfig::default());
+        // `t`: where the next sample's stamp is taken from; `latest`: the latest plausible
+        // stamp sent, which the monitor may have accepted even where a gap moved `t` back.
         let mut t = 0.0f64;
+        let mut latest = 0.0f64;
         for s in &samples {
             let (mut raw, mut q, mut qd, mut qdd) = (at_rest(), Q, ZERO, ZERO);
             let time = match *s {
@@ -242,13 +245,17 @@ proptest! {
                 Ok(status) => {
                     prop_assert!(status.compensated.is_finite() && status.threshold.is_finite());
                     t = time;
+                    latest = latest.max(time);
                 }
-                Err(MonitorError::Gap { .. }) => t = time,
+                Err(MonitorError::Gap { .. }) => {
+                    t = time;
+                    latest = latest.max(time);
+                }
                 Err(_) => prop_assert_eq!(monitor.bias(), before),
             }
             prop_assert!(monitor.bias().is_finite());
         }
-        prop_assert!(raises_a_push_after(&mut monitor, t.max(0.0) + 1.0));
+        prop_assert!(raises_a_push_after(&mut monitor, latest.max(t) + 1.0));
     }
 }
 

@@ -39,6 +39,14 @@ pub fn report(loaded: &Loaded) -> String {
             joint.theta.radians().to_degrees(),
             joint.link.mass
         );
+        if !joint.drive.is_none() {
+            let f = &joint.drive.friction;
+            let _ = writeln!(
+                out,
+                "     drive: armature {}, friction viscous {}, coulomb {}, offset {}, smoothing {}",
+                joint.drive.armature, f.viscous, f.coulomb, f.offset, f.smoothing
+            );
+        }
     }
     let _ = writeln!(out, "Generated code, per call:");
     for (function, count) in dh_codegen::op_counts(robot) {

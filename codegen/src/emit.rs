@@ -82,6 +82,10 @@ fn statement_tokens(statement: &Statement, real: &TokenStream) -> TokenStream {
             };
             quote! { let #name = #real::#f(#x); }
         }
+        Statement::Tanh { name, argument } => {
+            let (name, x) = (format_ident!("{name}"), parse(argument));
+            quote! { let #name = #real::tanh(#x); }
+        }
         Statement::SinCosAll {
             sines,
             cosines,

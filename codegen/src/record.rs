@@ -22,6 +22,8 @@ pub struct OpCount {
     pub divisions: usize,
     /// Calls of `sin_cos` (or of a lone `sin` or `cos`).
     pub sin_cos: usize,
+    /// Calls of `tanh` (the drives' Coulomb friction).
+    pub tanh: usize,
 }
 
 impl fmt::Display for OpCount {
@@ -34,7 +36,11 @@ impl fmt::Display for OpCount {
         if self.divisions > 0 {
             write!(f, "{} divisions, ", self.divisions)?;
         }
-        write!(f, "{} sin/cos", self.sin_cos)
+        write!(f, "{} sin/cos", self.sin_cos)?;
+        if self.tanh > 0 {
+            write!(f, ", {} tanh", self.tanh)?;
+        }
+        Ok(())
     }
 }
 
@@ -89,6 +95,7 @@ impl Recorded {
                 Op::Sin(x) | Op::Cos(x) => {
                     trig_arguments.insert(x);
                 }
+                Op::Tanh(_) => count.tanh += 1,
                 Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => {}
             }
         }

@@ -31,6 +31,8 @@ pub enum Statement {
         cosine: bool,
         argument: String,
     },
+    /// `let name = tanh(argument);`: the drives' smooth Coulomb friction.
+    Tanh { name: String, argument: String },
     /// `let ([sines], [cosines]) = sin_cos_array([arguments]);`: the leading trigonometry of a
     /// body in one call, so that the scalar type can evaluate it together. A name is `None`
     /// where the body needs only the other function of that argument.
@@ -49,7 +51,7 @@ impl Statement {
             Statement::SinCos { sin, cos, argument } => {
                 (vec![sin.as_str(), cos.as_str()], vec![argument.as_str()])
             }
-            Statement::Trig { name, argument, .. } => {
+            Statement::Trig { name, argument, .. } | Statement::Tanh { name, argument } => {
                 (vec![name.as_str()], vec![argument.as_str()])
             }
             Statement::SinCosAll {
@@ -119,7 +121,9 @@ fn merge_leading_trig(statements: Vec<Statement>) -> Vec<Statement> {
                 true => (None, Some(name), argument),
                 false => (Some(name), None, argument),
             },
-            Statement::Let { .. } | Statement::SinCosAll { .. } => unreachable!("counted above"),
+            Statement::Let { .. } | Statement::Tanh { .. } | Statement::SinCosAll { .. } => {
+                unreachable!("counted above")
+            }
         };
         sines.push(sin);
         cosines.push(cos);
@@ -138,7 +142,7 @@ fn merge_leading_trig(statements: Vec<Statement>) -> Vec<Statement> {
 fn operands(op: Op) -> Vec<Id> {
     match op {
         Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => vec![a, b],
-        Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => vec![a],
+        Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Tanh(a) => vec![a],
         Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => vec![],
     }
 }
@@ -201,7 +205,8 @@ fn bound_names(
             continue;
         }
         let hint = graph.name(id as Id);
-        let trig = matches!(op, Op::Sin(_) | Op::Cos(_));
+        // Library calls are bound, each once.
+        let trig = matches!(op, Op::Sin(_) | Op::Cos(_) | Op::Tanh(_));
         if hint.is_none() && uses[id] <= 1 && !trig {
             continue;
         }
@@ -302,6 +307,10 @@ impl FunctionBody<'_> {
             let name = self.names[id].as_deref().unwrap_or_default();
             statements.push(match graph.op(id as Id) {
                 Op::Sin(x) | Op::Cos(x) => self.trig_statement(id, x, needed, &mut done),
+                Op::Tanh(x) => Statement::Tanh {
+                    name: name.to_owned(),
+                    argument: self.render(x, Precedence::Sum),
+                },
                 _ => Statement::Let {
                     name: name.to_owned(),
                     value: self.render_op(id as Id).0,
@@ -354,7 +363,7 @@ impl FunctionBody<'_> {
             Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) | Op::Div(a, b) => {
                 self.depends_only_on_inputs(a) && self.depends_only_on_inputs(b)
             }
-            Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => self.depends_only_on_inputs(a),
+            Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Tanh(a) => self.depends_only_on_inputs(a),
         }
     }
 
@@ -484,6 +493,7 @@ impl FunctionBody<'_> {
             // Never inlined (always bound by `let`), but render something valid regardless.
             Op::Sin(a) => (format!("{}.sin()", self.render(a, Atom)), Atom),
             Op::Cos(a) => (format!("{}.cos()", self.render(a, Atom)), Atom),
+            Op::Tanh(a) => (format!("{}.tanh()", self.render(a, Atom)), Atom),
         }
     }
 }

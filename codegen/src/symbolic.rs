@@ -53,6 +53,7 @@ pub enum Op {
     Neg(Id),
     Sin(Id),
     Cos(Id),
+    Tanh(Id),
 }
 
 #[derive(Default, Debug)]
@@ -269,6 +270,13 @@ impl Graph {
         }
     }
 
+    pub fn tanh(&mut self, a: Id) -> Id {
+        match self.value(a) {
+            Some(x) => self.constant(dh_core::Real::tanh(x)),
+            None => self.intern(Op::Tanh(a)),
+        }
+    }
+
     /// Names a node for the generated code; the first name given wins.
     pub fn set_name(&mut self, id: Id, name: String) {
         if matches!(
@@ -305,6 +313,7 @@ impl Graph {
                 Op::Neg(a) => -v(a),
                 Op::Sin(a) => v(a).sin(),
                 Op::Cos(a) => v(a).cos(),
+                Op::Tanh(a) => dh_core::Real::tanh(v(a)),
             };
         }
         outputs.iter().map(|&o| values[o as usize]).collect()
@@ -325,7 +334,7 @@ impl Graph {
                     needed[a as usize] = true;
                     needed[b as usize] = true;
                 }
-                Op::Neg(a) | Op::Sin(a) | Op::Cos(a) => needed[a as usize] = true,
+                Op::Neg(a) | Op::Sin(a) | Op::Cos(a) | Op::Tanh(a) => needed[a as usize] = true,
                 Op::Const(_) | Op::Param(_) | Op::NegParam(_) | Op::Input(_) => {}
             }
         }
@@ -513,6 +522,10 @@ impl Scalar for Expr {
             self.clone().unary(f64::sin, Graph::sin),
             self.clone().unary(f64::cos, Graph::cos),
         )
+    }
+
+    fn tanh(&self) -> Self {
+        self.clone().unary(dh_core::Real::tanh, Graph::tanh)
     }
 
     fn named(self, name: impl FnOnce() -> String) -> Self {

@@ -70,6 +70,19 @@ macro_rules! robot_api {
                       motion, without friction",
             }
             {
+                name: drive_torques,
+                with_payload: [drive_torques_with_payload],
+                inputs: [q, qd, qdd],
+                output: [JointVector tau],
+                kind: NewtonEuler,
+                variants: [f32, batch],
+                default: [],
+                doc: "The torques the drives deliver for this motion (N*m; N for prismatic \
+                      joints): `joint_torques` plus each joint's drive from the robot file, \
+                      `armature * qdd + viscous * qd + coulomb * tanh(qd / smoothing) + \
+                      offset`; what a controller logs as its joints' torques",
+            }
+            {
                 name: base_wrench_and_joint_torques,
                 with_payload: [base_wrench_and_joint_torques_with_payload],
                 inputs: [q, qd, qdd],
@@ -146,6 +159,18 @@ macro_rules! robot_api {
                 default: [forward_dynamics],
                 doc: "The joint accelerations that torques `tau` give (no friction): M(q)^-1 \
                       (tau - bias_torques(q, qd)), by a straight-line LDL^T factorisation of M",
+            }
+            {
+                name: drive_forward_dynamics,
+                with_payload: [drive_forward_dynamics_with_payload],
+                inputs: [q, qd, tau],
+                output: [JointVector qdd],
+                kind: JointSpace,
+                variants: [],
+                default: [drive_forward_dynamics],
+                doc: "The joint accelerations that drive torques `tau` give, the inverse of \
+                      `drive_torques`: (M(q) + diag(armature))^-1 (tau - friction(qd) - \
+                      bias_torques(q, qd)), by a straight-line LDL^T factorisation",
             }
             {
                 name: capsules,
@@ -266,6 +291,47 @@ pub mod defaults {
             Some(payload) => robot.bias_torques_with_payload(q, qd, payload),
             None => robot.bias_torques(q, qd),
         };
+        let rhs: [f64; N] = core::array::from_fn(|i| tau[i] - bias[i]);
+        crate::ldl::solve_ldl(&m, &rhs)
+    }
+
+    /// Drive torques with or without the payload.
+    fn drive<R: RobotDynamics<N> + ?Sized, const N: usize>(
+        robot: &R,
+        payload: Option<&Payload>,
+        q: &[f64; N],
+        qd: &[f64; N],
+        qdd: &[f64; N],
+    ) -> [f64; N] {
+        match payload {
+            Some(payload) => robot.drive_torques_with_payload(q, qd, qdd, payload),
+            None => robot.drive_torques(q, qd, qdd),
+        }
+    }
+
+    /// `drive_torques` is affine in qdd: its columns at rest less its value at `qdd = 0` are
+    /// M + diag(armature), and `drive_torques(q, qd, 0)` is the bias with friction.
+    #[allow(clippy::needless_range_loop)]
+    pub fn drive_forward_dynamics<R: RobotDynamics<N> + ?Sized, const N: usize>(
+        robot: &R,
+        payload: Option<&Payload>,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> [f64; N] {
+        let zero = [0.0; N];
+        let at_rest = drive(robot, payload, q, &zero, &zero);
+        let mut m = [[0.0; N]; N];
+        for j in 0..N {
+            let mut unit = [0.0; N];
+            unit[j] = 1.0;
+            let column = drive(robot, payload, q, &zero, &unit);
+            for i in j..N {
+                m[i][j] = column[i] - at_rest[i];
+                m[j][i] = m[i][j];
+            }
+        }
+        let bias = drive(robot, payload, q, qd, &zero);
         let rhs: [f64; N] = core::array::from_fn(|i| tau[i] - bias[i]);
         crate::ldl::solve_ldl(&m, &rhs)
     }

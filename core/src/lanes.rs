@@ -156,6 +156,15 @@ impl<const L: usize> Real for Lanes<L> {
         }
         out
     }
+    /// Lane by lane, as `f64`'s.
+    #[inline(always)]
+    fn tanh(self) -> Self {
+        let mut out = self;
+        for v in &mut out.0 {
+            *v = libm::tanh(*v);
+        }
+        out
+    }
     /// The branch-free kernel across the lanes, or `libm` lane by lane for a lane beyond
     /// [`trig::REDUCTION_LIMIT`]: the same values as `f64`'s.
     #[inline(always)]

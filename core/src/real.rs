@@ -45,6 +45,10 @@ pub trait Real: Copy + Add<Output = Self> + Mul<Output = Self> {
         self
     }
 
+    /// tanh x: the smooth sign of the drives' Coulomb friction. `libm`'s for every type, so
+    /// that `f64` and each lane give the same bits, with `std` or without.
+    fn tanh(self) -> Self;
+
     #[inline(always)]
     fn sin(self) -> Self {
         self.sin_cos().0
@@ -80,6 +84,10 @@ impl Real for f64 {
     fn sin_cos_array<const N: usize>(x: [f64; N]) -> ([f64; N], [f64; N]) {
         trig::sin_cos_array(x)
     }
+    #[inline(always)]
+    fn tanh(self) -> f64 {
+        libm::tanh(self)
+    }
 }
 
 impl Real for f32 {
@@ -106,5 +114,9 @@ impl Real for f32 {
     #[inline(always)]
     fn cos(self) -> f32 {
         libm::cosf(self)
+    }
+    #[inline(always)]
+    fn tanh(self) -> f32 {
+        libm::tanhf(self)
     }
 }

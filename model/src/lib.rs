@@ -26,7 +26,7 @@ pub mod scalar;
 pub mod urdf;
 
 pub use algorithms::{
-    base_parameters, chain, frames, joint_space, kinematics, newton_euler, recordings,
+    base_parameters, chain, drive, frames, joint_space, kinematics, newton_euler, recordings,
 };
 pub use chain::Chain;
 pub use diagnostics::FileError;
@@ -37,8 +37,8 @@ pub use newton_euler::{
 };
 pub use reading::MAX_JOINTS;
 pub use robot::{
-    inertia_problem, type_name_of, Capsule, Convention, Inertia, Joint, JointKind, JointLimits,
-    Link, Robot, SensorPose, STANDARD_GRAVITY,
+    inertia_problem, type_name_of, Capsule, Convention, Drive, Friction, Inertia, Joint, JointKind,
+    JointLimits, Link, Robot, SensorPose, STANDARD_GRAVITY,
 };
 pub use robot_file::read::{
     check_size, declared_type, parse_robot, read_document, RobotFile, UrdfReference, MAX_REPORTED,

@@ -83,6 +83,56 @@ pub struct Joint {
     pub link: Link,
     /// Format 1.1: what the joint may do (for excitation trajectories); none by default.
     pub limits: JointLimits,
+    /// Format 1.2: the drive's rotor inertia and friction; zero by default.
+    pub drive: Drive,
+}
+
+/// A joint's drive, in SI units (`docs/robot-file.md`): what the motor adds to the torque the
+/// links need, `drive_torques = joint_torques + armature * qdd + friction(qd)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Drive {
+    /// Reflected rotor inertia, kg*m^2 (kg for a prismatic joint).
+    pub armature: f64,
+    pub friction: Friction,
+}
+
+/// `tau_f = viscous * qd + coulomb * tanh(qd / smoothing) + offset`: N*m*s/rad, N*m, N*m and
+/// rad/s (N*s/m, N, N and m/s for a prismatic joint).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Friction {
+    pub viscous: f64,
+    pub coulomb: f64,
+    pub offset: f64,
+    /// The speed over which Coulomb friction turns (the tanh's scale), > 0.
+    pub smoothing: f64,
+}
+
+impl Friction {
+    /// The default smoothing, rad/s (m/s).
+    pub const SMOOTHING: f64 = 0.01;
+
+    /// The friction torque at speed `qd`.
+    pub fn torque(&self, qd: f64) -> f64 {
+        crate::drive::friction_torque(self, &qd)
+    }
+}
+
+impl Default for Friction {
+    fn default() -> Self {
+        Friction {
+            viscous: 0.0,
+            coulomb: 0.0,
+            offset: 0.0,
+            smoothing: Friction::SMOOTHING,
+        }
+    }
+}
+
+impl Drive {
+    /// No armature and no friction: a file without `drive:`.
+    pub fn is_none(&self) -> bool {
+        *self == Drive::default()
+    }
 }
 
 /// A joint's limits in SI units (rad or m, per second, per second squared), each optional.

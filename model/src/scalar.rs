@@ -26,6 +26,9 @@ pub trait Scalar:
     /// (sin, cos) of this value.
     fn sin_cos(&self) -> (Self, Self);
 
+    /// tanh of this value (the drives' Coulomb friction).
+    fn tanh(&self) -> Self;
+
     /// A constant that is one of the model's inertial parameters, named in generated code
     /// (`XZ2`: link 2's J_xz about its frame's origin). Numbers ignore the name.
     #[inline]
@@ -53,6 +56,11 @@ impl Scalar for f64 {
     fn sin_cos(&self) -> (Self, Self) {
         dh_core::Real::sin_cos(*self)
     }
+
+    #[inline]
+    fn tanh(&self) -> Self {
+        dh_core::Real::tanh(*self)
+    }
 }
 
 /// `L` states at once, SIMD across them: each lane is bit for bit the f64 recursion of its
@@ -66,6 +74,11 @@ impl<const L: usize> Scalar for dh_core::Lanes<L> {
     #[inline]
     fn sin_cos(&self) -> (Self, Self) {
         dh_core::Real::sin_cos(*self)
+    }
+
+    #[inline]
+    fn tanh(&self) -> Self {
+        dh_core::Real::tanh(*self)
     }
 }
 

@@ -10,8 +10,8 @@ use crate::frames::{rot_x_of, StepRotation};
 use crate::newton_euler::{
     inverse_dynamics, inverse_dynamics_with_payload, link_parameters, Dynamics,
 };
-use crate::robot::JointKind;
-use crate::scalar::{cross, Scalar};
+use crate::robot::{Drive, JointKind};
+use crate::scalar::{c, cross, Scalar};
 use dh_core::inertia::PARAMETERS;
 use dh_core::ldl::{factor_ldl, solve_factored};
 use nalgebra::{Matrix3, Vector3};
@@ -267,17 +267,37 @@ pub fn forward_dynamics_by<S: Scalar>(
     tau: &[S],
     payload: Option<Carried<S>>,
 ) -> Vec<S> {
+    forward_dynamics_with_drives_by(method, chain, None, q, qd, tau, payload)
+}
+
+/// The accelerations that torques `tau` give, `drives` (one per joint) adding each joint's
+/// armature to M's diagonal and taking its friction from the torques; `None`: no drives.
+pub fn forward_dynamics_with_drives_by<S: Scalar>(
+    method: MassMatrixMethod,
+    chain: &Chain,
+    drives: Option<&[Drive]>,
+    q: &[S],
+    qd: &[S],
+    tau: &[S],
+    payload: Option<Carried<S>>,
+) -> Vec<S> {
     let n = chain.dof();
-    let m = mass_matrix_by(method, chain, q, payload);
+    let mut m = mass_matrix_by(method, chain, q, payload);
     let bias = bias_torques(chain, q, qd, payload);
-    let (mut l, mut ld) = (vec![S::zero(); n * n], vec![S::zero(); n * n]);
-    let mut d = vec![S::zero(); n];
-    factor_ldl(n, |i, j| m[i][j].clone(), &mut l, &mut ld, &mut d);
     let mut x: Vec<S> = tau
         .iter()
         .zip(&bias)
         .map(|(t, b)| t.clone() - b.clone())
         .collect();
+    for (i, drive) in drives.into_iter().flatten().enumerate() {
+        if drive.armature != 0.0 {
+            m[i][i] += c(drive.armature);
+        }
+        x[i] -= crate::drive::friction_torque(&drive.friction, &qd[i]);
+    }
+    let (mut l, mut ld) = (vec![S::zero(); n * n], vec![S::zero(); n * n]);
+    let mut d = vec![S::zero(); n];
+    factor_ldl(n, |i, j| m[i][j].clone(), &mut l, &mut ld, &mut d);
     solve_factored(n, &l, &d, &mut x);
     x
 }

@@ -116,6 +116,20 @@ pub fn joint_torques<S: Scalar>(
     recursion(chain, inputs, options).joint_torques
 }
 
+/// `joint_torques` plus each joint's drive (armature and friction).
+pub fn drive_torques<S: Scalar>(
+    robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    let mut tau = recursion(chain, inputs, options).joint_torques;
+    for (i, joint) in robot.joints.iter().enumerate() {
+        tau[i] += crate::drive::drive_torque(&joint.drive, &inputs.qd[i], &inputs.qdd[i]);
+    }
+    tau
+}
+
 pub fn base_wrench_and_joint_torques<S: Scalar>(
     _robot: &Robot,
     chain: &Chain,
@@ -192,6 +206,27 @@ pub fn forward_dynamics<S: Scalar>(
     let Inputs { q, qd, tau, .. } = inputs;
     let payload = carried(inputs, options);
     joint_space::forward_dynamics_by(options.method(), chain, q, qd, tau, payload)
+}
+
+/// The inverse of `drive_torques`.
+pub fn drive_forward_dynamics<S: Scalar>(
+    robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    let Inputs { q, qd, tau, .. } = inputs;
+    let payload = carried(inputs, options);
+    let drives: Vec<crate::robot::Drive> = robot.joints.iter().map(|j| j.drive).collect();
+    joint_space::forward_dynamics_with_drives_by(
+        options.method(),
+        chain,
+        Some(&drives),
+        q,
+        qd,
+        tau,
+        payload,
+    )
 }
 
 /// Each capsule's end points, [from x, y, z, to x, y, z], for the links that have one.

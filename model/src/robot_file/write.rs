@@ -124,8 +124,27 @@ pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
         let _ = writeln!(out, "    link:");
         link(&mut out, "      ", &joint.link);
         limits(&mut out, joint);
+        drive(&mut out, &joint.drive);
     }
     out
+}
+
+/// Format 1.2 drive, in SI units; nothing for a joint without one.
+fn drive(out: &mut String, drive: &crate::robot::Drive) {
+    if drive.is_none() {
+        return;
+    }
+    let f = &drive.friction;
+    let _ = writeln!(out, "    drive:");
+    let _ = writeln!(out, "      armature: {}", number(drive.armature));
+    let _ = writeln!(
+        out,
+        "      friction: {{viscous: {}, coulomb: {}, offset: {}, smoothing: {}}}",
+        number(f.viscous),
+        number(f.coulomb),
+        number(f.offset),
+        number(f.smoothing)
+    );
 }
 
 /// Format 1.1 limits, in degrees (revolute) or metres, as the file's units say.
@@ -229,6 +248,49 @@ mod tests {
                     expected.sensor.origin
                 )
             );
+        }
+    }
+
+    /// Format 1.2: the drive is read in SI units whatever the file's units, written back the
+    /// same, and a file without it has none; bad terms are named.
+    #[test]
+    fn the_drive_round_trips_and_bad_terms_are_named() {
+        let text = "name: arm\nconvention: modified\nunits: {length: mm, angle: deg}\njoints:\n  \
+            - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, link: {mass: 2, com: [0, 0, 100], inertia: {xx: 0.1, yy: 0.1, zz: 0.1}}, \
+              drive: {armature: 0.25, friction: {viscous: 1.5, coulomb: 0.8, offset: -0.1, smoothing: 0.02}}}\n  \
+            - {type: prismatic, alpha: 90, a: 100, d: 0, theta: 0, link: {mass: 1, com: [0, 0, 0], inertia: {xx: 0.1, yy: 0.1, zz: 0.1}}}\n";
+        let robot = parse_robot("arm.yaml", text).unwrap();
+        let drive = robot.joints[0].drive;
+        assert_eq!(drive.armature, 0.25);
+        let f = drive.friction;
+        assert_eq!(
+            (f.viscous, f.coulomb, f.offset, f.smoothing),
+            (1.5, 0.8, -0.1, 0.02)
+        );
+        // tanh(0.02 / 0.02) = 0.7616...: 1.5 * 0.02 + 0.8 * 0.76159 - 0.1.
+        assert!((f.torque(0.02) - (0.03 + 0.8 * 1f64.tanh() - 0.1)).abs() < 1e-15);
+        assert!(robot.joints[1].drive.is_none());
+        let back = parse_robot("written.yaml", &to_yaml(&robot, "arm", "d")).unwrap();
+        assert_eq!(back.joints[0].drive, drive);
+        assert!(back.joints[1].drive.is_none());
+        for (bad, expected) in [
+            ("armature: -1", "drive.armature: must be >= 0, found -1"),
+            (
+                "friction: {coulomb: -0.5}",
+                "drive.friction.coulomb: must be >= 0, found -0.5",
+            ),
+            (
+                "friction: {smoothing: 0}",
+                "drive.friction.smoothing: must be > 0, found 0",
+            ),
+            ("friction: {stiction: 1}", "stiction"),
+        ] {
+            let file = text.replace(
+                "drive: {armature: 0.25, friction: {viscous: 1.5, coulomb: 0.8, offset: -0.1, smoothing: 0.02}}",
+                &format!("drive: {{{bad}}}"),
+            );
+            let error = parse_robot("arm.yaml", &file).unwrap_err().to_string();
+            assert!(error.contains(expected), "{bad}: {error}");
         }
     }
 }

@@ -77,6 +77,7 @@ pub fn to_dh(
             theta: row.theta,
             link: moving_link(&chain.bodies[i + 1], &body_in_frame),
             limits: joint.limits,
+            drive: joint.drive,
         });
     }
     let base_frame = frames[0].pose();

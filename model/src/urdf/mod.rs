@@ -188,6 +188,36 @@ mod tests {
         assert_eq!(robot.total_mass(), 3.0);
     }
 
+    /// `<dynamics damping friction>` is the drive's viscous and Coulomb friction; a joint
+    /// without it has no drive; a negative value is an error.
+    #[test]
+    fn dynamics_become_the_drives_friction() {
+        let with = ARM.replace(
+            "<axis xyz=\"0 0 1\"/>",
+            "<axis xyz=\"0 0 1\"/><dynamics damping=\"0.7\" friction=\"2.5\"/>",
+        );
+        let robot = parse_urdf("arm.urdf", &with, &UrdfOptions::default())
+            .unwrap()
+            .robot;
+        let drive = robot.joints[0].drive;
+        assert_eq!(
+            (
+                drive.armature,
+                drive.friction.viscous,
+                drive.friction.coulomb
+            ),
+            (0.0, 0.7, 2.5)
+        );
+        assert_eq!(drive.friction.smoothing, crate::robot::Friction::SMOOTHING);
+        assert!(robot.joints[1].drive.is_none());
+        let negative = with.replace("damping=\"0.7\"", "damping=\"-0.7\"");
+        let e = error(&negative, &UrdfOptions::default());
+        assert!(
+            e.contains("<dynamics damping=\"-0.7\">: friction must be >= 0"),
+            "{e}"
+        );
+    }
+
     #[test]
     fn tree_errors_name_what_is_wrong() {
         let no_options = UrdfOptions::default();

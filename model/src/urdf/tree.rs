@@ -13,7 +13,7 @@ use crate::angle::Angle;
 use crate::chain::BodyInertia;
 use crate::diagnostics::KeyPath;
 use crate::diagnostics::{Location, Problem};
-use crate::robot::{Capsule, Inertia, JointKind, JointLimits, Link as ModelLink};
+use crate::robot::{Capsule, Drive, Friction, Inertia, JointKind, JointLimits, Link as ModelLink};
 use index::{index, path_to, roots};
 use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
@@ -56,6 +56,8 @@ pub struct ChainJoint {
     pub axis: Vector3<f64>,
     /// From `<limit>`: URDF's q is the model's, so they carry over as they are.
     pub limits: JointLimits,
+    /// From `<dynamics damping friction>`: viscous and Coulomb friction, no armature.
+    pub drive: Drive,
 }
 
 /// The serial chain: `bodies[0]` is the root body, `joints[i]` moves `bodies[i + 1]`.
@@ -414,6 +416,14 @@ fn chain_joint(
             },
             velocity: joint.limit[2].filter(|v| *v > 0.0),
             acceleration: None,
+        },
+        drive: Drive {
+            armature: 0.0,
+            friction: Friction {
+                viscous: joint.dynamics[0].unwrap_or(0.0),
+                coulomb: joint.dynamics[1].unwrap_or(0.0),
+                ..Friction::default()
+            },
         },
     })
 }

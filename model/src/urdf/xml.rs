@@ -102,6 +102,8 @@ pub struct Joint {
     pub mimic: Option<String>,
     /// `<limit lower upper velocity>`, each optional (`effort` is not read).
     pub limit: [Option<f64>; 3],
+    /// `<dynamics damping friction>`, each optional: viscous and Coulomb friction.
+    pub dynamics: [Option<f64>; 2],
     pub at: Location,
 }
 
@@ -470,6 +472,22 @@ impl<'a, 'input> Reader<'a, 'input> {
                 }
             }
         }
+        let mut dynamics = [None; 2];
+        if let Some(element) = self.child(node, "dynamics") {
+            for (slot, key) in dynamics.iter_mut().zip(["damping", "friction"]) {
+                if element.attribute(key).is_some() {
+                    let value = self.numbers::<1>(element, key, [0.0])?[0];
+                    if value < 0.0 {
+                        self.problem(
+                            element,
+                            format!("<dynamics {key}=\"{value}\">: friction must be >= 0"),
+                        );
+                        return None;
+                    }
+                    *slot = Some(value);
+                }
+            }
+        }
         Some(Joint {
             name: name?,
             kind: kind?,
@@ -480,6 +498,7 @@ impl<'a, 'input> Reader<'a, 'input> {
             axis_at: self.at(axis_node.unwrap_or(node)),
             mimic,
             limit,
+            dynamics,
             at: self.at(node),
         })
     }

@@ -1,13 +1,13 @@
 //! The sections of a D-H robot file, read into the model: the top-level keys, the units,
 //! the sensor, the joints with their limits and links, the inertias and the capsules.
 
-use super::Reader;
+use super::{Fields, Reader};
 use crate::angle::Angle;
 use crate::diagnostics::KeyPath;
 use crate::reading::{half_unit_of_last_digit, MAX_JOINTS};
 use crate::robot::{
-    inertia_problem, type_name_of, Capsule, Convention, Inertia, Joint, JointKind, JointLimits,
-    Link, Robot, SensorPose, STANDARD_GRAVITY,
+    inertia_problem, type_name_of, Capsule, Convention, Drive, Inertia, Joint, JointKind,
+    JointLimits, Link, Robot, SensorPose, STANDARD_GRAVITY,
 };
 use crate::robot_file::yaml::Node;
 use nalgebra::Vector3;
@@ -161,7 +161,9 @@ impl Reader {
         let fields = self.mapping(
             node,
             path,
-            &["name", "type", "alpha", "a", "d", "theta", "link", "limits"],
+            &[
+                "name", "type", "alpha", "a", "d", "theta", "link", "limits", "drive",
+            ],
         )?;
         let name = match fields.get("name") {
             Some(n) => self.string(n, &path.key("name")),
@@ -190,6 +192,10 @@ impl Reader {
             (Some(l), Some(kind)) => self.limits(l, &path.key("limits"), kind),
             _ => Some(JointLimits::default()),
         };
+        let drive = match fields.get("drive") {
+            Some(d) => self.drive(d, &path.key("drive")),
+            None => Some(Drive::default()),
+        };
         Some(Joint {
             name: name?,
             kind: kind?,
@@ -199,7 +205,68 @@ impl Reader {
             theta: theta?,
             link: link?,
             limits: limits?,
+            drive: drive?,
         })
+    }
+
+    /// Format 1.2: `drive: {armature, friction: {viscous, coulomb, offset, smoothing}}`, each
+    /// optional, always in SI units (the joint state's: rad/s or m/s), whatever `units` says.
+    fn drive(&mut self, node: &Node, path: &KeyPath) -> Option<Drive> {
+        let fields = self.mapping(node, path, &["armature", "friction"])?;
+        let mut drive = Drive::default();
+        let mut complete = self.drive_term(
+            &fields,
+            path,
+            "armature",
+            Sign::NonNegative,
+            &mut drive.armature,
+        );
+        if let Some(friction) = fields.get("friction") {
+            let at = path.key("friction");
+            let keys = ["viscous", "coulomb", "offset", "smoothing"];
+            match self.mapping(friction, &at, &keys) {
+                Some(f) => {
+                    let law = &mut drive.friction;
+                    let terms = [
+                        ("viscous", Sign::NonNegative, &mut law.viscous),
+                        ("coulomb", Sign::NonNegative, &mut law.coulomb),
+                        ("offset", Sign::Any, &mut law.offset),
+                        ("smoothing", Sign::Positive, &mut law.smoothing),
+                    ];
+                    for (key, sign, slot) in terms {
+                        complete &= self.drive_term(&f, &at, key, sign, slot);
+                    }
+                }
+                None => complete = false,
+            }
+        }
+        complete.then_some(drive)
+    }
+
+    /// One number of the drive, if present, into `slot`; whether it was good (or absent).
+    fn drive_term(
+        &mut self,
+        fields: &Fields,
+        path: &KeyPath,
+        key: &str,
+        sign: Sign,
+        slot: &mut f64,
+    ) -> bool {
+        let Some(node) = fields.get(key) else {
+            return true;
+        };
+        let at = path.key(key);
+        match self.number(node, &at) {
+            Some(v) if sign.admits(v) => {
+                *slot = v;
+                true
+            }
+            Some(v) => {
+                self.problem(&at, format!("must be {}, found {v}", sign.words()));
+                false
+            }
+            None => false,
+        }
     }
 
     /// Format 1.1: `limits: {position: [low, high], velocity, acceleration}`, each optional,
@@ -363,5 +430,31 @@ impl Reader {
             to: to?,
             radius: radius.filter(|r| *r > 0.0)? / self.units.per_metre,
         })
+    }
+}
+
+/// What a drive term may be.
+#[derive(Clone, Copy)]
+enum Sign {
+    Any,
+    NonNegative,
+    Positive,
+}
+
+impl Sign {
+    fn admits(self, v: f64) -> bool {
+        match self {
+            Sign::Any => true,
+            Sign::NonNegative => v >= 0.0,
+            Sign::Positive => v > 0.0,
+        }
+    }
+
+    fn words(self) -> &'static str {
+        match self {
+            Sign::Any => "a number",
+            Sign::NonNegative => ">= 0",
+            Sign::Positive => "> 0",
+        }
     }
 }

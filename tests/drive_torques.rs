@@ -1,0 +1,155 @@
+//! The drive model (format 1.2) in generated code: `drive_torques` is `joint_torques` plus each
+//! joint's armature * qdd + viscous * qd + coulomb * tanh(qd / smoothing) + offset, the law
+//! written out here from the numbers of `tests/drives/franka_panda_with_drives.yaml`, with and
+//! without a payload, in the runtime model, the f32 and batch variants, and zero for a file
+//! without drives.
+
+use dh_dynamics::{Lanes, Payload, RobotDynamics, RuntimeRobot};
+
+dh_dynamics::dh_robot!("tests/drives/franka_panda_with_drives.yaml", f32, batch);
+dh_dynamics::dh_robot!("robots/franka_panda.yaml");
+
+/// The file's drives, per joint: armature, viscous, coulomb, offset; smoothing 0.05 rad/s.
+const DRIVES: [[f64; 4]; 7] = [
+    [0.30, 0.0665, 0.54615, -0.0391],
+    [0.30, 0.1987, 0.87224, 0.0229],
+    [0.25, 0.0399, 0.64068, -0.0134],
+    [0.25, 0.2257, 1.2794, 0.0432],
+    [0.12, 0.1023, 0.83904, -0.0257],
+    [0.10, 0.0132, 0.30301, 0.0185],
+    [0.08, 0.0638, 0.56489, -0.0071],
+];
+
+fn by_hand(qd: &[f64; 7], qdd: &[f64; 7]) -> [f64; 7] {
+    core::array::from_fn(|i| {
+        let [armature, viscous, coulomb, offset] = DRIVES[i];
+        armature * qdd[i] + viscous * qd[i] + coulomb * (qd[i] / 0.05).tanh() + offset
+    })
+}
+
+/// Deterministic states, speeds from well inside the Coulomb turn (|qd| < smoothing) to 3 rad/s.
+fn states() -> Vec<[[f64; 7]; 3]> {
+    (0..60)
+        .map(|k| {
+            let t = k as f64 * 0.37;
+            let scale = if k % 3 == 0 { 0.02 } else { 3.0 };
+            [
+                core::array::from_fn(|j| (t * (1.0 + 0.3 * j as f64)).sin() * 2.5),
+                core::array::from_fn(|j| (t * (0.7 + 0.2 * j as f64)).cos() * scale),
+                core::array::from_fn(|j| (t * (1.3 + 0.1 * j as f64)).sin() * 6.0),
+            ]
+        })
+        .collect()
+}
+
+fn close(a: &[f64; 7], b: &[f64; 7], what: &str) {
+    let scale = b.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+    for j in 0..7 {
+        assert!(
+            (a[j] - b[j]).abs() <= 1e-12 * scale,
+            "{what}, joint {j}: {} vs {}",
+            a[j],
+            b[j]
+        );
+    }
+}
+
+#[test]
+fn drive_torques_are_the_links_torques_plus_the_drives_law() {
+    let robot = FrankaPandaWithDrives;
+    let file = dh_dynamics::Robot::from_path("tests/drives/franka_panda_with_drives.yaml").unwrap();
+    let runtime = RuntimeRobot::<7>::new(file).unwrap();
+    let payload =
+        Payload::new(1.5, [0.0, 0.02, 0.08], [0.004, 0.004, 0.002, 0.0, 0.0, 0.0]).unwrap();
+    for [q, qd, qdd] in states() {
+        let links = robot.joint_torques(&q, &qd, &qdd);
+        let drives = by_hand(&qd, &qdd);
+        let expected: [f64; 7] = core::array::from_fn(|j| links[j] + drives[j]);
+        close(&robot.drive_torques(&q, &qd, &qdd), &expected, "generated");
+        close(&runtime.drive_torques(&q, &qd, &qdd), &expected, "runtime");
+        let carrying = robot.joint_torques_with_payload(&q, &qd, &qdd, &payload);
+        let expected: [f64; 7] = core::array::from_fn(|j| carrying[j] + drives[j]);
+        close(
+            &robot.drive_torques_with_payload(&q, &qd, &qdd, &payload),
+            &expected,
+            "with payload",
+        );
+        // The same links without drives: the two files differ only there.
+        close(&links, &FrankaPanda.joint_torques(&q, &qd, &qdd), "links");
+        close(
+            &FrankaPanda.drive_torques(&q, &qd, &qdd),
+            &FrankaPanda.joint_torques(&q, &qd, &qdd),
+            "a file without drives",
+        );
+    }
+}
+
+#[test]
+fn the_f32_and_batch_variants_agree() {
+    let robot = FrankaPandaWithDrives;
+    let states = states();
+    for four in states.chunks_exact(4) {
+        let lanes = |part: usize| -> [Lanes<4>; 7] {
+            core::array::from_fn(|j| Lanes(core::array::from_fn(|k| four[k][part][j])))
+        };
+        let batch = FrankaPandaWithDrives::drive_torques_batch(&lanes(0), &lanes(1), &lanes(2));
+        for (k, [q, qd, qdd]) in four.iter().enumerate() {
+            let single = robot.drive_torques(q, qd, qdd);
+            close(&batch.map(|l| l.0[k]), &single, "batch");
+        }
+    }
+    for [q, qd, qdd] in &states {
+        let single = robot.drive_torques(q, qd, qdd);
+        let f32s = FrankaPandaWithDrives::drive_torques_f32(
+            &q.map(|v| v as f32),
+            &qd.map(|v| v as f32),
+            &qdd.map(|v| v as f32),
+        );
+        let scale = single.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for j in 0..7 {
+            assert!(
+                (f64::from(f32s[j]) - single[j]).abs() <= 2e-4 * scale,
+                "f32, joint {j}"
+            );
+        }
+    }
+}
+
+/// Forward dynamics from drive torques inverts `drive_torques` (armature on M's diagonal,
+/// friction moved to the right side), generated, in the runtime model and as the trait's
+/// default (from `drive_torques` alone), with and without a payload.
+#[test]
+fn drive_forward_dynamics_inverts_drive_torques() {
+    let robot = FrankaPandaWithDrives;
+    let file = dh_dynamics::Robot::from_path("tests/drives/franka_panda_with_drives.yaml").unwrap();
+    let runtime = RuntimeRobot::<7>::new(file).unwrap();
+    let payload =
+        Payload::new(1.5, [0.0, 0.02, 0.08], [0.004, 0.004, 0.002, 0.0, 0.0, 0.0]).unwrap();
+    for [q, qd, qdd] in states() {
+        let tau = robot.drive_torques(&q, &qd, &qdd);
+        close(
+            &robot.drive_forward_dynamics(&q, &qd, &tau),
+            &qdd,
+            "generated",
+        );
+        close(
+            &runtime.drive_forward_dynamics(&q, &qd, &tau),
+            &qdd,
+            "runtime",
+        );
+        close(
+            &dh_core::api::defaults::drive_forward_dynamics(&robot, None, &q, &qd, &tau),
+            &qdd,
+            "the trait's default",
+        );
+        let tau = robot.drive_torques_with_payload(&q, &qd, &qdd, &payload);
+        close(
+            &robot.drive_forward_dynamics_with_payload(&q, &qd, &tau, &payload),
+            &qdd,
+            "with payload",
+        );
+        // The links' own forward dynamics does not invert the drives' torques.
+        let links = robot.forward_dynamics(&q, &qd, &robot.drive_torques(&q, &qd, &qdd));
+        assert!(links.iter().zip(&qdd).any(|(a, b)| (a - b).abs() > 1e-3));
+    }
+}
