@@ -93,13 +93,14 @@ fn the_true_parameters_reproduce_the_clean_simulation() {
         q: seam.iter().map(|r| r.q.to_vec()).collect(),
         qd: seam.iter().map(|r| r.qd.to_vec()).collect(),
         qdd: seam.iter().map(|r| r.qdd.to_vec()).collect(),
-        wrench: seam.iter().map(|r| r.wrench.to_array()).collect(),
+        wrench: Some(seam.iter().map(|r| r.wrench.to_array()).collect()),
+        tau: None,
         lines: (0..seam.len()).collect(),
         estimated: Derivatives::Logged,
     };
     let zero = dh_dynamics::Wrench::from_array([0.0; 6]);
-    let with_truth = residual_rms(&truth, &zero, &log, 0..seam.len());
-    let with_file = residual_rms(&file, &zero, &log, 0..seam.len());
+    let with_truth = residual_rms(&truth, &zero, &log, 0..seam.len()).unwrap();
+    let with_file = residual_rms(&file, &zero, &log, 0..seam.len()).unwrap();
     assert!(with_truth.iter().all(|&r| r < 2.0), "{with_truth:?}");
     assert!(with_file[2] > 100.0, "{with_file:?}");
     // And a dataset that names the wrong number of links is an error, not a shorter robot.

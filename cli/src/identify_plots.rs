@@ -31,7 +31,7 @@ pub fn write_figures(
     write(
         dir,
         "identification_residuals",
-        &residual_figure(file_robot, result, log),
+        &residual_figure(file_robot, result, log)?,
     )?;
     written.push(
         dir.join("identification_residuals.svg")
@@ -55,11 +55,15 @@ pub fn write_figures(
 
 /// The held-out residuals over time, one panel per axis, with the file's model and with the
 /// identified one.
-fn residual_figure(file_robot: &Robot, result: &LogIdentification, log: &Log) -> Figure {
+fn residual_figure(
+    file_robot: &Robot,
+    result: &LogIdentification,
+    log: &Log,
+) -> Result<Figure, String> {
     let id = &result.identified;
     let held_out = result.training_rows..log.t.len();
-    let before = residuals(file_robot, &id.file_offset, log, held_out.clone());
-    let after = residuals(&id.robot, &id.sensor_offset, log, held_out.clone());
+    let before = residuals(file_robot, &id.file_offset, log, held_out.clone())?;
+    let after = residuals(&id.robot, &id.sensor_offset, log, held_out.clone())?;
     let every = held_out.len().div_ceil(MAX_POINTS).max(1);
     let curve = |name: &str, colour, rows: &[[f64; 6]], axis: usize| Series {
         name: name.into(),
@@ -86,7 +90,7 @@ fn residual_figure(file_robot: &Robot, result: &LogIdentification, log: &Log) ->
             categories: Vec::new(),
         })
         .collect();
-    Figure {
+    Ok(Figure {
         title: format!(
             "{}: raw - offset - predicted base wrench on the held-out rows",
             file_robot.name
@@ -94,7 +98,7 @@ fn residual_figure(file_robot: &Robot, result: &LogIdentification, log: &Log) ->
         panels,
         columns: 2,
         cell: (620, 300),
-    }
+    })
 }
 
 /// The RMS per axis on both parts, before and after, for the identified file and least

@@ -11,17 +11,17 @@ use nalgebra::{SMatrix, SVector};
 use std::fmt::Write as _;
 
 pub fn run(loaded: &Loaded, log: &Log, max_mass: f64) -> Result<String, String> {
+    let readings = log.wrench_readings()?;
     let chain = Chain::new(&loaded.robot);
     // Joint least squares of the payload's parameters and the offset (16 unknowns), with a
     // weak prior on the payload, to find the offset.
     let mut normal = SMatrix::<f64, 16, 16>::zeros();
     let mut rhs = SVector::<f64, 16>::zeros();
     let mut rows = Vec::with_capacity(log.t.len());
-    for k in 0..log.t.len() {
+    for (k, reading) in readings.iter().enumerate() {
         let w = reference(&chain, &log.q[k], &log.qd[k], &log.qdd[k]);
-        let residual: [f64; 6] = core::array::from_fn(|a| {
-            log.wrench[k][a] - if a < 3 { w.force[a] } else { w.moment[a - 3] }
-        });
+        let residual: [f64; 6] =
+            core::array::from_fn(|a| reading[a] - if a < 3 { w.force[a] } else { w.moment[a - 3] });
         let y = payload_regressor(&chain, &log.q[k], &log.qd[k], &log.qdd[k]);
         let regressor = PayloadRegressor::from_fn(|r, c| y[r][c]);
         let mut row = SMatrix::<f64, 6, 16>::zeros();

@@ -432,6 +432,39 @@ fn excite_identify_and_payload_from_logs() {
         .parse()
         .unwrap();
     assert!((mass - 400.0).abs() < 0.5, "{report}");
+    // A log of the joint torques alone is read, but both commands fit the sensor's readings.
+    let torques = dir.join("torques.csv");
+    let mut torque_log = String::new();
+    for (k, line) in text.lines().enumerate() {
+        let tau = if k == 0 {
+            "tau1,tau2,tau3,tau4,tau5,tau6"
+        } else {
+            "1,2,3,4,5,6"
+        };
+        torque_log += &format!("{line},{tau}\n");
+    }
+    std::fs::write(&torques, torque_log).unwrap();
+    for command in [
+        vec![
+            "payload",
+            "robots/kuka_kr1000.yaml",
+            torques.to_str().unwrap(),
+        ],
+        vec![
+            "identify",
+            "robots/kuka_kr1000.yaml",
+            torques.to_str().unwrap(),
+            "--out",
+            identified.to_str().unwrap(),
+        ],
+    ] {
+        let (ok, _, errors) = dh(&command);
+        assert!(!ok);
+        assert!(
+            errors.contains("torques.csv: the log has no fx..mz columns"),
+            "{errors}"
+        );
+    }
     // An output over an input is refused, and the input is untouched.
     let before = std::fs::read_to_string(&log).unwrap();
     for over in [log.to_str().unwrap(), "robots/kuka_kr1000.yaml"] {

@@ -1,7 +1,7 @@
 //! Robot logs for identification (`docs/identification.md`): CSV with a header, columns found
-//! by name, SI units. `t`, `q1..qN` and the raw sensor reading `fx, fy, fz, mx, my, mz` in {S}
-//! are required; `qd1..qdN` and `qdd1..qddN` are optional, and when absent are estimated from
-//! q offline: a zero-phase low-pass (second-order Butterworth run forwards and backwards) and
+//! by name, SI units. `t` and `q1..qN` are required, and at least one of the raw sensor
+//! reading `fx, fy, fz, mx, my, mz` in {S} and the joint torques `tau1..tauN`; `qd1..qdN` and
+//! `qdd1..qddN` are optional, and when absent are estimated from q offline: a zero-phase low-pass (second-order Butterworth run forwards and backwards) and
 //! central differences. Other columns are ignored. A bad row is an error with its line number;
 //! nothing is dropped.
 
@@ -14,8 +14,11 @@ pub struct Log {
     pub q: Vec<Vec<f64>>,
     pub qd: Vec<Vec<f64>>,
     pub qdd: Vec<Vec<f64>>,
-    /// Raw readings `[fx, fy, fz, mx, my, mz]` in {S}.
-    pub wrench: Vec<[f64; 6]>,
+    /// Raw readings `[fx, fy, fz, mx, my, mz]` in {S}, if the log has them.
+    pub wrench: Option<Vec<[f64; 6]>>,
+    /// Joint torques in the robot file's joint order (N*m, N for a prismatic joint), if the
+    /// log has them.
+    pub tau: Option<Vec<Vec<f64>>>,
     /// The file line of each row (the header is line 1).
     pub lines: Vec<usize>,
     /// Whether `qd` and `qdd` (or `qdd` alone) were estimated from q.
@@ -30,6 +33,17 @@ pub enum Derivatives {
     Acceleration,
     /// Both from q.
     Both,
+}
+
+impl Log {
+    /// The sensor's readings, or why there are none.
+    pub fn wrench_readings(&self) -> Result<&[[f64; 6]], String> {
+        self.wrench.as_deref().ok_or_else(|| {
+            "the log has no fx..mz columns; this needs the base sensor's readings fx, fy, fz, \
+             mx, my, mz (the joint torques tau1..tauN are read but not used here)"
+                .to_owned()
+        })
+    }
 }
 
 /// The estimator of missing derivatives.
@@ -121,7 +135,8 @@ struct Columns<'h> {
     q: Vec<usize>,
     qd: Option<Vec<usize>>,
     qdd: Option<Vec<usize>>,
-    wrench: Vec<usize>,
+    wrench: Option<Vec<usize>>,
+    tau: Option<Vec<usize>>,
 }
 
 impl<'h> Columns<'h> {
@@ -144,39 +159,44 @@ impl<'h> Columns<'h> {
                 missing.push(format!("q{}", i + 1));
             }
         }
-        let wrench_columns: Vec<Option<usize>> = WRENCH.iter().map(|w| find(w)).collect();
-        for (w, c) in WRENCH.iter().zip(&wrench_columns) {
-            if c.is_none() {
-                missing.push((*w).to_owned());
-            }
-        }
         if !missing.is_empty() {
             return Err(at.error(
                 Some(1),
                 format!(
-                    "the header lacks {} (the robot has {dof} joints; columns are found by name: t, q1..q{dof}, fx, fy, fz, mx, my, mz, optionally qd1..qd{dof} and qdd1..qdd{dof})",
+                    "the header lacks {} (the robot has {dof} joints; columns are found by name: t, q1..q{dof}, the sensor's fx, fy, fz, mx, my, mz or the joint torques tau1..tau{dof} (or both), optionally qd1..qd{dof} and qdd1..qdd{dof})",
                     missing.join(", ")
                 ),
             ));
         }
-        let optional = |prefix: &str| -> Result<Option<Vec<usize>>, LogError> {
-            let found = joints(prefix);
-            match found.iter().filter(|c| c.is_some()).count() {
-                0 => Ok(None),
-                k if k == dof => Ok(Some(found.into_iter().flatten().collect())),
-                _ => Err(at.error(
-                    Some(1),
-                    format!(
-                        "the header has some of {prefix}1..{prefix}{dof} but not all: give all or none"
-                    ),
-                )),
-            }
-        };
+        let all_or_none =
+            |found: Vec<Option<usize>>, names: String| -> Result<Option<Vec<usize>>, LogError> {
+                match found.iter().filter(|c| c.is_some()).count() {
+                    0 => Ok(None),
+                    k if k == found.len() => Ok(Some(found.into_iter().flatten().collect())),
+                    _ => Err(at.error(
+                        Some(1),
+                        format!("the header has some of {names} but not all: give all or none"),
+                    )),
+                }
+            };
+        let optional =
+            |prefix: &str| all_or_none(joints(prefix), format!("{prefix}1..{prefix}{dof}"));
         let (qd_columns, qdd_columns) = (optional("qd")?, optional("qdd")?);
         if qd_columns.is_none() && qdd_columns.is_some() {
             return Err(at.error(
                 Some(1),
                 "the header has qdd but not qd: give qd too, or neither (both are then estimated from q)".into(),
+            ));
+        }
+        let wrench_columns =
+            all_or_none(WRENCH.iter().map(|w| find(w)).collect(), WRENCH.join(", "))?;
+        let tau_columns = optional("tau")?;
+        if wrench_columns.is_none() && tau_columns.is_none() {
+            return Err(at.error(
+                Some(1),
+                format!(
+                    "the header has neither the sensor's fx, fy, fz, mx, my, mz nor the joint torques tau1..tau{dof}: give one of them (or both)"
+                ),
             ));
         }
         Ok(Columns {
@@ -185,7 +205,8 @@ impl<'h> Columns<'h> {
             q: q_columns.into_iter().flatten().collect(),
             qd: qd_columns,
             qdd: qdd_columns,
-            wrench: wrench_columns.into_iter().flatten().collect(),
+            wrench: wrench_columns,
+            tau: tau_columns,
         })
     }
 
@@ -278,7 +299,8 @@ fn read_rows(
         q: Vec::new(),
         qd: Vec::new(),
         qdd: Vec::new(),
-        wrench: Vec::new(),
+        wrench: columns.wrench.as_ref().map(|_| Vec::new()),
+        tau: columns.tau.as_ref().map(|_| Vec::new()),
         lines: Vec::new(),
         estimated: columns.estimated(),
     };
@@ -321,8 +343,13 @@ fn read_rows(
         if let Some(qdd) = &columns.qdd {
             log.qdd.push(values(qdd)?);
         }
-        let w = values(&columns.wrench)?;
-        log.wrench.push(core::array::from_fn(|a| w[a]));
+        if let (Some(rows), Some(wrench)) = (&mut log.wrench, &columns.wrench) {
+            let w = values(wrench)?;
+            rows.push(core::array::from_fn(|a| w[a]));
+        }
+        if let (Some(rows), Some(tau)) = (&mut log.tau, &columns.tau) {
+            rows.push(values(tau)?);
+        }
         log.lines.push(line);
     }
     Ok(log)
@@ -586,7 +613,11 @@ mod tests {
         )
         .unwrap();
         assert_eq!(log.estimated, Derivatives::Both);
-        assert_eq!(log.wrench[10], [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        assert_eq!(
+            log.wrench.as_ref().unwrap()[10],
+            [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+        );
+        assert!(log.tau.is_none());
         let pi = std::f64::consts::PI;
         for k in 200..3800 {
             let t = log.t[k];
@@ -693,5 +724,63 @@ mod tests {
             .unwrap_err()
             .line
             .is_some());
+    }
+
+    #[test]
+    fn joint_torques_and_the_sensor_are_each_optional_but_not_both() {
+        let filter = DerivativeFilter::default();
+        let good = log_text(100, 100.0, false);
+        // tau only: read; the sensor's readings then are an error naming its columns.
+        let torques = good.replacen("fx,fy,fz,mx,my,mz", "tau1,tau2,b,c,d,e", 1);
+        let log = read_log("a.csv", &torques, 2, &filter).unwrap();
+        assert!(log.wrench.is_none());
+        assert_eq!(log.tau.as_ref().unwrap()[3], vec![1.0, 2.0]);
+        let e = log.wrench_readings().unwrap_err();
+        assert!(e.starts_with("the log has no fx..mz columns"), "{e}");
+        // Both.
+        let both = good
+            .replacen("note", "tau2,tau1", 1)
+            .replace(",x\n", ",7,8\n");
+        let log = read_log("a.csv", &both, 2, &filter).unwrap();
+        assert_eq!(log.tau.as_ref().unwrap()[0], vec![8.0, 7.0]);
+        assert_eq!(log.wrench.as_ref().unwrap()[0][5], 6.0);
+        // Neither.
+        let neither = good.replacen("fx,fy,fz,mx,my,mz", "a,b,c,d,e,f", 1);
+        let e = read_log("a.csv", &neither, 2, &filter)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("a.csv:1: the header has neither the sensor's fx, fy, fz, mx, my, mz nor the joint torques tau1..tau2"),
+            "{e}"
+        );
+        // Some but not all, twice, for a joint the robot lacks.
+        for (header, said) in [
+            (
+                "tau1,tau2,fz,mx,my,mz",
+                "some of fx, fy, fz, mx, my, mz but not all",
+            ),
+            (
+                "tau1,fy,fz,mx,my,mz",
+                "some of fx, fy, fz, mx, my, mz but not all",
+            ),
+            ("tau1,b,c,d,e,f", "some of tau1..tau2 but not all"),
+            (
+                "tau1,tau2,tau1,d,e,f",
+                "names `tau1` twice (columns 4 and 6)",
+            ),
+            (
+                "tau1,tau2,tau3,d,e,f",
+                "the header has tau3 but the robot has 2 joints",
+            ),
+        ] {
+            let text = good.replacen("fx,fy,fz,mx,my,mz", header, 1);
+            let e = read_log("a.csv", &text, 2, &filter)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with("a.csv:1: ") && e.contains(said),
+                "{header}: {e}"
+            );
+        }
     }
 }

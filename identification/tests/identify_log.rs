@@ -110,3 +110,25 @@ fn held_out_residual_falls_to_the_noise() {
     );
     assert!((x.force - y.force).norm() < 1e-6 * x.force.norm());
 }
+
+/// A log of the joint torques alone reads, but identification fits the base sensor's
+/// readings: an error that names the columns, not a panic.
+#[test]
+fn a_log_without_the_sensor_is_an_error_naming_its_columns() {
+    let robot = kuka();
+    let mut text = String::from("t,q1,q2,q3,q4,q5,q6,tau1,tau2,tau3,tau4,tau5,tau6\n");
+    for k in 0..200 {
+        let t = k as f64 * 0.01;
+        let q = (0..6).map(|j| format!("{}", (t + j as f64).sin()));
+        let tau = (0..6).map(|j| format!("{}", 100.0 * (t - j as f64).cos()));
+        let row: Vec<String> = std::iter::once(t.to_string()).chain(q).chain(tau).collect();
+        text += &(row.join(",") + "\n");
+    }
+    let log = read_log("torques.csv", &text, 6, &DerivativeFilter::default()).unwrap();
+    assert_eq!(log.tau.as_ref().map(Vec::len), Some(200));
+    let e = identify_log(&robot, &log, &LogIdentificationConfig::default()).unwrap_err();
+    assert!(e.starts_with("the log has no fx..mz columns"), "{e}");
+    let offset = dh_core::Wrench::from_array([0.0; 6]);
+    let e = dh_identification::residuals(&robot, &offset, &log, 0..10).unwrap_err();
+    assert!(e.contains("fx, fy, fz, mx, my, mz"), "{e}");
+}

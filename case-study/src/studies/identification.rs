@@ -206,12 +206,12 @@ fn logs(
 }
 
 /// The offset fitted alone: the mean of what `robot` leaves in the log.
-fn offset_alone(robot: &Robot, log: &Log) -> Wrench {
-    let rows = residuals(robot, &Wrench::from_array([0.0; 6]), log, 0..log.t.len());
+fn offset_alone(robot: &Robot, log: &Log) -> Result<Wrench, String> {
+    let rows = residuals(robot, &Wrench::from_array([0.0; 6]), log, 0..log.t.len())?;
     let count = rows.len().max(1) as f64;
-    Wrench::from_array(std::array::from_fn(|a| {
+    Ok(Wrench::from_array(std::array::from_fn(|a| {
         rows.iter().map(|r| r[a]).sum::<f64>() / count
-    }))
+    })))
 }
 
 /// Identifies the simulated robot of `data` (seed `seed` of the sensor's noise) from both kinds
@@ -244,7 +244,9 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
     let (fit, fit_from_encoders) = (fit?, fit_from_encoders?);
     // Per kind of log, in the order of LOGGED_STATES.
     let fits = [&fit, &fit_from_encoders];
-    let true_offsets = training.each_ref().map(|log| offset_alone(&truth, log));
+    let [controller_offset, encoders_offset] =
+        training.each_ref().map(|log| offset_alone(&truth, log));
+    let true_offsets = [controller_offset?, encoders_offset?];
     // The held-out production cycles, measured by the same sensor (its noise draws go on; its
     // drift is at each cycle's own time), read both ways; each cycle's RMS and its rows.
     let mut cycles = Vec::new();
@@ -268,7 +270,7 @@ pub fn fit_seed(seed: u64, data: &Dataset, file: &Robot) -> Result<SeedFits, Str
                 (&truth, &true_offsets[v]),
             ];
             for (views, (robot, offset)) in rms.each_mut().into_iter().zip(models) {
-                *views.get_mut(state) = residual_rms(robot, offset, log, 0..rows);
+                *views.get_mut(state) = residual_rms(robot, offset, log, 0..rows)?;
             }
         }
         cycles.push((rms, rows));

@@ -42,21 +42,22 @@ pub struct LogIdentification {
 }
 
 /// `raw - offset - base_wrench` of `robot` at rows `range` of the log, `[fx, fy, fz, mx, my,
-/// mz]` per row.
+/// mz]` per row; an error if the log has no sensor readings.
 pub fn residuals(
     robot: &Robot,
     offset: &Wrench,
     log: &Log,
     range: std::ops::Range<usize>,
-) -> Vec<[f64; 6]> {
+) -> Result<Vec<[f64; 6]>, String> {
+    let readings = log.wrench_readings()?;
     let chain = Chain::new(robot);
-    range
+    Ok(range
         .map(|k| {
             let w = reference(&chain, &log.q[k], &log.qd[k], &log.qdd[k]);
             let predicted = Wrench::new(w.force, w.moment) + *offset;
-            (Wrench::from_array(log.wrench[k]) - predicted).to_array()
+            (Wrench::from_array(readings[k]) - predicted).to_array()
         })
-        .collect()
+        .collect())
 }
 
 /// RMS per axis of [`residuals`].
@@ -65,8 +66,8 @@ pub fn residual_rms(
     offset: &Wrench,
     log: &Log,
     range: std::ops::Range<usize>,
-) -> [f64; 6] {
-    let rows = residuals(robot, offset, log, range);
+) -> Result<[f64; 6], String> {
+    let rows = residuals(robot, offset, log, range)?;
     let count = rows.len().max(1) as f64;
     let mut sum = [0.0; 6];
     for row in &rows {
@@ -74,7 +75,7 @@ pub fn residual_rms(
             *s += e * e;
         }
     }
-    sum.map(|s| (s / count).sqrt())
+    Ok(sum.map(|s| (s / count).sqrt()))
 }
 
 /// Identifies `robot` from the training part of `log` and reports both parts.
@@ -89,6 +90,7 @@ pub fn identify_log(
             config.held_out
         ));
     }
+    let readings = log.wrench_readings()?;
     let rows = log.t.len();
     let training = ((rows as f64) * (1.0 - config.held_out)).round() as usize;
     let training = training.clamp(1, rows);
@@ -96,7 +98,7 @@ pub fn identify_log(
         q: &log.q[k],
         qd: &log.qd[k],
         qdd: &log.qdd[k],
-        wrench: Wrench::from_array(log.wrench[k]),
+        wrench: Wrench::from_array(readings[k]),
     };
     let identified = identify(robot, (0..training).map(sample), &config.options).map_err(|e| {
         // Sample indices are rows of the log: name the file line.
