@@ -82,7 +82,7 @@ fn the_true_parameters_reproduce_the_clean_simulation() {
     // newton (the controller's acceleration is not quite the robot's) where the file's leave
     // its weight error (hundreds of N in fz). A wrong frame or inertia convention in
     // `with_links` would not.
-    use dh_identification::log::{Derivatives, Log};
+    use dh_identification::log::{Derivatives, Log, LogReport};
     use dh_identification::residual_rms;
     let file = kuka_model().unwrap();
     let data = load_collision(&format!("{IDENTIFICATION}/seed1")).unwrap();
@@ -97,6 +97,7 @@ fn the_true_parameters_reproduce_the_clean_simulation() {
         tau: None,
         lines: (0..seam.len()).collect(),
         estimated: Derivatives::Logged,
+        report: LogReport::default(),
     };
     let zero = dh_dynamics::Wrench::from_array([0.0; 6]);
     let with_truth = residual_rms(&truth, &zero, &log, 0..seam.len()).unwrap();
