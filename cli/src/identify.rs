@@ -117,6 +117,9 @@ fn report(result: &LogIdentification, log: &Log, out: &Path, estimated: bool) ->
         "Rows: {} for training, {} held out (the log's end); qd, qdd {:?}",
         result.training_rows, result.held_out_rows, log.estimated
     );
+    for note in log.notes() {
+        let _ = writeln!(text, "{note}");
+    }
     let _ = writeln!(
         text,
         "Noise per axis ({}): {}",

@@ -61,6 +61,9 @@ pub fn run(loaded: &Loaded, log: &Log, max_mass: f64) -> Result<String, String> 
         "kg", "kg m", "kg m", "kg m", "kg m^2", "kg m^2", "kg m^2", "kg m^2", "kg m^2", "kg m^2",
     ];
     let mut text = String::new();
+    for note in log.notes() {
+        let _ = writeln!(text, "{note}");
+    }
     let _ = writeln!(
         text,
         "Payload in {{N}} from {} rows (parameters about {{N}}'s origin, inertia about it):",

@@ -393,6 +393,11 @@ fn excite_identify_and_payload_from_logs() {
         );
     }
     assert!(report.contains("Figures: "), "{report}");
+    // What the reader found in the log: even steps, no repeated rows, q in full.
+    assert!(
+        report.contains("Log: time steps 20.000 ms to 20.000 ms (median 20.000 ms); 0 repeated rows; q written with 1"),
+        "{report}"
+    );
     let after = report
         .lines()
         .find(|l| l.contains("held out, identified"))
@@ -432,6 +437,7 @@ fn excite_identify_and_payload_from_logs() {
         .parse()
         .unwrap();
     assert!((mass - 400.0).abs() < 0.5, "{report}");
+    assert!(report.starts_with("Log: time steps 20.000 ms"), "{report}");
     // A log of the joint torques alone is read, but both commands fit the sensor's readings.
     let torques = dir.join("torques.csv");
     let mut torque_log = String::new();
