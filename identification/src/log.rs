@@ -1244,6 +1244,27 @@ mod tests {
         })
     }
 
+    /// The alternative to resampling: each joint filtered as if its rows were `step` apart,
+    /// then differentiated by central differences on the rows' real stamps (the end rows are
+    /// left at zero; they are not scored).
+    fn filtered_as_even(t: &[f64], q: &[Vec<f64>], step: f64) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let rows = t.len();
+        let mut qd = vec![vec![0.0; 3]; rows];
+        let mut qdd = vec![vec![0.0; 3]; rows];
+        for j in 0..3 {
+            let x: Vec<f64> = q.iter().map(|r| r[j]).collect();
+            let y = zero_phase_low_pass(&x, step, 20.0);
+            for k in 1..rows - 1 {
+                let (h1, h2) = (t[k] - t[k - 1], t[k + 1] - t[k]);
+                let spread = h1 * h2 * (h1 + h2);
+                qd[k][j] =
+                    (h1 * h1 * y[k + 1] - h2 * h2 * y[k - 1] + (h2 * h2 - h1 * h1) * y[k]) / spread;
+                qdd[k][j] = 2.0 * (h1 * y[k + 1] - (h1 + h2) * y[k] + h2 * y[k - 1]) / spread;
+            }
+        }
+        (qd, qdd)
+    }
+
     fn worst(errors: &[[f64; 2]; 3], order: usize) -> f64 {
         errors.iter().map(|e| e[order]).fold(0.0, f64::max)
     }
@@ -1253,7 +1274,8 @@ mod tests {
     /// it: uneven steps). Its qd and qdd are the motion's to the rounding noise the report
     /// predicts (seed 1: qd within 2.1e-5 of its amplitude RMS as on the clean log, qdd
     /// within 5.2e-4 where the clean log's is 1.6e-5), where taking the stamps as even would
-    /// miss qdd by 2.4 times its amplitude, and the repeated rows as written by a third.
+    /// miss qdd by 2.4 times its amplitude, filtering the rows as if even and differencing on
+    /// their stamps by 27 to 70 times, and the repeated rows as written by a third.
     #[test]
     fn a_real_loggers_warts_leave_the_derivatives_of_the_motion() {
         let filter = DerivativeFilter::default();
@@ -1316,11 +1338,16 @@ mod tests {
                 assert!(notes.contains(said), "{said}: {notes}");
             }
             // What the old reader would have had, had it not refused: the stamps taken as
-            // even; or, resampled, the repeated rows as written.
+            // even; the filter run on the rows as if even, the differences on the stamps; or,
+            // resampled, the repeated rows as written.
             let as_even = differentiate(&written, steps.median, 20.0, true);
             let as_even = derivative_errors(&log.t, &as_even.0, &as_even.1);
             assert!(worst(&as_even, 0) > 0.1, "{as_even:?}");
             assert!(worst(&as_even, 1) > 0.5, "{as_even:?}");
+            let (qd, qdd) = filtered_as_even(&log.t, &log.q, steps.median);
+            let filtered_as_even = derivative_errors(&log.t, &qd, &qdd);
+            assert!(worst(&filtered_as_even, 0) > 0.1, "{filtered_as_even:?}");
+            assert!(worst(&filtered_as_even, 1) > 10.0, "{filtered_as_even:?}");
             let grid = Grid::spanning(&log.t, steps.median);
             let stale = grid.differentiate(&log.t, &written, 20.0, true);
             let stale = derivative_errors(&log.t, &stale.0, &stale.1);
