@@ -381,3 +381,52 @@ fn a_lone_stale_or_future_sample_changes_nothing() {
     }
     assert_eq!(raised, 1, "the contact was raised once");
 }
+
+/// The turntable's robot file with a drive (format 1.2): the monitor takes the armature into the
+/// momentum and the friction (offset included) from the file, with no friction of its own, and
+/// follows an external torque as with a separately identified friction.
+#[test]
+fn the_file_drive_model_explains_the_drives_torque() {
+    const ARMATURE: f64 = 0.05;
+    const OFFSET: f64 = 0.03;
+    let text = format!(
+        "{TURNTABLE}    drive: {{armature: {ARMATURE}, friction: {{viscous: 0.5, coulomb: 0.2, offset: {OFFSET}, smoothing: 0.01}}}}\n"
+    );
+    let robot = RuntimeRobot::<1>::new(text.parse::<dh_dynamics::Robot>().unwrap()).unwrap();
+    let onset = 1.0;
+    // The simulation's drive torque less the offset is what turns the table.
+    let rows = simulate_turntable(
+        INERTIA + ARMATURE,
+        1.2,
+        (0.5, 0.2),
+        |t| drive(t) - OFFSET,
+        |t| if t >= onset { 0.4 } else { 0.0 },
+    );
+    let config = JointMonitorConfig {
+        gain: 50.0,
+        threshold: [0.2],
+        torque_fraction: 0.0,
+        debounce_samples: 1,
+        ..JointMonitorConfig::default()
+    };
+    let mut monitor = JointMonitor::with_drives(robot.clone(), config).unwrap();
+    assert!((monitor.armature().unwrap()[0] - ARMATURE).abs() < 1e-12);
+    // Without the drive model, the same log leaves the friction and armature unexplained.
+    let mut blind = JointMonitor::new(robot, config, JointFriction::NONE).unwrap();
+    let (mut worst, mut worst_blind) = (0.0f64, 0.0f64);
+    for &(t, q, qd, tau) in &rows {
+        let logged = [tau + OFFSET];
+        let status = monitor.update(t, &[q], &[qd], &logged).unwrap();
+        let unexplained = blind.update(t, &[q], &[qd], &logged).unwrap();
+        if t < onset {
+            worst = worst.max(status.residual[0].abs());
+            worst_blind = worst_blind.max(unexplained.residual[0].abs());
+        }
+        if (t - (onset + 0.1)).abs() < 1e-9 {
+            let expected = 0.4 * (1.0 - (-5.0f64).exp());
+            assert!((status.residual[0] - expected).abs() < 0.01 * expected);
+        }
+    }
+    assert!(worst < 2e-3, "{worst}");
+    assert!(worst_blind > 0.2, "{worst_blind}");
+}

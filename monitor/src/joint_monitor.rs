@@ -14,7 +14,10 @@
 //! `r_k = r_k-1 + a (tau_ext - r_k-1)`, `a = K dt / (1 + K dt)`. A contact on link i shows on
 //! joints 1..i only (`J`'s columns beyond i are zero): the last joint whose residual responds
 //! is the touched link. Friction is in the drive torque though the base sensor never sees it:
-//! [`identify_friction`] estimates it from contact-free motion with the same balance.
+//! [`JointMonitor::with_drives`] takes it, and the rotors' armature (in the momentum, `M +
+//! diag(armature)`), from the robot file's drive model through `drive_torques`;
+//! [`identify_friction`] estimates it from contact-free motion with the same balance where the
+//! file has none.
 //!
 //! The same error discipline as the [`CollisionMonitor`](crate::CollisionMonitor): no
 //! allocation, and a sample with a non-finite or implausible input, a stale or late one, or
@@ -205,6 +208,10 @@ pub struct JointMonitor<R, const N: usize> {
     robot: R,
     config: JointMonitorConfig<N>,
     friction: JointFriction<N>,
+    /// Each joint's armature, where the drive model is the robot file's: the load is then
+    /// `drive_torques(q, qd, 0)` (bias and the file's friction) and the momentum
+    /// `(M + diag(armature)) qd`.
+    file_drives: Option<[f64; N]>,
     payload: Payload,
     state: State<N>,
     /// A refused sample past the gap limit, until the next tells a lone outlier from a real
@@ -225,10 +232,41 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
             robot,
             config,
             friction,
+            file_drives: None,
             payload: Payload::NONE,
             state: State::NEW,
             gap_from: None,
         })
+    }
+
+    /// A monitor of `robot` with its robot file's drive model (format 1.2: armature and
+    /// friction): what a robot identified from its joint torques (`dh identify`) carries. The
+    /// armature, constant, is read once from `drive_torques` (its qdd coefficient beyond
+    /// `joint_torques`', at rest).
+    pub fn with_drives(robot: R, config: JointMonitorConfig<N>) -> Result<Self, MonitorError> {
+        let zero = [0.0; N];
+        // At rest the drives add their friction's offset; a unit acceleration adds the armature.
+        let (drive_at_rest, links_at_rest) = (
+            robot.drive_torques(&zero, &zero, &zero),
+            robot.joint_torques(&zero, &zero, &zero),
+        );
+        let armature: [f64; N] = core::array::from_fn(|i| {
+            let mut unit = [0.0; N];
+            unit[i] = 1.0;
+            (robot.drive_torques(&zero, &zero, &unit)[i] - drive_at_rest[i])
+                - (robot.joint_torques(&zero, &zero, &unit)[i] - links_at_rest[i])
+        });
+        if !armature.iter().all(|a| a.is_finite() && *a >= -1e-9) {
+            return Err(MonitorError::NonFiniteResult(Stage::Observer));
+        }
+        let mut monitor = JointMonitor::new(robot, config, JointFriction::NONE)?;
+        monitor.file_drives = Some(armature.map(|a| a.max(0.0)));
+        Ok(monitor)
+    }
+
+    /// Each joint's armature where the monitor uses the file's drive model.
+    pub fn armature(&self) -> Option<[f64; N]> {
+        self.file_drives
     }
 
     pub fn config(&self) -> &JointMonitorConfig<N> {
@@ -297,10 +335,21 @@ impl<R: RobotDynamics<N>, const N: usize> JointMonitor<R, N> {
                 0.0
             }
         };
-        let mass = self.robot.mass_matrix_with_payload(q, &self.payload);
-        let bias = self.robot.bias_torques_with_payload(q, qd, &self.payload);
-        let friction = self.friction.torque(qd);
-        let load: [f64; N] = core::array::from_fn(|i| bias[i] + friction[i]);
+        let mut mass = self.robot.mass_matrix_with_payload(q, &self.payload);
+        let load: [f64; N] = match &self.file_drives {
+            Some(armature) => {
+                for (i, a) in armature.iter().enumerate() {
+                    mass[i][i] += a;
+                }
+                self.robot
+                    .drive_torques_with_payload(q, qd, &[0.0; N], &self.payload)
+            }
+            None => {
+                let bias = self.robot.bias_torques_with_payload(q, qd, &self.payload);
+                let friction = self.friction.torque(qd);
+                core::array::from_fn(|i| bias[i] + friction[i])
+            }
+        };
         let threshold: [f64; N] =
             core::array::from_fn(|i| c.threshold[i] + c.torque_fraction * tau[i].abs());
         let mut next = self.state;
