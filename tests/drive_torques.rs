@@ -2,7 +2,10 @@
 //! joint's armature * qdd + viscous * qd + coulomb * tanh(qd / smoothing) + offset, the law
 //! written out here from the numbers of `tests/drives/franka_panda_with_drives.yaml`, with and
 //! without a payload, in the runtime model, the f32 and batch variants, and zero for a file
-//! without drives.
+//! without drives; and against Pinocchio (`validation/make_drive_fixtures.py`: its `rnea` with
+//! `model.armature`, plus the law, and its `aba` with the armature).
+
+mod support;
 
 use dh_dynamics::{Lanes, Payload, RobotDynamics, RuntimeRobot};
 
@@ -152,4 +155,33 @@ fn drive_forward_dynamics_inverts_drive_torques() {
         let links = robot.forward_dynamics(&q, &qd, &robot.drive_torques(&q, &qd, &qdd));
         assert!(links.iter().zip(&qdd).any(|(a, b)| (a - b).abs() > 1e-3));
     }
+}
+
+/// Pinocchio's drive torques (its `rnea` with `model.armature`, plus the friction law written in
+/// Python from the file) and its forward dynamics with the armature.
+#[test]
+fn drive_torques_and_their_inverse_agree_with_pinocchio() {
+    let fixture = support::Fixture::load("drives/franka_panda_with_drives");
+    let robot = FrankaPandaWithDrives;
+    let joints = |prefix: &'static str| (1..=7).map(move |i| format!("{prefix}{i}"));
+    let array = |v: Vec<f64>| -> [f64; 7] { v.try_into().unwrap() };
+    assert!(fixture.rows.len() >= 100);
+    let mut worst = [0.0f64; 2];
+    for row in &fixture.rows {
+        let [q, qd, qdd, tau, aba] =
+            ["q", "qd", "qdd", "tau", "aba"].map(|p| array(fixture.columns(row, joints(p))));
+        let scale = tau.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        let ours = robot.drive_torques(&q, &qd, &qdd);
+        let back = robot.drive_forward_dynamics(&q, &qd, &tau);
+        for j in 0..7 {
+            worst[0] = worst[0].max((ours[j] - tau[j]).abs() / scale);
+            worst[1] = worst[1]
+                .max((back[j] - aba[j]).abs() / qdd.iter().fold(1.0f64, |m, v| m.max(v.abs())));
+        }
+    }
+    println!(
+        "drive torques and accelerations against Pinocchio: {:.1e} {:.1e}",
+        worst[0], worst[1]
+    );
+    assert!(worst[0] <= 1e-9 && worst[1] <= 1e-9, "{worst:?}");
 }

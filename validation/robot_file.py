@@ -1,4 +1,4 @@
-"""Reads a robot file (format version 1) into plain numpy data, SI units.
+"""Reads a robot file (format version 1.2) into plain numpy data, SI units.
 
 Written from the format's spec (shared/spec/robot-description.md), independently of the Rust
 front end: the references must not inherit our parser's mistakes. Validation is minimal here;
@@ -29,6 +29,8 @@ class Joint:
     theta: float
     link: Body
     capsule: dict | None = None
+    # Format 1.2: armature, viscous, coulomb, offset, smoothing (SI); zeros and 0.01 if absent.
+    drive: tuple = (0.0, 0.0, 0.0, 0.0, 0.01)
 
 
 @dataclass
@@ -62,6 +64,19 @@ def rot_y(a):
 def rot_z(a):
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def drive_of(d):
+    """(armature, viscous, coulomb, offset, smoothing) of a joint's `drive`, SI always."""
+    f = d.get("friction", {})
+    return (float(d.get("armature", 0.0)), float(f.get("viscous", 0.0)), float(f.get("coulomb", 0.0)),
+            float(f.get("offset", 0.0)), float(f.get("smoothing", 0.01)))
+
+
+def friction_torque(drive, qd):
+    """tau_f = viscous qd + coulomb tanh(qd / smoothing) + offset (the format's law)."""
+    _, viscous, coulomb, offset, smoothing = drive
+    return viscous * qd + coulomb * math.tanh(qd / smoothing) + offset
 
 
 def load(path):
@@ -105,6 +120,7 @@ def load(path):
                 theta=float(j["theta"]) * angle,
                 link=body(j["link"]),
                 capsule=capsule,
+                drive=drive_of(j.get("drive", {})),
             )
         )
     return Robot(
