@@ -7,15 +7,21 @@ use dh_identification::{
     identify_log, IdentifyOptions, LogIdentification, LogIdentificationConfig, Prior, Seen,
 };
 use dh_model::robot_file::to_yaml;
-use dh_model::Loaded;
+use dh_model::{read_text, Loaded};
 use indicatif::ProgressBar;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
+/// A log larger than this (16 GiB) is refused unread: the most rows `dh excite` writes, 10
+/// million, of a 7-joint robot with its wrench (28 columns of at most 23 characters) are some
+/// 6.5 GB.
+pub const MAX_LOG_BYTES: u64 = 1 << 34;
+
 pub fn read(loaded: &Loaded, path: &Path, cutoff: f64) -> Result<Log, String> {
     let shown = path.to_string_lossy();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{shown}: {e}"))?;
+    let text =
+        read_text(path, MAX_LOG_BYTES).map_err(|e| format!("{shown}: cannot read the log: {e}"))?;
     read_log(
         &shown,
         &text,

@@ -171,6 +171,28 @@ fn bad_inputs_are_errors_with_file_and_line() {
     assert!(errors.contains("no/such/robot.yaml"), "{errors}");
 }
 
+#[cfg(unix)]
+#[test]
+fn devices_and_fifos_are_refused_unread() {
+    let (ok, _, errors) = dh(&["check", "/dev/zero"]);
+    assert!(!ok);
+    assert_eq!(
+        errors.trim_end(),
+        "/dev/zero: cannot read the robot file: it is a character device, not a regular file"
+    );
+    let fifo = std::env::temp_dir().join(format!("dh-cli-fifo-{}.csv", std::process::id()));
+    let made = Command::new("mkfifo").arg(&fifo).status().unwrap();
+    assert!(made.success());
+    let shown = fifo.to_str().unwrap();
+    let (ok, _, errors) = dh(&["payload", "robots/kuka_kr1000.yaml", shown]);
+    std::fs::remove_file(&fifo).unwrap();
+    assert!(!ok);
+    assert_eq!(
+        errors.trim_end(),
+        format!("{shown}: cannot read the log: it is a FIFO, not a regular file")
+    );
+}
+
 /// Writes a log of the KUKA following `trajectory` (dh excite's CSV), read by a sensor with an
 /// offset and 2 N noise, optionally carrying a payload; the robot is `truth`.
 fn write_log(truth: &Robot, trajectory: &str, payload: Option<&dh_core::Payload>, path: &Path) {

@@ -10,7 +10,7 @@ use crate::generate::{generate, Source};
 use crate::stub::stub;
 use crate::variants::Variants;
 use dh_model::urdf::UrdfOptions;
-use dh_model::{declared_type, load_robot, RobotFile};
+use dh_model::{declared_type, load_robot, read_text, RobotFile, MAX_FILE_BYTES};
 use proc_macro2::{Delimiter, Span, TokenStream, TokenTree};
 use std::path::{Path, PathBuf};
 
@@ -59,7 +59,8 @@ struct Found {
 /// Looks the robot file up; the error lists every place looked at.
 fn resolve(relative: &str, manifest_dir: &Path) -> Result<Found, String> {
     let local = manifest_dir.join(relative);
-    if local.is_file() {
+    // Anything there is taken: the reader refuses what is no regular file, saying so.
+    if local.exists() {
         return Ok(Found {
             origin: format!("`{relative}` of the calling crate"),
             path: local,
@@ -70,7 +71,7 @@ fn resolve(relative: &str, manifest_dir: &Path) -> Result<Found, String> {
     if bare {
         if let Some((dir, names)) = bundled() {
             let path = dir.join(relative);
-            if path.is_file() {
+            if path.exists() {
                 return Ok(Found {
                     origin: format!("`{relative}` bundled with dh-dynamics"),
                     path,
@@ -152,7 +153,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
             let compile_errors = combined.to_compile_error();
             // The type the file names, with bodies that never run, so that code using it
             // reports nothing but the file's errors.
-            let text = std::fs::read_to_string(&found.path).unwrap_or_default();
+            let text = read_text(&found.path, MAX_FILE_BYTES as u64).unwrap_or_default();
             let stub = declared_type(&text)
                 .map(|(type_name, dof)| stub(&type_name, dof, variants, &krate, Span::call_site()));
             // Still depend on the files, so editing them re-runs the macro.
@@ -169,15 +170,14 @@ pub fn expand(input: TokenStream) -> TokenStream {
 }
 
 /// The file, and the URDF a robot file refers to if it names one that exists (so that
-/// fixing either re-runs the macro).
+/// fixing either re-runs the macro). Only regular files: `include_bytes!` of a device or a
+/// FIFO would never finish.
 fn tracked_files(path: &Path, text: &str) -> Vec<PathBuf> {
     let mut files = vec![path.to_owned()];
     if let Ok(RobotFile::Urdf(reference)) = dh_model::read_document("", text) {
-        let urdf = path.parent().unwrap_or(Path::new("")).join(&reference.urdf);
-        if urdf.is_file() {
-            files.push(urdf);
-        }
+        files.push(path.parent().unwrap_or(Path::new("")).join(&reference.urdf));
     }
+    files.retain(|file| file.is_file());
     files
 }
 

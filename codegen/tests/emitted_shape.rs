@@ -332,4 +332,27 @@ fn expansion_tracks_the_robot_file_for_rebuilds() {
         output.contains("from `kuka_kr1000.yaml` of the calling crate"),
         "{output}"
     );
+    // A FIFO is refused unread and not tracked: reading it, or `include_bytes!` of it, would
+    // hang rustc.
+    #[cfg(unix)]
+    {
+        let folder = std::env::temp_dir().join(format!("dh-codegen-fifo-{}", std::process::id()));
+        std::fs::create_dir_all(&folder).unwrap();
+        let made = std::process::Command::new("mkfifo")
+            .arg(folder.join("robot.yaml"))
+            .status()
+            .unwrap();
+        assert!(made.success());
+        std::env::set_var(dh_codegen::expand::MANIFEST_DIR_OVERRIDE, &folder);
+        let output = dh_codegen::expand::expand("[::dh_dynamics] \"robot.yaml\"".parse().unwrap())
+            .to_string();
+        std::fs::remove_dir_all(&folder).unwrap();
+        assert!(
+            output.contains(
+                "robot.yaml: cannot read the robot file: it is a FIFO, not a regular file"
+            ),
+            "{output}"
+        );
+        assert!(!output.contains("include_bytes"), "{output}");
+    }
 }

@@ -30,7 +30,7 @@ pub use algorithms::{
 };
 pub use chain::Chain;
 pub use diagnostics::FileError;
-pub use loading::{is_urdf, load_robot, Loaded};
+pub use loading::{is_urdf, load_robot, read_text, Loaded, TextFileError};
 pub use newton_euler::{
     inverse_dynamics, inverse_dynamics_with_payload, link_regressors, payload_regressor, reference,
     reference_with_payload, Dynamics,
@@ -41,7 +41,8 @@ pub use robot::{
     Link, Robot, SensorPose, STANDARD_GRAVITY,
 };
 pub use robot_file::read::{
-    check_size, declared_type, parse_robot, read_document, RobotFile, UrdfReference, MAX_REPORTED,
+    declared_type, parse_robot, read_document, RobotFile, UrdfReference, MAX_REPORTED,
 };
+pub use robot_file::yaml::MAX_FILE_BYTES;
 pub use runtime::{DofMismatch, RuntimeRobot};
 pub use scalar::Scalar;

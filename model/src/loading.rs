@@ -4,8 +4,11 @@
 
 use crate::diagnostics::{FileError, KeyPath, Problem};
 use crate::robot::Robot;
-use crate::robot_file::read::{check_size, locate_all, read_document, RobotFile};
+use crate::robot_file::read::{locate_all, read_document, RobotFile};
+use crate::robot_file::yaml::MAX_FILE_BYTES;
 use crate::urdf::{parse_urdf, Conversion, UrdfOptions};
+use std::fmt;
+use std::io::Read as _;
 use std::path::{Path, PathBuf};
 
 /// A robot and the files it was read from (for rebuild tracking).
@@ -72,7 +75,8 @@ pub fn load_robot(
         .join(relative)
         .to_string_lossy()
         .into_owned();
-    if !urdf_path.is_file() {
+    // Anything there is read (and refused if it is no regular file, saying so).
+    if !urdf_path.exists() {
         return Err(in_robot_file(format!(
             "no URDF `{}` (looked at {}; the path is relative to this robot file)",
             reference.urdf,
@@ -106,7 +110,119 @@ pub fn load_robot(
     }
 }
 
+/// A robot file or URDF's text, through [`read_text`] with the 1 MiB limit.
 fn read(shown: &str, path: &Path) -> Result<String, FileError> {
-    check_size(shown, path)?;
-    std::fs::read_to_string(path).map_err(|e| FileError::unreadable(shown, &e))
+    read_text(path, MAX_FILE_BYTES as u64).map_err(|e| match e {
+        TextFileError::Io(io) => FileError::unreadable(shown, &io),
+        TextFileError::TooLarge { size, .. } => FileError::single(
+            shown,
+            Problem::at(
+                &KeyPath::root(),
+                format!(
+                    "the file is {}; robot files may be at most {MAX_FILE_BYTES} bytes (1 MiB)",
+                    match size {
+                        Some(bytes) => format!("{bytes} bytes"),
+                        None => format!("more than {MAX_FILE_BYTES} bytes"),
+                    }
+                ),
+            ),
+        ),
+        other => FileError::single(
+            shown,
+            Problem::at(
+                &KeyPath::root(),
+                format!("cannot read the robot file: {other}"),
+            ),
+        ),
+    })
+}
+
+/// Why [`read_text`] refused a file.
+#[derive(Debug)]
+pub enum TextFileError {
+    /// The path names something else than a regular file: what (`a directory`, `a FIFO`,
+    /// `a character device`, ...).
+    NotRegular(&'static str),
+    /// More bytes than the limit: the size the file system gives, or `None` when the file
+    /// said it was smaller but held more.
+    TooLarge {
+        size: Option<u64>,
+        limit: u64,
+    },
+    Io(std::io::Error),
+}
+
+impl fmt::Display for TextFileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TextFileError::NotRegular(what) => write!(f, "it is {what}, not a regular file"),
+            TextFileError::TooLarge { size, limit } => match size {
+                Some(bytes) => write!(
+                    f,
+                    "the file is {bytes} bytes, more than the {limit} allowed"
+                ),
+                None => write!(f, "the file holds more than the {limit} bytes allowed"),
+            },
+            TextFileError::Io(e) => match e.kind() {
+                std::io::ErrorKind::NotFound => f.write_str("no such file"),
+                std::io::ErrorKind::InvalidData => f.write_str("the file is not UTF-8 text"),
+                _ => write!(f, "{e}"),
+            },
+        }
+    }
+}
+
+impl std::error::Error for TextFileError {}
+
+/// The text of the regular file at `path`, at most `limit` bytes: every file the model, the
+/// macro and the `dh` command read comes through here. A device, FIFO or socket is refused
+/// before it is opened (`/dev/zero` never ends and a FIFO blocks, which would hang rustc in
+/// `dh_robot!`), and the read stops one byte past the limit whatever the size claimed.
+pub fn read_text(path: &Path, limit: u64) -> Result<String, TextFileError> {
+    let regular = |metadata: &std::fs::Metadata| match metadata.file_type() {
+        kind if kind.is_file() => Ok(metadata.len()),
+        kind => Err(TextFileError::NotRegular(file_kind(&kind))),
+    };
+    regular(&std::fs::metadata(path).map_err(TextFileError::Io)?)?;
+    let file = std::fs::File::open(path).map_err(TextFileError::Io)?;
+    // What was opened, in case the path changed since it was looked at.
+    let size = regular(&file.metadata().map_err(TextFileError::Io)?)?;
+    if size > limit {
+        return Err(TextFileError::TooLarge {
+            size: Some(size),
+            limit,
+        });
+    }
+    let mut bytes = Vec::with_capacity(size as usize);
+    file.take(limit.saturating_add(1))
+        .read_to_end(&mut bytes)
+        .map_err(TextFileError::Io)?;
+    if bytes.len() as u64 > limit {
+        return Err(TextFileError::TooLarge { size: None, limit });
+    }
+    String::from_utf8(bytes).map_err(|_| TextFileError::Io(std::io::ErrorKind::InvalidData.into()))
+}
+
+fn file_kind(kind: &std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        if kind.is_fifo() {
+            return "a FIFO";
+        }
+        if kind.is_char_device() {
+            return "a character device";
+        }
+        if kind.is_block_device() {
+            return "a block device";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+    }
+    if kind.is_dir() {
+        "a directory"
+    } else {
+        "something"
+    }
 }

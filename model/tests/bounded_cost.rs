@@ -122,3 +122,40 @@ fn more_joints_than_supported_is_a_clear_error() {
     );
     assert_eq!(Robot::parse("snake.yaml", &text).unwrap().dof(), 256);
 }
+
+#[test]
+fn a_file_on_disk_over_a_mebibyte_is_refused_by_its_size() {
+    let path = std::env::temp_dir().join(format!("dh-model-large-{}.yaml", std::process::id()));
+    std::fs::write(&path, format!("{PENDULUM}#{}\n", "x".repeat(1 << 20))).unwrap();
+    let error = Robot::from_path(&path).unwrap_err();
+    std::fs::remove_file(&path).unwrap();
+    let size = PENDULUM.len() + (1 << 20) + 2;
+    assert_eq!(
+        error.problems[0].message,
+        format!("the file is {size} bytes; robot files may be at most 1048576 bytes (1 MiB)")
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn devices_and_fifos_are_refused_before_they_are_read() {
+    // Both had their size read as 0: /dev/zero was read until memory ran out, a FIFO hung.
+    let zero = Robot::from_path("/dev/zero").unwrap_err();
+    assert_eq!(
+        zero.to_string(),
+        "/dev/zero: cannot read the robot file: it is a character device, not a regular file"
+    );
+    let fifo = std::env::temp_dir().join(format!("dh-model-fifo-{}.urdf", std::process::id()));
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap();
+    assert!(made.success());
+    let error = Robot::from_path(&fifo).unwrap_err();
+    std::fs::remove_file(&fifo).unwrap();
+    assert_eq!(
+        error.problems[0].message,
+        "cannot read the robot file: it is a FIFO, not a regular file"
+    );
+}
+

@@ -63,4 +63,11 @@ fn a_robot_from_a_path_or_a_string_with_the_macros_errors() {
         missing.to_string(),
         "/no/such/robot.yaml: cannot read the robot file: no such file"
     );
+    let folder = Robot::from_path(env!("CARGO_MANIFEST_DIR")).unwrap_err();
+    assert!(
+        folder
+            .to_string()
+            .ends_with(": cannot read the robot file: it is a directory, not a regular file"),
+        "{folder}"
+    );
 }

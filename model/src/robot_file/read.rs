@@ -323,24 +323,6 @@ fn list(words: &[&str]) -> String {
         .join(", ")
 }
 
-/// Refuses a file larger than the parser takes before it is read into memory.
-pub fn check_size(file: &str, path: &std::path::Path) -> Result<(), FileError> {
-    match std::fs::metadata(path) {
-        Ok(m) if m.len() > yaml::MAX_FILE_BYTES as u64 => Err(FileError::single(
-            file,
-            Problem::at(
-                &KeyPath::root(),
-                format!(
-                    "the file is {} bytes; robot files may be at most {} bytes (1 MiB)",
-                    m.len(),
-                    yaml::MAX_FILE_BYTES
-                ),
-            ),
-        )),
-        _ => Ok(()),
-    }
-}
-
 /// What a robot file that fails validation still says about the type it would make: the type
 /// name (if `name` is valid) and the number of joints (if `joints` is a list). The generator
 /// emits a stub of that type, so that the user sees the file's errors, not a cascade of
