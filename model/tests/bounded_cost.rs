@@ -2,6 +2,7 @@
 //! and alias fan-out are bounded, and a file with hundreds of problems reports the first few.
 //! (Times are measured in BENCHMARKS.md, not asserted here.)
 
+use dh_model::urdf::{parse_urdf, UrdfOptions};
 use dh_model::Robot;
 
 const PENDULUM: &str = include_str!("../../tests/downstream/robots/pendulum.yaml");
@@ -159,3 +160,76 @@ fn devices_and_fifos_are_refused_before_they_are_read() {
     );
 }
 
+/// A URDF of one revolute joint and then `fixed` fixed links in a row, each link and joint on
+/// its own line, or all of it on one line.
+fn long_urdf(fixed: usize, separator: &str) -> String {
+    let mut parts = vec![
+        "<robot name=\"long\">".to_owned(),
+        "<link name=\"base\"/>".to_owned(),
+        "<joint name=\"j0\" type=\"revolute\"><parent link=\"base\"/><child link=\"f0\"/><axis xyz=\"0 0 1\"/></joint>".to_owned(),
+        "<link name=\"f0\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>".to_owned(),
+    ];
+    for i in 1..=fixed {
+        parts.push(format!("<link name=\"f{i}\"/>"));
+        parts.push(format!(
+            "<joint name=\"x{i}\" type=\"fixed\"><parent link=\"f{}\"/><child link=\"f{i}\"/></joint>",
+            i - 1
+        ));
+    }
+    parts.push("</robot>".to_owned());
+    parts.join(separator)
+}
+
+#[test]
+fn ten_thousand_fixed_links_merge_into_one_body() {
+    // Each element's place in the file was found by a scan from the start (43 s in `dh
+    // check`); the walk from each link up to the root was quadratic too. Timed in
+    // BENCHMARKS.md.
+    for separator in ["\n", ""] {
+        let text = long_urdf(9_900, separator);
+        assert!(text.len() < 1 << 20, "{} bytes", text.len());
+        let conversion = parse_urdf("long.urdf", &text, &UrdfOptions::default()).unwrap();
+        assert_eq!(conversion.robot.dof(), 1);
+        assert_eq!(conversion.bodies[1].len(), 9_901);
+        assert_eq!(conversion.bodies[1][9_900], "f9900");
+        assert_eq!(conversion.robot.total_mass(), 1.0);
+    }
+    // A problem at the end is placed exactly, on one line of a megabyte as well.
+    let text = long_urdf(9_900, "").replace(
+        "<child link=\"f9900\"/>",
+        "<child link=\"nowhere\"/>",
+    );
+    let error = parse_urdf("long.urdf", &text, &UrdfOptions::default()).unwrap_err();
+    let joint = text.find("<joint name=\"x9900\"").unwrap();
+    assert_eq!(
+        error.lines()[0],
+        format!(
+            "long.urdf:1:{}: <joint name=\"x9900\">: its child `nowhere` is no <link> of the file",
+            joint + 1
+        )
+    );
+}
+
+#[test]
+fn an_element_with_thousands_of_attributes_is_refused_before_parsing() {
+    // roxmltree compares each attribute with the element's others: 65 000 took seconds.
+    let wide = |count: usize| {
+        let attributes: Vec<String> = (0..count).map(|i| format!("a{i}=\"0\"")).collect();
+        long_urdf(0, "\n").replace(
+            "<link name=\"base\"/>",
+            &format!("<link name=\"base\" {}/>", attributes.join(" ")),
+        )
+    };
+    let error = parse_urdf("wide.urdf", &wide(65_000), &UrdfOptions::default()).unwrap_err();
+    assert_eq!(
+        error.to_string(),
+        "wide.urdf:2:1: an element with 65001 attributes; at most 256 are read (a URDF element has a few)"
+    );
+    // `=` in quoted values and comments is not counted.
+    let quoted = wide(200).replace(
+        "<robot name=\"long\">",
+        &format!("<robot name=\"long\"><!-- {} -->", "=".repeat(1000)),
+    );
+    let quoted = quoted.replace("a0=\"0\"", &format!("a0=\"{}\"", "=".repeat(1000)));
+    assert!(parse_urdf("wide.urdf", &quoted, &UrdfOptions::default()).is_ok());
+}

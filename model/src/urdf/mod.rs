@@ -5,6 +5,7 @@
 
 mod convert;
 mod pose;
+mod positions;
 mod tree;
 mod xml;
 
@@ -12,6 +13,7 @@ pub use pose::Pose;
 
 use crate::diagnostics::{FileError, Location, Problem};
 use crate::robot::{type_name_of, Capsule, Convention, Robot, STANDARD_GRAVITY};
+use crate::robot_file::yaml::MAX_FILE_BYTES;
 use nalgebra::Vector3;
 
 /// URDF angles within this of a multiple of pi/2 are taken as that multiple: files write pi/2
@@ -76,12 +78,23 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
         file: file.to_owned(),
         problems,
     };
-    let document = xml::read(text).map_err(fail)?;
-    let robot_at = Location { line: 1, column: 1 };
+    // As for robot files: a bound on the size is a bound on the cost.
+    if text.len() > MAX_FILE_BYTES {
+        return Err(fail(vec![Problem::at(
+            &crate::diagnostics::KeyPath::root(),
+            format!(
+                "the file is {} bytes; URDFs may be at most {MAX_FILE_BYTES} bytes (1 MiB)",
+                text.len()
+            ),
+        )]));
+    }
+    let positions = positions::Positions::new(text);
+    let document = xml::read(text, &positions).map_err(fail)?;
     let robot_at = text
         .find("<robot")
-        .map(|byte| location_of(text, byte))
-        .unwrap_or(robot_at);
+        .map_or(Location { line: 1, column: 1 }, |byte| {
+            positions.location(byte)
+        });
     let chain = tree::serial_chain(&document, options, robot_at).map_err(fail)?;
     let name = options
         .name
@@ -137,13 +150,6 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
         bodies: chain.bodies.iter().map(|b| b.links.clone()).collect(),
         tip_in_flange: converted.tip_in_flange,
     })
-}
-
-fn location_of(text: &str, byte: usize) -> Location {
-    let before = &text[..byte];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    Location { line, column }
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@ use crate::diagnostics::{Location, Problem};
 use crate::robot::{Capsule, Inertia, JointKind, JointLimits, Link as ModelLink};
 use index::{index, path_to, roots};
 use nalgebra::{Matrix3, Vector3};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// A rigid body of the chain: links fixed to one another.
 #[derive(Clone, Debug)]
@@ -94,7 +94,7 @@ pub fn serial_chain(
     let walk = Walk {
         tree: &tree,
         root,
-        tip_path: tip_path.as_deref(),
+        tip_path: tip_path.as_ref(),
         tip: options.tip.as_deref().unwrap_or(""),
     };
     let (mut bodies, joints) = walk.bodies_and_joints(&mut problems);
@@ -126,7 +126,7 @@ pub fn serial_chain(
 fn tip_path<'a>(
     tree: &Tree<'a>,
     options: &UrdfOptions,
-) -> Result<Option<Vec<&'a str>>, Vec<Problem>> {
+) -> Result<Option<HashSet<&'a str>>, Vec<Problem>> {
     let Some(tip) = &options.tip else {
         return Ok(None);
     };
@@ -139,14 +139,14 @@ fn tip_path<'a>(
             ),
         )]);
     }
-    Ok(Some(path_to(tree, tip)))
+    Ok(Some(path_to(tree, tip).into_iter().collect()))
 }
 
 /// The walk over the bodies from the root, along the path to the tip when there is one.
 struct Walk<'t, 'a> {
     tree: &'t Tree<'a>,
     root: &'a str,
-    tip_path: Option<&'t [&'a str]>,
+    tip_path: Option<&'t HashSet<&'a str>>,
     /// The tip as the options name it, for messages.
     tip: &'t str,
 }

@@ -4,6 +4,7 @@
 //! spheres. Meshes, materials, transmissions and extension elements (`<gazebo>`,
 //! `<ros2_control>`) are never looked at.
 
+use super::positions::Positions;
 use crate::diagnostics::{KeyPath, Location, Problem};
 use crate::reading::half_unit_of_last_digit;
 use crate::robot::Inertia;
@@ -121,8 +122,68 @@ impl Document {
 /// Larger numbers are no physical robot's (as in robot files).
 const MAX_MAGNITUDE: f64 = 1e12;
 
+/// More attributes than this on one element are refused before roxmltree parses the file:
+/// it checks each attribute against the element's others, so 65 000 attributes on one
+/// element cost seconds. A URDF element has at most a dozen.
+const MAX_ATTRIBUTES: usize = 256;
+
+/// The first start tag with more than [`MAX_ATTRIBUTES`] attributes: where it starts and how
+/// many it has. One pass over the text; comments, CDATA, processing instructions and
+/// declarations are skipped, quoted values are not looked into.
+fn crowded_element(text: &str) -> Option<(usize, usize)> {
+    let bytes = text.as_bytes();
+    let skip_past = |from: usize, end: &str| {
+        text[from..]
+            .find(end)
+            .map_or(bytes.len(), |i| from + i + end.len())
+    };
+    let mut i = 0;
+    while let Some(offset) = text[i..].find('<') {
+        let start = i + offset;
+        let rest = &text[start..];
+        i = if rest.starts_with("<!--") {
+            skip_past(start, "-->")
+        } else if rest.starts_with("<![CDATA[") {
+            skip_past(start, "]]>")
+        } else if rest.starts_with("<?") {
+            skip_past(start, "?>")
+        } else if rest.starts_with("<!") || rest.starts_with("</") {
+            skip_past(start, ">")
+        } else {
+            let mut j = start + 1;
+            let mut attributes = 0;
+            while j < bytes.len() && bytes[j] != b'>' {
+                match bytes[j] {
+                    quote @ (b'"' | b'\'') => {
+                        j = bytes[j + 1..]
+                            .iter()
+                            .position(|&b| b == quote)
+                            .map_or(bytes.len(), |k| j + 1 + k);
+                    }
+                    b'=' => attributes += 1,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if attributes > MAX_ATTRIBUTES {
+                return Some((start, attributes));
+            }
+            j.min(bytes.len())
+        };
+    }
+    None
+}
+
 /// Reads the XML; every problem found is returned, each with its line and column.
-pub fn read(text: &str) -> Result<Document, Vec<Problem>> {
+pub fn read(text: &str, positions: &Positions) -> Result<Document, Vec<Problem>> {
+    if let Some((start, attributes)) = crowded_element(text) {
+        return Err(vec![located(
+            positions.location(start),
+            format!(
+                "an element with {attributes} attributes; at most {MAX_ATTRIBUTES} are read (a URDF element has a few)"
+            ),
+        )]);
+    }
     let document = roxmltree::Document::parse(text).map_err(|e| {
         let pos = e.pos();
         vec![located(
@@ -135,6 +196,7 @@ pub fn read(text: &str) -> Result<Document, Vec<Problem>> {
     })?;
     let mut reader = Reader {
         document: &document,
+        positions,
         problems: Vec::new(),
     };
     let result = reader.robot();
@@ -163,6 +225,7 @@ pub fn located(at: Location, message: impl Into<String>) -> Problem {
 
 struct Reader<'a, 'input> {
     document: &'a roxmltree::Document<'input>,
+    positions: &'a Positions<'a>,
     problems: Vec<Problem>,
 }
 
@@ -182,11 +245,7 @@ impl<'a, 'input> Reader<'a, 'input> {
     }
 
     fn position(&self, byte: usize) -> Location {
-        let pos = self.document.text_pos_at(byte);
-        Location {
-            line: pos.row as usize,
-            column: pos.col as usize,
-        }
+        self.positions.location(byte)
     }
 
     fn problem(&mut self, node: Node, message: impl Into<String>) {

@@ -6,7 +6,7 @@ use super::{names, plural, Tree};
 use crate::diagnostics::{KeyPath, Location, Problem};
 use crate::urdf::xml::{located, Document, Joint as XmlJoint, JointType};
 use crate::urdf::{JointPosition, UrdfOptions};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// The tree's lookups, and the problems of names, joints and locks met on the way.
 pub(super) fn index<'a>(
@@ -116,9 +116,13 @@ fn locked_joints<'a>(
     problems: &mut Vec<Problem>,
 ) -> HashMap<&'a str, JointPosition> {
     let mut locked = HashMap::new();
+    let mut by_name: HashMap<&str, &XmlJoint> = HashMap::new();
+    for joint in &document.joints {
+        by_name.entry(joint.name.as_str()).or_insert(joint);
+    }
     for (name, position) in &options.locked {
         let key = KeyPath::root().key("locked").key(name);
-        match document.joints.iter().find(|j| &j.name == name) {
+        match by_name.get(name.as_str()) {
             None => problems.push(Problem::at(
                 &key,
                 {
@@ -166,12 +170,13 @@ pub(super) fn roots<'a>(tree: &Tree<'a>, document_at: Location) -> Result<&'a st
     match roots.as_slice() {
         [root] => {
             // Every link must hang from the root: links on a cycle have parents but no root.
+            let reached = hanging_from(tree, root);
             let unreached: Vec<&str> = tree
                 .document
                 .links
                 .iter()
                 .map(|l| l.name.as_str())
-                .filter(|l| !reaches_root(tree, l, root))
+                .filter(|l| !reached.contains(l))
                 .collect();
             if unreached.is_empty() {
                 Ok(root)
@@ -207,18 +212,19 @@ pub(super) fn roots<'a>(tree: &Tree<'a>, document_at: Location) -> Result<&'a st
     }
 }
 
-fn reaches_root(tree: &Tree, link: &str, root: &str) -> bool {
-    let mut current = link;
-    for _ in 0..=tree.document.links.len() {
-        if current == root {
-            return true;
-        }
-        match tree.parent.get(current) {
-            Some(joint) => current = joint.parent.as_str(),
-            None => return false,
+/// The links that hang from `root`, found in one walk down the joints (each link's walk up
+/// to the root, for every link, was quadratic in a long chain).
+fn hanging_from<'a>(tree: &Tree<'a>, root: &'a str) -> HashSet<&'a str> {
+    let mut reached = HashSet::from([root]);
+    let mut stack = vec![root];
+    while let Some(link) = stack.pop() {
+        for joint in tree.children.get(link).into_iter().flatten() {
+            if reached.insert(joint.child.as_str()) {
+                stack.push(joint.child.as_str());
+            }
         }
     }
-    false
+    reached
 }
 
 /// The joints from the root to `tip`.
