@@ -232,6 +232,27 @@ mod tests {
     }
 
     #[test]
+    fn a_massless_link_with_inertia_is_refused_where_it_is_written() {
+        let none = UrdfOptions::default();
+        // The robot file's rule, so that the robot converted can be written as a robot file
+        // that reads back (dh convert wrote files dh check refused).
+        let massless = ARM.replace("<mass value=\"1\"/>", "<mass value=\"0\"/>");
+        assert_eq!(
+            error(&massless, &none),
+            "arm.urdf:12:46: <link name=\"l2\">: a massless link (mass 0) must have zero inertia; give its mass, or zero the inertia"
+        );
+        let root = ARM.replace(
+            "<link name=\"base\"/>",
+            "<link name=\"base\"><inertial><mass value=\"0\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>",
+        );
+        assert!(
+            error(&root, &none).starts_with("arm.urdf:2:48: <link name=\"base\">: a massless link"),
+            "{}",
+            error(&root, &none)
+        );
+    }
+
+    #[test]
     fn a_locked_prismatic_joint_moves_its_child_and_joins_the_parent_body() {
         let locked = UrdfOptions {
             tip: Some("l1".into()),

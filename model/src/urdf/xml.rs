@@ -436,7 +436,16 @@ impl<'a, 'input> Reader<'a, 'input> {
             xz,
             yz,
         };
-        if complete {
+        if complete && mass == Some(0.0) && !inertia.is_zero() {
+            // The robot file's rule, so that what is read here can be written as one.
+            self.problem(
+                inertia_node,
+                format!(
+                    "{}: a massless link (mass 0) must have zero inertia; give its mass, or zero the inertia",
+                    describe(link)
+                ),
+            );
+        } else if complete {
             if let Some(why) = crate::robot::inertia_problem(&inertia, rounding) {
                 self.problem(
                     inertia_node,
