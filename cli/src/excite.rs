@@ -106,10 +106,22 @@ pub fn run(loaded: &Loaded, out: &Path, options: &Options) -> Result<String, Str
         found.log_det_per_parameter, found.first_log_det_per_parameter
     );
     for (joint, (low, high, velocity, acceleration)) in robot.joints.iter().zip(&found.limits) {
-        let default = if joint.limits.is_empty() {
-            " (defaults: the file gives no limits)"
-        } else {
-            ""
+        let l = &joint.limits;
+        let defaulted: Vec<&str> = [
+            ("position", l.position.is_none()),
+            ("velocity", l.velocity.is_none()),
+            ("acceleration", l.acceleration.is_none()),
+        ]
+        .iter()
+        .filter(|(_, missing)| *missing)
+        .map(|(what, _)| *what)
+        .collect();
+        // Say which limits are the defaults: a URDF gives no acceleration, and may give
+        // no range or speed.
+        let default = match defaulted.as_slice() {
+            [] => String::new(),
+            [_, _, _] => " (defaults: the file gives no limits)".to_owned(),
+            some => format!(" (defaults for {}: the file gives none)", some.join(", ")),
         };
         let _ = writeln!(
             report,

@@ -127,6 +127,19 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
     let sensor = options.sensor.unwrap_or_else(Pose::identity);
     let converted = convert::to_dh(&chain, &gravity, &sensor)
         .map_err(|why| fail(vec![xml::located(robot_at, why)]))?;
+    if converted
+        .joints
+        .iter()
+        .all(|j| j.link.mass == 0.0 && j.link.inertia.is_zero())
+    {
+        return Err(fail(vec![xml::located(
+            robot_at,
+            format!(
+                "the robot has no mass: no link the joints move (from `{}` on) has an <inertial> with mass or inertia, so its mass matrix is zero and forward dynamics has no solution",
+                chain.bodies[1].links[0]
+            ),
+        )]));
+    }
     let root = chain.bodies[0].links[0].clone();
     let description = options.description.clone().unwrap_or_else(|| {
         format!(
@@ -249,6 +262,54 @@ mod tests {
             error(&root, &none).starts_with("arm.urdf:2:48: <link name=\"base\">: a massless link"),
             "{}",
             error(&root, &none)
+        );
+    }
+
+    #[test]
+    fn values_that_were_dropped_in_silence_are_located_errors() {
+        let none = UrdfOptions::default();
+        // Limits that say nothing possible.
+        let limit = |text: &str| {
+            ARM.replace(
+                "<origin xyz=\"0.3 0 0\"/><axis xyz=\"1 0 0\"/>",
+                &format!("<origin xyz=\"0.3 0 0\"/><axis xyz=\"1 0 0\"/>{text}"),
+            )
+        };
+        let reversed = limit("<limit lower=\"1\" upper=\"-1\" velocity=\"-1\" effort=\"1\"/>");
+        assert_eq!(
+            error(&reversed, &none),
+            "arm.urdf:10:61: <joint name=\"j2\">: <limit> lower 1 is above upper -1; write lower <= upper\n\
+             arm.urdf:10:85: <joint name=\"j2\">: <limit> velocity -1 is negative; write the largest speed, > 0"
+        );
+        // What exporters write for "none" is none.
+        let unset = limit("<limit lower=\"0\" upper=\"0\" velocity=\"0\" effort=\"0\"/>");
+        let robot = parse_urdf("arm.urdf", &unset, &none).unwrap().robot;
+        assert!(robot.joints[1].limits.is_empty());
+        let given = limit("<limit lower=\"-0.5\" upper=\"0.5\" velocity=\"2\" effort=\"0\"/>");
+        let limits = parse_urdf("arm.urdf", &given, &none).unwrap().robot.joints[1].limits;
+        assert_eq!(limits.position, Some((-0.5, 0.5)));
+        assert_eq!(limits.velocity, Some(2.0));
+        // A negative collision radius.
+        let radius = ARM.replace(
+            "<link name=\"l2\">",
+            "<link name=\"l2\"><collision><geometry><cylinder radius=\"-0.1\" length=\"0.2\"/></geometry></collision>",
+        );
+        assert_eq!(
+            error(&radius, &none),
+            "arm.urdf:12:58: <link name=\"l2\">: <cylinder> radius is negative (-0.1 m)"
+        );
+        // No mass at all: a zero mass matrix, and forward dynamics NaN.
+        let inertial = |name: &str| {
+            let start = ARM.find(&format!("<link name=\"{name}\"><inertial>")).unwrap();
+            let end = start + ARM[start..].find("</link>").unwrap() + "</link>".len();
+            ARM[start..end].to_owned()
+        };
+        let weightless = ARM
+            .replace(&inertial("l1"), "<link name=\"l1\"/>")
+            .replace(&inertial("l2"), "<link name=\"l2\"/>");
+        assert_eq!(
+            error(&weightless, &none),
+            "arm.urdf:1:1: the robot has no mass: no link the joints move (from `l1` on) has an <inertial> with mass or inertia, so its mass matrix is zero and forward dynamics has no solution"
         );
     }
 

@@ -471,24 +471,31 @@ impl<'a, 'input> Reader<'a, 'input> {
         for collision in link.children().filter(|c| c.has_tag_name("collision")) {
             let geometry = collision.children().find(|c| c.has_tag_name("geometry"))?;
             let shape = geometry.children().find(Node::is_element)?;
-            let positive = |v: Option<f64>| v.filter(|v| *v >= 0.0);
-            let read = |this: &mut Self, key: &str| {
-                shape
-                    .attribute(key)
-                    .and_then(|_| this.numbers::<1>(shape, key, [0.0]))
-                    .map(|[v]| v)
+            let tag = shape.tag_name().name();
+            // Absent: no capsule; negative: an error, not a shape quietly left out.
+            let read = |this: &mut Self, key: &str| -> Option<f64> {
+                shape.attribute(key)?;
+                let [v] = this.numbers::<1>(shape, key, [0.0])?;
+                if v < 0.0 {
+                    let at = this.attribute_at(shape, key);
+                    this.problems.push(located(
+                        at,
+                        format!("{}: <{tag}> {key} is negative ({v} m)", describe(link)),
+                    ));
+                }
+                (v >= 0.0).then_some(v)
             };
-            let shape = match shape.tag_name().name() {
+            let shape = match tag {
                 "cylinder" => Shape::Cylinder {
-                    radius: positive(read(self, "radius"))?,
-                    length: positive(read(self, "length"))?,
+                    radius: read(self, "radius")?,
+                    length: read(self, "length")?,
                 },
                 "capsule" => Shape::Capsule {
-                    radius: positive(read(self, "radius"))?,
-                    length: positive(read(self, "length"))?,
+                    radius: read(self, "radius")?,
+                    length: read(self, "length")?,
                 },
                 "sphere" => Shape::Sphere {
-                    radius: positive(read(self, "radius"))?,
+                    radius: read(self, "radius")?,
                 },
                 _ => return None,
             };
@@ -537,6 +544,11 @@ impl<'a, 'input> Reader<'a, 'input> {
                     *slot = Some(self.numbers::<1>(element, key, [0.0])?[0]);
                 }
             }
+            // URDF reads <limit> on revolute and prismatic joints only (exporters write
+            // `0 0` and velocity 0 on the others).
+            if matches!(kind, Some(JointType::Revolute | JointType::Prismatic)) {
+                self.check_limits(node, element, &limit);
+            }
         }
         Some(Joint {
             name: name?,
@@ -550,6 +562,46 @@ impl<'a, 'input> Reader<'a, 'input> {
             limit,
             at: self.at(node),
         })
+    }
+
+    /// A range with lower above upper, or a negative velocity, is an error; lower equal to
+    /// upper and velocity 0 are "not given", as URDF exporters write it.
+    fn check_limits(
+        &mut self,
+        joint: Node<'a, 'input>,
+        element: Node<'a, 'input>,
+        limit: &[Option<f64>; 3],
+    ) {
+        if let [Some(lower), Some(upper), _] = *limit {
+            if lower > upper {
+                let at = self.attribute_at(element, "lower");
+                self.problems.push(located(
+                    at,
+                    format!(
+                        "{}: <limit> lower {lower} is above upper {upper}; write lower <= upper",
+                        describe(joint)
+                    ),
+                ));
+            }
+        }
+        if let Some(velocity) = limit[2].filter(|v| *v < 0.0) {
+            let at = self.attribute_at(element, "velocity");
+            self.problems.push(located(
+                at,
+                format!(
+                    "{}: <limit> velocity {velocity} is negative; write the largest speed, > 0",
+                    describe(joint)
+                ),
+            ));
+        }
+    }
+
+    /// Where an attribute's value starts (the element's start when it has no such attribute).
+    fn attribute_at(&self, node: Node, key: &str) -> Location {
+        match node.attribute_node(key) {
+            Some(attribute) => self.position(attribute.range_value().start),
+            None => self.at(node),
+        }
     }
 
     fn link_reference(&mut self, joint: Node<'a, 'input>, tag: &str) -> Option<String> {
