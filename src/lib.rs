@@ -51,8 +51,8 @@ pub use dh_core::dispatch;
 pub use dh_core::nalgebra;
 pub use dh_core::trig;
 pub use dh_core::{
-    Axis, Capsule, JointAxis, Lanes, Payload, PayloadError, PayloadRegressor, Real, RobotDynamics,
-    Wrench,
+    Axis, Capsule, Implausible, JointAxis, Lanes, Payload, PayloadError, PayloadLimits,
+    PayloadRegressor, Real, RobotDynamics, SampleLimits, Wrench, PAYLOAD_LIMITS, SAMPLE_LIMITS,
 };
 pub use dh_monitor::{collision, joint_monitor, localisation};
 pub use dh_monitor::{
@@ -61,7 +61,7 @@ pub use dh_monitor::{
     EstimatorConfig, EstimatorError, FrictionError, FrictionEstimator, Health, ImpulseHistory,
     JointEvent, JointFriction, JointImpulse, JointMonitor, JointMonitorConfig, JointStatus, Limits,
     LineOfAction, MonitorConfig, MonitorError, PayloadChangeConfig, PayloadEstimate,
-    PayloadEstimator, PayloadPhase, Status,
+    PayloadEstimator, PayloadPhase, Status, MAX_REGRESSOR_ENTRY,
 };
 
 /// The runtime model: robot files read at run time, the recursion and each generated

@@ -208,6 +208,66 @@ fn bad_samples_are_refused_and_change_nothing() {
 }
 
 #[test]
+fn finite_but_implausible_samples_are_refused_and_change_nothing() {
+    // One fx = 1e300 gave 1.66e299 kg with a standard deviation of 0.0036; one qd = 1e100
+    // made every later estimate unsolvable.
+    let robot = KukaKr1000Titan;
+    let mut estimator = PayloadEstimator::new(EstimatorConfig::KR1000, &Payload::NONE).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let payload = carried();
+    for k in 0..2000 {
+        let (q, qd, qdd) = motion(k as f64 * 1e-3);
+        let w = noisy(
+            &mut rng,
+            robot.base_wrench_with_payload(&q, &qd, &qdd, &payload),
+        );
+        estimator.observe(&robot, &q, &qd, &qdd, &w).unwrap();
+    }
+    let before = estimator.clone();
+    let (q, qd, qdd) = motion(0.5);
+    let huge = robot.base_wrench(&q, &qd, &qdd) + Wrench::from([1e300, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    let refused = estimator.observe(&robot, &q, &qd, &qdd, &huge).unwrap_err();
+    assert_eq!(
+        refused.to_string(),
+        "payload sample refused: fx = 1e300 is beyond the plausibility limit 1e10"
+    );
+    let mut fast = qd;
+    fast[2] = 1e100;
+    let w = robot.base_wrench(&q, &qd, &qdd);
+    assert!(matches!(
+        estimator.observe(&robot, &q, &fast, &qdd, &w),
+        Err(EstimatorError::Implausible(dh_dynamics::Implausible {
+            what: "qd",
+            index: 2,
+            ..
+        }))
+    ));
+    let regressor = robot.payload_regressor(&q, &qd, &qdd) * 1e20;
+    assert!(matches!(
+        estimator.add_sample(&regressor, &w),
+        Err(EstimatorError::Implausible(_))
+    ));
+    assert_eq!(estimator, before);
+    let estimate = estimator.estimate().unwrap();
+    assert!(
+        (estimate.payload.mass() - 800.0).abs() < 4.0,
+        "{}",
+        estimate.payload.mass()
+    );
+}
+
+#[test]
+fn no_samples_is_no_estimate() {
+    // From the prior alone it gave a mass of 2.2e-320 kg.
+    let estimator = PayloadEstimator::new(EstimatorConfig::KR1000, &Payload::NONE).unwrap();
+    assert_eq!(estimator.estimate(), Err(EstimatorError::NoSamples));
+    assert_eq!(
+        EstimatorError::NoSamples.to_string(),
+        "payload estimate: no sample taken since the estimator was reset"
+    );
+}
+
+#[test]
 fn a_million_samples_of_one_state_still_give_an_estimate() {
     // The prior drowns in rounding; the estimator still solves, physically possible, and
     // explains the state it saw to 0.2 % of the payload's weight (the constrained solve on

@@ -191,7 +191,7 @@ fn main() -> ExitCode {
             cutoff,
         } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
             let rows = identify::read(&loaded, &log, cutoff)?;
-            payload::run(&loaded, &rows, max_mass)
+            payload::run(&loaded, &rows, &log, max_mass)
         }),
         Command::Convert {
             urdf,

@@ -3,14 +3,21 @@
 //! sensor's offset, then the estimator of `dh-core` (physically possible by construction) on
 //! the readings with that offset removed.
 
-use dh_core::{Payload, PayloadRegressor};
+use dh_core::{Payload, PayloadRegressor, SAMPLE_LIMITS};
 use dh_identification::log::Log;
 use dh_model::{payload_regressor, reference, Chain, Loaded};
 use dh_monitor::{EstimatorConfig, PayloadEstimator};
 use nalgebra::{SMatrix, SVector};
 use std::fmt::Write as _;
+use std::path::Path;
 
-pub fn run(loaded: &Loaded, log: &Log, max_mass: f64) -> Result<String, String> {
+pub fn run(loaded: &Loaded, log: &Log, log_path: &Path, max_mass: f64) -> Result<String, String> {
+    // The rows dh identify refuses are refused here too, before any work.
+    for k in 0..log.t.len() {
+        SAMPLE_LIMITS
+            .check(&log.q[k], &log.qd[k], &log.qdd[k], &log.wrench[k])
+            .map_err(|why| format!("{}:{}: {why}", log_path.display(), log.lines[k]))?;
+    }
     let chain = Chain::new(&loaded.robot);
     // Joint least squares of the payload's parameters and the offset (16 unknowns), with a
     // weak prior on the payload, to find the offset.

@@ -193,6 +193,26 @@ fn devices_and_fifos_are_refused_unread() {
     );
 }
 
+#[test]
+fn a_row_no_robot_logs_is_refused_by_dh_payload_as_by_dh_identify() {
+    // It printed a payload of about 1e300 kg.
+    let log = std::env::temp_dir().join(format!("dh-cli-huge-{}.csv", std::process::id()));
+    let mut text = String::from("t,q1,q2,q3,q4,q5,q6,fx,fy,fz,mx,my,mz\n");
+    for k in 0..50 {
+        let fx = if k == 20 { "1e300" } else { "0" };
+        text += &format!("{},0.1,-0.5,0.8,0,0.6,0,{fx},0,-40000,0,0,0\n", k as f64 * 0.01);
+    }
+    std::fs::write(&log, text).unwrap();
+    let shown = log.to_str().unwrap();
+    let (ok, _, errors) = dh(&["payload", "robots/kuka_kr1000.yaml", shown]);
+    std::fs::remove_file(&log).unwrap();
+    assert!(!ok);
+    assert_eq!(
+        errors.trim_end(),
+        format!("{shown}:22: fx = 1e300 is beyond the plausibility limit 1e10")
+    );
+}
+
 /// Writes a log of the KUKA following `trajectory` (dh excite's CSV), read by a sensor with an
 /// offset and 2 N noise, optionally carrying a payload; the robot is `truth`.
 fn write_log(truth: &Robot, trajectory: &str, payload: Option<&dh_core::Payload>, path: &Path) {

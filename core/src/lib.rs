@@ -7,7 +7,8 @@
 //! - The API: [`api`] (the table of generated functions, and the trait's [defaults]), the
 //!   [`RobotDynamics`] trait, [`ldl`] (the one LDL^T solve).
 //! - Values: [`Wrench`] and [`Axis`], [`Payload`], [`Capsule`] and segment distances,
-//!   [`JointAxis`], [`inertia`] and [`pseudo_inertia`] (the physical-possibility rules).
+//!   [`JointAxis`], [`inertia`] and [`pseudo_inertia`] (the physical-possibility rules),
+//!   [`sample_limits`] (what a sample of a robot's state and wrench may hold).
 //! - What generated code runs on: [`Real`] (f64, f32 and [`Lanes`], SIMD across states),
 //!   [`trig`] (the branch-free sine and cosine kernel), [`dispatch`] (a body's copies per
 //!   instruction set, chosen once at run time), [`math`] (the float functions `core` lacks,
@@ -34,6 +35,7 @@ pub mod math;
 mod payload;
 pub mod pseudo_inertia;
 mod real;
+pub mod sample_limits;
 pub mod trig;
 mod wrench;
 
@@ -44,6 +46,7 @@ pub use dynamics::{PayloadRegressor, RobotDynamics};
 pub use inertia::{check_inertia, InertiaProblem};
 pub use joint_axis::JointAxis;
 pub use lanes::Lanes;
-pub use payload::{Payload, PayloadError};
+pub use payload::{Payload, PayloadError, PayloadLimits, PAYLOAD_LIMITS};
 pub use real::Real;
+pub use sample_limits::{Implausible, SampleLimits, SAMPLE_LIMITS};
 pub use wrench::{Axis, Wrench};

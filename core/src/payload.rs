@@ -28,7 +28,28 @@ pub enum PayloadError {
     /// Mass zero with an inertia that is not.
     MasslessWithInertia,
     Inertia(InertiaProblem),
+    /// A finite value beyond its plausibility limit ([`PAYLOAD_LIMITS`]): which, the value
+    /// and the limit.
+    Implausible(&'static str, f64, f64),
 }
+
+/// The largest payload any robot carries, by a wide margin, in magnitude: the mass, kg; each
+/// component of the centre of mass, m; each entry of the inertia, kg*m^2. Within them the ten
+/// parameters and what the dynamics make of them stay finite (a centre of mass at 1e200 m made
+/// the parameters infinite).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PayloadLimits {
+    pub mass: f64,
+    pub com: f64,
+    pub inertia: f64,
+}
+
+/// See [`PayloadLimits`].
+pub const PAYLOAD_LIMITS: PayloadLimits = PayloadLimits {
+    mass: 1e6,
+    com: 1e3,
+    inertia: 1e9,
+};
 
 impl fmt::Display for PayloadError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -39,6 +60,10 @@ impl fmt::Display for PayloadError {
                 f.write_str("a massless payload (mass 0) must have zero inertia")
             }
             PayloadError::Inertia(problem) => write!(f, "payload inertia: {problem}"),
+            PayloadError::Implausible(what, value, limit) => write!(
+                f,
+                "payload {what} {value:e} is beyond the plausibility limit {limit:e}"
+            ),
         }
     }
 }
@@ -71,6 +96,17 @@ impl Payload {
         }
         if mass < 0.0 {
             return Err(PayloadError::NegativeMass(mass));
+        }
+        let limits = PAYLOAD_LIMITS;
+        let beyond = |values: &[f64], limit: f64| values.iter().copied().find(|v| v.abs() > limit);
+        for (what, values, limit) in [
+            ("mass", &[mass][..], limits.mass),
+            ("com", &com[..], limits.com),
+            ("inertia", &inertia[..], limits.inertia),
+        ] {
+            if let Some(value) = beyond(values, limit) {
+                return Err(PayloadError::Implausible(what, value, limit));
+            }
         }
         if mass == 0.0 && inertia.iter().any(|&v| v != 0.0) {
             return Err(PayloadError::MasslessWithInertia);
@@ -150,6 +186,8 @@ impl Default for Payload {
 #[cfg(test)]
 mod tests {
     use super::*;
+    extern crate std;
+    use std::string::ToString;
 
     #[test]
     fn a_box_on_the_flange() {
@@ -208,6 +246,20 @@ mod tests {
             products,
             Err(PayloadError::Inertia(InertiaProblem::NegativeMoment { .. }))
         ));
+        // Finite values that would overflow the parameters, or no robot carries.
+        assert_eq!(
+            Payload::new(1.0, [1e200, 0.0, 0.0], [0.0; 6]),
+            Err(PayloadError::Implausible("com", 1e200, 1e3))
+        );
+        assert_eq!(
+            Payload::new(2e6, [0.0; 3], [0.0; 6]),
+            Err(PayloadError::Implausible("mass", 2e6, 1e6))
+        );
+        assert_eq!(
+            Payload::new(1.0, [0.0; 3], [1e10, 1e10, 1e10, 0.0, 0.0, 0.0])
+                .map_err(|e| e.to_string()),
+            Err("payload inertia 1e10 is beyond the plausibility limit 1e9".into())
+        );
         // A point mass and a thin rod are possible.
         assert!(Payload::new(5.0, [0.1, 0.0, 0.0], [0.0; 6]).is_ok());
         assert!(Payload::new(5.0, [0.0; 3], [0.0, 1.0, 1.0, 0.0, 0.0, 0.0]).is_ok());

@@ -48,4 +48,6 @@ pub use localisation::{
     fit_contact, fit_contact_on, fit_contact_with_joints, locate_contact, ContactEstimate,
     ContactFit, JointImpulse, LineOfAction,
 };
-pub use payload_estimation::{EstimatorConfig, EstimatorError, PayloadEstimate, PayloadEstimator};
+pub use payload_estimation::{
+    EstimatorConfig, EstimatorError, PayloadEstimate, PayloadEstimator, MAX_REGRESSOR_ENTRY,
+};

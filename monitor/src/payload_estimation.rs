@@ -16,8 +16,13 @@ use dh_core::math::sqrt;
 use dh_core::pseudo_inertia::{
     clamp, coordinates, matrix_of, parameters_of, physically_possible, project, pseudo_inertia,
 };
-use dh_core::{PayloadRegressor, RobotDynamics};
+use dh_core::{Implausible, PayloadRegressor, RobotDynamics, SAMPLE_LIMITS};
 use nalgebra::{SMatrix, SVector};
+
+/// The largest magnitude a payload regressor's entry may have: what a state within
+/// [`SAMPLE_LIMITS`] gives at 100 m from the base (qd^2 r = 1e10), a hundred times over.
+/// Larger entries are refused before they reach the sums, which squares them.
+pub const MAX_REGRESSOR_ENTRY: f64 = 1e12;
 
 type Square = SMatrix<f64, PARAMETERS, PARAMETERS>;
 type Vector = SVector<f64, PARAMETERS>;
@@ -62,6 +67,15 @@ pub enum EstimatorError {
     /// A sample holds a NaN or an infinity (`regressor`, `wrench`, `joint state`); it changed
     /// nothing.
     NonFinite(&'static str),
+    /// A sample holds a value beyond its plausibility limit ([`SAMPLE_LIMITS`], and
+    /// [`MAX_REGRESSOR_ENTRY`] for a regressor given directly); it changed nothing.
+    Implausible(Implausible),
+    /// The sample would make the accumulated sums overflow (with noise settings far below any
+    /// sensor's); it changed nothing.
+    Overflow,
+    /// No sample has been taken since the estimator was made or reset: there is nothing to
+    /// estimate from.
+    NoSamples,
     /// The estimate is not a payload (only if the accumulated sums overflowed).
     Payload(PayloadError),
     /// The accumulated normal equations cannot be solved (they overflowed).
@@ -79,6 +93,13 @@ impl fmt::Display for EstimatorError {
             }
             EstimatorError::NonFinite(what) => {
                 write!(f, "payload sample refused: its {what} is not finite")
+            }
+            EstimatorError::Implausible(why) => write!(f, "payload sample refused: {why}"),
+            EstimatorError::Overflow => {
+                f.write_str("payload sample refused: it would make the accumulated sums overflow")
+            }
+            EstimatorError::NoSamples => {
+                f.write_str("payload estimate: no sample taken since the estimator was reset")
             }
             EstimatorError::Payload(e) => write!(f, "payload estimate: {e}"),
             EstimatorError::Unsolvable => f.write_str(
@@ -204,10 +225,21 @@ impl PayloadEstimator {
         if regressor.iter().any(|v| !v.is_finite()) {
             return Err(EstimatorError::NonFinite("regressor"));
         }
+        if let Some(&value) = regressor.iter().find(|v| v.abs() > MAX_REGRESSOR_ENTRY) {
+            return Err(EstimatorError::Implausible(Implausible {
+                what: "regressor",
+                index: 0,
+                value,
+                limit: MAX_REGRESSOR_ENTRY,
+            }));
+        }
         let r: [f64; 6] = (*residual).into();
         if r.iter().any(|v| !v.is_finite()) {
             return Err(EstimatorError::NonFinite("wrench"));
         }
+        SAMPLE_LIMITS
+            .check_wrench(&r)
+            .map_err(EstimatorError::Implausible)?;
         let weight = |row: usize| {
             let noise = match row < 3 {
                 true => self.config.force_noise,
@@ -215,6 +247,9 @@ impl PayloadEstimator {
             };
             1.0 / (noise * noise)
         };
+        // On copies, taken only if they stay finite: a refused sample changes nothing.
+        let (mut information, mut projection) = (self.information, self.projection);
+        let mut weighted_squares = self.weighted_squares;
         // Y^T W Y, upper triangle then mirrored: the regressor has many zero entries.
         for (row, &reading) in r.iter().enumerate() {
             let w = weight(row);
@@ -224,18 +259,27 @@ impl PayloadEstimator {
                 if wa == 0.0 {
                     continue;
                 }
-                self.projection[a] += wa * reading;
+                projection[a] += wa * reading;
                 for b in a..PARAMETERS {
-                    self.information[(a, b)] += wa * y[b];
+                    information[(a, b)] += wa * y[b];
                 }
             }
-            self.weighted_squares += w * reading * reading;
+            weighted_squares += w * reading * reading;
         }
         for a in 0..PARAMETERS {
             for b in 0..a {
-                self.information[(a, b)] = self.information[(b, a)];
+                information[(a, b)] = information[(b, a)];
             }
         }
+        let finite = information
+            .iter()
+            .chain(projection.iter())
+            .all(|v| v.is_finite());
+        if !(finite && weighted_squares.is_finite()) {
+            return Err(EstimatorError::Overflow);
+        }
+        (self.information, self.projection) = (information, projection);
+        self.weighted_squares = weighted_squares;
         self.samples += 1;
         Ok(())
     }
@@ -253,12 +297,18 @@ impl PayloadEstimator {
         if q.iter().chain(qd).chain(qdd).any(|v| !v.is_finite()) {
             return Err(EstimatorError::NonFinite("joint state"));
         }
+        SAMPLE_LIMITS
+            .check_state(q, qd, qdd)
+            .map_err(EstimatorError::Implausible)?;
         let residual = *wrench - robot.base_wrench(q, qd, qdd);
         self.add_sample(&robot.payload_regressor(q, qd, qdd), &residual)
     }
 
     /// The estimate from the samples so far and the prior.
     pub fn estimate(&self) -> Result<PayloadEstimate, EstimatorError> {
+        if self.samples == 0 {
+            return Err(EstimatorError::NoSamples);
+        }
         let prior_information = Square::from_diagonal(&self.prior_information);
         let information = self.information + prior_information;
         let right = self.projection + prior_information * self.prior;
