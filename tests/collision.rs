@@ -48,6 +48,42 @@ fn at_rest_and_moving_without_contact_it_stays_quiet() {
     }
 }
 
+#[test]
+fn one_outlier_sample_raises_no_contact_but_a_push_of_its_size_does() {
+    // The 2 ms filter spread one +140 N sample over the samples after it (47, 31 and 21 N):
+    // three in a row above 20 N, so the debounce of 3 raised a contact.
+    let spike = Wrench::from_arrays([140.0, 0.0, 0.0], [0.0; 3]);
+    let at_rest = Kuka::gravity_wrench(&Q) + bias();
+    for outliers in [1, 2] {
+        let mut monitor = tared();
+        for k in 0..100 {
+            let raw = match (50..50 + outliers).contains(&k) {
+                true => at_rest + spike,
+                false => at_rest,
+            };
+            let status = monitor
+                .update(k as f64 * 1e-3, &raw, &Q, &ZERO, &ZERO)
+                .unwrap();
+            assert!(
+                !status.in_contact && status.event.is_none(),
+                "{outliers} outliers: a contact at sample {k}"
+            );
+        }
+    }
+    // The same force held raises a contact on the third sample above threshold.
+    let mut monitor = tared();
+    let raised: Vec<usize> = (0..100)
+        .filter_map(|k| {
+            let raw = if k >= 50 { at_rest + spike } else { at_rest };
+            let status = monitor
+                .update(k as f64 * 1e-3, &raw, &Q, &ZERO, &ZERO)
+                .unwrap();
+            status.event.map(|_| k)
+        })
+        .collect();
+    assert_eq!(raised, vec![52]);
+}
+
 /// A point on the forearm's (link 4's) surface that a pusher can reach, and the outward normal
 /// there: the approach path (the line outside the contact, sampled) keeps clear of every other
 /// link's capsule.

@@ -17,7 +17,10 @@ pub struct MonitorConfig {
     /// Time constant of the first-order low-pass filter on the compensated wrench, s
     /// (y += dt / (tau + dt) * (x - y)); 0 disables it.
     pub filter_time_constant: f64,
-    /// Samples in a row above threshold before a contact is raised.
+    /// Samples in a row above threshold before a contact is raised. A sample counts when the
+    /// filtered wrench is above its threshold and the sample's own compensated wrench is at
+    /// least at the release level (`release_ratio` times the threshold) on some axis: the
+    /// filter alone would carry one outlier over several samples.
     pub debounce_samples: u32,
     /// A contact clears after this many samples in a row with every axis below
     /// `release_ratio` times its threshold.

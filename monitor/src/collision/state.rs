@@ -151,7 +151,7 @@ impl<const N: usize> State<N> {
         let (compensated, dynamic) = self.compensate(robot, compensation, r)?;
         let filtered = self.filter(config, &compensated, r);
         let threshold = thresholds(config, compensation, &dynamic)?;
-        let judged = Judgement::of(config, &filtered, &threshold);
+        let judged = Judgement::of(config, &filtered, &compensated, &threshold);
         let event = self.detect(config, compensation, r, &compensated, &judged);
         self.recent.push((compensated.map(|c| c * r.dt), r.t));
         Ok(Status {
@@ -308,7 +308,18 @@ struct Judgement {
 }
 
 impl Judgement {
-    fn of(config: &MonitorConfig, filtered: &[f64; 6], threshold: &[f64; 6]) -> Judgement {
+    /// `filtered` is judged; `sample` (this sample's own compensated wrench) must be loud too,
+    /// at least at the release level on some axis, for the sample to count as above: the
+    /// filter spreads one outlier over the samples after it (140 N made 47, 31 and 21 N with
+    /// the defaults, three samples above 20 N), but those samples' own readings are quiet.
+    fn of(
+        config: &MonitorConfig,
+        filtered: &[f64; 6],
+        sample: &[f64; 6],
+        threshold: &[f64; 6],
+    ) -> Judgement {
+        let release = config.release_ratio;
+        let loud = (0..6).any(|k| sample[k].abs() >= release * threshold[k]);
         let (axis, ratio) = (0..6)
             .map(|k| (k, filtered[k].abs() / threshold[k]))
             .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
@@ -321,8 +332,8 @@ impl Judgement {
         Judgement {
             axis,
             ratio,
-            above: ratio > 1.0 || (limit > 0.0 && combined > limit),
-            quiet: (0..6).all(|k| filtered[k].abs() < config.release_ratio * threshold[k]),
+            above: loud && (ratio > 1.0 || (limit > 0.0 && combined > limit)),
+            quiet: (0..6).all(|k| filtered[k].abs() < release * threshold[k]),
         }
     }
 }
