@@ -2,7 +2,7 @@
 //! came from and what the conversion merged.
 
 use dh_model::robot_file::to_yaml;
-use dh_model::urdf::{JointPosition, UrdfOptions};
+use dh_model::urdf::{JointPosition, LockHint, UrdfOptions};
 use std::fmt::Write as _;
 use std::path::Path;
 
@@ -51,6 +51,7 @@ pub fn options(
         tip,
         locked,
         name,
+        lock_hint: LockHint::CommandLine,
         ..UrdfOptions::default()
     })
 }

@@ -200,7 +200,10 @@ fn a_row_no_robot_logs_is_refused_by_dh_payload_as_by_dh_identify() {
     let mut text = String::from("t,q1,q2,q3,q4,q5,q6,fx,fy,fz,mx,my,mz\n");
     for k in 0..50 {
         let fx = if k == 20 { "1e300" } else { "0" };
-        text += &format!("{},0.1,-0.5,0.8,0,0.6,0,{fx},0,-40000,0,0,0\n", k as f64 * 0.01);
+        text += &format!(
+            "{},0.1,-0.5,0.8,0,0.6,0,{fx},0,-40000,0,0,0\n",
+            k as f64 * 0.01
+        );
     }
     std::fs::write(&log, text).unwrap();
     let shown = log.to_str().unwrap();
@@ -210,6 +213,40 @@ fn a_row_no_robot_logs_is_refused_by_dh_payload_as_by_dh_identify() {
     assert_eq!(
         errors.trim_end(),
         format!("{shown}:22: fx = 1e300 is beyond the plausibility limit 1e10")
+    );
+}
+
+#[test]
+fn dh_convert_advises_its_own_option_and_dh_excite_names_its_defaults() {
+    let (ok, _, errors) = dh(&[
+        "convert",
+        "validation/urdf/ur_description/ur5_robot.urdf",
+        "--tip",
+        "wrist_2_link",
+    ]);
+    assert!(!ok);
+    assert!(
+        errors.trim_end().ends_with(
+            "joint `wrist_3_joint` moves but lies off the chain from `world` to the tip `wrist_2_link`; the base sensor carries every link, so lock it with `--lock JOINT=POSITION`"
+        ),
+        "{errors}"
+    );
+    let out = std::env::temp_dir().join(format!("dh-cli-defaults-{}.csv", std::process::id()));
+    let (ok, report, errors) = dh(&[
+        "excite",
+        "validation/urdf/ur_description/ur5_robot.urdf",
+        "--seconds",
+        "1",
+        "--candidates",
+        "4",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    std::fs::remove_file(&out).unwrap();
+    assert!(ok, "{errors}");
+    assert!(
+        report.contains("(defaults for acceleration: the file gives none)"),
+        "{report}"
     );
 }
 

@@ -1,5 +1,5 @@
-//! A robot from its path: a robot file, a URDF (`.urdf`), or a robot file that refers to a
-//! URDF (format 1.1). The one entry point of the macro, the runtime model and the `dh` tool,
+//! A robot from its path: a robot file, a URDF (`.urdf`, or any file whose text is XML), or a
+//! robot file that refers to a URDF (format 1.1). The one entry point of the macro, the runtime model and the `dh` tool,
 //! so that all three read the same files the same way.
 
 use crate::diagnostics::{FileError, KeyPath, Problem};
@@ -27,6 +27,15 @@ pub fn is_urdf(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
 }
 
+/// Whether a file's text is XML (so a URDF whatever its extension, `robot.xml`): its first
+/// character after a byte-order mark and white space is `<`, which no robot file (a YAML
+/// mapping) can start with.
+fn is_xml(text: &str) -> bool {
+    text.trim_start_matches('\u{feff}')
+        .trim_start()
+        .starts_with('<')
+}
+
 /// Reads the robot at `path`; `shown` is the path as the user wrote it, used in messages (a
 /// referred URDF is shown beside it). `urdf_options` apply when `path` is itself a URDF.
 pub fn load_robot(
@@ -35,7 +44,7 @@ pub fn load_robot(
     urdf_options: &UrdfOptions,
 ) -> Result<Loaded, FileError> {
     let text = read(shown, path)?;
-    if is_urdf(path) {
+    if is_urdf(path) || is_xml(&text) {
         let conversion = parse_urdf(shown, &text, urdf_options)?;
         return Ok(Loaded {
             robot: conversion.robot.clone(),

@@ -195,10 +195,7 @@ fn ten_thousand_fixed_links_merge_into_one_body() {
         assert_eq!(conversion.robot.total_mass(), 1.0);
     }
     // A problem at the end is placed exactly, on one line of a megabyte as well.
-    let text = long_urdf(9_900, "").replace(
-        "<child link=\"f9900\"/>",
-        "<child link=\"nowhere\"/>",
-    );
+    let text = long_urdf(9_900, "").replace("<child link=\"f9900\"/>", "<child link=\"nowhere\"/>");
     let error = parse_urdf("long.urdf", &text, &UrdfOptions::default()).unwrap_err();
     let joint = text.find("<joint name=\"x9900\"").unwrap();
     assert_eq!(

@@ -71,3 +71,21 @@ fn a_robot_from_a_path_or_a_string_with_the_macros_errors() {
         "{folder}"
     );
 }
+
+#[test]
+fn a_urdf_is_known_by_its_content_whatever_its_extension() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../validation/urdf/ur_description/ur5_robot.urdf"
+    );
+    let path = std::env::temp_dir().join(format!("dh-model-ur5-{}.xml", std::process::id()));
+    std::fs::copy(urdf, &path).unwrap();
+    let robot = Robot::from_path(&path);
+    std::fs::remove_file(&path).unwrap();
+    let (robot, expected) = (robot.unwrap(), Robot::from_path(urdf).unwrap());
+    assert_eq!(
+        (&robot.joints, &robot.base),
+        (&expected.joints, &expected.base)
+    );
+    assert_eq!(robot.dof(), 6);
+}

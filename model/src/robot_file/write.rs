@@ -1,6 +1,7 @@
 //! Writes a robot model back as a robot file (the format of `docs/robot-file.md`), for example
 //! after identification: metres, degrees (quarter turns written exactly) and kg*m^2, every
-//! number written so that reading it gives the same f64.
+//! number written so that reading it gives the same f64, angles within 1e-15 of it (degrees
+//! and back cannot always be exact; the shortest such decimal is written).
 
 use crate::angle::Angle;
 use crate::robot::{JointKind, Link, Robot};
@@ -57,8 +58,20 @@ fn vector(v: &Vector3<f64>) -> String {
 fn degrees(angle: Angle) -> String {
     match angle.quarter_turns() {
         Some(k) => number(90.0 * f64::from(k)),
-        None => number(angle.radians().to_degrees()),
+        None => shortest_degrees(angle.radians()),
     }
+}
+
+/// The shortest decimal in degrees that reads back (the reader's `to_radians`) within 1e-15
+/// of `radians`, relatively: pi/3 is written 60.0, not 60.00000000000001 (its `to_degrees`).
+/// Neither reads back exactly (60's `to_radians` is 2 ulps from pi/3), so the tidy one.
+fn shortest_degrees(radians: f64) -> String {
+    let degrees = radians.to_degrees();
+    let close = |d: &f64| (d.to_radians() - radians).abs() <= 1e-15 * radians.abs();
+    (0..17)
+        .filter_map(|digits| format!("{degrees:.digits$}").parse::<f64>().ok())
+        .find(close)
+        .map_or_else(|| number(degrees), number)
 }
 
 fn link(out: &mut String, indent: &str, link: &Link) {
@@ -135,7 +148,7 @@ fn limits(out: &mut String, joint: &crate::robot::Joint) {
         return;
     }
     let unit = |v: f64| match joint.kind {
-        JointKind::Revolute => number(v.to_degrees()),
+        JointKind::Revolute => shortest_degrees(v),
         JointKind::Prismatic => number(v),
     };
     let mut parts = Vec::new();
@@ -175,6 +188,35 @@ mod tests {
             prop_assert_eq!(back.description.as_deref(), Some(description.as_str()));
             prop_assert_eq!(&back.joints[0].name, &joint);
         }
+    }
+
+    #[test]
+    fn angles_are_written_as_the_shortest_degrees_that_read_back() {
+        let third = std::f64::consts::FRAC_PI_3;
+        assert_eq!(third.to_degrees(), 60.00000000000001);
+        assert_eq!(shortest_degrees(third), "60.0");
+        assert_eq!(shortest_degrees(0.5_f64.to_radians()), "0.5");
+        assert_eq!(shortest_degrees(0.0), "0.0");
+        for radians in [third, -2.8973, 1e-7, 3.0, 6.283185307179586] {
+            let back: f64 = shortest_degrees(radians).parse().unwrap();
+            assert!((back.to_radians() - radians).abs() <= 1e-15 * radians.abs());
+        }
+        let mut robot = parse_robot(
+            "arm.yaml",
+            "name: arm\nconvention: modified\njoints:\n  - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, link: {mass: 1, com: [0, 0, 0], inertia: {xx: 1, yy: 1, zz: 1}}}\n",
+        )
+        .unwrap();
+        robot.joints[0].limits.position = Some((-third, third));
+        robot.joints[0].limits.velocity = Some(2.0 * third);
+        let written = to_yaml(&robot, "arm", "");
+        assert!(
+            written.contains("limits: {position: [-60.0, 60.0], velocity: 120.0}"),
+            "{written}"
+        );
+        let back = parse_robot("written.yaml", &written).unwrap();
+        let (low, high) = back.joints[0].limits.position.unwrap();
+        assert_eq!((low, high), (-60f64.to_radians(), 60f64.to_radians()));
+        assert!((high - third).abs() <= 1e-15 * third);
     }
 
     #[test]

@@ -41,6 +41,28 @@ pub struct UrdfOptions {
     pub gravity: Option<Vector3<f64>>,
     /// Capsules that replace those from the collision geometry: per link, in its frame.
     pub capsules: Vec<(String, Capsule)>,
+    /// How the user locks a joint, for the messages that advise one.
+    pub lock_hint: LockHint,
+}
+
+/// Where joints are locked, so that a message advising a lock says how.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LockHint {
+    /// In a robot file that refers to the URDF: `locked:`.
+    #[default]
+    RobotFile,
+    /// On `dh`'s command line: `--lock JOINT=POSITION`.
+    CommandLine,
+}
+
+impl LockHint {
+    /// How to lock `what`: the robot file's words, or `dh`'s option.
+    pub(crate) fn lock(self, what: &str, in_robot_file: &str) -> String {
+        match self {
+            LockHint::RobotFile => format!("lock {what} {in_robot_file}"),
+            LockHint::CommandLine => format!("lock {what} with `--lock JOINT=POSITION`"),
+        }
+    }
 }
 
 /// A locked joint's position, as a revolute joint's angle and as a prismatic joint's length
@@ -300,7 +322,9 @@ mod tests {
         );
         // No mass at all: a zero mass matrix, and forward dynamics NaN.
         let inertial = |name: &str| {
-            let start = ARM.find(&format!("<link name=\"{name}\"><inertial>")).unwrap();
+            let start = ARM
+                .find(&format!("<link name=\"{name}\"><inertial>"))
+                .unwrap();
             let end = start + ARM[start..].find("</link>").unwrap() + "</link>".len();
             ARM[start..end].to_owned()
         };
@@ -311,6 +335,31 @@ mod tests {
             error(&weightless, &none),
             "arm.urdf:1:1: the robot has no mass: no link the joints move (from `l1` on) has an <inertial> with mass or inertia, so its mass matrix is zero and forward dynamics has no solution"
         );
+    }
+
+    #[test]
+    fn messages_say_what_the_value_is_and_how_to_mend_it() {
+        let none = UrdfOptions::default();
+        let short = ARM.replace("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"1e-10 0 0\"/>");
+        assert_eq!(
+            error(&short, &none),
+            "arm.urdf:5:28: <joint name=\"j1\">: the axis has length 1e-10, at most 1e-9, too short to trust its direction (`0.0000000001 0 0`); a moving joint needs a direction"
+        );
+        let dtd = format!("<?xml version=\"1.0\"?>\n<!DOCTYPE robot>\n{ARM}");
+        assert!(
+            error(&dtd, &none).starts_with("arm.urdf:2:1: the file has a DTD"),
+            "{}",
+            error(&dtd, &none)
+        );
+        let off_the_chain = |lock_hint| UrdfOptions {
+            tip: Some("l1".into()),
+            lock_hint,
+            ..UrdfOptions::default()
+        };
+        assert!(error(ARM, &off_the_chain(LockHint::CommandLine))
+            .ends_with("so lock it with `--lock JOINT=POSITION`"));
+        assert!(error(ARM, &off_the_chain(LockHint::RobotFile))
+            .ends_with("so lock it in the robot file (`locked:`)"));
     }
 
     #[test]

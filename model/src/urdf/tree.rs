@@ -8,7 +8,7 @@ mod index;
 
 use super::pose::{axis_rotation, Pose};
 use super::xml::{located, Document, Joint as XmlJoint, JointType, Shape};
-use super::{JointPosition, UrdfOptions};
+use super::{JointPosition, LockHint, UrdfOptions};
 use crate::angle::Angle;
 use crate::chain::BodyInertia;
 use crate::diagnostics::KeyPath;
@@ -76,6 +76,7 @@ struct Tree<'a> {
     /// Link -> the joint whose child it is.
     parent: HashMap<&'a str, &'a XmlJoint>,
     locked: HashMap<&'a str, JointPosition>,
+    lock_hint: LockHint,
 }
 
 /// The chain from the root to the tip, or every problem that stops it.
@@ -172,7 +173,7 @@ impl<'a> Walk<'_, 'a> {
                     reference = joint.child.as_str();
                 }
                 several => {
-                    problems.push(branch_problem(several));
+                    problems.push(branch_problem(several, self.tree.lock_hint));
                     break;
                 }
             }
@@ -197,14 +198,17 @@ impl<'a> Walk<'_, 'a> {
             problems.push(located(
                 off[0].at,
                 format!(
-                    "joint{} {} move{} but lie{} off the chain from `{}` to the tip `{}`; the base sensor carries every link, so lock {} in the robot file (`locked:`)",
+                    "joint{} {} move{} but lie{} off the chain from `{}` to the tip `{}`; the base sensor carries every link, so {}",
                     plural(off.len()),
                     names(off.iter().map(|j| j.name.as_str())),
                     if off.len() == 1 { "s" } else { "" },
                     if off.len() == 1 { "s" } else { "" },
                     self.root,
                     self.tip,
-                    if off.len() == 1 { "it" } else { "them" }
+                    self.tree.lock_hint.lock(
+                        if off.len() == 1 { "it" } else { "them" },
+                        "in the robot file (`locked:`)"
+                    )
                 ),
             ));
         }
@@ -213,14 +217,18 @@ impl<'a> Walk<'_, 'a> {
 }
 
 /// Two or more moving joints out of one body: a tree, not one chain.
-fn branch_problem(several: &[&XmlJoint]) -> Problem {
+fn branch_problem(several: &[&XmlJoint], hint: LockHint) -> Problem {
     let at: Vec<&str> = several.iter().map(|j| j.parent.as_str()).collect();
     located(
         several[1].at,
         format!(
-            "the URDF branches at link `{}`: joints {} both move (a tree, not one chain); write a robot file that refers to this URDF and locks the joints of every branch but one (`locked:`)",
+            "the URDF branches at link `{}`: joints {} both move (a tree, not one chain); {}",
             at[1],
-            names(several.iter().map(|j| j.name.as_str()))
+            names(several.iter().map(|j| j.name.as_str())),
+            match hint {
+                LockHint::RobotFile => "write a robot file that refers to this URDF and locks the joints of every branch but one (`locked:`)".to_owned(),
+                LockHint::CommandLine => hint.lock("the joints of every branch but one", ""),
+            }
         ),
     )
 }
@@ -342,8 +350,9 @@ fn collect_body<'a>(
                         problems.push(located(
                             joint.at,
                             format!(
-                                "<joint name=\"{}\">: {mimics}; mimic joints are not supported (lock it in a robot file that refers to this URDF)",
-                                joint.name
+                                "<joint name=\"{}\">: {mimics}; mimic joints are not supported ({})",
+                                joint.name,
+                                tree.lock_hint.lock("it", "in a robot file that refers to this URDF")
                             ),
                         ))
                     }
@@ -376,6 +385,9 @@ fn capsule_of(pose: &Pose, shape: &Shape) -> Capsule {
     }
 }
 
+/// An axis this short or shorter gives no direction: its digits are rounding.
+const SHORTEST_AXIS: f64 = 1e-9;
+
 /// The moving joint `joint`, whose parent link lies in the last body.
 fn chain_joint(
     bodies: &[Body],
@@ -387,11 +399,17 @@ fn chain_joint(
     // A unit axis as written stays exact (divided by 1).
     let norm = joint.axis.norm();
     let axis = joint.axis / norm;
-    if norm <= 1e-9 {
+    if norm <= SHORTEST_AXIS {
+        let what = match norm {
+            0.0 => "is zero".to_owned(),
+            _ => format!(
+                "has length {norm:e}, at most {SHORTEST_AXIS:e}, too short to trust its direction"
+            ),
+        };
         problems.push(located(
             joint.axis_at,
             format!(
-                "<joint name=\"{}\">: the axis is zero (`{} {} {}`); a moving joint needs a direction",
+                "<joint name=\"{}\">: the axis {what} (`{} {} {}`); a moving joint needs a direction",
                 joint.name, joint.axis.x, joint.axis.y, joint.axis.z
             ),
         ));

@@ -186,13 +186,19 @@ pub fn read(text: &str, positions: &Positions) -> Result<Document, Vec<Problem>>
     }
     let document = roxmltree::Document::parse(text).map_err(|e| {
         let pos = e.pos();
-        vec![located(
-            Location {
+        let at = match e {
+            // roxmltree gives no position for these; the DTD is where the file says so.
+            roxmltree::Error::DtdDetected => positions.location(text.find("<!DOCTYPE").unwrap_or(0)),
+            _ => Location {
                 line: pos.row as usize,
                 column: pos.col as usize,
             },
-            format!("malformed XML: {}", xml_message(&e)),
-        )]
+        };
+        let message = match e {
+            roxmltree::Error::DtdDetected => "the file has a DTD (<!DOCTYPE ...>), which is not read (its entities could expand without bound); a URDF needs none: remove it".to_owned(),
+            _ => format!("malformed XML: {}", xml_message(&e)),
+        };
+        vec![located(at, message)]
     })?;
     let mut reader = Reader {
         document: &document,

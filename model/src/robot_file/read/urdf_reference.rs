@@ -5,7 +5,7 @@
 use super::{Fields, Reader, UrdfReference};
 use crate::diagnostics::KeyPath;
 use crate::robot_file::yaml::Node;
-use crate::urdf::{JointPosition, Pose, UrdfOptions};
+use crate::urdf::{JointPosition, LockHint, Pose, UrdfOptions};
 use nalgebra::Vector3;
 
 /// The keys of a file that refers to a URDF.
@@ -82,6 +82,7 @@ impl Reader {
                 sensor: sensor?,
                 gravity: gravity?,
                 capsules: capsules?,
+                lock_hint: LockHint::RobotFile,
             },
         })
     }

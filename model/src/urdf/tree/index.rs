@@ -23,6 +23,7 @@ pub(super) fn index<'a>(
         children: relations.children,
         parent: relations.parent,
         locked,
+        lock_hint: options.lock_hint,
     }
 }
 
