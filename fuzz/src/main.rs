@@ -10,10 +10,14 @@
 //!   each refused with located problems or converted, and a converted robot weighs m g.
 //! - Monitor streams: random sequences of sane, huge, tiny, non-finite, stale and late samples;
 //!   afterwards the bias is finite and a 200 N push on sane samples is raised.
+//! - Logs: mutated CSV text for `read_log` (hostile cells, lines duplicated, dropped, swapped
+//!   or cut, header names renamed, hostile cut-offs, another DOF); each refused with the
+//!   file's name and a line within it, or read whole with every value finite.
 //!
 //! What it finds becomes a regression test (`tests/monitor_robustness.rs`,
 //! `model/tests/bounded_cost.rs`, `model/src/robot_file.rs`); the run fails on any finding.
 
+mod log_files;
 mod monitor_streams;
 mod robot_files;
 mod urdf_files;
@@ -22,9 +26,9 @@ use clap::Parser;
 use std::time::{Duration, Instant};
 
 #[derive(Parser)]
-#[command(about = "Bounded-time fuzzing of robot files and monitor sample streams")]
+#[command(about = "Bounded-time fuzzing of robot files, URDFs, logs and monitor sample streams")]
 struct Args {
-    /// Seconds for each of the three fuzzers (they run at once, each on its own thread).
+    /// Seconds for each of the four fuzzers (they run at once, each on its own thread).
     #[arg(long, default_value_t = 30.0)]
     seconds: f64,
     /// Seed of the random mutations (the run is reproducible for a seed and a count).
@@ -35,11 +39,12 @@ struct Args {
 fn main() {
     let args = Args::parse();
     let budget = Duration::from_secs_f64(args.seconds.max(0.0));
-    // The three fuzzers at once, each for the budget of wall time: on two cores, each gets about
-    // two thirds of a core (CI gives them 55 s, as many inputs as 30 s one after another).
-    let (files, urdfs, (streams, streams_elapsed)) = std::thread::scope(|scope| {
+    // The four fuzzers at once, each for the budget of wall time: on two cores, each gets about
+    // half a core.
+    let (files, urdfs, logs, (streams, streams_elapsed)) = std::thread::scope(|scope| {
         let files = scope.spawn(|| robot_files::run(budget, args.seed));
         let urdfs = scope.spawn(|| urdf_files::run(budget, args.seed));
+        let logs = scope.spawn(|| log_files::run(budget, args.seed));
         let started = Instant::now();
         let streams = monitor_streams::run(budget, args.seed);
         let streams = (streams, started.elapsed());
@@ -50,6 +55,7 @@ fn main() {
             urdfs
                 .join()
                 .unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            logs.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
             streams,
         )
     });
@@ -70,6 +76,14 @@ fn main() {
         urdfs.findings.len()
     );
     println!(
+        "logs: {} inputs in {:.1} s ({} read), slowest {:.0} ms, {} findings",
+        logs.inputs,
+        logs.elapsed.as_secs_f64(),
+        logs.accepted,
+        logs.slowest.as_secs_f64() * 1e3,
+        logs.findings.len()
+    );
+    println!(
         "monitor streams: {} sequences ({} samples) in {:.1} s, {} findings",
         streams.sequences,
         streams.samples,
@@ -80,6 +94,7 @@ fn main() {
         .findings
         .into_iter()
         .chain(urdfs.findings)
+        .chain(logs.findings)
         .chain(streams.findings)
         .collect();
     for finding in findings.iter().take(10) {
