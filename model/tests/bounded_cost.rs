@@ -184,7 +184,7 @@ fn long_urdf(fixed: usize, separator: &str) -> String {
 fn ten_thousand_fixed_links_merge_into_one_body() {
     // Each element's place in the file was found by a scan from the start (43 s in `dh
     // check`); the walk from each link up to the root was quadratic too. Timed in
-    // BENCHMARKS.md.
+    // docs/urdf.md.
     for separator in ["\n", ""] {
         let text = long_urdf(9_900, separator);
         assert!(text.len() < 1 << 20, "{} bytes", text.len());
