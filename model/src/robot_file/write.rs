@@ -197,7 +197,7 @@ mod tests {
         assert_eq!(shortest_degrees(third), "60.0");
         assert_eq!(shortest_degrees(0.5_f64.to_radians()), "0.5");
         assert_eq!(shortest_degrees(0.0), "0.0");
-        for radians in [third, -2.8973, 1e-7, 3.0, 6.283185307179586] {
+        for radians in [third, -2.8973, 1e-7, 3.0, 6.3] {
             let back: f64 = shortest_degrees(radians).parse().unwrap();
             assert!((back.to_radians() - radians).abs() <= 1e-15 * radians.abs());
         }
