@@ -32,7 +32,7 @@ joints:
       mass: 3.7
       com: [0.0, 0.0, 0.0]
       inertia: {xx: 0.010267495893, yy: 0.010267495893, zz: 0.00666, xy: 0.0, xz: 0.0, yz: 0.0}
-    limits: {position: [-360.0000000000237, 360.0000000000237], velocity: 180.48170546620932}
+    limits: {position: [-360.000000000024, 360.000000000024], velocity: 180.4817054662093}
   - name: "shoulder_lift_joint"
     type: revolute
     alpha: 270.0
@@ -43,7 +43,7 @@ joints:
       mass: 8.393
       com: [0.28, 0.0, 0.13585]
       inertia: {xx: 0.0151074, yy: 0.22689067591, zz: 0.22689067591, xy: 0.0, xz: 0.0, yz: 0.0}
-    limits: {position: [-360.0000000000237, 360.0000000000237], velocity: 180.48170546620932}
+    limits: {position: [-360.000000000024, 360.000000000024], velocity: 180.4817054662093}
   - name: "elbow_joint"
     type: revolute
     alpha: 0.0
@@ -54,7 +54,7 @@ joints:
       mass: 2.275
       com: [0.25, 0.0, 0.016149999999999998]
       inertia: {xx: 0.004095, yy: 0.049443313556, zz: 0.049443313556, xy: 0.0, xz: 0.0, yz: 0.0}
-    limits: {position: [-180.00000000001185, 180.00000000001185], velocity: 180.48170546620932}
+    limits: {position: [-180.000000000012, 180.000000000012], velocity: 180.4817054662093}
   - name: "wrist_1_joint"
     type: revolute
     alpha: 0.0
@@ -65,7 +65,7 @@ joints:
       mass: 1.219
       com: [0.0, 0.0, -0.093]
       inertia: {xx: 0.111172755531, yy: 0.21942, zz: 0.111172755531, xy: 0.0, xz: 0.0, yz: 0.0}
-    limits: {position: [-360.0000000000237, 360.0000000000237], velocity: 183.34649444186346}
+    limits: {position: [-360.000000000024, 360.000000000024], velocity: 183.3464944418635}
   - name: "wrist_2_joint"
     type: revolute
     alpha: 270.0
@@ -76,7 +76,7 @@ joints:
       mass: 1.219
       com: [0.0, 0.0, -0.09465]
       inertia: {xx: 0.111172755531, yy: 0.111172755531, zz: 0.21942, xy: 0.0, xz: 0.0, yz: 0.0}
-    limits: {position: [-360.0000000000237, 360.0000000000237], velocity: 183.34649444186346}
+    limits: {position: [-360.000000000024, 360.000000000024], velocity: 183.3464944418635}
   - name: "wrist_3_joint"
     type: revolute
     alpha: 90.0
@@ -87,4 +87,4 @@ joints:
       mass: 0.1879
       com: [0.0, 0.0, -0.08230000000000001]
       inertia: {xx: 0.0171364731454, yy: 0.033822, zz: 0.0171364731454, xy: 0.0, xz: 0.0, yz: 0.0}
-    limits: {position: [-360.0000000000237, 360.0000000000237], velocity: 183.34649444186346}
+    limits: {position: [-360.000000000024, 360.000000000024], velocity: 183.3464944418635}
