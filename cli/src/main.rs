@@ -191,7 +191,8 @@ fn main() -> ExitCode {
             cutoff,
         } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
             let rows = identify::read(&loaded, &log, cutoff)?;
-            payload::run(&loaded, &rows, max_mass).map_err(|e| format!("{}: {e}", log.display()))
+            payload::run(&loaded, &rows, &log, max_mass)
+                .map_err(|e| format!("{}: {e}", log.display()))
         }),
         Command::Convert {
             urdf,

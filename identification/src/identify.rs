@@ -803,7 +803,10 @@ mod tests {
         absurd[7].wrench.force.x = 1e308;
         let error =
             identify(&robot, absurd.iter().copied(), &IdentifyOptions::default()).unwrap_err();
-        assert!(error.starts_with("sample 7: wrench holds 1e308"), "{error}");
+        assert!(
+            error.starts_with("sample 7: fx = 1e308 is beyond the plausibility limit 1e10"),
+            "{error}"
+        );
     }
 
     #[test]

@@ -14,11 +14,6 @@ use dh_model::base_parameters::{full_regressors, BATCH};
 use dh_model::chain::Chain;
 use nalgebra::{DMatrix, DVector};
 
-/// Beyond these magnitudes a sample is no robot's: |q| rad (m), |qd| rad/s, |qdd| rad/s^2,
-/// each wrench component N (N*m). Refused before solving, so that an absurd sample cannot
-/// turn the solution into NaN.
-const SAMPLE_LIMITS: [f64; 4] = [1e4, 1e4, 1e6, 1e10];
-
 /// Rows gathered per axis before they are folded into its R.
 const FOLD_ROWS: usize = 256;
 
@@ -237,25 +232,16 @@ impl SquareRootData {
 }
 
 /// The sample's wrench as an array, if its joint state has `n` values and every value is
-/// finite and within [`SAMPLE_LIMITS`].
+/// finite and within the plausibility limits (`dh_core::SAMPLE_LIMITS`): refused before
+/// solving, so that an absurd sample cannot turn the solution into NaN.
 fn checked_reading(index: usize, sample: &Sample, n: usize) -> Result<[f64; 6], String> {
     if sample.q.len() != n || sample.qd.len() != n || sample.qdd.len() != n {
         return Err(format!("sample {index} has not {n} joint values"));
     }
     let wrench = sample.wrench.to_array();
-    let parts: [(&str, &[f64], f64); 4] = [
-        ("q", sample.q, SAMPLE_LIMITS[0]),
-        ("qd", sample.qd, SAMPLE_LIMITS[1]),
-        ("qdd", sample.qdd, SAMPLE_LIMITS[2]),
-        ("wrench", &wrench, SAMPLE_LIMITS[3]),
-    ];
-    for (what, values, limit) in parts {
-        if let Some(v) = values.iter().find(|v| !v.is_finite() || v.abs() > limit) {
-            return Err(format!(
-                "sample {index}: {what} holds {v:e}, which is not finite or beyond {limit:e}"
-            ));
-        }
-    }
+    dh_core::SAMPLE_LIMITS
+        .check(sample.q, sample.qd, sample.qdd, &wrench)
+        .map_err(|why| format!("sample {index}: {why}"))?;
     Ok(wrench)
 }
 

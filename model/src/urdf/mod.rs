@@ -5,6 +5,7 @@
 
 mod convert;
 mod pose;
+mod positions;
 mod tree;
 mod xml;
 
@@ -12,6 +13,7 @@ pub use pose::Pose;
 
 use crate::diagnostics::{FileError, Location, Problem};
 use crate::robot::{type_name_of, Capsule, Convention, Robot, STANDARD_GRAVITY};
+use crate::robot_file::yaml::MAX_FILE_BYTES;
 use nalgebra::Vector3;
 
 /// URDF angles within this of a multiple of pi/2 are taken as that multiple: files write pi/2
@@ -39,6 +41,28 @@ pub struct UrdfOptions {
     pub gravity: Option<Vector3<f64>>,
     /// Capsules that replace those from the collision geometry: per link, in its frame.
     pub capsules: Vec<(String, Capsule)>,
+    /// How the user locks a joint, for the messages that advise one.
+    pub lock_hint: LockHint,
+}
+
+/// Where joints are locked, so that a message advising a lock says how.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LockHint {
+    /// In a robot file that refers to the URDF: `locked:`.
+    #[default]
+    RobotFile,
+    /// On `dh`'s command line: `--lock JOINT=POSITION`.
+    CommandLine,
+}
+
+impl LockHint {
+    /// How to lock `what`: the robot file's words, or `dh`'s option.
+    pub(crate) fn lock(self, what: &str, in_robot_file: &str) -> String {
+        match self {
+            LockHint::RobotFile => format!("lock {what} {in_robot_file}"),
+            LockHint::CommandLine => format!("lock {what} with `--lock JOINT=POSITION`"),
+        }
+    }
 }
 
 /// A locked joint's position, as a revolute joint's angle and as a prismatic joint's length
@@ -76,12 +100,23 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
         file: file.to_owned(),
         problems,
     };
-    let document = xml::read(text).map_err(fail)?;
-    let robot_at = Location { line: 1, column: 1 };
+    // As for robot files: a bound on the size is a bound on the cost.
+    if text.len() > MAX_FILE_BYTES {
+        return Err(fail(vec![Problem::at(
+            &crate::diagnostics::KeyPath::root(),
+            format!(
+                "the file is {} bytes; URDFs may be at most {MAX_FILE_BYTES} bytes (1 MiB)",
+                text.len()
+            ),
+        )]));
+    }
+    let positions = positions::Positions::new(text);
+    let document = xml::read(text, &positions).map_err(fail)?;
     let robot_at = text
         .find("<robot")
-        .map(|byte| location_of(text, byte))
-        .unwrap_or(robot_at);
+        .map_or(Location { line: 1, column: 1 }, |byte| {
+            positions.location(byte)
+        });
     let chain = tree::serial_chain(&document, options, robot_at).map_err(fail)?;
     let name = options
         .name
@@ -114,6 +149,19 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
     let sensor = options.sensor.unwrap_or_else(Pose::identity);
     let converted = convert::to_dh(&chain, &gravity, &sensor)
         .map_err(|why| fail(vec![xml::located(robot_at, why)]))?;
+    if converted
+        .joints
+        .iter()
+        .all(|j| j.link.mass == 0.0 && j.link.inertia.is_zero())
+    {
+        return Err(fail(vec![xml::located(
+            robot_at,
+            format!(
+                "the robot has no mass: no link the joints move (from `{}` on) has an <inertial> with mass or inertia, so its mass matrix is zero and forward dynamics has no solution",
+                chain.bodies[1].links[0]
+            ),
+        )]));
+    }
     let root = chain.bodies[0].links[0].clone();
     let description = options.description.clone().unwrap_or_else(|| {
         format!(
@@ -137,13 +185,6 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
         bodies: chain.bodies.iter().map(|b| b.links.clone()).collect(),
         tip_in_flange: converted.tip_in_flange,
     })
-}
-
-fn location_of(text: &str, byte: usize) -> Location {
-    let before = &text[..byte];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    Location { line, column }
 }
 
 #[cfg(test)]
@@ -253,6 +294,102 @@ mod tests {
             "<axis xyz=\"1 0 0\"/><mimic joint=\"j1\"/>",
         );
         assert!(error(&named, &no_options).contains("it mimics joint `j1`"));
+    }
+
+    #[test]
+    fn a_massless_link_with_inertia_is_refused_where_it_is_written() {
+        let none = UrdfOptions::default();
+        // The robot file's rule, so that the robot converted can be written as a robot file
+        // that reads back (dh convert wrote files dh check refused).
+        let massless = ARM.replace("<mass value=\"1\"/>", "<mass value=\"0\"/>");
+        assert_eq!(
+            error(&massless, &none),
+            "arm.urdf:12:46: <link name=\"l2\">: a massless link (mass 0) must have zero inertia; give its mass, or zero the inertia"
+        );
+        let root = ARM.replace(
+            "<link name=\"base\"/>",
+            "<link name=\"base\"><inertial><mass value=\"0\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>",
+        );
+        assert!(
+            error(&root, &none).starts_with("arm.urdf:2:48: <link name=\"base\">: a massless link"),
+            "{}",
+            error(&root, &none)
+        );
+    }
+
+    #[test]
+    fn values_that_were_dropped_in_silence_are_located_errors() {
+        let none = UrdfOptions::default();
+        // Limits that say nothing possible.
+        let limit = |text: &str| {
+            ARM.replace(
+                "<origin xyz=\"0.3 0 0\"/><axis xyz=\"1 0 0\"/>",
+                &format!("<origin xyz=\"0.3 0 0\"/><axis xyz=\"1 0 0\"/>{text}"),
+            )
+        };
+        let reversed = limit("<limit lower=\"1\" upper=\"-1\" velocity=\"-1\" effort=\"1\"/>");
+        assert_eq!(
+            error(&reversed, &none),
+            "arm.urdf:10:61: <joint name=\"j2\">: <limit> lower 1 is above upper -1; write lower <= upper\n\
+             arm.urdf:10:85: <joint name=\"j2\">: <limit> velocity -1 is negative; write the largest speed, > 0"
+        );
+        // What exporters write for "none" is none.
+        let unset = limit("<limit lower=\"0\" upper=\"0\" velocity=\"0\" effort=\"0\"/>");
+        let robot = parse_urdf("arm.urdf", &unset, &none).unwrap().robot;
+        assert!(robot.joints[1].limits.is_empty());
+        let given = limit("<limit lower=\"-0.5\" upper=\"0.5\" velocity=\"2\" effort=\"0\"/>");
+        let limits = parse_urdf("arm.urdf", &given, &none).unwrap().robot.joints[1].limits;
+        assert_eq!(limits.position, Some((-0.5, 0.5)));
+        assert_eq!(limits.velocity, Some(2.0));
+        // A negative collision radius.
+        let radius = ARM.replace(
+            "<link name=\"l2\">",
+            "<link name=\"l2\"><collision><geometry><cylinder radius=\"-0.1\" length=\"0.2\"/></geometry></collision>",
+        );
+        assert_eq!(
+            error(&radius, &none),
+            "arm.urdf:12:58: <link name=\"l2\">: <cylinder> radius is negative (-0.1 m)"
+        );
+        // No mass at all: a zero mass matrix, and forward dynamics NaN.
+        let inertial = |name: &str| {
+            let start = ARM
+                .find(&format!("<link name=\"{name}\"><inertial>"))
+                .unwrap();
+            let end = start + ARM[start..].find("</link>").unwrap() + "</link>".len();
+            ARM[start..end].to_owned()
+        };
+        let weightless = ARM
+            .replace(&inertial("l1"), "<link name=\"l1\"/>")
+            .replace(&inertial("l2"), "<link name=\"l2\"/>");
+        assert_eq!(
+            error(&weightless, &none),
+            "arm.urdf:1:1: the robot has no mass: no link the joints move (from `l1` on) has an <inertial> with mass or inertia, so its mass matrix is zero and forward dynamics has no solution"
+        );
+    }
+
+    #[test]
+    fn messages_say_what_the_value_is_and_how_to_mend_it() {
+        let none = UrdfOptions::default();
+        let short = ARM.replace("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"1e-10 0 0\"/>");
+        assert_eq!(
+            error(&short, &none),
+            "arm.urdf:5:28: <joint name=\"j1\">: the axis has length 1e-10, at most 1e-9, too short to trust its direction (`0.0000000001 0 0`); a moving joint needs a direction"
+        );
+        let dtd = format!("<?xml version=\"1.0\"?>\n<!DOCTYPE robot>\n{ARM}");
+        assert!(
+            error(&dtd, &none).starts_with("arm.urdf:2:1: the file has a DTD"),
+            "{}",
+            error(&dtd, &none)
+        );
+        let off_the_chain = |lock_hint| UrdfOptions {
+            tip: Some("l1".into()),
+            lock_hint,
+            ..UrdfOptions::default()
+        };
+        assert!(error(ARM, &off_the_chain(LockHint::CommandLine))
+            .ends_with("so lock it with `--lock JOINT=POSITION`"));
+        assert!(error(ARM, &off_the_chain(LockHint::RobotFile))
+            .ends_with("so lock it in the robot file (`locked:`)"));
     }
 
     #[test]

@@ -4,6 +4,7 @@
 //! spheres. Meshes, materials, transmissions and extension elements (`<gazebo>`,
 //! `<ros2_control>`) are never looked at.
 
+use super::positions::Positions;
 use crate::diagnostics::{KeyPath, Location, Problem};
 use crate::reading::half_unit_of_last_digit;
 use crate::robot::Inertia;
@@ -123,20 +124,87 @@ impl Document {
 /// Larger numbers are no physical robot's (as in robot files).
 const MAX_MAGNITUDE: f64 = 1e12;
 
+/// More attributes than this on one element are refused before roxmltree parses the file:
+/// it checks each attribute against the element's others, so 65 000 attributes on one
+/// element cost seconds. A URDF element has at most a dozen.
+const MAX_ATTRIBUTES: usize = 256;
+
+/// The first start tag with more than [`MAX_ATTRIBUTES`] attributes: where it starts and how
+/// many it has. One pass over the text; comments, CDATA, processing instructions and
+/// declarations are skipped, quoted values are not looked into.
+fn crowded_element(text: &str) -> Option<(usize, usize)> {
+    let bytes = text.as_bytes();
+    let skip_past = |from: usize, end: &str| {
+        text[from..]
+            .find(end)
+            .map_or(bytes.len(), |i| from + i + end.len())
+    };
+    let mut i = 0;
+    while let Some(offset) = text[i..].find('<') {
+        let start = i + offset;
+        let rest = &text[start..];
+        i = if rest.starts_with("<!--") {
+            skip_past(start, "-->")
+        } else if rest.starts_with("<![CDATA[") {
+            skip_past(start, "]]>")
+        } else if rest.starts_with("<?") {
+            skip_past(start, "?>")
+        } else if rest.starts_with("<!") || rest.starts_with("</") {
+            skip_past(start, ">")
+        } else {
+            let mut j = start + 1;
+            let mut attributes = 0;
+            while j < bytes.len() && bytes[j] != b'>' {
+                match bytes[j] {
+                    quote @ (b'"' | b'\'') => {
+                        j = bytes[j + 1..]
+                            .iter()
+                            .position(|&b| b == quote)
+                            .map_or(bytes.len(), |k| j + 1 + k);
+                    }
+                    b'=' => attributes += 1,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if attributes > MAX_ATTRIBUTES {
+                return Some((start, attributes));
+            }
+            j.min(bytes.len())
+        };
+    }
+    None
+}
+
 /// Reads the XML; every problem found is returned, each with its line and column.
-pub fn read(text: &str) -> Result<Document, Vec<Problem>> {
+pub fn read(text: &str, positions: &Positions) -> Result<Document, Vec<Problem>> {
+    if let Some((start, attributes)) = crowded_element(text) {
+        return Err(vec![located(
+            positions.location(start),
+            format!(
+                "an element with {attributes} attributes; at most {MAX_ATTRIBUTES} are read (a URDF element has a few)"
+            ),
+        )]);
+    }
     let document = roxmltree::Document::parse(text).map_err(|e| {
         let pos = e.pos();
-        vec![located(
-            Location {
+        let at = match e {
+            // roxmltree gives no position for these; the DTD is where the file says so.
+            roxmltree::Error::DtdDetected => positions.location(text.find("<!DOCTYPE").unwrap_or(0)),
+            _ => Location {
                 line: pos.row as usize,
                 column: pos.col as usize,
             },
-            format!("malformed XML: {}", xml_message(&e)),
-        )]
+        };
+        let message = match e {
+            roxmltree::Error::DtdDetected => "the file has a DTD (<!DOCTYPE ...>), which is not read (its entities could expand without bound); a URDF needs none: remove it".to_owned(),
+            _ => format!("malformed XML: {}", xml_message(&e)),
+        };
+        vec![located(at, message)]
     })?;
     let mut reader = Reader {
         document: &document,
+        positions,
         problems: Vec::new(),
     };
     let result = reader.robot();
@@ -165,6 +233,7 @@ pub fn located(at: Location, message: impl Into<String>) -> Problem {
 
 struct Reader<'a, 'input> {
     document: &'a roxmltree::Document<'input>,
+    positions: &'a Positions<'a>,
     problems: Vec<Problem>,
 }
 
@@ -184,11 +253,7 @@ impl<'a, 'input> Reader<'a, 'input> {
     }
 
     fn position(&self, byte: usize) -> Location {
-        let pos = self.document.text_pos_at(byte);
-        Location {
-            line: pos.row as usize,
-            column: pos.col as usize,
-        }
+        self.positions.location(byte)
     }
 
     fn problem(&mut self, node: Node, message: impl Into<String>) {
@@ -379,7 +444,16 @@ impl<'a, 'input> Reader<'a, 'input> {
             xz,
             yz,
         };
-        if complete {
+        if complete && mass == Some(0.0) && !inertia.is_zero() {
+            // The robot file's rule, so that what is read here can be written as one.
+            self.problem(
+                inertia_node,
+                format!(
+                    "{}: a massless link (mass 0) must have zero inertia; give its mass, or zero the inertia",
+                    describe(link)
+                ),
+            );
+        } else if complete {
             if let Some(why) = crate::robot::inertia_problem(&inertia, rounding) {
                 self.problem(
                     inertia_node,
@@ -405,24 +479,31 @@ impl<'a, 'input> Reader<'a, 'input> {
         for collision in link.children().filter(|c| c.has_tag_name("collision")) {
             let geometry = collision.children().find(|c| c.has_tag_name("geometry"))?;
             let shape = geometry.children().find(Node::is_element)?;
-            let positive = |v: Option<f64>| v.filter(|v| *v >= 0.0);
-            let read = |this: &mut Self, key: &str| {
-                shape
-                    .attribute(key)
-                    .and_then(|_| this.numbers::<1>(shape, key, [0.0]))
-                    .map(|[v]| v)
+            let tag = shape.tag_name().name();
+            // Absent: no capsule; negative: an error, not a shape quietly left out.
+            let read = |this: &mut Self, key: &str| -> Option<f64> {
+                shape.attribute(key)?;
+                let [v] = this.numbers::<1>(shape, key, [0.0])?;
+                if v < 0.0 {
+                    let at = this.attribute_at(shape, key);
+                    this.problems.push(located(
+                        at,
+                        format!("{}: <{tag}> {key} is negative ({v} m)", describe(link)),
+                    ));
+                }
+                (v >= 0.0).then_some(v)
             };
-            let shape = match shape.tag_name().name() {
+            let shape = match tag {
                 "cylinder" => Shape::Cylinder {
-                    radius: positive(read(self, "radius"))?,
-                    length: positive(read(self, "length"))?,
+                    radius: read(self, "radius")?,
+                    length: read(self, "length")?,
                 },
                 "capsule" => Shape::Capsule {
-                    radius: positive(read(self, "radius"))?,
-                    length: positive(read(self, "length"))?,
+                    radius: read(self, "radius")?,
+                    length: read(self, "length")?,
                 },
                 "sphere" => Shape::Sphere {
-                    radius: positive(read(self, "radius"))?,
+                    radius: read(self, "radius")?,
                 },
                 _ => return None,
             };
@@ -471,6 +552,11 @@ impl<'a, 'input> Reader<'a, 'input> {
                     *slot = Some(self.numbers::<1>(element, key, [0.0])?[0]);
                 }
             }
+            // URDF reads <limit> on revolute and prismatic joints only (exporters write
+            // `0 0` and velocity 0 on the others).
+            if matches!(kind, Some(JointType::Revolute | JointType::Prismatic)) {
+                self.check_limits(node, element, &limit);
+            }
         }
         let mut dynamics = [None; 2];
         if let Some(element) = self.child(node, "dynamics") {
@@ -501,6 +587,46 @@ impl<'a, 'input> Reader<'a, 'input> {
             dynamics,
             at: self.at(node),
         })
+    }
+
+    /// A range with lower above upper, or a negative velocity, is an error; lower equal to
+    /// upper and velocity 0 are "not given", as URDF exporters write it.
+    fn check_limits(
+        &mut self,
+        joint: Node<'a, 'input>,
+        element: Node<'a, 'input>,
+        limit: &[Option<f64>; 3],
+    ) {
+        if let [Some(lower), Some(upper), _] = *limit {
+            if lower > upper {
+                let at = self.attribute_at(element, "lower");
+                self.problems.push(located(
+                    at,
+                    format!(
+                        "{}: <limit> lower {lower} is above upper {upper}; write lower <= upper",
+                        describe(joint)
+                    ),
+                ));
+            }
+        }
+        if let Some(velocity) = limit[2].filter(|v| *v < 0.0) {
+            let at = self.attribute_at(element, "velocity");
+            self.problems.push(located(
+                at,
+                format!(
+                    "{}: <limit> velocity {velocity} is negative; write the largest speed, > 0",
+                    describe(joint)
+                ),
+            ));
+        }
+    }
+
+    /// Where an attribute's value starts (the element's start when it has no such attribute).
+    fn attribute_at(&self, node: Node, key: &str) -> Location {
+        match node.attribute_node(key) {
+            Some(attribute) => self.position(attribute.range_value().start),
+            None => self.at(node),
+        }
     }
 
     fn link_reference(&mut self, joint: Node<'a, 'input>, tag: &str) -> Option<String> {
