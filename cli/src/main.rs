@@ -192,7 +192,6 @@ fn main() -> ExitCode {
         } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
             let rows = identify::read(&loaded, &log, cutoff)?;
             payload::run(&loaded, &rows, &log, max_mass)
-                .map_err(|e| format!("{}: {e}", log.display()))
         }),
         Command::Convert {
             urdf,

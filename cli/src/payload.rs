@@ -12,7 +12,8 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 pub fn run(loaded: &Loaded, log: &Log, log_path: &Path, max_mass: f64) -> Result<String, String> {
-    let readings = log.wrench_readings()?;
+    let at_log = |e: String| format!("{}: {e}", log_path.display());
+    let readings = log.wrench_readings().map_err(at_log)?;
     // The rows dh identify refuses are refused here too, before any work.
     for k in 0..log.t.len() {
         SAMPLE_LIMITS
@@ -52,14 +53,15 @@ pub fn run(loaded: &Loaded, log: &Log, log_path: &Path, max_mass: f64) -> Result
         max_mass,
         ..EstimatorConfig::default()
     };
-    let mut estimator = PayloadEstimator::new(config, &Payload::NONE).map_err(|e| e.to_string())?;
+    let mut estimator =
+        PayloadEstimator::new(config, &Payload::NONE).map_err(|e| at_log(e.to_string()))?;
     for (regressor, residual) in &rows {
         let corrected: [f64; 6] = core::array::from_fn(|a| residual[a] - offset[a]);
         estimator
             .add_sample(regressor, &dh_core::Wrench::from_array(corrected))
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| at_log(e.to_string()))?;
     }
-    let estimate = estimator.estimate().map_err(|e| e.to_string())?;
+    let estimate = estimator.estimate().map_err(|e| at_log(e.to_string()))?;
     let p = estimate.payload.parameters();
     let names = [
         "m", "m cx", "m cy", "m cz", "Jxx", "Jxy", "Jxz", "Jyy", "Jyz", "Jzz",

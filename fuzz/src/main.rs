@@ -14,9 +14,14 @@
 //!   or cut, header names renamed, hostile cut-offs, another DOF); each refused with the
 //!   file's name and a line within it, or read whole with every value finite.
 //!
+//! - The `dh` command's arguments: random command lines with hostile values, device files, a
+//!   FIFO and inputs as `--out`, each run as a process: an error or success, never a panic, a
+//!   signal, a hang or an input overwritten.
+//!
 //! What it finds becomes a regression test (`tests/monitor_robustness.rs`,
 //! `model/tests/bounded_cost.rs`, `model/src/robot_file.rs`); the run fails on any finding.
 
+mod cli_args;
 mod log_files;
 mod monitor_streams;
 mod robot_files;
@@ -26,9 +31,11 @@ use clap::Parser;
 use std::time::{Duration, Instant};
 
 #[derive(Parser)]
-#[command(about = "Bounded-time fuzzing of robot files, URDFs, logs and monitor sample streams")]
+#[command(
+    about = "Bounded-time fuzzing of robot files, URDFs, logs, dh command lines and monitor sample streams"
+)]
 struct Args {
-    /// Seconds for each of the four fuzzers (they run at once, each on its own thread).
+    /// Seconds for each of the five fuzzers (they run at once, each on its own thread).
     #[arg(long, default_value_t = 30.0)]
     seconds: f64,
     /// Seed of the random mutations (the run is reproducible for a seed and a count).
@@ -39,10 +46,11 @@ struct Args {
 fn main() {
     let args = Args::parse();
     let budget = Duration::from_secs_f64(args.seconds.max(0.0));
-    // The four fuzzers at once, each for the budget of wall time: on two cores, each gets about
+    // The five fuzzers at once, each for the budget of wall time: on two cores, each gets about
     // half a core.
-    let (files, urdfs, logs, (streams, streams_elapsed)) = std::thread::scope(|scope| {
+    let (files, urdfs, logs, commands, (streams, streams_elapsed)) = std::thread::scope(|scope| {
         let files = scope.spawn(|| robot_files::run(budget, args.seed));
+        let commands = scope.spawn(|| cli_args::run(budget, args.seed));
         let urdfs = scope.spawn(|| urdf_files::run(budget, args.seed));
         let logs = scope.spawn(|| log_files::run(budget, args.seed));
         let started = Instant::now();
@@ -56,6 +64,9 @@ fn main() {
                 .join()
                 .unwrap_or_else(|p| std::panic::resume_unwind(p)),
             logs.join().unwrap_or_else(|p| std::panic::resume_unwind(p)),
+            commands
+                .join()
+                .unwrap_or_else(|p| std::panic::resume_unwind(p)),
             streams,
         )
     });
@@ -83,6 +94,16 @@ fn main() {
         logs.slowest.as_secs_f64() * 1e3,
         logs.findings.len()
     );
+    match &commands.skipped {
+        Some(why) => println!("dh command lines: none tried: {why}"),
+        None => println!(
+            "dh command lines: {} in {:.1} s ({} succeeded), {} findings",
+            commands.inputs,
+            commands.elapsed.as_secs_f64(),
+            commands.succeeded,
+            commands.findings.len()
+        ),
+    }
     println!(
         "monitor streams: {} sequences ({} samples) in {:.1} s, {} findings",
         streams.sequences,
@@ -95,6 +116,7 @@ fn main() {
         .into_iter()
         .chain(urdfs.findings)
         .chain(logs.findings)
+        .chain(commands.findings)
         .chain(streams.findings)
         .collect();
     for finding in findings.iter().take(10) {
