@@ -15,9 +15,9 @@ pub fn run(loaded: &Loaded, log: &Log, log_path: &Path, max_mass: f64) -> Result
     let at_log = |e: String| format!("{}: {e}", log_path.display());
     let readings = log.wrench_readings().map_err(at_log)?;
     // The rows dh identify refuses are refused here too, before any work.
-    for k in 0..log.t.len() {
+    for (k, reading) in readings.iter().enumerate() {
         SAMPLE_LIMITS
-            .check(&log.q[k], &log.qd[k], &log.qdd[k], &readings[k])
+            .check(&log.q[k], &log.qd[k], &log.qdd[k], reading)
             .map_err(|why| format!("{}:{}: {why}", log_path.display(), log.lines[k]))?;
     }
     let chain = Chain::new(&loaded.robot);
