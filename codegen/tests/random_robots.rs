@@ -82,7 +82,10 @@ proptest! {
                 };
                 let wrench: Vec<f64> = source.force.iter().chain(source.moment.iter()).copied().collect();
                 match function.row.name {
-                    "joint_torques" => close(&out, &source.joint_torques, "joint_torques")?,
+                    // The random files have no drives: their drive torques are the links'.
+                    "joint_torques" | "drive_torques" => {
+                        close(&out, &source.joint_torques, function.row.name)?
+                    }
                     "payload_regressor" => {
                         // base_wrench + Y p is the wrench with the payload.
                         let with = reference_with_payload(&chain, &q, qd, qdd, &pl);
