@@ -32,8 +32,8 @@ pub use chain::Chain;
 pub use diagnostics::FileError;
 pub use loading::{is_urdf, load_robot, Loaded};
 pub use newton_euler::{
-    inverse_dynamics, inverse_dynamics_with_payload, link_regressors, payload_regressor, reference,
-    reference_with_payload, Dynamics,
+    inverse_dynamics, inverse_dynamics_with_payload, joint_torque_regressors, link_regressors,
+    payload_regressor, reference, reference_with_payload, Dynamics,
 };
 pub use reading::MAX_JOINTS;
 pub use robot::{

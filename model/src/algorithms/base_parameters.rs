@@ -9,7 +9,7 @@
 //! that W pi = W_B beta with beta = pi_B + K pi_D: the base parameters.
 
 use crate::chain::Chain;
-use crate::newton_euler::link_regressors;
+use crate::newton_euler::{joint_torque_regressors, link_regressors};
 use crate::random::SplitMix;
 use crate::robot::Robot;
 use dh_core::inertia::PARAMETERS;
@@ -153,6 +153,16 @@ pub fn full_parameters(chain: &Chain) -> Vec<f64> {
 /// The full base-wrench regressor at one state: 6 rows, 10 * (N + 1) columns.
 pub fn full_regressor(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
     regressor_matrix(&link_regressors(chain, q, qd, qdd), |v| *v)
+}
+
+/// The full joint-torque regressor at one state: N rows (one per joint), 10 * (N + 1) columns
+/// in the layout of [`full_regressor`] (the base body's ten are zero): tau = Y pi.
+pub fn full_torque_regressor(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
+    let rows = joint_torque_regressors(chain, q, qd, qdd);
+    let bodies = chain.steps.len() + 1;
+    DMatrix::from_fn(rows.len(), PARAMETERS * bodies, |i, c| {
+        rows[i][c / PARAMETERS][c % PARAMETERS]
+    })
 }
 
 /// The 6 x 10 (N + 1) matrix of every body's regressor block, `value` reading one entry.

@@ -1,8 +1,10 @@
-//! The regressors: what the robot exerts on the sensor per unit of each body's ten inertial
-//! parameters, from the same forward pass as the recursion (the wrench is linear in them).
+//! The regressors: what the robot exerts on the sensor, and what each joint must apply, per
+//! unit of each body's ten inertial parameters, from the same forward pass as the recursion
+//! (the wrench and the joint torques are linear in them).
 
 use super::{forward_pass, FrameMotion};
 use crate::chain::{moved_parameters, Chain};
+use crate::robot::JointKind;
 use crate::scalar::{c, constant_matrix, constant_vector, cross, mat_vec, Scalar};
 use dh_core::inertia::{from_inertial_parameters, inertial_parameters, PARAMETERS};
 use nalgebra::{Matrix3, Vector3};
@@ -29,11 +31,30 @@ fn poses_in_sensor<S: Scalar>(
     poses
 }
 
+/// A frame's motion as the forward pass leaves it: `w`, `wd`, `vd` (gravity included) and
+/// `u` = skew(wd) + skew(w)^2.
+type Motion<'a, S> = (
+    &'a Vector3<S>,
+    &'a Vector3<S>,
+    &'a Vector3<S>,
+    &'a Matrix3<S>,
+);
+
 /// What a body fixed to a frame makes the robot exert on the sensor per unit of each of its
-/// ten parameters about the frame's origin (force, moment in {S}): the frame's motion (`w`,
-/// `wd`, `vd` with gravity, `u` = skew(wd) + skew(w)^2) and its pose in {S}.
+/// ten parameters about the frame's origin (force, moment in {S}): the frame's motion and its
+/// pose in {S}.
 fn body_columns<S: Scalar>(
-    (w, wd, vd, u): (&Vector3<S>, &Vector3<S>, &Vector3<S>, &Matrix3<S>),
+    motion: Motion<S>,
+    pose: &(Matrix3<S>, Vector3<S>),
+) -> [(Vector3<S>, Vector3<S>); PARAMETERS] {
+    // The robot pushes on the sensor with the opposite of what its bodies need.
+    body_needs(motion, pose).map(|(force, moment)| (-force, -moment))
+}
+
+/// The force and moment (about {S}'s origin, in {S}) that move a body fixed to a frame, per
+/// unit of each of its ten parameters about the frame's origin.
+fn body_needs<S: Scalar>(
+    (w, wd, vd, u): Motion<S>,
     (rotation, origin): &(Matrix3<S>, Vector3<S>),
 ) -> [(Vector3<S>, Vector3<S>); PARAMETERS] {
     let unit = |k: usize| Vector3::from_fn(|r, _| c::<S>(if r == k { 1.0 } else { 0.0 }));
@@ -55,12 +76,11 @@ fn body_columns<S: Scalar>(
             mat_vec(&e, wd) + cross(w, &mat_vec(&e, w)),
         ));
     }
-    // In {S}, negated: the robot pushes on the sensor with the opposite of what it needs.
     std::array::from_fn(|k| {
         let (f, n) = &columns[k];
         let force = mat_vec(rotation, f);
         let moment = mat_vec(rotation, n) + cross(origin, &force);
-        (-force, -moment)
+        (force, moment)
     })
 }
 
@@ -105,6 +125,54 @@ pub fn link_regressors<S: Scalar>(
         )));
     }
     blocks
+}
+
+/// The joint torques per unit of each body's ten parameters: `rows[i][b][k]` is what joint i
+/// (N*m, or N for a prismatic joint) must apply per unit of body b's parameter k, bodies and
+/// parameters as in [`link_regressors`] (the base body first, never moved by a joint: zero).
+/// Joint i carries every body from its own link out: the axis's share of the wrench each
+/// needs, `d . (M - p x F)` for a revolute joint turning about direction d through p (in {S},
+/// M about {S}'s origin), `d . F` for a prismatic one.
+pub fn joint_torque_regressors<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+) -> Vec<Vec<[S; PARAMETERS]>> {
+    let frames = forward_pass(chain, q, qd, qdd, |_, _| {});
+    let poses = poses_in_sensor(chain, &frames);
+    let needs: Vec<[(Vector3<S>, Vector3<S>); PARAMETERS]> = frames
+        .iter()
+        .zip(&poses[1..])
+        .map(|(frame, pose)| body_needs((&frame.w, &frame.wd, &frame.vd, &frame.u), pose))
+        .collect();
+    let bodies = frames.len() + 1;
+    let zero = || std::array::from_fn(|_| S::zero());
+    chain
+        .steps
+        .iter()
+        .enumerate()
+        .map(|(i, step)| {
+            // Joint i moves along z of the frame it leads into, through that frame's origin.
+            let (rotation, point) = &poses[i + 1];
+            let axis: Vector3<S> = rotation.column(2).into_owned();
+            let mut row: Vec<[S; PARAMETERS]> = (0..bodies).map(|_| zero()).collect();
+            for (j, body) in needs.iter().enumerate().skip(i) {
+                row[j + 1] = std::array::from_fn(|k| {
+                    let (force, moment) = &body[k];
+                    match step.kind {
+                        JointKind::Revolute => dot(&axis, &(moment - cross(point, force))),
+                        JointKind::Prismatic => dot(&axis, force),
+                    }
+                });
+            }
+            row
+        })
+        .collect()
+}
+
+fn dot<S: Scalar>(a: &Vector3<S>, b: &Vector3<S>) -> S {
+    a.x.clone() * b.x.clone() + a.y.clone() * b.y.clone() + a.z.clone() * b.z.clone()
 }
 
 /// What a payload adds to the base wrench per unit of each of its ten parameters: six rows
