@@ -20,9 +20,14 @@
 mod constrained;
 mod identifiability;
 mod square_root;
+pub mod torques;
 pub mod workflow;
 
 pub use identifiability::AXES;
+pub use torques::{
+    identify_torque_log, identify_torques, torque_prediction_rms, TorqueFit, TorqueIdentified,
+    TorqueLogIdentification, TorqueOptions, TorqueSample, SMOOTHING_GRID,
+};
 pub use workflow::{
     identify_log, residual_rms, residuals, LogIdentification, LogIdentificationConfig,
 };
@@ -593,21 +598,25 @@ fn physical_solution(
         equal_to: &equal_to,
         nominal: &nominal,
         free: &free,
+        nonnegative: &[],
     })?;
-    // The barrier keeps each body within a hair (1e-10 of its size) of the cone: onto it.
+    onto_possible(&nominal, &free, &mut solution.delta);
+    Ok(solution)
+}
+
+/// The barrier keeps each body within a hair (1e-10 of its size) of the cone: onto it.
+fn onto_possible(nominal: &[Vector], free: &[bool], delta: &mut DVector<f64>) {
     for (b, body) in nominal.iter().enumerate() {
         if free[b] {
-            let p = body + solution.delta.fixed_rows::<PER_LINK>(PER_LINK * b);
+            let p = body + delta.fixed_rows::<PER_LINK>(PER_LINK * b);
             if !dh_core::pseudo_inertia::physically_possible(&p) {
                 let onto = dh_core::pseudo_inertia::project(&p) - body;
-                solution
-                    .delta
+                delta
                     .fixed_rows_mut::<PER_LINK>(PER_LINK * b)
                     .copy_from(&onto);
             }
         }
     }
-    Ok(solution)
 }
 
 /// The robot with each identified body back in its link frame, and the joints whose link

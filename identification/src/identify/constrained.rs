@@ -1,7 +1,8 @@
 //! Physically consistent least squares: minimise 1/2 |D d - c|^2 + 1/2 |L d|^2 over the
 //! unknowns d (each body's ten parameters' change from the file, then free unknowns), subject
-//! to linear equalities E d = e (what is held) and every free body's pseudo-inertia positive
-//! semi-definite. A log-det barrier is followed down its central path by Newton steps (Wensing,
+//! to linear equalities E d = e (what is held), every free body's pseudo-inertia positive
+//! semi-definite, and some scalar unknowns non-negative (a drive's armature and friction;
+//! their barrier is -log of the value). A log-det barrier is followed down its central path by Newton steps (Wensing,
 //! Kim and Slotine's constraint, solved as an interior point would). Each Newton step is itself
 //! a least-squares problem, the data, the prior and the barrier's square root stacked, solved
 //! by QR: the barrier's Hessian tr(P^-1 E_k P^-1 E_l) is |C^-1 E C^-T|^2 with P = C C^T. So
@@ -13,6 +14,9 @@ use dh_core::inertia::PARAMETERS;
 use dh_core::pseudo_inertia::{coordinates, pseudo_inertia, Vector};
 use dh_model::base_parameters::independent_columns;
 use nalgebra::{Cholesky, DMatrix, DVector, Matrix4, U4};
+
+/// The hair by which a non-negative unknown whose file value is zero may dip below it.
+const SCALAR_MARGIN: f64 = 1e-12;
 
 /// Newton steps per barrier weight, and barrier weights, at most.
 const NEWTON_STEPS: usize = 60;
@@ -30,6 +34,8 @@ pub struct Problem<'a> {
     pub nominal: &'a [Vector],
     /// Whether each body is under the constraint (a held body is held by the equalities).
     pub free: &'a [bool],
+    /// Unknowns that must stay >= 0, each with its value at d = 0 (the file's).
+    pub nonnegative: &'a [(usize, f64)],
 }
 
 pub struct Solution {
@@ -79,8 +85,18 @@ struct Barrier {
     /// a rod) or beyond it by rounding, a hair (1e-10 of the body) or the file's own violation,
     /// so that the file is a strictly feasible start.
     bodies: Vec<(usize, f64)>,
+    /// (unknown, its value at d = 0 plus a margin): the barrier keeps the sum positive. The
+    /// margin is a hair where the file's value is zero (no friction in the file), so that the
+    /// file is a strictly feasible start.
+    scalars: Vec<(usize, f64)>,
     /// The pseudo-inertia of each parameter's unit vector (P is linear in the parameters).
     units: [Matrix4<f64>; PARAMETERS],
+}
+
+/// The barrier's terms at one d: each body's Cholesky factor and each scalar's value.
+struct Interior {
+    factors: Vec<Cholesky<f64, U4>>,
+    scalars: Vec<f64>,
 }
 
 impl Barrier {
@@ -101,8 +117,14 @@ impl Barrier {
                 (b, margin)
             })
             .collect();
+        let scalars = problem
+            .nonnegative
+            .iter()
+            .map(|&(k, value)| (k, if value > 0.0 { value } else { SCALAR_MARGIN }))
+            .collect();
         Barrier {
             bodies,
+            scalars,
             units: core::array::from_fn(|k| {
                 let mut unit = Vector::zeros();
                 unit[k] = 1.0;
@@ -117,20 +139,30 @@ impl Barrier {
         pseudo_inertia(&p) + Matrix4::identity() * margin
     }
 
-    /// The Cholesky factor of every body's relaxed pseudo-inertia, or `None` outside.
-    fn factors(&self, problem: &Problem, d: &DVector<f64>) -> Option<Vec<Cholesky<f64, U4>>> {
-        self.bodies
+    /// The Cholesky factor of every body's relaxed pseudo-inertia and every scalar's relaxed
+    /// value, or `None` outside.
+    fn interior(&self, problem: &Problem, d: &DVector<f64>) -> Option<Interior> {
+        let factors = self
+            .bodies
             .iter()
             .map(|&(b, margin)| self.matrix(problem, d, b, margin).cholesky())
-            .collect()
+            .collect::<Option<Vec<_>>>()?;
+        let scalars = self
+            .scalars
+            .iter()
+            .map(|&(k, start)| Some(start + d[k]).filter(|v| *v > 0.0))
+            .collect::<Option<Vec<_>>>()?;
+        Some(Interior { factors, scalars })
     }
 
-    /// -sum log det, from the factors.
-    fn value(factors: &[Cholesky<f64, U4>]) -> f64 {
-        factors
+    /// -sum log det - sum log value.
+    fn value(interior: &Interior) -> f64 {
+        let bodies: f64 = interior
+            .factors
             .iter()
             .map(|f| -2.0 * f.l().diagonal().iter().map(|v| v.ln()).sum::<f64>())
-            .sum()
+            .sum();
+        bodies - interior.scalars.iter().map(|v| v.ln()).sum::<f64>()
     }
 }
 
@@ -200,7 +232,10 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
         dh_core::pseudo_inertia::physically_possible(
             &(problem.nominal[body] + free_solution.fixed_rows::<PARAMETERS>(PARAMETERS * body)),
         )
-    });
+    }) && problem
+        .nonnegative
+        .iter()
+        .all(|&(k, value)| value + free_solution[k] >= 0.0);
     if possible {
         return Ok(Solution {
             delta: free_solution,
@@ -208,14 +243,14 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
         });
     }
     let mut d = particular;
-    let mut factors = barrier.factors(problem, &d).ok_or(
+    let mut interior = barrier.interior(problem, &d).ok_or(
         "the held parameters (a declared total mass, massless links) leave the file's bodies \
          physically impossible",
     )?;
     // The barrier's weight starts at the file's excess over the unconstrained optimum (per
     // unit of the barrier's degree) and falls until the gap it leaves, degree * mu, is a
     // millionth of a unit of chi-square (or of rounding, on noise-free data).
-    let degree = 4.0 * barrier.bodies.len() as f64;
+    let degree = 4.0 * barrier.bodies.len() as f64 + barrier.scalars.len() as f64;
     let optimum = quadratic(problem, &free_solution);
     let mut mu = ((quadratic(problem, &d) - optimum) / degree).max(1e-3);
     let gap = 1e-6f64.max(1e-12 * optimum);
@@ -225,12 +260,14 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
             let (mut a, mut b) = quadratic_rows(problem, &basis, &d);
             let root = mu.sqrt();
             let dim = basis.ncols();
-            let extra = PARAMETERS * barrier.bodies.len();
+            let extra = PARAMETERS * barrier.bodies.len() + barrier.scalars.len();
             let top = a.nrows();
             a = a.resize_vertically(top + extra, 0.0);
             b = b.resize_vertically(top + extra, 0.0);
             let identity = coordinates(&Matrix4::identity());
-            for (i, (&(body, _), factor)) in barrier.bodies.iter().zip(&factors).enumerate() {
+            for (i, (&(body, _), factor)) in
+                barrier.bodies.iter().zip(&interior.factors).enumerate()
+            {
                 let inverse_l = factor
                     .l()
                     .try_inverse()
@@ -245,6 +282,13 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
                 b.rows_mut(top + PARAMETERS * i, PARAMETERS)
                     .copy_from(&(identity * root));
             }
+            // A scalar's -mu log v: gradient -mu / v, curvature mu / v^2, as one row.
+            let below = top + PARAMETERS * barrier.bodies.len();
+            for (i, (&(k, _), value)) in barrier.scalars.iter().zip(&interior.scalars).enumerate() {
+                a.row_mut(below + i)
+                    .copy_from(&(basis.row(k) * (root / value)));
+                b[below + i] = root;
+            }
             let direction = &basis * least_squares_step(&a, &b);
             // The directional derivative of the objective along the step.
             let gradient_along = {
@@ -253,10 +297,16 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
                     .prior
                     .component_mul(&d)
                     .dot(&problem.prior.component_mul(&direction));
+                let logs: f64 = barrier
+                    .scalars
+                    .iter()
+                    .zip(&interior.scalars)
+                    .map(|(&(k, _), value)| direction[k] / value)
+                    .sum();
                 let log_det: f64 = barrier
                     .bodies
                     .iter()
-                    .zip(&factors)
+                    .zip(&interior.factors)
                     .map(|(&(body, _), factor)| {
                         let change = pseudo_inertia(
                             &direction
@@ -266,9 +316,9 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
                         (factor.inverse() * change).trace()
                     })
                     .sum();
-                data + prior - mu * log_det
+                data + prior - mu * (log_det + logs)
             };
-            let objective = quadratic(problem, &d) + mu * Barrier::value(&factors);
+            let objective = quadratic(problem, &d) + mu * Barrier::value(&interior);
             if -gradient_along <= 1e-3 * gap + 1e-13 * objective.abs() {
                 break;
             }
@@ -276,11 +326,11 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
             let mut accepted = false;
             while t > 1e-12 {
                 let candidate = &d + &direction * t;
-                if let Some(f) = barrier.factors(problem, &candidate) {
-                    let value = quadratic(problem, &candidate) + mu * Barrier::value(&f);
+                if let Some(next) = barrier.interior(problem, &candidate) {
+                    let value = quadratic(problem, &candidate) + mu * Barrier::value(&next);
                     if value <= objective + 0.25 * t * gradient_along {
                         d = candidate;
-                        factors = f;
+                        interior = next;
                         accepted = true;
                         break;
                     }
@@ -331,6 +381,7 @@ mod tests {
             equal_to: &DVector::zeros(0),
             nominal: &[nominal],
             free: &[true],
+            nonnegative: &[],
         };
         let solution = solve(&problem).unwrap();
         assert!(solution.barrier_steps.is_some());
@@ -375,6 +426,7 @@ mod tests {
             equal_to: &DVector::from_element(1, 0.25),
             nominal: &[nominal],
             free: &[true],
+            nonnegative: &[],
         };
         let solution = solve(&problem).unwrap();
         assert!((solution.delta[0] - 0.25).abs() < 1e-12);

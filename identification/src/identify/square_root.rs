@@ -63,7 +63,8 @@ pub(super) fn triangular_factor(a: &DMatrix<f64>) -> DMatrix<f64> {
     r
 }
 
-/// One axis's R over the columns offset, beta_1..beta_P, target.
+/// One channel's R over its columns, the target last: a sensor axis's (offset, beta_1..beta_P,
+/// target) or a joint's (its torque regressor's columns, target).
 pub(super) struct AxisFactor {
     pub r: DMatrix<f64>,
     pending: DMatrix<f64>,
@@ -71,7 +72,7 @@ pub(super) struct AxisFactor {
 }
 
 impl AxisFactor {
-    fn new(columns: usize) -> AxisFactor {
+    pub fn new(columns: usize) -> AxisFactor {
         AxisFactor {
             r: DMatrix::zeros(columns, columns),
             pending: DMatrix::zeros(FOLD_ROWS, columns),
@@ -79,7 +80,7 @@ impl AxisFactor {
         }
     }
 
-    fn push(&mut self, row: impl Iterator<Item = f64>) {
+    pub fn push(&mut self, row: impl Iterator<Item = f64>) {
         for (c, v) in row.enumerate() {
             self.pending[(self.filled, c)] = v;
         }
@@ -89,7 +90,7 @@ impl AxisFactor {
         }
     }
 
-    fn flush(&mut self) {
+    pub fn flush(&mut self) {
         if self.filled > 0 {
             let mut rows = self.pending.rows(0, self.filled).clone_owned();
             fold(&mut self.r, &mut rows);

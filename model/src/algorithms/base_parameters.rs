@@ -227,7 +227,7 @@ pub const BATCH: usize = 4;
 /// The order in which columns are offered: the inertia and the first moments across the
 /// axis (XX, XY, XZ, YZ, ZZ, MX, MY) from the flange in, then YY, MZ and M from the base out,
 /// so that (as in the classical regrouping) YY joins XX, and MZ and M join the link before.
-fn preference(bodies: usize) -> Vec<usize> {
+pub fn preference(bodies: usize) -> Vec<usize> {
     let mut order = Vec::with_capacity(PARAMETERS * bodies);
     for body in (0..bodies).rev() {
         order.extend([4, 5, 6, 8, 9, 1, 2].map(|k| PARAMETERS * body + k));
@@ -301,15 +301,26 @@ pub fn base_parameters(robot: &Robot) -> BaseParameters {
     let columns = PARAMETERS * bodies;
     let states = STATES.max(2 * columns / 6 + 8);
     let stacked = random_stacked_regressor(&chain, states, SEED);
+    combinations_of(&stacked, bodies, preference(bodies))
+}
+
+/// The independent columns of a regressor stacked over random states and every other column
+/// as their combination (`bodies` is recorded as is): zero columns are unseen, the rest are
+/// offered in `order` to [`independent_columns`]. Column indices past the bodies' 10 per body
+/// (a joint-torque regressor's drive terms) are kept as given.
+pub fn combinations_of(
+    stacked: &DMatrix<f64>,
+    bodies: usize,
+    order: impl IntoIterator<Item = usize>,
+) -> BaseParameters {
+    let columns = stacked.ncols();
     let norms: Vec<f64> = (0..columns).map(|k| stacked.column(k).norm()).collect();
     let largest = norms.iter().fold(0.0f64, |m, v| m.max(*v));
     let unseen: Vec<usize> = (0..columns)
         .filter(|&k| norms[k] <= 1e-12 * largest.max(f64::MIN_POSITIVE))
         .collect();
-    let offered = preference(bodies)
-        .into_iter()
-        .filter(|k| !unseen.contains(k));
-    let (kept, dependent) = independent_columns(&stacked, offered, INDEPENDENT);
+    let offered = order.into_iter().filter(|k| !unseen.contains(k));
+    let (kept, dependent) = independent_columns(stacked, offered, INDEPENDENT);
     // Each dependent column as a combination of the kept ones: W_B K = W_D.
     let w_b = DMatrix::from_columns(&kept.iter().map(|&k| stacked.column(k)).collect::<Vec<_>>());
     let qr = w_b.qr();

@@ -1,0 +1,534 @@
+//! Inertial parameters and drive terms identified from the joint (drive) torques.
+//!
+//! Each joint's torque is its links' dynamics plus its drive's armature and friction:
+//! `tau = Y(q, qd, qdd) pi + armature qdd + viscous qd + coulomb tanh(qd / smoothing) + offset`,
+//! linear in everything but the smoothing (`data.rs`). The fit follows the sensor path's steps
+//! with the joints as the channels:
+//!
+//! 1. The data, streamed into each joint's square-root information, what the file's model
+//!    leaves of the torque as the target; each joint's Coulomb column for every smoothing
+//!    candidate, so that the search needs no second pass.
+//! 2. Each joint's smoothing by a one-dimensional search over the candidates (the lowest
+//!    weighted residual of least squares over everything, the other joints' held), swept
+//!    over the joints twice, around the noise estimate.
+//! 3. Each joint weighed by its noise, estimated from what the fit leaves and iterated; what
+//!    the log does not excite apart is held (least squares) or left to the prior (the file).
+//! 4. The robot file: bodies under the prior and the pseudo-inertia constraint, armature,
+//!    viscous and Coulomb friction non-negative (the same barrier, scalar terms), no prior on
+//!    the drive terms (the file's are often absent, and the torques see them well).
+
+mod data;
+mod log;
+
+pub use data::{TorqueSample, SMOOTHING_GRID};
+pub use log::{identify_torque_log, TorqueLogIdentification};
+
+use super::{
+    bodies, identified_robot, onto_possible, prior_scales, subset_fit, IdentifiedBase, Prior, Seen,
+    SubsetFit, PER_LINK,
+};
+use data::{drive_index, file_theta, torque_parameters, TorqueData, LINEAR_DRIVE_TERMS};
+use dh_core::pseudo_inertia::Vector;
+use dh_model::base_parameters::{full_name, BaseParameters};
+use dh_model::chain::Chain;
+use dh_model::Robot;
+use nalgebra::{DMatrix, DVector};
+
+/// Rounds of noise estimation at most, and sweeps of the smoothing search.
+const NOISE_ROUNDS: usize = 8;
+const SMOOTHING_SWEEPS: usize = 2;
+
+/// How the torque fit runs.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TorqueOptions {
+    pub prior: Prior,
+    /// The torque noise per joint (N*m, N); `None`: estimated from what the fit leaves.
+    pub noise: Option<Vec<f64>>,
+}
+
+impl TorqueOptions {
+    pub fn validate(&self, joints: usize) -> Result<(), String> {
+        self.prior.validate()?;
+        if let Some(noise) = &self.noise {
+            if noise.len() != joints {
+                return Err(format!(
+                    "the torque noise needs one value per joint ({joints}), found {}",
+                    noise.len()
+                ));
+            }
+            if let Some(v) = noise.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+                return Err(format!(
+                    "the torque noise must be finite and > 0, found {v}"
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A fit as the joints see it: the combinations of theta (links and linear drive terms), and
+/// each joint's Coulomb friction with its smoothing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TorqueFit {
+    pub beta: Vec<f64>,
+    pub coulomb: Vec<f64>,
+    pub smoothing: Vec<f64>,
+}
+
+/// The result: the robot with identified links and drives.
+#[derive(Clone, Debug)]
+pub struct TorqueIdentified {
+    pub robot: Robot,
+    /// RMS per joint of `tau - predicted` over the samples: the file's model, the identified
+    /// robot, and plain least squares.
+    pub rms_before: Vec<f64>,
+    pub rms_after: Vec<f64>,
+    pub rms_least_squares: Vec<f64>,
+    pub file: TorqueFit,
+    pub identified: TorqueFit,
+    /// Unconstrained least squares of the identifiable subset, the rest at the file's values.
+    pub least_squares: TorqueFit,
+    /// The noise per joint that weighs the rows (estimated, or as given).
+    pub noise: Vec<f64>,
+    pub samples: usize,
+    /// Joints whose link is massless in the file and stays so.
+    pub massless: Vec<String>,
+    /// What the torques see: each combination of link parameters and linear drive terms, then
+    /// each joint's Coulomb friction (`coulomb3`).
+    pub parameters: Vec<IdentifiedBase>,
+    /// Full parameters the joints do not see at all (the base link's, some of the first
+    /// link's): they keep the file's values.
+    pub unseen: Vec<String>,
+    /// Condition number of the identifiable subset's weighted regressor, columns scaled to unit
+    /// norm.
+    pub condition_number: f64,
+    /// Newton steps under the constraints, when the least-squares solution with the prior
+    /// broke one; `None` when it broke none.
+    pub constrained: Option<usize>,
+}
+
+/// `M3`, `armature2`: a column of theta.
+fn theta_name(index: usize, bodies: usize) -> String {
+    let drives = PER_LINK * bodies;
+    if index < drives {
+        full_name(index)
+    } else {
+        let k = index - drives;
+        let joint = k / LINEAR_DRIVE_TERMS.len() + 1;
+        format!(
+            "{}{joint}",
+            LINEAR_DRIVE_TERMS[k % LINEAR_DRIVE_TERMS.len()]
+        )
+    }
+}
+
+/// `armature1 + ZZ1`: what a combination of theta is.
+fn formula(terms: &[(usize, f64)], bodies: usize) -> String {
+    let mut text = String::new();
+    for (i, &(k, a)) in terms.iter().enumerate() {
+        let name = theta_name(k, bodies);
+        let (sign, magnitude) = if a < 0.0 { ("-", -a) } else { ("+", a) };
+        let factor = if magnitude == 1.0 {
+            String::new()
+        } else {
+            format!("{} ", round_for_names(magnitude))
+        };
+        if i == 0 {
+            text = format!("{}{factor}{name}", if a < 0.0 { "-" } else { "" });
+        } else {
+            text += &format!(" {sign} {factor}{name}");
+        }
+    }
+    text
+}
+
+fn round_for_names(v: f64) -> String {
+    let text = format!("{v:.6}");
+    text.trim_end_matches('0').trim_end_matches('.').to_owned()
+}
+
+/// The noise per joint that what a fit leaves implies, floored far below any drive's.
+fn noise_of(squares: &[f64], count: usize, parameters: usize, floor: f64) -> Vec<f64> {
+    let freedom = (count as f64 - parameters as f64 / squares.len() as f64).max(1.0);
+    squares
+        .iter()
+        .map(|s| (s / freedom).sqrt().max(floor))
+        .collect()
+}
+
+/// What the fit works with at each step.
+struct Fitting<'a> {
+    data: &'a TorqueData,
+    coulomb_file: &'a [f64],
+}
+
+impl Fitting<'_> {
+    /// The weighted factor, the identifiable columns (Coulomb and drive terms offered first)
+    /// and their least-squares fit.
+    fn identifiable(
+        &self,
+        sigma: &[f64],
+        choice: &[usize],
+        drive_first: &[usize],
+    ) -> (DMatrix<f64>, Vec<usize>, SubsetFit) {
+        let factor = self.data.weighted(sigma, choice, self.coulomb_file);
+        let (p, n) = (self.data.base, self.coulomb_file.len());
+        let order = (p..p + n)
+            .chain(drive_first.iter().copied())
+            .chain((0..p).filter(|j| !drive_first.contains(j)));
+        let (columns, _) = super::identifiability::identifiable_columns(&factor, order);
+        let fit = subset_fit(&factor, &columns);
+        (factor, columns, fit)
+    }
+
+    /// Residual squares per joint of a least-squares solution over the factor's columns.
+    fn squares(&self, solution: &[f64], choice: &[usize]) -> Vec<f64> {
+        let p = self.data.base;
+        (0..self.coulomb_file.len())
+            .map(|i| {
+                let coulomb = self.coulomb_file[i] + solution[p + i];
+                self.data
+                    .residual_square(i, &solution[..p], coulomb, choice[i])
+            })
+            .collect()
+    }
+
+    /// Each joint's smoothing candidate in turn, the others held: the one whose least squares
+    /// over every column leaves the smallest weighted residual (the factor's last diagonal).
+    fn search_smoothing(&self, sigma: &[f64], choice: &mut [usize]) {
+        for _ in 0..SMOOTHING_SWEEPS {
+            for i in 0..choice.len() {
+                let mut best = (f64::INFINITY, choice[i]);
+                for g in 0..self.data.choices() {
+                    choice[i] = g;
+                    let factor = self.data.weighted(sigma, choice, self.coulomb_file);
+                    let last = factor.ncols() - 1;
+                    let residual = factor[(last, last)].abs();
+                    if residual < best.0 {
+                        best = (residual, g);
+                    }
+                }
+                choice[i] = best.1;
+            }
+        }
+    }
+
+    /// Noise re-estimated from the identifiable fit until it settles.
+    fn iterate_noise(
+        &self,
+        sigma: &mut Vec<f64>,
+        choice: &[usize],
+        drive_first: &[usize],
+        floor: f64,
+    ) {
+        for _ in 0..NOISE_ROUNDS {
+            let (_, columns, fit) = self.identifiable(sigma, choice, drive_first);
+            let squares = self.squares(&fit.solution, choice);
+            let next = noise_of(&squares, self.data.count, columns.len(), floor);
+            let change = next
+                .iter()
+                .zip(sigma.iter())
+                .fold(0.0f64, |m, (a, b)| m.max((a / b - 1.0).abs()));
+            *sigma = next;
+            if change < 1e-4 {
+                break;
+            }
+        }
+    }
+}
+
+/// Identifies every body's inertial parameters and every joint's drive (armature, viscous and
+/// Coulomb friction with its smoothing, offset) from contact-free joint torques.
+pub fn identify_torques<'a>(
+    robot: &Robot,
+    samples: impl IntoIterator<Item = TorqueSample<'a>>,
+    options: &TorqueOptions,
+) -> Result<TorqueIdentified, String> {
+    let n = robot.dof();
+    options.validate(n)?;
+    let chain = Chain::without_regrouping(robot);
+    let analysis = torque_parameters(&chain);
+    let bodies_count = n + 1;
+    let theta_file = file_theta(robot, &chain);
+    let beta_file = analysis.values(&theta_file);
+    let kept = analysis.kept();
+    let p = kept.len();
+    let coulomb_file: Vec<f64> = robot
+        .joints
+        .iter()
+        .map(|j| j.drive.friction.coulomb)
+        .collect();
+    let smoothing_file: Vec<f64> = robot
+        .joints
+        .iter()
+        .map(|j| j.drive.friction.smoothing)
+        .collect();
+    let candidates: Vec<Vec<f64>> = smoothing_file
+        .iter()
+        .map(|&s| std::iter::once(s).chain(SMOOTHING_GRID).collect())
+        .collect();
+    let data = TorqueData::accumulate(&chain, &kept, &beta_file, candidates, samples)?;
+    let count = data.count;
+    let fitting = Fitting {
+        data: &data,
+        coulomb_file: &coulomb_file,
+    };
+    // The file's model: no change, its Coulomb friction at its own smoothing.
+    let file_choice = vec![0; n];
+    let zero = vec![0.0; p];
+    let before: Vec<f64> = (0..n)
+        .map(|i| data.residual_square(i, &zero, coulomb_file[i], 0))
+        .collect();
+    let rms = |squares: &[f64]| -> Vec<f64> {
+        squares.iter().map(|s| (s / count as f64).sqrt()).collect()
+    };
+    let rms_before = rms(&before);
+    let floor = (1e-9 * rms_before.iter().fold(0.0f64, |m, v| m.max(*v))).max(1e-12);
+    // Linear drive terms among the combinations: offered before the links' parameters.
+    let drive_first: Vec<usize> = (0..p)
+        .filter(|&j| kept[j] >= PER_LINK * bodies_count)
+        .collect();
+    let mut sigma = options
+        .noise
+        .clone()
+        .unwrap_or_else(|| noise_of(&before, count, n, floor));
+    let mut choice = file_choice.clone();
+    for _ in 0..2 {
+        fitting.search_smoothing(&sigma, &mut choice);
+        if options.noise.is_none() {
+            fitting.iterate_noise(&mut sigma, &choice, &drive_first, floor);
+        }
+    }
+    let (factor, columns, fit) = fitting.identifiable(&sigma, &choice, &drive_first);
+    let smoothing: Vec<f64> = (0..n).map(|i| data.candidates[i][choice[i]]).collect();
+    let least_squares = TorqueFit {
+        beta: (0..p).map(|j| beta_file[j] + fit.solution[j]).collect(),
+        coulomb: (0..n)
+            .map(|i| coulomb_file[i] + fit.solution[p + i])
+            .collect(),
+        smoothing: smoothing.clone(),
+    };
+    let rms_least_squares = rms(&fitting.squares(&fit.solution, &choice));
+
+    let bodies = bodies(&chain);
+    let fixed: Vec<bool> = bodies.iter().map(|b| b.mass == 0.0).collect();
+    let solution = physical_solution(&PhysicalInputs {
+        factor: &factor,
+        analysis: &analysis,
+        bodies: &bodies,
+        fixed: &fixed,
+        theta_file: &theta_file,
+        coulomb_file: &coulomb_file,
+        prior: &options.prior,
+    })?;
+    let theta_count = theta_file.len();
+    let theta: Vec<f64> = (0..theta_count)
+        .map(|k| theta_file[k] + solution.delta[k])
+        .collect();
+    let coulomb: Vec<f64> = (0..n)
+        .map(|i| (coulomb_file[i] + solution.delta[theta_count + i]).max(0.0))
+        .collect();
+    let links = &theta[..PER_LINK * bodies_count];
+    let (mut identified_robot, massless) = identified_robot(robot, links, &fixed)?;
+    for (i, joint) in identified_robot.joints.iter_mut().enumerate() {
+        let linear = |term: usize| theta[drive_index(bodies_count, i, term)];
+        joint.drive.armature = linear(0).max(0.0);
+        joint.drive.friction.viscous = linear(1).max(0.0);
+        joint.drive.friction.offset = linear(2);
+        joint.drive.friction.coulomb = coulomb[i];
+        joint.drive.friction.smoothing = smoothing[i];
+    }
+    // The identified robot's own theta (the drive terms as written, clamped).
+    let theta_written = file_theta(&identified_robot, &chain_of(&identified_robot));
+    let beta_identified = analysis.values(&theta_written);
+    let identified = TorqueFit {
+        beta: beta_identified.clone(),
+        coulomb: coulomb.clone(),
+        smoothing: smoothing.clone(),
+    };
+    let delta_identified: Vec<f64> = beta_identified
+        .iter()
+        .zip(&beta_file)
+        .map(|(b, f)| b - f)
+        .collect();
+    let after: Vec<f64> = (0..n)
+        .map(|i| data.residual_square(i, &delta_identified, coulomb[i], choice[i]))
+        .collect();
+    let seen = |column: usize| match columns.contains(&column) {
+        true => Seen::Identified {
+            standard_deviation: fit.deviation[column],
+        },
+        false => Seen::NotExcited,
+    };
+    let mut parameters: Vec<IdentifiedBase> = analysis
+        .combinations
+        .iter()
+        .enumerate()
+        .map(|(j, terms)| IdentifiedBase {
+            formula: formula(terms, bodies_count),
+            file: beta_file[j],
+            identified: beta_identified[j],
+            least_squares: least_squares.beta[j],
+            seen: seen(j),
+        })
+        .collect();
+    parameters.extend((0..n).map(|i| IdentifiedBase {
+        formula: format!("coulomb{}", i + 1),
+        file: coulomb_file[i],
+        identified: coulomb[i],
+        least_squares: least_squares.coulomb[i],
+        seen: seen(p + i),
+    }));
+    Ok(TorqueIdentified {
+        robot: identified_robot,
+        rms_before,
+        rms_after: rms(&after),
+        rms_least_squares,
+        file: TorqueFit {
+            beta: beta_file,
+            coulomb: coulomb_file,
+            smoothing: smoothing_file,
+        },
+        identified,
+        least_squares,
+        noise: sigma,
+        samples: count,
+        massless,
+        parameters,
+        unseen: analysis
+            .unseen
+            .iter()
+            .map(|&k| theta_name(k, bodies_count))
+            .collect(),
+        condition_number: super::identifiability::condition_number(&factor, &columns),
+        constrained: solution.barrier_steps,
+    })
+}
+
+fn chain_of(robot: &Robot) -> Chain {
+    Chain::without_regrouping(robot)
+}
+
+/// What the physically consistent fit needs.
+struct PhysicalInputs<'a> {
+    factor: &'a DMatrix<f64>,
+    analysis: &'a BaseParameters,
+    bodies: &'a [dh_model::chain::BodyInertia],
+    fixed: &'a [bool],
+    theta_file: &'a [f64],
+    coulomb_file: &'a [f64],
+    prior: &'a Prior,
+}
+
+/// Every body's and drive term's change from the file: the weighted data through beta = K
+/// theta, the prior on the bodies, massless bodies held, each free body physically possible
+/// and armature, viscous and Coulomb friction non-negative.
+/// The change is theta's, then each joint's Coulomb friction's.
+fn physical_solution(inputs: &PhysicalInputs) -> Result<super::constrained::Solution, String> {
+    let factor = inputs.factor;
+    let theta_count = inputs.theta_file.len();
+    let n = inputs.coulomb_file.len();
+    let unknowns = theta_count + n;
+    let p = inputs.analysis.len();
+    let mut k_matrix = DMatrix::zeros(p, theta_count);
+    for (j, terms) in inputs.analysis.combinations.iter().enumerate() {
+        for &(index, a) in terms {
+            k_matrix[(j, index)] = a;
+        }
+    }
+    let mut data = DMatrix::zeros(factor.nrows(), unknowns);
+    data.columns_mut(0, theta_count)
+        .copy_from(&(factor.columns(0, p) * &k_matrix));
+    data.columns_mut(theta_count, n)
+        .copy_from(&factor.columns(p, n));
+    let target = factor.column(factor.ncols() - 1).clone_owned();
+    let mut prior = DVector::zeros(unknowns);
+    let mut rows: Vec<usize> = Vec::new();
+    for (b, body) in inputs.bodies.iter().enumerate() {
+        if inputs.fixed[b] {
+            rows.extend(PER_LINK * b..PER_LINK * (b + 1));
+            continue;
+        }
+        for (k, scale) in prior_scales(body, inputs.prior).iter().enumerate() {
+            prior[PER_LINK * b + k] = 1.0 / scale;
+        }
+    }
+    let equalities = DMatrix::from_fn(rows.len(), unknowns, |r, c| {
+        f64::from(u8::from(rows[r] == c))
+    });
+    let equal_to = DVector::zeros(rows.len());
+    let bodies = inputs.bodies.len();
+    let nominal: Vec<Vector> = (0..bodies)
+        .map(|b| Vector::from_column_slice(&inputs.theta_file[PER_LINK * b..PER_LINK * (b + 1)]))
+        .collect();
+    let free: Vec<bool> = inputs.fixed.iter().map(|f| !f).collect();
+    let mut nonnegative = Vec::new();
+    for i in 0..n {
+        for term in [0, 1] {
+            let k = drive_index(bodies, i, term);
+            nonnegative.push((k, inputs.theta_file[k]));
+        }
+        nonnegative.push((theta_count + i, inputs.coulomb_file[i]));
+    }
+    let mut solution = super::constrained::solve(&super::constrained::Problem {
+        data: &data,
+        target: &target,
+        prior: &prior,
+        equalities: &equalities,
+        equal_to: &equal_to,
+        nominal: &nominal,
+        free: &free,
+        nonnegative: &nonnegative,
+    })?;
+    onto_possible(&nominal, &free, &mut solution.delta);
+    Ok(solution)
+}
+
+/// RMS per joint of each fit's residual, `tau - predicted`, over `samples` (one pass): how
+/// well each predicts torques it was not fitted to.
+pub fn torque_prediction_rms<'a>(
+    robot: &Robot,
+    samples: impl IntoIterator<Item = TorqueSample<'a>>,
+    fits: &[&TorqueFit],
+) -> Result<Vec<Vec<f64>>, String> {
+    let n = robot.dof();
+    let chain = Chain::without_regrouping(robot);
+    let analysis = torque_parameters(&chain);
+    let kept = analysis.kept();
+    for fit in fits {
+        if fit.beta.len() != kept.len() || fit.coulomb.len() != n || fit.smoothing.len() != n {
+            return Err(format!(
+                "a fit of {} combinations and {} joints for a robot with {} and {n}",
+                fit.beta.len(),
+                fit.coulomb.len(),
+                kept.len()
+            ));
+        }
+    }
+    let mut squares = vec![vec![0.0; n]; fits.len()];
+    let mut count = 0usize;
+    for (index, sample) in samples.into_iter().enumerate() {
+        data::checked(index, &sample, n)?;
+        let e = data::extended_regressor(&chain, sample.q, sample.qd, sample.qdd);
+        for (fit, sums) in fits.iter().zip(&mut squares) {
+            for (i, sum) in sums.iter_mut().enumerate() {
+                let linear: f64 = kept
+                    .iter()
+                    .zip(&fit.beta)
+                    .map(|(&c, b)| e[(i, c)] * b)
+                    .sum();
+                let turn = fit.coulomb[i] * (sample.qd[i] / fit.smoothing[i]).tanh();
+                let residual = sample.tau[i] - linear - turn;
+                *sum += residual * residual;
+            }
+        }
+        count += 1;
+    }
+    if count == 0 {
+        return Err("no samples".into());
+    }
+    Ok(squares
+        .into_iter()
+        .map(|s| s.into_iter().map(|v| (v / count as f64).sqrt()).collect())
+        .collect())
+}

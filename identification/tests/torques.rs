@@ -1,0 +1,163 @@
+//! Identification from joint torques: a Panda off its file (masses +-5 %, centres of mass
+//! +-20 mm, inertias +-20 %) with drives of a real Panda's size, torques simulated by the
+//! reference recursion plus the drive law and read with noise; trained on 15 s of one
+//! excitation, judged on 6 s of another motion against the noise-free truth.
+
+use dh_identification::excitation::{design, Excitation, ExcitationConfig};
+use dh_identification::{identify_torques, torque_prediction_rms, TorqueOptions, TorqueSample};
+use dh_model::drive::drive_torque;
+use dh_model::{reference, Chain, Drive, Friction, Robot};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, Normal};
+
+/// The torque noise, N*m.
+const NOISE: f64 = 0.05;
+
+fn robot(file: &str) -> Robot {
+    Robot::from_path(format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+}
+
+/// The file's robot off by masses +-5 %, centres of mass +-20 mm and principal moments +-20 %
+/// (kept possible), with drives: Coulomb 0.3 to 1.3 N*m, viscous 0.03 to 0.2 N*m*s/rad,
+/// offsets +-0.05 N*m, armature 0.1 to 0.3 kg*m^2, smoothing 0.05 rad/s.
+fn perturbed(robot: &Robot, seed: u64) -> Robot {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut truth = robot.clone();
+    for joint in &mut truth.joints {
+        let link = &mut joint.link;
+        if link.mass > 0.0 {
+            link.mass *= 1.0 + rng.random_range(-0.05..0.05);
+            for k in 0..3 {
+                link.com[k] += rng.random_range(-0.02..0.02);
+            }
+            let original = link.inertia;
+            loop {
+                let mut inertia = original;
+                for v in [&mut inertia.xx, &mut inertia.yy, &mut inertia.zz] {
+                    *v *= 1.0 + rng.random_range(-0.2..0.2);
+                }
+                let (a, b, c) = (inertia.xx, inertia.yy, inertia.zz);
+                if a + b >= c && b + c >= a && a + c >= b {
+                    link.inertia = inertia;
+                    break;
+                }
+            }
+        }
+        joint.drive = Drive {
+            armature: rng.random_range(0.1..0.3),
+            friction: Friction {
+                viscous: rng.random_range(0.03..0.2),
+                coulomb: rng.random_range(0.3..1.3),
+                offset: rng.random_range(-0.05..0.05),
+                smoothing: 0.05,
+            },
+        };
+    }
+    truth
+}
+
+fn excitation(robot: &Robot, seed: u64) -> Excitation {
+    let config = ExcitationConfig {
+        candidates: 8,
+        states: 60,
+        seed,
+        ..ExcitationConfig::default()
+    };
+    design(robot, &config, |_| {}).unwrap().excitation
+}
+
+/// What the truth's drives apply at a state.
+fn torques(truth: &Robot, chain: &Chain, state: &[Vec<f64>; 3]) -> Vec<f64> {
+    let links = reference(chain, &state[0], &state[1], &state[2]).joint_torques;
+    links
+        .iter()
+        .zip(&truth.joints)
+        .enumerate()
+        .map(|(i, (tau, joint))| tau + drive_torque(&joint.drive, &state[1][i], &state[2][i]))
+        .collect()
+}
+
+fn samples<'a>(
+    states: &'a [[Vec<f64>; 3]],
+    tau: &'a [Vec<f64>],
+) -> impl Iterator<Item = TorqueSample<'a>> + 'a {
+    states.iter().zip(tau).map(|(s, tau)| TorqueSample {
+        q: &s[0],
+        qd: &s[1],
+        qdd: &s[2],
+        tau,
+    })
+}
+
+#[test]
+fn a_panda_and_its_drives_from_joint_torques() {
+    // 1 kHz in release; fewer rows in a debug build, which is slow at the regressor.
+    let rate = if cfg!(debug_assertions) {
+        250.0
+    } else {
+        1000.0
+    };
+    let file = robot("franka_panda.yaml");
+    let truth = perturbed(&file, 7);
+    let chain = Chain::new(&truth);
+    let (train, test) = (excitation(&file, 3), excitation(&file, 103));
+    let rows = |seconds: f64| (seconds * rate) as usize;
+    let training: Vec<[Vec<f64>; 3]> = (0..rows(15.0))
+        .map(|k| train.state(k as f64 / rate))
+        .collect();
+    let held_out: Vec<[Vec<f64>; 3]> = (0..rows(6.0))
+        .map(|k| test.state(k as f64 / rate))
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let normal = Normal::new(0.0, NOISE).unwrap();
+    let mut read = |states: &[[Vec<f64>; 3]]| -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+        let exact: Vec<Vec<f64>> = states.iter().map(|s| torques(&truth, &chain, s)).collect();
+        let noisy = exact
+            .iter()
+            .map(|t| t.iter().map(|v| v + normal.sample(&mut rng)).collect())
+            .collect();
+        (exact, noisy)
+    };
+    let (_, training_tau) = read(&training);
+    let (exact, noisy) = read(&held_out);
+    let found = identify_torques(
+        &file,
+        samples(&training, &training_tau),
+        &TorqueOptions::default(),
+    )
+    .unwrap();
+    // The identified file is a robot file with drives, and reads back as written.
+    let yaml = dh_model::robot_file::to_yaml(&found.robot, "identified", "test");
+    assert!(yaml.contains("drive:"), "{yaml}");
+    let back = Robot::from_str(&yaml).unwrap();
+    for (a, b) in back.joints.iter().zip(&found.robot.joints) {
+        assert!((a.drive.friction.coulomb - b.drive.friction.coulomb).abs() < 1e-9);
+    }
+    let fits = [&found.file, &found.identified, &found.least_squares];
+    let errors = torque_prediction_rms(&file, samples(&held_out, &exact), &fits).unwrap();
+    let readings = torque_prediction_rms(&file, samples(&held_out, &noisy), &fits).unwrap();
+    let report = format!(
+        "held-out RMS against the truth per joint\n file {:.4?}\n identified {:.4?}\n \
+         least squares {:.4?}\n of the readings, identified {:.4?}\n noise found {:.4?}\n \
+         smoothing {:?}",
+        errors[0], errors[1], errors[2], readings[1], found.noise, found.identified.smoothing
+    );
+    println!("{report}");
+    for i in 0..file.dof() {
+        assert!(errors[1][i] <= 0.5 * NOISE, "joint {}: {report}", i + 1);
+        assert!(
+            errors[1][i] <= 1.5 * errors[2][i].max(0.1 * NOISE),
+            "joint {}: {report}",
+            i + 1
+        );
+        assert!(readings[1][i] <= 1.15 * NOISE, "joint {}: {report}", i + 1);
+        // The noise is found.
+        assert!((found.noise[i] / NOISE - 1.0).abs() < 0.1, "{report}");
+        // The drive terms are non-negative where the law needs them so.
+        let d = &found.robot.joints[i].drive;
+        assert!(d.armature >= 0.0 && d.friction.viscous >= 0.0 && d.friction.coulomb >= 0.0);
+    }
+    // The file's model, without drives, misses the friction by far more than the noise.
+    assert!(errors[0].iter().all(|&e| e > 4.0 * NOISE), "{report}");
+}
