@@ -37,6 +37,30 @@ pub struct Options {
     pub total_mass: Option<f64>,
     pub cutoff: f64,
     pub plots: Option<PathBuf>,
+    pub from: Option<Source>,
+}
+
+/// What `dh identify` fits.
+#[derive(Clone, Copy, Debug, PartialEq, clap::ValueEnum)]
+pub enum Source {
+    /// The base sensor's readings fx..mz.
+    Sensor,
+    /// The joint torques tau1..tauN.
+    Torques,
+}
+
+/// What to fit: as asked, or what the log has; a log with both must choose (one fit
+/// explaining both at once is not implemented).
+fn source(log: &Log, asked: Option<Source>) -> Result<Source, String> {
+    match (asked, log.wrench.is_some(), log.tau.is_some()) {
+        (Some(source), _, _) => Ok(source),
+        (None, true, true) => Err(format!(
+            "the log has both the sensor's fx..mz and the joint torques tau1..tau{}: choose              what to fit with --from sensor or --from torques (one fit of both is not              implemented)",
+            log.q.first().map_or(0, Vec::len)
+        )),
+        (None, false, true) => Ok(Source::Torques),
+        (None, _, false) => Ok(Source::Sensor),
+    }
 }
 
 /// `--sigma` as six values per axis, or `None` to estimate them.
@@ -63,6 +87,15 @@ pub fn run(
         .chain(loaded.files.iter().map(PathBuf::as_path))
         .collect();
     crate::output::refuse_inputs(out, &inputs)?;
+    let spinner = ProgressBar::new_spinner();
+    spinner.set_message(format!("reading {}", log_path.display()));
+    let log = read(loaded, log_path, options.cutoff)?;
+    if source(&log, options.from).map_err(|e| format!("{}: {e}", log_path.display()))?
+        == Source::Torques
+    {
+        spinner.finish_and_clear();
+        return crate::identify_torques::run(loaded, &log, log_path, out, options);
+    }
     let config = LogIdentificationConfig {
         held_out: options.held_out,
         options: IdentifyOptions {
@@ -72,9 +105,6 @@ pub fn run(
         },
     };
     config.options.validate()?;
-    let spinner = ProgressBar::new_spinner();
-    spinner.set_message(format!("reading {}", log_path.display()));
-    let log = read(loaded, log_path, options.cutoff)?;
     spinner.set_message(format!("identifying from {} rows", log.t.len()));
     let result = identify_log(&loaded.robot, &log, &config)
         .map_err(|e| format!("{}: {e}", log_path.display()))?;
@@ -100,7 +130,7 @@ pub fn run(
 }
 
 /// A list, or "none".
-fn listed(items: &[String], separator: &str) -> String {
+pub fn listed(items: &[String], separator: &str) -> String {
     if items.is_empty() {
         "none".to_owned()
     } else {

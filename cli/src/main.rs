@@ -14,6 +14,7 @@ mod convert;
 mod excite;
 mod identify;
 mod identify_plots;
+mod identify_torques;
 mod output;
 mod payload;
 
@@ -71,11 +72,13 @@ enum Command {
         #[arg(long, value_enum, default_value_t = excite::Criterion::Condition)]
         criterion: excite::Criterion,
     },
-    /// Identify the robot's inertial parameters and the sensor's offset from a log; write the
-    /// identified robot file and report residuals on training and held-out rows.
+    /// Identify the robot's inertial parameters and the sensor's offset (from the sensor's
+    /// readings) or its drives (from the joint torques) from a log; write the identified robot
+    /// file and report residuals on training and held-out rows.
     Identify {
         robot: PathBuf,
-        /// CSV: t, q1..qN, fx, fy, fz, mx, my, mz, optionally qd1..qdN, qdd1..qddN.
+        /// CSV: t, q1..qN, the sensor's fx, fy, fz, mx, my, mz or the joint torques
+        /// tau1..tauN, optionally qd1..qdN, qdd1..qddN.
         log: PathBuf,
         #[arg(long)]
         out: PathBuf,
@@ -83,7 +86,8 @@ enum Command {
         #[arg(long, default_value_t = 0.25)]
         held_out: f64,
         /// The sensor's noise per sample: one value for every axis, two (forces in N, moments
-        /// in N*m) or six (fx..mz). Default: estimated from what the fit leaves, per axis.
+        /// in N*m) or six (fx..mz); from torques, one value for every joint or one per joint.
+        /// Default: estimated from what the fit leaves, per axis (joint).
         #[arg(long, value_delimiter = ',', num_args = 1..)]
         sigma: Vec<f64>,
         /// The robot's total mass, kg, if it was weighed: a base sensor cannot tell it from an
@@ -97,6 +101,10 @@ enum Command {
         /// and the RMS per axis, before and after.
         #[arg(long)]
         plots: Option<PathBuf>,
+        /// What to fit: the sensor's readings or the joint torques. Default: what the log has
+        /// (a log with both must choose).
+        #[arg(long, value_enum)]
+        from: Option<identify::Source>,
     },
     /// Estimate the payload (ten parameters about {N}, with uncertainties) from a log of the
     /// robot moving with it.
@@ -170,6 +178,7 @@ fn main() -> ExitCode {
             total_mass,
             cutoff,
             plots,
+            from,
         } => load(&robot, &UrdfOptions::default()).and_then(|loaded| {
             identify::run(
                 &loaded,
@@ -181,6 +190,7 @@ fn main() -> ExitCode {
                     total_mass,
                     cutoff,
                     plots,
+                    from,
                 },
             )
         }),

@@ -202,6 +202,30 @@ fn write_log(truth: &Robot, trajectory: &str, payload: Option<&dh_core::Payload>
     std::fs::write(path, out).unwrap();
 }
 
+/// A log of `truth`'s joint torques along `trajectory` (t, q, qd, qdd): the recursion plus
+/// drives of this robot's size (`truth`'s, set here), with 2 N*m of noise.
+fn write_torque_log(truth: &Robot, trajectory: &str, path: &Path) {
+    use rand_distr::{Distribution, Normal};
+    let chain = Chain::new(truth);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let noise = Normal::new(0.0, 2.0).unwrap();
+    let mut out = String::from("t,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,qdd1,qdd2,qdd3,qdd4,qdd5,qdd6,tau1,tau2,tau3,tau4,tau5,tau6\n");
+    for line in trajectory.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (q, qd, qdd) = (&v[1..7], &v[7..13], &v[13..19]);
+        let links = reference(&chain, q, qd, qdd).joint_torques;
+        let tau: Vec<String> = (0..6)
+            .map(|i| {
+                let drive = dh_model::drive::drive_torque(&truth.joints[i].drive, &qd[i], &qdd[i]);
+                (links[i] + drive + noise.sample(&mut rng)).to_string()
+            })
+            .collect();
+        let state: Vec<String> = v[1..19].iter().map(|x| x.to_string()).collect();
+        out += &format!("{},{},{}\n", v[0], state.join(","), tau.join(","));
+    }
+    std::fs::write(path, out).unwrap();
+}
+
 #[test]
 fn a_joint_locked_twice_is_an_error_naming_both() {
     let (ok, _, errors) = dh(&[
@@ -347,8 +371,18 @@ fn excite_identify_and_payload_from_logs() {
     let file = Robot::from_path(root().join("robots/kuka_kr1000.yaml")).unwrap();
     // The real robot: every link 3 % heavier than the file says.
     let mut truth = file.clone();
-    for joint in &mut truth.joints {
+    for (i, joint) in truth.joints.iter_mut().enumerate() {
         joint.link.mass *= 1.03;
+        // Drives for the torque log (the sensor's log does not see them).
+        joint.drive = dh_model::Drive {
+            armature: 2.0 + i as f64,
+            friction: dh_model::Friction {
+                viscous: 20.0,
+                coulomb: 30.0 + 5.0 * i as f64,
+                offset: 1.5,
+                smoothing: 0.05,
+            },
+        };
     }
     let log = dir.join("log.csv");
     let text = std::fs::read_to_string(&trajectory).unwrap();
@@ -438,39 +472,78 @@ fn excite_identify_and_payload_from_logs() {
         .unwrap();
     assert!((mass - 400.0).abs() < 0.5, "{report}");
     assert!(report.starts_with("Log: time steps 20.000 ms"), "{report}");
-    // A log of the joint torques alone is read, but both commands fit the sensor's readings.
+    // A log of the joint torques alone: `dh payload` needs the sensor, `dh identify` fits the
+    // links and the drives and writes a robot file with `drive:` that reads back.
     let torques = dir.join("torques.csv");
-    let mut torque_log = String::new();
-    for (k, line) in text.lines().enumerate() {
-        let tau = if k == 0 {
-            "tau1,tau2,tau3,tau4,tau5,tau6"
-        } else {
-            "1,2,3,4,5,6"
-        };
-        torque_log += &format!("{line},{tau}\n");
-    }
-    std::fs::write(&torques, torque_log).unwrap();
-    for command in [
-        vec![
-            "payload",
-            "robots/kuka_kr1000.yaml",
-            torques.to_str().unwrap(),
-        ],
-        vec![
-            "identify",
-            "robots/kuka_kr1000.yaml",
-            torques.to_str().unwrap(),
-            "--out",
-            identified.to_str().unwrap(),
-        ],
-    ] {
-        let (ok, _, errors) = dh(&command);
-        assert!(!ok);
-        assert!(
-            errors.contains("torques.csv: the log has no fx..mz columns"),
-            "{errors}"
+    write_torque_log(&truth, &text, &torques);
+    let (ok, _, errors) = dh(&[
+        "payload",
+        "robots/kuka_kr1000.yaml",
+        torques.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(
+        errors.contains("torques.csv: the log has no fx..mz columns"),
+        "{errors}"
+    );
+    let from_torques = dir.join("from_torques.yaml");
+    let (ok, report, errors) = dh(&[
+        "identify",
+        "robots/kuka_kr1000.yaml",
+        torques.to_str().unwrap(),
+        "--out",
+        from_torques.to_str().unwrap(),
+    ]);
+    assert!(ok, "{errors}");
+    assert!(
+        report.contains("Fitted: the joint torques tau1..tau6"),
+        "{report}"
+    );
+    let held_out = report
+        .lines()
+        .find(|l| l.contains("held out, identified"))
+        .unwrap();
+    let rms: Vec<f64> = held_out
+        .split_whitespace()
+        .skip(3)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    // The torque noise is 2 N*m: the identified model predicts the held-out end to about it.
+    assert!(rms.len() == 6 && rms.iter().all(|&r| r < 2.6), "{report}");
+    let written = std::fs::read_to_string(&from_torques).unwrap();
+    assert!(written.contains("drive:"), "{written}");
+    let back = Robot::from_path(&from_torques).unwrap();
+    for (joint, true_joint) in back.joints.iter().zip(&truth.joints) {
+        let (c, t) = (
+            joint.drive.friction.coulomb,
+            true_joint.drive.friction.coulomb,
         );
+        assert!((c - t).abs() < 0.2 * t, "{c} vs {t}\n{report}");
     }
+    let (ok, _, errors) = dh(&["check", from_torques.to_str().unwrap()]);
+    assert!(ok, "{errors}");
+    // A log with both the sensor and the torques must say which to fit.
+    let both = dir.join("both.csv");
+    let mut both_text = String::new();
+    let logged = std::fs::read_to_string(&log).unwrap();
+    let torque_text = std::fs::read_to_string(&torques).unwrap();
+    for (a, b) in logged.lines().zip(torque_text.lines()) {
+        let tau: Vec<&str> = b.split(',').skip(19).collect();
+        both_text += &format!("{a},{}\n", tau.join(","));
+    }
+    std::fs::write(&both, both_text).unwrap();
+    let (ok, _, errors) = dh(&[
+        "identify",
+        "robots/kuka_kr1000.yaml",
+        both.to_str().unwrap(),
+        "--out",
+        from_torques.to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(
+        errors.contains("--from sensor or --from torques"),
+        "{errors}"
+    );
     // An output over an input is refused, and the input is untouched.
     let before = std::fs::read_to_string(&log).unwrap();
     for over in [log.to_str().unwrap(), "robots/kuka_kr1000.yaml"] {

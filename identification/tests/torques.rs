@@ -140,8 +140,20 @@ fn a_panda_and_its_drives_from_joint_torques() {
     let report = format!(
         "held-out RMS against the truth per joint\n file {:.4?}\n identified {:.4?}\n \
          least squares {:.4?}\n of the readings, identified {:.4?}\n noise found {:.4?}\n \
-         smoothing {:?}",
-        errors[0], errors[1], errors[2], readings[1], found.noise, found.identified.smoothing
+         smoothing {:?}\n parameters {}, not excited {:?}",
+        errors[0],
+        errors[1],
+        errors[2],
+        readings[1],
+        found.noise,
+        found.identified.smoothing,
+        found.parameters.len(),
+        found
+            .parameters
+            .iter()
+            .filter(|p| p.standard_deviation().is_none())
+            .map(|p| p.formula.clone())
+            .collect::<Vec<_>>()
     );
     println!("{report}");
     for i in 0..file.dof() {

@@ -1,0 +1,198 @@
+//! `dh identify` on a log's joint torques: the links' inertial parameters and each joint's
+//! drive (armature, friction), a report of the residuals per joint before and after on the
+//! training part and on the held-out end, and the identified robot file (with `drive:`).
+
+use crate::identify::{listed, Options};
+use dh_identification::log::Log;
+use dh_identification::{identify_torque_log, Seen, TorqueLogIdentification, TorqueOptions};
+use dh_model::robot_file::to_yaml;
+use dh_model::Loaded;
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::Path;
+
+/// `--sigma` as one value per joint, or `None` to estimate them.
+fn noise(sigma: &[f64], joints: usize) -> Result<Option<Vec<f64>>, String> {
+    match sigma.len() {
+        0 => Ok(None),
+        1 => Ok(Some(vec![sigma[0]; joints])),
+        k if k == joints => Ok(Some(sigma.to_vec())),
+        k => Err(format!(
+            "--sigma takes one value or one per joint ({joints}) when fitting torques, found {k}"
+        )),
+    }
+}
+
+fn joints(values: &[f64]) -> String {
+    values
+        .iter()
+        .map(|v| format!("{v:9.4}"))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+pub fn run(
+    loaded: &Loaded,
+    log: &Log,
+    log_path: &Path,
+    out: &Path,
+    options: &Options,
+) -> Result<String, String> {
+    let n = loaded.robot.dof();
+    if options.total_mass.is_some() {
+        return Err(
+            "--total-mass is for the sensor's fit: the joint torques weigh the links themselves"
+                .into(),
+        );
+    }
+    if options.plots.is_some() {
+        return Err("--plots draws the sensor's residuals; it has no figures for a fit of the joint torques".into());
+    }
+    let torque_options = TorqueOptions {
+        noise: noise(&options.sigma, n)?,
+        ..TorqueOptions::default()
+    };
+    let result = identify_torque_log(&loaded.robot, log, options.held_out, &torque_options)
+        .map_err(|e| format!("{}: {e}", log_path.display()))?;
+    let description = format!(
+        "identified by `dh identify` from the joint torques of {} ({} rows trained, {} held out)",
+        log_path.display(),
+        result.training_rows,
+        result.held_out_rows
+    );
+    let name = format!("{}_identified", loaded.robot.name);
+    let text = to_yaml(&result.identified.robot, &name, &description);
+    crate::output::write_atomically(out, |file| {
+        (file.write_all(text.as_bytes())).map_err(|e| format!("{}: {e}", out.display()))
+    })?;
+    Ok(report(&result, log, out, options.sigma.is_empty()))
+}
+
+fn report(result: &TorqueLogIdentification, log: &Log, out: &Path, estimated: bool) -> String {
+    let id = &result.identified;
+    let n = id.noise.len();
+    let mut text = String::new();
+    let _ = writeln!(text, "Identified robot file: {}", out.display());
+    let _ = writeln!(
+        text,
+        "Fitted: the joint torques tau1..tau{n} (links and drives)"
+    );
+    let _ = writeln!(
+        text,
+        "Rows: {} for training, {} held out (the log's end); qd, qdd {:?}",
+        result.training_rows, result.held_out_rows, log.estimated
+    );
+    for note in log.notes() {
+        let _ = writeln!(text, "{note}");
+    }
+    let header: String = (1..=n)
+        .map(|i| format!("{:>10}", format!("joint{i}")))
+        .collect();
+    let _ = writeln!(
+        text,
+        "Noise per joint ({}):{}\n                               {}",
+        if estimated {
+            "estimated from what the fit leaves"
+        } else {
+            "as given"
+        },
+        header,
+        joints(&id.noise)
+    );
+    let _ = writeln!(text, "Residual RMS per joint (N*m, N)  {header}");
+    let mut rows = vec![
+        ("training, file model    ", &id.rms_before),
+        ("training, identified    ", &id.rms_after),
+        ("training, least squares ", &id.rms_least_squares),
+    ];
+    if result.held_out_rows > 0 {
+        rows.extend([
+            ("held out, file model    ", &result.held_out_before),
+            ("held out, identified    ", &result.held_out_after),
+            ("held out, least squares ", &result.held_out_least_squares),
+        ]);
+    }
+    for (label, values) in rows {
+        let _ = writeln!(text, "  {label}       {}", joints(values));
+    }
+    let _ = writeln!(
+        text,
+        "  (least squares: the identifiable subset fitted freely, no prior and no physical \
+         constraint: what the data allow)"
+    );
+    let _ = writeln!(
+        text,
+        "Drives identified (armature, viscous, Coulomb, smoothing, offset):"
+    );
+    for joint in &id.robot.joints {
+        let d = &joint.drive;
+        let f = &d.friction;
+        let _ = writeln!(
+            text,
+            "  {:<12} {:>10.5} {:>10.5} {:>10.5} {:>8} {:>10.5}",
+            joint.name, d.armature, f.viscous, f.coulomb, f.smoothing, f.offset
+        );
+    }
+    let identified = id
+        .parameters
+        .iter()
+        .filter(|p| p.standard_deviation().is_some())
+        .count();
+    let _ = writeln!(
+        text,
+        "Condition number of the identifiable subset ({identified} of {} parameters; columns scaled): {:.1}",
+        id.parameters.len(),
+        id.condition_number
+    );
+    match id.constrained {
+        Some(steps) => {
+            let _ = writeln!(text, "Physical consistency: the fit had an impossible body or a negative drive term; solved under the constraints ({steps} Newton steps)");
+        }
+        None => {
+            let _ = writeln!(
+                text,
+                "Physical consistency: every body of the fit is possible and every drive term non-negative"
+            );
+        }
+    }
+    let _ = writeln!(
+        text,
+        "Parameters the joints see ({}): file, identified, least squares, standard deviation from the data",
+        id.parameters.len()
+    );
+    for (k, b) in id.parameters.iter().enumerate() {
+        let spread = match &b.seen {
+            Seen::Identified { standard_deviation } => format!("{standard_deviation:>10.2e}"),
+            _ => "    held (not excited)".to_owned(),
+        };
+        let _ = writeln!(
+            text,
+            "  theta[{k}] = {:<60} {:>12.5} {:>12.5} {:>12.5} {spread}",
+            b.formula, b.file, b.identified, b.least_squares
+        );
+    }
+    let not_excited: Vec<String> = id
+        .parameters
+        .iter()
+        .filter(|b| b.seen == Seen::NotExcited)
+        .map(|b| b.formula.clone())
+        .collect();
+    let _ = writeln!(
+        text,
+        "Not excited by this log apart from the others (least squares keeps the file's values, the identified file the prior's; move more joints): {}",
+        listed(&not_excited, "; ")
+    );
+    let _ = writeln!(
+        text,
+        "Not identifiable (no joint moves them; they keep the file's values): {}",
+        id.unseen.join(", ")
+    );
+    if !id.massless.is_empty() {
+        let _ = writeln!(
+            text,
+            "Massless links kept massless: {}",
+            id.massless.join(", ")
+        );
+    }
+    text
+}
