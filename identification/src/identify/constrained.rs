@@ -433,4 +433,35 @@ mod tests {
         assert!((solution.delta[4] - 0.01).abs() < 1e-12);
         assert!(solution.barrier_steps.is_none());
     }
+
+    /// A non-negative scalar that the data pull below zero stops at zero; the body beside it,
+    /// possible and fixed by the data, is left where they have it.
+    #[test]
+    fn a_non_negative_scalar_stops_at_zero() {
+        let nominal = Vector::from([2.0, 0.0, 0.0, 0.0, 0.2, 0.0, 0.0, 0.2, 0.0, 0.3]);
+        let data = DMatrix::identity(PARAMETERS + 1, PARAMETERS + 1);
+        let mut target = DVector::zeros(PARAMETERS + 1);
+        target[0] = 0.1;
+        // The file's value 0.2, the data's 0.2 - 0.7 = -0.5.
+        target[PARAMETERS] = -0.7;
+        let problem = Problem {
+            data: &data,
+            target: &target,
+            prior: &DVector::zeros(PARAMETERS + 1),
+            equalities: &DMatrix::zeros(0, PARAMETERS + 1),
+            equal_to: &DVector::zeros(0),
+            nominal: &[nominal],
+            free: &[true],
+            nonnegative: &[(PARAMETERS, 0.2)],
+        };
+        let solution = solve(&problem).unwrap();
+        assert!(solution.barrier_steps.is_some());
+        let value = 0.2 + solution.delta[PARAMETERS];
+        assert!((0.0..1e-6).contains(&value), "{value}");
+        assert!(
+            (solution.delta[0] - 0.1).abs() < 1e-6,
+            "{}",
+            solution.delta[0]
+        );
+    }
 }

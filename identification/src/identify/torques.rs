@@ -19,20 +19,20 @@
 
 mod data;
 mod log;
+mod physical;
 
 pub use data::{TorqueSample, SMOOTHING_GRID};
 pub use log::{identify_torque_log, TorqueLogIdentification};
 
 use super::{
-    bodies, identified_robot, onto_possible, prior_scales, subset_fit, IdentifiedBase, Prior, Seen,
-    SubsetFit, PER_LINK,
+    bodies, identified_robot, subset_fit, IdentifiedBase, Prior, Seen, SubsetFit, PER_LINK,
 };
 use data::{drive_index, file_theta, torque_parameters, TorqueData, LINEAR_DRIVE_TERMS};
-use dh_core::pseudo_inertia::Vector;
-use dh_model::base_parameters::{full_name, BaseParameters};
+use dh_model::base_parameters::full_name;
 use dh_model::chain::Chain;
 use dh_model::Robot;
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DMatrix;
+use physical::{physical_solution, PhysicalInputs};
 
 /// Rounds of noise estimation at most, and sweeps of the smoothing search.
 const NOISE_ROUNDS: usize = 8;
@@ -312,16 +312,27 @@ pub fn identify_torques<'a>(
 
     let bodies = bodies(&chain);
     let fixed: Vec<bool> = bodies.iter().map(|b| b.mass == 0.0).collect();
+    // Drive terms the log does not excite have no prior to decide them: held at the file's.
+    let theta_count = theta_file.len();
+    let mut held_drives: Vec<usize> = (0..p)
+        .filter(|j| drive_first.contains(j) && !columns.contains(j))
+        .map(|j| kept[j])
+        .collect();
+    held_drives.extend(
+        (0..n)
+            .filter(|i| !columns.contains(&(p + i)))
+            .map(|i| theta_count + i),
+    );
     let solution = physical_solution(&PhysicalInputs {
         factor: &factor,
         analysis: &analysis,
         bodies: &bodies,
         fixed: &fixed,
+        held_drives: &held_drives,
         theta_file: &theta_file,
         coulomb_file: &coulomb_file,
         prior: &options.prior,
     })?;
-    let theta_count = theta_file.len();
     let theta: Vec<f64> = (0..theta_count)
         .map(|k| theta_file[k] + solution.delta[k])
         .collect();
@@ -409,81 +420,6 @@ fn chain_of(robot: &Robot) -> Chain {
     Chain::without_regrouping(robot)
 }
 
-/// What the physically consistent fit needs.
-struct PhysicalInputs<'a> {
-    factor: &'a DMatrix<f64>,
-    analysis: &'a BaseParameters,
-    bodies: &'a [dh_model::chain::BodyInertia],
-    fixed: &'a [bool],
-    theta_file: &'a [f64],
-    coulomb_file: &'a [f64],
-    prior: &'a Prior,
-}
-
-/// Every body's and drive term's change from the file: the weighted data through beta = K
-/// theta, the prior on the bodies, massless bodies held, each free body physically possible
-/// and armature, viscous and Coulomb friction non-negative.
-/// The change is theta's, then each joint's Coulomb friction's.
-fn physical_solution(inputs: &PhysicalInputs) -> Result<super::constrained::Solution, String> {
-    let factor = inputs.factor;
-    let theta_count = inputs.theta_file.len();
-    let n = inputs.coulomb_file.len();
-    let unknowns = theta_count + n;
-    let p = inputs.analysis.len();
-    let mut k_matrix = DMatrix::zeros(p, theta_count);
-    for (j, terms) in inputs.analysis.combinations.iter().enumerate() {
-        for &(index, a) in terms {
-            k_matrix[(j, index)] = a;
-        }
-    }
-    let mut data = DMatrix::zeros(factor.nrows(), unknowns);
-    data.columns_mut(0, theta_count)
-        .copy_from(&(factor.columns(0, p) * &k_matrix));
-    data.columns_mut(theta_count, n)
-        .copy_from(&factor.columns(p, n));
-    let target = factor.column(factor.ncols() - 1).clone_owned();
-    let mut prior = DVector::zeros(unknowns);
-    let mut rows: Vec<usize> = Vec::new();
-    for (b, body) in inputs.bodies.iter().enumerate() {
-        if inputs.fixed[b] {
-            rows.extend(PER_LINK * b..PER_LINK * (b + 1));
-            continue;
-        }
-        for (k, scale) in prior_scales(body, inputs.prior).iter().enumerate() {
-            prior[PER_LINK * b + k] = 1.0 / scale;
-        }
-    }
-    let equalities = DMatrix::from_fn(rows.len(), unknowns, |r, c| {
-        f64::from(u8::from(rows[r] == c))
-    });
-    let equal_to = DVector::zeros(rows.len());
-    let bodies = inputs.bodies.len();
-    let nominal: Vec<Vector> = (0..bodies)
-        .map(|b| Vector::from_column_slice(&inputs.theta_file[PER_LINK * b..PER_LINK * (b + 1)]))
-        .collect();
-    let free: Vec<bool> = inputs.fixed.iter().map(|f| !f).collect();
-    let mut nonnegative = Vec::new();
-    for i in 0..n {
-        for term in [0, 1] {
-            let k = drive_index(bodies, i, term);
-            nonnegative.push((k, inputs.theta_file[k]));
-        }
-        nonnegative.push((theta_count + i, inputs.coulomb_file[i]));
-    }
-    let mut solution = super::constrained::solve(&super::constrained::Problem {
-        data: &data,
-        target: &target,
-        prior: &prior,
-        equalities: &equalities,
-        equal_to: &equal_to,
-        nominal: &nominal,
-        free: &free,
-        nonnegative: &nonnegative,
-    })?;
-    onto_possible(&nominal, &free, &mut solution.delta);
-    Ok(solution)
-}
-
 /// RMS per joint of each fit's residual, `tau - predicted`, over `samples` (one pass): how
 /// well each predicts torques it was not fitted to.
 pub fn torque_prediction_rms<'a>(
@@ -531,4 +467,112 @@ pub fn torque_prediction_rms<'a>(
         .into_iter()
         .map(|s| s.into_iter().map(|v| (v / count as f64).sqrt()).collect())
         .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dh_model::drive::drive_torque;
+    use dh_model::newton_euler::reference;
+    use dh_model::parse_robot;
+
+    fn two_link() -> Robot {
+        let text = "name: arm\nconvention: modified\njoints:\n  - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, \
+             link: {mass: 12, com: [0.3, 0.02, 0.1], inertia: {xx: 0.5, yy: 0.6, zz: 0.4, xy: 0.01}}}\n  \
+             - {type: revolute, alpha: 90, a: 0.6, d: 0.1, theta: 0, \
+             link: {mass: 8, com: [0.25, 0, 0.05], inertia: {xx: 0.1, yy: 0.3, zz: 0.3}}}\n";
+        parse_robot("arm.yaml", text).unwrap()
+    }
+
+    /// Joint 2 held still: its armature and friction are not excited and keep the file's
+    /// (none), however the barrier runs. Joint 1's true viscous friction is negative (no real drive's): the fit
+    /// keeps it at zero, non-negative, and finds the rest of joint 1's drive.
+    #[test]
+    fn unexcited_drives_keep_the_file_and_friction_stays_non_negative() {
+        let file = two_link();
+        let mut truth = file.clone();
+        truth.joints[0].drive = dh_model::Drive {
+            armature: 0.2,
+            friction: dh_model::Friction {
+                viscous: -0.3,
+                coulomb: 1.5,
+                offset: 0.1,
+                smoothing: 0.02,
+            },
+        };
+        let chain = Chain::new(&truth);
+        let states: Vec<[Vec<f64>; 3]> = (0..800)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                [
+                    vec![1.3 * (0.7 * t).sin(), 0.4],
+                    vec![0.91 * (0.7 * t).cos(), 0.0],
+                    vec![-0.637 * (0.7 * t).sin(), 0.0],
+                ]
+            })
+            .collect();
+        // 0.01 N*m of noise (a uniform pseudo-random sequence of that RMS).
+        let mut random = dh_model::random::SplitMix(5);
+        let mut noise = || random.uniform(-1.0, 1.0) * 0.01 * 3f64.sqrt();
+        let tau: Vec<Vec<f64>> = states
+            .iter()
+            .map(|[q, qd, qdd]| {
+                let links = reference(&chain, q, qd, qdd).joint_torques;
+                (0..2)
+                    .map(|i| {
+                        let drive = drive_torque(&truth.joints[i].drive, &qd[i], &qdd[i]);
+                        links[i] + drive + noise()
+                    })
+                    .collect()
+            })
+            .collect();
+        let samples = states.iter().zip(&tau).map(|(s, tau)| TorqueSample {
+            q: &s[0],
+            qd: &s[1],
+            qdd: &s[2],
+            tau,
+        });
+        let found = identify_torques(&file, samples, &TorqueOptions::default()).unwrap();
+        // Joint 2's speed-dependent terms are held (its offset is seen: a constant torque).
+        let still = &found.robot.joints[1].drive;
+        for term in [
+            still.armature,
+            still.friction.viscous,
+            still.friction.coulomb,
+        ] {
+            assert!(term.abs() < 1e-12, "{still:?}");
+        }
+        assert_eq!(
+            still.friction.smoothing,
+            file.joints[1].drive.friction.smoothing
+        );
+        let d = &found.robot.joints[0].drive;
+        assert!(
+            d.friction.viscous >= 0.0 && d.friction.viscous < 1e-6,
+            "{d:?}"
+        );
+        assert!(found.constrained.is_some());
+        assert!((found.least_squares.coulomb[0] - 1.5).abs() < 1e-3);
+        assert!((d.friction.coulomb - 1.5).abs() < 0.3, "{d:?}");
+        assert_eq!(found.identified.smoothing[0], 0.02);
+        let not_excited: Vec<&str> = found
+            .parameters
+            .iter()
+            .filter(|p| p.seen == Seen::NotExcited)
+            .map(|p| p.formula.as_str())
+            .collect();
+        for held in ["armature2", "viscous2", "coulomb2"] {
+            assert!(not_excited.contains(&held), "{not_excited:?}");
+        }
+        // A sample of the wrong length is an error, not a panic.
+        let short = [0.0];
+        let bad = TorqueSample {
+            q: &short,
+            qd: &short,
+            qdd: &short,
+            tau: &short,
+        };
+        let error = identify_torques(&file, [bad], &TorqueOptions::default()).unwrap_err();
+        assert!(error.contains("sample 0"), "{error}");
+    }
 }
