@@ -20,8 +20,8 @@ fn robot(file: &str) -> Robot {
 
 /// The file's robot off by masses +-5 %, centres of mass +-20 mm and principal moments +-20 %
 /// (kept possible), with drives: Coulomb 0.3 to 1.3 N*m, viscous 0.03 to 0.2 N*m*s/rad,
-/// offsets +-0.05 N*m, armature 0.1 to 0.3 kg*m^2, smoothing 0.05 rad/s.
-fn perturbed(robot: &Robot, seed: u64) -> Robot {
+/// offsets +-0.05 N*m, armature 0.1 to 0.3 kg*m^2, and `smoothing` rad/s.
+fn perturbed(robot: &Robot, seed: u64, smoothing: f64) -> Robot {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut truth = robot.clone();
     for joint in &mut truth.joints {
@@ -50,7 +50,7 @@ fn perturbed(robot: &Robot, seed: u64) -> Robot {
                 viscous: rng.random_range(0.03..0.2),
                 coulomb: rng.random_range(0.3..1.3),
                 offset: rng.random_range(-0.05..0.05),
-                smoothing: 0.05,
+                smoothing,
             },
         };
     }
@@ -92,6 +92,16 @@ fn samples<'a>(
 
 #[test]
 fn a_panda_and_its_drives_from_joint_torques() {
+    identifies_a_panda(0.05);
+}
+
+/// Drives whose friction turns over a speed between two of the grid's (0.025, 0.032).
+#[test]
+fn a_smoothing_off_the_grid() {
+    identifies_a_panda(0.03);
+}
+
+fn identifies_a_panda(smoothing: f64) {
     // 1 kHz in release; fewer rows in a debug build, which is slow at the regressor.
     let rate = if cfg!(debug_assertions) {
         250.0
@@ -99,7 +109,7 @@ fn a_panda_and_its_drives_from_joint_torques() {
         1000.0
     };
     let file = robot("franka_panda.yaml");
-    let truth = perturbed(&file, 7);
+    let truth = perturbed(&file, 7, smoothing);
     let chain = Chain::new(&truth);
     let (train, test) = (excitation(&file, 3), excitation(&file, 103));
     let rows = |seconds: f64| (seconds * rate) as usize;

@@ -8,11 +8,11 @@
 //! 1. The data, streamed into each joint's square-root information, what the file's model
 //!    leaves of the torque as the target; each joint's Coulomb column for every smoothing
 //!    candidate, so that the search needs no second pass.
-//! 2. Each joint's smoothing by a one-dimensional search over the candidates (the lowest
-//!    weighted residual of least squares over everything, the other joints' held), swept
-//!    over the joints twice, around the noise estimate.
+//! 2. Each joint's smoothing by a one-dimensional search over the candidates: the lowest
+//!    residual of least squares over that joint's rows.
 //! 3. Each joint weighed by its noise, estimated from what the fit leaves and iterated; what
-//!    the log does not excite apart is held (least squares) or left to the prior (the file).
+//!    the log does not excite apart is held in least squares, and in the robot file left to
+//!    the prior (links) or held at the file's value (drive terms, which have no prior).
 //! 4. The robot file: bodies under the prior and the pseudo-inertia constraint, armature,
 //!    viscous and Coulomb friction non-negative (the same barrier, scalar terms), no prior on
 //!    the drive terms (the file's are often absent, and the torques see them well).
@@ -34,9 +34,8 @@ use dh_model::Robot;
 use nalgebra::DMatrix;
 use physical::{physical_solution, PhysicalInputs};
 
-/// Rounds of noise estimation at most, and sweeps of the smoothing search.
+/// Rounds of noise estimation at most.
 const NOISE_ROUNDS: usize = 8;
-const SMOOTHING_SWEEPS: usize = 2;
 
 /// How the torque fit runs.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -193,24 +192,22 @@ impl Fitting<'_> {
             .collect()
     }
 
-    /// Each joint's smoothing candidate in turn, the others held: the one whose least squares
-    /// over every column leaves the smallest weighted residual (the factor's last diagonal).
-    fn search_smoothing(&self, sigma: &[f64], choice: &mut [usize]) {
-        for _ in 0..SMOOTHING_SWEEPS {
-            for i in 0..choice.len() {
-                let mut best = (f64::INFINITY, choice[i]);
+    /// Each joint's smoothing candidate: the one whose least squares over that joint's rows
+    /// leaves the smallest residual (the first, the file's, where all leave the same: a joint
+    /// that does not move).
+    fn search_smoothing(&self) -> Vec<usize> {
+        (0..self.coulomb_file.len())
+            .map(|i| {
+                let mut best = (f64::INFINITY, 0);
                 for g in 0..self.data.choices() {
-                    choice[i] = g;
-                    let factor = self.data.weighted(sigma, choice, self.coulomb_file);
-                    let last = factor.ncols() - 1;
-                    let residual = factor[(last, last)].abs();
+                    let residual = self.data.channel_residual(i, g);
                     if residual < best.0 {
                         best = (residual, g);
                     }
                 }
-                choice[i] = best.1;
-            }
-        }
+                best.1
+            })
+            .collect()
     }
 
     /// Noise re-estimated from the identifiable fit until it settles.
@@ -274,7 +271,6 @@ pub fn identify_torques<'a>(
         coulomb_file: &coulomb_file,
     };
     // The file's model: no change, its Coulomb friction at its own smoothing.
-    let file_choice = vec![0; n];
     let zero = vec![0.0; p];
     let before: Vec<f64> = (0..n)
         .map(|i| data.residual_square(i, &zero, coulomb_file[i], 0))
@@ -292,12 +288,9 @@ pub fn identify_torques<'a>(
         .noise
         .clone()
         .unwrap_or_else(|| noise_of(&before, count, n, floor));
-    let mut choice = file_choice.clone();
-    for _ in 0..2 {
-        fitting.search_smoothing(&sigma, &mut choice);
-        if options.noise.is_none() {
-            fitting.iterate_noise(&mut sigma, &choice, &drive_first, floor);
-        }
+    let choice = fitting.search_smoothing();
+    if options.noise.is_none() {
+        fitting.iterate_noise(&mut sigma, &choice, &drive_first, floor);
     }
     let (factor, columns, fit) = fitting.identifiable(&sigma, &choice, &drive_first);
     let smoothing: Vec<f64> = (0..n).map(|i| data.candidates[i][choice[i]]).collect();
@@ -350,7 +343,10 @@ pub fn identify_torques<'a>(
         joint.drive.friction.smoothing = smoothing[i];
     }
     // The identified robot's own theta (the drive terms as written, clamped).
-    let theta_written = file_theta(&identified_robot, &chain_of(&identified_robot));
+    let theta_written = file_theta(
+        &identified_robot,
+        &Chain::without_regrouping(&identified_robot),
+    );
     let beta_identified = analysis.values(&theta_written);
     let identified = TorqueFit {
         beta: beta_identified.clone(),
@@ -414,10 +410,6 @@ pub fn identify_torques<'a>(
         condition_number: super::identifiability::condition_number(&factor, &columns),
         constrained: solution.barrier_steps,
     })
-}
-
-fn chain_of(robot: &Robot) -> Chain {
-    Chain::without_regrouping(robot)
 }
 
 /// RMS per joint of each fit's residual, `tau - predicted`, over `samples` (one pass): how

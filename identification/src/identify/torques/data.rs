@@ -21,8 +21,14 @@ use nalgebra::DMatrix;
 /// Drive terms linear in the torque, per joint, in theta's order after the bodies.
 pub const LINEAR_DRIVE_TERMS: [&str; 3] = ["armature", "viscous", "offset"];
 
-/// Smoothing speeds tried for each joint's Coulomb friction, rad/s (m/s), besides the file's.
-pub const SMOOTHING_GRID: [f64; 6] = [0.005, 0.01, 0.02, 0.05, 0.1, 0.2];
+/// Smoothing speeds tried for each joint's Coulomb friction, rad/s (m/s), besides the file's:
+/// the R10 series (ten steps a decade, 26 % apart) from 0.005 to 0.2. Coarser costs accuracy:
+/// a Panda whose drives turn over 0.03 rad/s, fitted from a grid a factor 2 to 2.5 apart
+/// (0.02, 0.05), misses held-out torques by up to 1.1 x the noise.
+pub const SMOOTHING_GRID: [f64; 17] = [
+    0.005, 0.0063, 0.008, 0.01, 0.0125, 0.016, 0.02, 0.025, 0.032, 0.04, 0.05, 0.063, 0.08, 0.1,
+    0.125, 0.16, 0.2,
+];
 
 /// Beyond these magnitudes a sample is no robot's: |q|, |qd|, |qdd|, |tau| (as the sensor
 /// path's limits).
@@ -146,6 +152,19 @@ impl TorqueData {
             return Err("no samples".into());
         }
         Ok(data)
+    }
+
+    /// What least squares over joint i's rows alone leaves (every column free, its Coulomb
+    /// column at candidate `choice`): the factor's last diagonal. A joint's smoothing shows in
+    /// its own torque; its own fit decides it without the other joints'.
+    pub fn channel_residual(&self, i: usize, choice: usize) -> f64 {
+        let r = &self.channels[i].r;
+        let last = r.ncols() - 1;
+        let columns: Vec<usize> = (0..self.base).chain([self.base + choice, last]).collect();
+        let picked = DMatrix::from_fn(r.nrows(), columns.len(), |row, k| r[(row, columns[k])]);
+        let factor = super::super::square_root::triangular_factor(&picked);
+        let end = columns.len() - 1;
+        factor[(end, end)].abs()
     }
 
     /// Smoothing candidates per joint.
