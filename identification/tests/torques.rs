@@ -4,9 +4,11 @@
 //! excitation, judged on 6 s of another motion against the noise-free truth.
 
 use dh_identification::excitation::{design, Excitation, ExcitationConfig};
-use dh_identification::{identify_torques, torque_prediction_rms, TorqueOptions, TorqueSample};
+use dh_identification::{
+    identify_torques, torque_prediction_rms, Seen, TorqueOptions, TorqueSample,
+};
 use dh_model::drive::drive_torque;
-use dh_model::{reference, Chain, Drive, Friction, Robot};
+use dh_model::{parse_robot, reference, Chain, Drive, Friction, Robot};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
@@ -182,4 +184,104 @@ fn identifies_a_panda(smoothing: f64) {
     }
     // The file's model, without drives, misses the friction by far more than the noise.
     assert!(errors[0].iter().all(|&e| e > 4.0 * NOISE), "{report}");
+}
+
+fn two_link() -> Robot {
+    let text = "name: arm\nconvention: modified\njoints:\n  - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, \
+         link: {mass: 12, com: [0.3, 0.02, 0.1], inertia: {xx: 0.5, yy: 0.6, zz: 0.4, xy: 0.01}}}\n  \
+         - {type: revolute, alpha: 90, a: 0.6, d: 0.1, theta: 0, \
+         link: {mass: 8, com: [0.25, 0, 0.05], inertia: {xx: 0.1, yy: 0.3, zz: 0.3}}}\n";
+    parse_robot("arm.yaml", text).unwrap()
+}
+
+/// Joint 2 held still: its armature and friction are not excited and keep the file's
+/// (none), however the barrier runs. Joint 1's true viscous friction is negative (no real drive's): the fit
+/// keeps it at zero, non-negative, and finds the rest of joint 1's drive.
+#[test]
+fn unexcited_drives_keep_the_file_and_friction_stays_non_negative() {
+    let file = two_link();
+    let mut truth = file.clone();
+    truth.joints[0].drive = Drive {
+        armature: 0.2,
+        friction: Friction {
+            viscous: -0.3,
+            coulomb: 1.5,
+            offset: 0.1,
+            smoothing: 0.02,
+        },
+    };
+    let chain = Chain::new(&truth);
+    let states: Vec<[Vec<f64>; 3]> = (0..800)
+        .map(|k| {
+            let t = k as f64 * 0.01;
+            [
+                vec![1.3 * (0.7 * t).sin(), 0.4],
+                vec![0.91 * (0.7 * t).cos(), 0.0],
+                vec![-0.637 * (0.7 * t).sin(), 0.0],
+            ]
+        })
+        .collect();
+    // 0.01 N*m of noise (a uniform pseudo-random sequence of that RMS).
+    let mut random = dh_model::random::SplitMix(5);
+    let mut noise = || random.uniform(-1.0, 1.0) * 0.01 * 3f64.sqrt();
+    let tau: Vec<Vec<f64>> = states
+        .iter()
+        .map(|[q, qd, qdd]| {
+            let links = reference(&chain, q, qd, qdd).joint_torques;
+            (0..2)
+                .map(|i| {
+                    let drive = drive_torque(&truth.joints[i].drive, &qd[i], &qdd[i]);
+                    links[i] + drive + noise()
+                })
+                .collect()
+        })
+        .collect();
+    let samples = states.iter().zip(&tau).map(|(s, tau)| TorqueSample {
+        q: &s[0],
+        qd: &s[1],
+        qdd: &s[2],
+        tau,
+    });
+    let found = identify_torques(&file, samples, &TorqueOptions::default()).unwrap();
+    // Joint 2's speed-dependent terms are held (its offset is seen: a constant torque).
+    let still = &found.robot.joints[1].drive;
+    for term in [
+        still.armature,
+        still.friction.viscous,
+        still.friction.coulomb,
+    ] {
+        assert!(term.abs() < 1e-12, "{still:?}");
+    }
+    assert_eq!(
+        still.friction.smoothing,
+        file.joints[1].drive.friction.smoothing
+    );
+    let d = &found.robot.joints[0].drive;
+    assert!(
+        d.friction.viscous >= 0.0 && d.friction.viscous < 1e-6,
+        "{d:?}"
+    );
+    assert!(found.constrained.is_some());
+    assert!((found.least_squares.coulomb[0] - 1.5).abs() < 1e-3);
+    assert!((d.friction.coulomb - 1.5).abs() < 0.3, "{d:?}");
+    assert_eq!(found.identified.smoothing[0], 0.02);
+    let not_excited: Vec<&str> = found
+        .parameters
+        .iter()
+        .filter(|p| p.seen == Seen::NotExcited)
+        .map(|p| p.formula.as_str())
+        .collect();
+    for held in ["armature2", "viscous2", "coulomb2"] {
+        assert!(not_excited.contains(&held), "{not_excited:?}");
+    }
+    // A sample of the wrong length is an error, not a panic.
+    let short = [0.0];
+    let bad = TorqueSample {
+        q: &short,
+        qd: &short,
+        qdd: &short,
+        tau: &short,
+    };
+    let error = identify_torques(&file, [bad], &TorqueOptions::default()).unwrap_err();
+    assert!(error.contains("sample 0"), "{error}");
 }

@@ -30,7 +30,7 @@ use super::{
 use data::{drive_index, file_theta, torque_parameters, TorqueData, LINEAR_DRIVE_TERMS};
 use dh_model::base_parameters::full_name;
 use dh_model::chain::Chain;
-use dh_model::Robot;
+use dh_model::{Friction, Robot};
 use nalgebra::DMatrix;
 use physical::{physical_solution, PhysicalInputs};
 
@@ -260,9 +260,17 @@ pub fn identify_torques<'a>(
         .iter()
         .map(|j| j.drive.friction.smoothing)
         .collect();
+    // A robot built in code may lack a usable smoothing (a file's is always > 0).
+    let usable = |s: f64| {
+        if s.is_finite() && s > 0.0 {
+            s
+        } else {
+            Friction::SMOOTHING
+        }
+    };
     let candidates: Vec<Vec<f64>> = smoothing_file
         .iter()
-        .map(|&s| std::iter::once(s).chain(SMOOTHING_GRID).collect())
+        .map(|&s| std::iter::once(usable(s)).chain(SMOOTHING_GRID).collect())
         .collect();
     let data = TorqueData::accumulate(&chain, &kept, &beta_file, candidates, samples)?;
     let count = data.count;
@@ -394,7 +402,7 @@ pub fn identify_torques<'a>(
         file: TorqueFit {
             beta: beta_file,
             coulomb: coulomb_file,
-            smoothing: smoothing_file,
+            smoothing: data.candidates.iter().map(|c| c[0]).collect(),
         },
         identified,
         least_squares,
@@ -459,112 +467,4 @@ pub fn torque_prediction_rms<'a>(
         .into_iter()
         .map(|s| s.into_iter().map(|v| (v / count as f64).sqrt()).collect())
         .collect())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use dh_model::drive::drive_torque;
-    use dh_model::newton_euler::reference;
-    use dh_model::parse_robot;
-
-    fn two_link() -> Robot {
-        let text = "name: arm\nconvention: modified\njoints:\n  - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, \
-             link: {mass: 12, com: [0.3, 0.02, 0.1], inertia: {xx: 0.5, yy: 0.6, zz: 0.4, xy: 0.01}}}\n  \
-             - {type: revolute, alpha: 90, a: 0.6, d: 0.1, theta: 0, \
-             link: {mass: 8, com: [0.25, 0, 0.05], inertia: {xx: 0.1, yy: 0.3, zz: 0.3}}}\n";
-        parse_robot("arm.yaml", text).unwrap()
-    }
-
-    /// Joint 2 held still: its armature and friction are not excited and keep the file's
-    /// (none), however the barrier runs. Joint 1's true viscous friction is negative (no real drive's): the fit
-    /// keeps it at zero, non-negative, and finds the rest of joint 1's drive.
-    #[test]
-    fn unexcited_drives_keep_the_file_and_friction_stays_non_negative() {
-        let file = two_link();
-        let mut truth = file.clone();
-        truth.joints[0].drive = dh_model::Drive {
-            armature: 0.2,
-            friction: dh_model::Friction {
-                viscous: -0.3,
-                coulomb: 1.5,
-                offset: 0.1,
-                smoothing: 0.02,
-            },
-        };
-        let chain = Chain::new(&truth);
-        let states: Vec<[Vec<f64>; 3]> = (0..800)
-            .map(|k| {
-                let t = k as f64 * 0.01;
-                [
-                    vec![1.3 * (0.7 * t).sin(), 0.4],
-                    vec![0.91 * (0.7 * t).cos(), 0.0],
-                    vec![-0.637 * (0.7 * t).sin(), 0.0],
-                ]
-            })
-            .collect();
-        // 0.01 N*m of noise (a uniform pseudo-random sequence of that RMS).
-        let mut random = dh_model::random::SplitMix(5);
-        let mut noise = || random.uniform(-1.0, 1.0) * 0.01 * 3f64.sqrt();
-        let tau: Vec<Vec<f64>> = states
-            .iter()
-            .map(|[q, qd, qdd]| {
-                let links = reference(&chain, q, qd, qdd).joint_torques;
-                (0..2)
-                    .map(|i| {
-                        let drive = drive_torque(&truth.joints[i].drive, &qd[i], &qdd[i]);
-                        links[i] + drive + noise()
-                    })
-                    .collect()
-            })
-            .collect();
-        let samples = states.iter().zip(&tau).map(|(s, tau)| TorqueSample {
-            q: &s[0],
-            qd: &s[1],
-            qdd: &s[2],
-            tau,
-        });
-        let found = identify_torques(&file, samples, &TorqueOptions::default()).unwrap();
-        // Joint 2's speed-dependent terms are held (its offset is seen: a constant torque).
-        let still = &found.robot.joints[1].drive;
-        for term in [
-            still.armature,
-            still.friction.viscous,
-            still.friction.coulomb,
-        ] {
-            assert!(term.abs() < 1e-12, "{still:?}");
-        }
-        assert_eq!(
-            still.friction.smoothing,
-            file.joints[1].drive.friction.smoothing
-        );
-        let d = &found.robot.joints[0].drive;
-        assert!(
-            d.friction.viscous >= 0.0 && d.friction.viscous < 1e-6,
-            "{d:?}"
-        );
-        assert!(found.constrained.is_some());
-        assert!((found.least_squares.coulomb[0] - 1.5).abs() < 1e-3);
-        assert!((d.friction.coulomb - 1.5).abs() < 0.3, "{d:?}");
-        assert_eq!(found.identified.smoothing[0], 0.02);
-        let not_excited: Vec<&str> = found
-            .parameters
-            .iter()
-            .filter(|p| p.seen == Seen::NotExcited)
-            .map(|p| p.formula.as_str())
-            .collect();
-        for held in ["armature2", "viscous2", "coulomb2"] {
-            assert!(not_excited.contains(&held), "{not_excited:?}");
-        }
-        // A sample of the wrong length is an error, not a panic.
-        let short = [0.0];
-        let bad = TorqueSample {
-            q: &short,
-            qd: &short,
-            qdd: &short,
-            tau: &short,
-        };
-        let error = identify_torques(&file, [bad], &TorqueOptions::default()).unwrap_err();
-        assert!(error.contains("sample 0"), "{error}");
-    }
 }
