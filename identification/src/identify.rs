@@ -1,4 +1,5 @@
-//! Inertial parameters identified from contact-free readings of the base sensor.
+//! Inertial parameters identified from contact-free readings of the base sensor (and, in
+//! `torques`, from the joint torques, with each joint's drive, on the same modules).
 //!
 //! The base wrench is linear in every body's mass m, first moment MS = m c and inertia J about
 //! its frame's origin (the form the recursion uses): W(q, qd, qdd) pi = W_B beta, with beta the

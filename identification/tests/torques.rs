@@ -1,7 +1,9 @@
 //! Identification from joint torques: a Panda off its file (masses +-5 %, centres of mass
 //! +-20 mm, inertias +-20 %) with drives of a real Panda's size, torques simulated by the
 //! reference recursion plus the drive law and read with noise; trained on 15 s of one
-//! excitation, judged on 6 s of another motion against the noise-free truth.
+//! excitation, judged on 6 s of another motion against the noise-free truth (drives turning
+//! over a smoothing on the search's grid and between two of its points). And a two-link arm
+//! with one joint held still: what the log cannot show of its drive keeps the file's.
 
 use dh_identification::excitation::{design, Excitation, ExcitationConfig};
 use dh_identification::{
