@@ -9,7 +9,7 @@
 //! that W pi = W_B beta with beta = pi_B + K pi_D: the base parameters.
 
 use crate::chain::Chain;
-use crate::newton_euler::link_regressors;
+use crate::newton_euler::{joint_torque_regressors, link_regressors};
 use crate::random::SplitMix;
 use crate::robot::Robot;
 use dh_core::inertia::PARAMETERS;
@@ -155,6 +155,16 @@ pub fn full_regressor(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMat
     regressor_matrix(&link_regressors(chain, q, qd, qdd), |v| *v)
 }
 
+/// The full joint-torque regressor at one state: N rows (one per joint), 10 * (N + 1) columns
+/// in the layout of [`full_regressor`] (the base body's ten are zero): tau = Y pi.
+pub fn full_torque_regressor(chain: &Chain, q: &[f64], qd: &[f64], qdd: &[f64]) -> DMatrix<f64> {
+    let rows = joint_torque_regressors(chain, q, qd, qdd);
+    let bodies = chain.steps.len() + 1;
+    DMatrix::from_fn(rows.len(), PARAMETERS * bodies, |i, c| {
+        rows[i][c / PARAMETERS][c % PARAMETERS]
+    })
+}
+
 /// The 6 x 10 (N + 1) matrix of every body's regressor block, `value` reading one entry.
 fn regressor_matrix<S>(blocks: &[[[S; PARAMETERS]; 6]], value: impl Fn(&S) -> f64) -> DMatrix<f64> {
     let mut w = DMatrix::zeros(6, PARAMETERS * blocks.len());
@@ -217,7 +227,7 @@ pub const BATCH: usize = 4;
 /// The order in which columns are offered: the inertia and the first moments across the
 /// axis (XX, XY, XZ, YZ, ZZ, MX, MY) from the flange in, then YY, MZ and M from the base out,
 /// so that (as in the classical regrouping) YY joins XX, and MZ and M join the link before.
-fn preference(bodies: usize) -> Vec<usize> {
+pub fn preference(bodies: usize) -> Vec<usize> {
     let mut order = Vec::with_capacity(PARAMETERS * bodies);
     for body in (0..bodies).rev() {
         order.extend([4, 5, 6, 8, 9, 1, 2].map(|k| PARAMETERS * body + k));
@@ -291,15 +301,26 @@ pub fn base_parameters(robot: &Robot) -> BaseParameters {
     let columns = PARAMETERS * bodies;
     let states = STATES.max(2 * columns / 6 + 8);
     let stacked = random_stacked_regressor(&chain, states, SEED);
+    combinations_of(&stacked, bodies, preference(bodies))
+}
+
+/// The independent columns of a regressor stacked over random states and every other column
+/// as their combination (`bodies` is recorded as is): zero columns are unseen, the rest are
+/// offered in `order` to [`independent_columns`]. Column indices past the bodies' 10 per body
+/// (a joint-torque regressor's drive terms) are kept as given.
+pub fn combinations_of(
+    stacked: &DMatrix<f64>,
+    bodies: usize,
+    order: impl IntoIterator<Item = usize>,
+) -> BaseParameters {
+    let columns = stacked.ncols();
     let norms: Vec<f64> = (0..columns).map(|k| stacked.column(k).norm()).collect();
     let largest = norms.iter().fold(0.0f64, |m, v| m.max(*v));
     let unseen: Vec<usize> = (0..columns)
         .filter(|&k| norms[k] <= 1e-12 * largest.max(f64::MIN_POSITIVE))
         .collect();
-    let offered = preference(bodies)
-        .into_iter()
-        .filter(|k| !unseen.contains(k));
-    let (kept, dependent) = independent_columns(&stacked, offered, INDEPENDENT);
+    let offered = order.into_iter().filter(|k| !unseen.contains(k));
+    let (kept, dependent) = independent_columns(stacked, offered, INDEPENDENT);
     // Each dependent column as a combination of the kept ones: W_B K = W_D.
     let w_b = DMatrix::from_columns(&kept.iter().map(|&k| stacked.column(k)).collect::<Vec<_>>());
     let qr = w_b.qr();
