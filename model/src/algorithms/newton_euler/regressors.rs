@@ -48,14 +48,24 @@ fn body_columns<S: Scalar>(
     pose: &(Matrix3<S>, Vector3<S>),
 ) -> [(Vector3<S>, Vector3<S>); PARAMETERS] {
     // The robot pushes on the sensor with the opposite of what its bodies need.
-    body_needs(motion, pose).map(|(force, moment)| (-force, -moment))
+    body_wrenches(motion, pose, true)
 }
 
 /// The force and moment (about {S}'s origin, in {S}) that move a body fixed to a frame, per
 /// unit of each of its ten parameters about the frame's origin.
 fn body_needs<S: Scalar>(
+    motion: Motion<S>,
+    pose: &(Matrix3<S>, Vector3<S>),
+) -> [(Vector3<S>, Vector3<S>); PARAMETERS] {
+    body_wrenches(motion, pose, false)
+}
+
+/// [`body_needs`], each negated where `on_sensor`. Negated as each is formed: the order in which
+/// the recorded graph's nodes are made decides the generated code's names.
+fn body_wrenches<S: Scalar>(
     (w, wd, vd, u): Motion<S>,
     (rotation, origin): &(Matrix3<S>, Vector3<S>),
+    on_sensor: bool,
 ) -> [(Vector3<S>, Vector3<S>); PARAMETERS] {
     let unit = |k: usize| Vector3::from_fn(|r, _| c::<S>(if r == k { 1.0 } else { 0.0 }));
     // Each parameter's force and moment at the frame's origin, in the frame.
@@ -80,7 +90,11 @@ fn body_needs<S: Scalar>(
         let (f, n) = &columns[k];
         let force = mat_vec(rotation, f);
         let moment = mat_vec(rotation, n) + cross(origin, &force);
-        (force, moment)
+        if on_sensor {
+            (-force, -moment)
+        } else {
+            (force, moment)
+        }
     })
 }
 
