@@ -221,7 +221,6 @@ pub mod defaults {
     }
 
     /// Column j of M is `torques(e_j) - gravity`: the robot at rest, joint j accelerating at 1.
-    #[allow(clippy::needless_range_loop)]
     pub fn mass_matrix<R: RobotDynamics<N> + ?Sized, const N: usize>(
         robot: &R,
         payload: Option<&Payload>,
@@ -231,13 +230,23 @@ pub mod defaults {
             Some(payload) => robot.gravity_torques_with_payload(q, payload),
             None => robot.gravity_torques(q),
         };
+        acceleration_columns(&gravity, |unit| torques(robot, payload, q, &[0.0; N], unit))
+    }
+
+    /// The symmetric matrix of the qdd coefficients of torques affine in qdd: column j is
+    /// `at_unit(e_j) - at_rest`, the lower triangle taken and mirrored.
+    #[allow(clippy::needless_range_loop)]
+    fn acceleration_columns<const N: usize>(
+        at_rest: &[f64; N],
+        at_unit: impl Fn(&[f64; N]) -> [f64; N],
+    ) -> [[f64; N]; N] {
         let mut m = [[0.0; N]; N];
         for j in 0..N {
             let mut unit = [0.0; N];
             unit[j] = 1.0;
-            let column = torques(robot, payload, q, &[0.0; N], &unit);
+            let column = at_unit(&unit);
             for i in j..N {
-                m[i][j] = column[i] - gravity[i];
+                m[i][j] = column[i] - at_rest[i];
                 m[j][i] = m[i][j];
             }
         }
@@ -311,7 +320,6 @@ pub mod defaults {
 
     /// `drive_torques` is affine in qdd: its columns at rest less its value at `qdd = 0` are
     /// M + diag(armature), and `drive_torques(q, qd, 0)` is the bias with friction.
-    #[allow(clippy::needless_range_loop)]
     pub fn drive_forward_dynamics<R: RobotDynamics<N> + ?Sized, const N: usize>(
         robot: &R,
         payload: Option<&Payload>,
@@ -321,16 +329,7 @@ pub mod defaults {
     ) -> [f64; N] {
         let zero = [0.0; N];
         let at_rest = drive(robot, payload, q, &zero, &zero);
-        let mut m = [[0.0; N]; N];
-        for j in 0..N {
-            let mut unit = [0.0; N];
-            unit[j] = 1.0;
-            let column = drive(robot, payload, q, &zero, &unit);
-            for i in j..N {
-                m[i][j] = column[i] - at_rest[i];
-                m[j][i] = m[i][j];
-            }
-        }
+        let m = acceleration_columns(&at_rest, |unit| drive(robot, payload, q, &zero, unit));
         let bias = drive(robot, payload, q, qd, &zero);
         let rhs: [f64; N] = core::array::from_fn(|i| tau[i] - bias[i]);
         crate::ldl::solve_ldl(&m, &rhs)
