@@ -7,7 +7,7 @@ use dh_identification::{
     identify_log, IdentifyOptions, LogIdentification, LogIdentificationConfig, Prior, Seen,
 };
 use dh_model::robot_file::to_yaml;
-use dh_model::{read_text, Loaded};
+use dh_model::{read_text, Loaded, Robot};
 use indicatif::ProgressBar;
 use std::fmt::Write as _;
 use std::io::Write as _;
@@ -61,7 +61,9 @@ fn source(log: &Log, asked: Option<Source>) -> Result<Source, String> {
     match (asked, log.wrench.is_some(), log.tau.is_some()) {
         (Some(source), _, _) => Ok(source),
         (None, true, true) => Err(format!(
-            "the log has both the sensor's fx..mz and the joint torques tau1..tau{}: choose              what to fit with --from sensor or --from torques (one fit of both is not              implemented)",
+            "the log has both the sensor's fx..mz and the joint torques tau1..tau{}: choose \
+             what to fit with --from sensor or --from torques (one fit of both is not \
+             implemented)",
             log.q.first().map_or(0, Vec::len)
         )),
         (None, false, true) => Ok(Source::Torques),
@@ -115,24 +117,65 @@ pub fn run(
     let result = identify_log(&loaded.robot, &log, &config)
         .map_err(|e| format!("{}: {e}", log_path.display()))?;
     spinner.finish_and_clear();
-    let robot = &result.identified.robot;
-    let description = format!(
-        "identified by `dh identify` from {} ({} rows trained, {} held out)",
-        log_path.display(),
-        result.training_rows,
-        result.held_out_rows
-    );
-    let name = format!("{}_identified", loaded.robot.name);
-    let text = to_yaml(robot, &name, &description);
-    crate::output::write_atomically(out, |file| {
-        (file.write_all(text.as_bytes())).map_err(|e| format!("{}: {e}", out.display()))
-    })?;
+    write_identified(
+        loaded,
+        &result.identified.robot,
+        &format!(
+            "{} ({} rows trained, {} held out)",
+            log_path.display(),
+            result.training_rows,
+            result.held_out_rows
+        ),
+        out,
+    )?;
     let mut text = report(&result, &log, out, options.sigma.is_empty());
     if let Some(dir) = &options.plots {
         let written = crate::identify_plots::write_figures(dir, &loaded.robot, &result, &log)?;
         let _ = writeln!(text, "Figures: {}", written.join(", "));
     }
     Ok(text)
+}
+
+/// Writes `robot` to `out` as `<name>_identified`, "identified by `dh identify` from" `from`.
+pub fn write_identified(
+    loaded: &Loaded,
+    robot: &Robot,
+    from: &str,
+    out: &Path,
+) -> Result<(), String> {
+    let name = format!("{}_identified", loaded.robot.name);
+    let text = to_yaml(
+        robot,
+        &name,
+        &format!("identified by `dh identify` from {from}"),
+    );
+    crate::output::write_atomically(out, |file| {
+        (file.write_all(text.as_bytes())).map_err(|e| format!("{}: {e}", out.display()))
+    })
+}
+
+/// The residual table's rows, each model's on the training part and, where there is one, on
+/// the held-out part (the file model, the identified robot, least squares), with the note on
+/// least squares; `values` writes a row's numbers after `indent`.
+pub fn residual_rows<V: ?Sized>(
+    text: &mut String,
+    indent: &str,
+    training: [&V; 3],
+    held_out: Option<[&V; 3]>,
+    values: impl Fn(&V) -> String,
+) {
+    let models = ["file model    ", "identified    ", "least squares "];
+    let parts = std::iter::once(("training", training)).chain(held_out.map(|h| ("held out", h)));
+    for (part, rows) in parts {
+        for (model, row) in models.iter().zip(rows) {
+            let _ = writeln!(text, "  {part}, {model}{indent}{}", values(row));
+        }
+    }
+    let _ = writeln!(
+        text,
+        "  (least squares: the identifiable subset fitted freely, no prior and no physical \
+         constraint: what the data allow)"
+    );
 }
 
 /// A list, or "none".
@@ -170,25 +213,20 @@ fn report(result: &LogIdentification, log: &Log, out: &Path, estimated: bool) ->
         text,
         "Residual RMS per axis (N, N*m)        fx        fy        fz        mx        my        mz"
     );
-    let mut rows = vec![
-        ("training, file model    ", &result.training_before),
-        ("training, identified    ", &result.training_after),
-        ("training, least squares ", &id.rms_least_squares),
-    ];
-    if result.held_out_rows > 0 {
-        rows.extend([
-            ("held out, file model    ", &result.held_out_before),
-            ("held out, identified    ", &result.held_out_after),
-            ("held out, least squares ", &result.held_out_least_squares),
-        ]);
-    }
-    for (label, values) in rows {
-        let _ = writeln!(text, "  {label}  {}", axes(values));
-    }
-    let _ = writeln!(
-        text,
-        "  (least squares: the identifiable subset fitted freely, no prior and no physical \
-         constraint: what the data allow)"
+    residual_rows(
+        &mut text,
+        "  ",
+        [
+            &result.training_before,
+            &result.training_after,
+            &id.rms_least_squares,
+        ],
+        (result.held_out_rows > 0).then_some([
+            &result.held_out_before,
+            &result.held_out_after,
+            &result.held_out_least_squares,
+        ]),
+        axes,
     );
     let _ = writeln!(
         text,

@@ -2,13 +2,11 @@
 //! drive (armature, friction), a report of the residuals per joint before and after on the
 //! training part and on the held-out end, and the identified robot file (with `drive:`).
 
-use crate::identify::{listed, Options};
+use crate::identify::{listed, residual_rows, write_identified, Options};
 use dh_identification::log::Log;
 use dh_identification::{identify_torque_log, Seen, TorqueLogIdentification, TorqueOptions};
-use dh_model::robot_file::to_yaml;
 use dh_model::Loaded;
 use std::fmt::Write as _;
-use std::io::Write as _;
 use std::path::Path;
 
 /// `--sigma` as one value per joint, or `None` to estimate them.
@@ -54,17 +52,17 @@ pub fn run(
     };
     let result = identify_torque_log(&loaded.robot, log, options.held_out, &torque_options)
         .map_err(|e| format!("{}: {e}", log_path.display()))?;
-    let description = format!(
-        "identified by `dh identify` from the joint torques of {} ({} rows trained, {} held out)",
-        log_path.display(),
-        result.training_rows,
-        result.held_out_rows
-    );
-    let name = format!("{}_identified", loaded.robot.name);
-    let text = to_yaml(&result.identified.robot, &name, &description);
-    crate::output::write_atomically(out, |file| {
-        (file.write_all(text.as_bytes())).map_err(|e| format!("{}: {e}", out.display()))
-    })?;
+    write_identified(
+        loaded,
+        &result.identified.robot,
+        &format!(
+            "the joint torques of {} ({} rows trained, {} held out)",
+            log_path.display(),
+            result.training_rows,
+            result.held_out_rows
+        ),
+        out,
+    )?;
     Ok(report(&result, log, out, options.sigma.is_empty()))
 }
 
@@ -100,25 +98,16 @@ fn report(result: &TorqueLogIdentification, log: &Log, out: &Path, estimated: bo
         joints(&id.noise)
     );
     let _ = writeln!(text, "Residual RMS per joint (N*m, N)  {header}");
-    let mut rows = vec![
-        ("training, file model    ", &id.rms_before),
-        ("training, identified    ", &id.rms_after),
-        ("training, least squares ", &id.rms_least_squares),
-    ];
-    if result.held_out_rows > 0 {
-        rows.extend([
-            ("held out, file model    ", &result.held_out_before),
-            ("held out, identified    ", &result.held_out_after),
-            ("held out, least squares ", &result.held_out_least_squares),
-        ]);
-    }
-    for (label, values) in rows {
-        let _ = writeln!(text, "  {label}       {}", joints(values));
-    }
-    let _ = writeln!(
-        text,
-        "  (least squares: the identifiable subset fitted freely, no prior and no physical \
-         constraint: what the data allow)"
+    residual_rows(
+        &mut text,
+        "       ",
+        [&id.rms_before, &id.rms_after, &id.rms_least_squares],
+        (result.held_out_rows > 0).then_some([
+            &result.held_out_before,
+            &result.held_out_after,
+            &result.held_out_least_squares,
+        ]),
+        |v: &Vec<f64>| joints(v),
     );
     let _ = writeln!(
         text,
