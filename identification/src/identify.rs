@@ -39,7 +39,7 @@ use dh_core::Wrench;
 use dh_model::base_parameters::{base_parameters, full_name, full_parameters, BaseParameters};
 use dh_model::chain::{link_to_step_frame, BodyInertia, Chain};
 use dh_model::{Inertia, Link, Robot};
-use identifiability::{confounded_with_offset, Confounded};
+use identifiability::confounded_with_offset;
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 use square_root::{triangular_factor, SquareRootData};
 
@@ -450,19 +450,16 @@ pub fn identify<'a>(
     // in them, which a physically possible body often cannot.
     let bodies = bodies(&chain);
     let fixed: Vec<bool> = bodies.iter().map(|b| b.mass == 0.0).collect();
-    let solution = physical_solution(
-        &PhysicalInputs {
-            factor: &factor,
-            analysis: &analysis,
-            bodies: &bodies,
-            fixed: &fixed,
-            held: &held,
-            nominal: &nominal,
-            prior: &options.prior,
-            total_mass: options.total_mass,
-        },
-        &confounded,
-    )?;
+    let solution = physical_solution(&PhysicalInputs {
+        factor: &factor,
+        analysis: &analysis,
+        bodies: &bodies,
+        fixed: &fixed,
+        held: &held,
+        nominal: &nominal,
+        prior: &options.prior,
+        total_mass: options.total_mass,
+    })?;
     let full = nominal.len();
     let identified_full: Vec<f64> = (0..full).map(|k| nominal[k] + solution.delta[k]).collect();
     let sensor_offset: [f64; 6] = core::array::from_fn(|a| solution.delta[full + a]);
@@ -518,7 +515,8 @@ struct PhysicalInputs<'a> {
     bodies: &'a [BodyInertia],
     /// Per body: massless in the file, so held there.
     fixed: &'a [bool],
-    /// Per base parameter: held at the file's value (the confounded ones).
+    /// Per base parameter: held at the file's value (the confounded ones; the total mass at
+    /// the declared one, where there is one).
     held: &'a [bool],
     nominal: &'a [f64],
     prior: &'a Prior,
@@ -528,10 +526,7 @@ struct PhysicalInputs<'a> {
 /// Every body's change from the file and the offset: the weighted data over the full
 /// parameters (beta = K pi), the prior, the held base parameters and massless bodies as
 /// equalities, and each free body physically possible.
-fn physical_solution(
-    inputs: &PhysicalInputs,
-    confounded: &[Confounded],
-) -> Result<constrained::Solution, String> {
+fn physical_solution(inputs: &PhysicalInputs) -> Result<constrained::Solution, String> {
     let factor = inputs.factor;
     let full = inputs.nominal.len();
     let unknowns = full + 6;
@@ -568,15 +563,13 @@ fn physical_solution(
         }
     }
     let file_total: f64 = inputs.bodies.iter().map(|b| b.mass).sum();
+    let formulas = inputs.analysis.formulas();
     for (j, &held) in inputs.held.iter().enumerate() {
         if !held {
             continue;
         }
         let mut row = DVector::zeros(unknowns);
-        let declared = inputs.total_mass.filter(|_| {
-            confounded.iter().any(|c| c.parameter == j)
-                && is_total_mass(&inputs.analysis.formulas()[j])
-        });
+        let declared = inputs.total_mass.filter(|_| is_total_mass(&formulas[j]));
         let value = match declared {
             Some(m) => m - file_total,
             None => 0.0,
