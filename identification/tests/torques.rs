@@ -5,7 +5,6 @@
 //! over a smoothing on the search's grid and between two of its points). And a two-link arm
 //! with one joint held still: what the log cannot show of its drive keeps the file's.
 
-use dh_identification::excitation::{design, Excitation, ExcitationConfig};
 use dh_identification::{
     identify_torques, torque_prediction_rms, Seen, TorqueOptions, TorqueSample,
 };
@@ -14,13 +13,12 @@ use dh_model::{parse_robot, reference, Chain, Drive, Friction, Robot};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
+use support::{excitation, perturb_link, robot};
+
+mod support;
 
 /// The torque noise, N*m.
 const NOISE: f64 = 0.05;
-
-fn robot(file: &str) -> Robot {
-    Robot::from_path(format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap()
-}
 
 /// The file's robot off by masses +-5 %, centres of mass +-20 mm and principal moments +-20 %
 /// (kept possible), with drives: Coulomb 0.3 to 1.3 N*m, viscous 0.03 to 0.2 N*m*s/rad,
@@ -29,25 +27,7 @@ fn perturbed(robot: &Robot, seed: u64, smoothing: f64) -> Robot {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut truth = robot.clone();
     for joint in &mut truth.joints {
-        let link = &mut joint.link;
-        if link.mass > 0.0 {
-            link.mass *= 1.0 + rng.random_range(-0.05..0.05);
-            for k in 0..3 {
-                link.com[k] += rng.random_range(-0.02..0.02);
-            }
-            let original = link.inertia;
-            loop {
-                let mut inertia = original;
-                for v in [&mut inertia.xx, &mut inertia.yy, &mut inertia.zz] {
-                    *v *= 1.0 + rng.random_range(-0.2..0.2);
-                }
-                let (a, b, c) = (inertia.xx, inertia.yy, inertia.zz);
-                if a + b >= c && b + c >= a && a + c >= b {
-                    link.inertia = inertia;
-                    break;
-                }
-            }
-        }
+        perturb_link(&mut joint.link, &mut rng);
         joint.drive = Drive {
             armature: rng.random_range(0.1..0.3),
             friction: Friction {
@@ -59,16 +39,6 @@ fn perturbed(robot: &Robot, seed: u64, smoothing: f64) -> Robot {
         };
     }
     truth
-}
-
-fn excitation(robot: &Robot, seed: u64) -> Excitation {
-    let config = ExcitationConfig {
-        candidates: 8,
-        states: 60,
-        seed,
-        ..ExcitationConfig::default()
-    };
-    design(robot, &config, |_| {}).unwrap().excitation
 }
 
 /// What the truth's drives apply at a state.

@@ -3,25 +3,23 @@
 //! Fz offset, a log that moves one joint only, and a long log of one repeated excitation.
 
 use dh_core::Wrench;
-use dh_identification::excitation::{design, Excitation, ExcitationConfig};
 use dh_identification::log::{read_log, DerivativeFilter};
 use dh_identification::{
     identify, identify_log, prediction_rms, IdentifyOptions, LogIdentificationConfig, Sample, Seen,
 };
 use dh_model::urdf::UrdfOptions;
 use dh_model::{load_robot, reference, Chain, Robot};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
 use std::fmt::Write as _;
+use support::{excitation, perturb_link, robot};
+
+mod support;
 
 /// The sensor's noise in the clean log: 0.1 N, 0.01 N*m.
 const NOISE: [f64; 6] = [0.1, 0.1, 0.1, 0.01, 0.01, 0.01];
 const OFFSET: [f64; 6] = [3.0, -2.0, 40.0, 1.0, 0.5, -0.7];
-
-fn robot(file: &str) -> Robot {
-    Robot::from_path(format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"))).unwrap()
-}
 
 /// The file's robot off by masses +-5 %, centres of mass +-20 mm, inertias +-20 % (each
 /// principal moment of a diagonal tensor scaled apart, kept possible).
@@ -29,38 +27,9 @@ fn perturbed(robot: &Robot, seed: u64) -> Robot {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut truth = robot.clone();
     for joint in &mut truth.joints {
-        let link = &mut joint.link;
-        if link.mass == 0.0 {
-            continue;
-        }
-        link.mass *= 1.0 + rng.random_range(-0.05..0.05);
-        for k in 0..3 {
-            link.com[k] += rng.random_range(-0.02..0.02);
-        }
-        let original = link.inertia;
-        loop {
-            let mut inertia = original;
-            for v in [&mut inertia.xx, &mut inertia.yy, &mut inertia.zz] {
-                *v *= 1.0 + rng.random_range(-0.2..0.2);
-            }
-            let (a, b, c) = (inertia.xx, inertia.yy, inertia.zz);
-            if a + b >= c && b + c >= a && a + c >= b {
-                link.inertia = inertia;
-                break;
-            }
-        }
+        perturb_link(&mut joint.link, &mut rng);
     }
     truth
-}
-
-fn excitation(robot: &Robot, seed: u64) -> Excitation {
-    let config = ExcitationConfig {
-        candidates: 8,
-        states: 60,
-        seed,
-        ..ExcitationConfig::default()
-    };
-    design(robot, &config, |_| {}).unwrap().excitation
 }
 
 /// The wrench `truth` puts on the sensor at a state, with `offset`.
