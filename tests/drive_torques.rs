@@ -57,13 +57,21 @@ fn close(a: &[f64; 7], b: &[f64; 7], what: &str) {
     }
 }
 
+/// The same file as a runtime model.
+fn runtime() -> RuntimeRobot<7> {
+    let file = dh_dynamics::Robot::from_path("tests/drives/franka_panda_with_drives.yaml").unwrap();
+    RuntimeRobot::new(file).unwrap()
+}
+
+/// 1.5 kg on the flange, off its axis, with its own inertia.
+fn payload() -> Payload {
+    Payload::new(1.5, [0.0, 0.02, 0.08], [0.004, 0.004, 0.002, 0.0, 0.0, 0.0]).unwrap()
+}
+
 #[test]
 fn drive_torques_are_the_links_torques_plus_the_drives_law() {
     let robot = FrankaPandaWithDrives;
-    let file = dh_dynamics::Robot::from_path("tests/drives/franka_panda_with_drives.yaml").unwrap();
-    let runtime = RuntimeRobot::<7>::new(file).unwrap();
-    let payload =
-        Payload::new(1.5, [0.0, 0.02, 0.08], [0.004, 0.004, 0.002, 0.0, 0.0, 0.0]).unwrap();
+    let (runtime, payload) = (runtime(), payload());
     for [q, qd, qdd] in states() {
         let links = robot.joint_torques(&q, &qd, &qdd);
         let drives = by_hand(&qd, &qdd);
@@ -124,10 +132,7 @@ fn the_f32_and_batch_variants_agree() {
 #[test]
 fn drive_forward_dynamics_inverts_drive_torques() {
     let robot = FrankaPandaWithDrives;
-    let file = dh_dynamics::Robot::from_path("tests/drives/franka_panda_with_drives.yaml").unwrap();
-    let runtime = RuntimeRobot::<7>::new(file).unwrap();
-    let payload =
-        Payload::new(1.5, [0.0, 0.02, 0.08], [0.004, 0.004, 0.002, 0.0, 0.0, 0.0]).unwrap();
+    let (runtime, payload) = (runtime(), payload());
     for [q, qd, qdd] in states() {
         let tau = robot.drive_torques(&q, &qd, &qdd);
         close(
