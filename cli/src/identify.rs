@@ -1,8 +1,9 @@
 //! `dh identify`: the robot's inertial parameters and the sensor's offset from a log, a report
 //! of the residuals before and after on the training part and on the held-out end, and the
-//! identified robot file.
+//! identified robot file; which source to fit (the sensor, the joint torques, both), and the
+//! pieces the three reports share.
 
-use dh_identification::log::{read_log, DerivativeFilter, Log};
+use dh_identification::log::{read_log, DerivativeFilter, Log, MAX_LOG_BYTES};
 use dh_identification::{
     identify_log, IdentifyOptions, LogIdentification, LogIdentificationConfig, Prior, Seen,
 };
@@ -12,11 +13,6 @@ use indicatif::ProgressBar;
 use std::fmt::Write as _;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
-
-/// A log larger than this (16 GiB) is refused unread: the most rows `dh excite` writes, 10
-/// million, of a 7-joint robot with its wrench (28 columns of at most 23 characters) are some
-/// 6.5 GB.
-pub const MAX_LOG_BYTES: u64 = 1 << 34;
 
 pub fn read(loaded: &Loaded, path: &Path, cutoff: f64) -> Result<Log, String> {
     let shown = path.to_string_lossy();
@@ -31,7 +27,7 @@ pub fn read(loaded: &Loaded, path: &Path, cutoff: f64) -> Result<Log, String> {
     .map_err(|e| e.to_string())
 }
 
-fn axes(values: &[f64; 6]) -> String {
+pub fn axes(values: &[f64; 6]) -> String {
     values.map(|v| format!("{v:9.3}")).join(" ")
 }
 
@@ -40,39 +36,52 @@ pub struct Options {
     pub held_out: f64,
     /// One value, two (forces, moments) or six; none: estimated.
     pub sigma: Vec<f64>,
+    /// The torques': one value or one per joint; none: estimated.
+    pub sigma_torques: Vec<f64>,
     pub total_mass: Option<f64>,
     pub cutoff: f64,
     pub plots: Option<PathBuf>,
     pub from: Option<Source>,
 }
 
-/// What `dh identify` fits.
+/// What `dh identify` (and `dh payload`) fits.
 #[derive(Clone, Copy, Debug, PartialEq, clap::ValueEnum)]
 pub enum Source {
     /// The base sensor's readings fx..mz.
     Sensor,
     /// The joint torques tau1..tauN.
     Torques,
+    /// Both at once: one parameter vector explaining both.
+    Both,
 }
 
-/// What to fit: as asked, or what the log has; a log with both must choose (one fit
-/// explaining both at once is not implemented).
-fn source(log: &Log, asked: Option<Source>) -> Result<Source, String> {
-    match (asked, log.wrench.is_some(), log.tau.is_some()) {
-        (Some(source), _, _) => Ok(source),
-        (None, true, true) => Err(format!(
-            "the log has both the sensor's fx..mz and the joint torques tau1..tau{}: choose \
-             what to fit with --from sensor or --from torques (one fit of both is not \
-             implemented)",
-            log.q.first().map_or(0, Vec::len)
-        )),
-        (None, false, true) => Ok(Source::Torques),
-        (None, _, false) => Ok(Source::Sensor),
+/// What to fit: as asked (which the log must have), or what the log has: both where it has
+/// both.
+pub fn source(log: &Log, asked: Option<Source>) -> Result<Source, String> {
+    let (sensor, torques) = (log.wrench.is_some(), log.tau.is_some());
+    let n = log.q.first().map_or(0, Vec::len);
+    let needs_sensor = |what: &str| {
+        format!("--from {what} needs the sensor's fx..mz columns, which the log does not have")
+    };
+    let needs_torques = |what: &str| {
+        format!("--from {what} needs the joint torques tau1..tau{n}, which the log does not have")
+    };
+    match asked {
+        Some(Source::Sensor) if !sensor => Err(needs_sensor("sensor")),
+        Some(Source::Torques) if !torques => Err(needs_torques("torques")),
+        Some(Source::Both) if !sensor => Err(needs_sensor("both")),
+        Some(Source::Both) if !torques => Err(needs_torques("both")),
+        Some(source) => Ok(source),
+        None => Ok(match (sensor, torques) {
+            (true, true) => Source::Both,
+            (false, true) => Source::Torques,
+            _ => Source::Sensor,
+        }),
     }
 }
 
 /// `--sigma` as six values per axis, or `None` to estimate them.
-fn noise(sigma: &[f64]) -> Result<Option<[f64; 6]>, String> {
+pub fn noise(sigma: &[f64]) -> Result<Option<[f64; 6]>, String> {
     match *sigma {
         [] => Ok(None),
         [all] => Ok(Some([all; 6])),
@@ -98,11 +107,24 @@ pub fn run(
     let spinner = ProgressBar::new_spinner();
     spinner.set_message(format!("reading {}", log_path.display()));
     let log = read(loaded, log_path, options.cutoff)?;
-    if source(&log, options.from).map_err(|e| format!("{}: {e}", log_path.display()))?
-        == Source::Torques
-    {
-        spinner.finish_and_clear();
-        return crate::identify_torques::run(loaded, &log, log_path, out, options);
+    match source(&log, options.from).map_err(|e| format!("{}: {e}", log_path.display()))? {
+        Source::Sensor => {}
+        Source::Torques => {
+            spinner.finish_and_clear();
+            return crate::identify_torques::run(loaded, &log, log_path, out, options);
+        }
+        Source::Both => {
+            spinner.set_message(format!(
+                "identifying from {} rows of both sources",
+                log.t.len()
+            ));
+            let text = crate::identify_combined::run(loaded, &log, log_path, out, options);
+            spinner.finish_and_clear();
+            return text;
+        }
+    }
+    if !options.sigma_torques.is_empty() {
+        return Err("--sigma-torques is for a fit of the joint torques (--from torques or --from both); the sensor's noise is --sigma".into());
     }
     let config = LogIdentificationConfig {
         held_out: options.held_out,
@@ -178,6 +200,15 @@ pub fn residual_rows<V: ?Sized>(
     );
 }
 
+/// A parameter's standard deviation, or why it has none.
+pub fn spread(seen: &Seen) -> String {
+    match seen {
+        Seen::Identified { standard_deviation } => format!("{standard_deviation:>10.2e}"),
+        Seen::Confounded { .. } => "    held (offset)".to_owned(),
+        Seen::NotExcited => "    held (not excited)".to_owned(),
+    }
+}
+
 /// A list, or "none".
 pub fn listed(items: &[String], separator: &str) -> String {
     if items.is_empty() {
@@ -187,18 +218,29 @@ pub fn listed(items: &[String], separator: &str) -> String {
     }
 }
 
-fn report(result: &LogIdentification, log: &Log, out: &Path, estimated: bool) -> String {
-    let id = &result.identified;
-    let mut text = String::new();
-    let _ = writeln!(text, "Identified robot file: {}", out.display());
+/// The rows each part of the fit took, where qd and qdd came from, and the log's notes: the
+/// same lines for every fit.
+pub(crate) fn write_rows_and_notes(text: &mut String, training: usize, held_out: usize, log: &Log) {
     let _ = writeln!(
         text,
-        "Rows: {} for training, {} held out (the log's end); qd, qdd {:?}",
-        result.training_rows, result.held_out_rows, log.estimated
+        "Rows: {training} for training, {held_out} held out (the log's end); qd and qdd {}",
+        log.estimated
     );
     for note in log.notes() {
         let _ = writeln!(text, "{note}");
     }
+}
+
+fn report(result: &LogIdentification, log: &Log, out: &Path, estimated: bool) -> String {
+    let id = &result.identified;
+    let mut text = String::new();
+    let _ = writeln!(text, "Identified robot file: {}", out.display());
+    crate::identify::write_rows_and_notes(
+        &mut text,
+        result.training_rows,
+        result.held_out_rows,
+        log,
+    );
     let _ = writeln!(
         text,
         "Noise per axis ({}): {}",
@@ -257,15 +299,14 @@ fn report(result: &LogIdentification, log: &Log, out: &Path, estimated: bool) ->
         id.base.len()
     );
     for (k, b) in id.base.iter().enumerate() {
-        let spread = match &b.seen {
-            Seen::Identified { standard_deviation } => format!("{standard_deviation:>10.2e}"),
-            Seen::Confounded { .. } => "    held (offset)".to_owned(),
-            Seen::NotExcited => "    held (not excited)".to_owned(),
-        };
         let _ = writeln!(
             text,
-            "  beta[{k}] = {:<60} {:>12.5} {:>12.5} {:>12.5} {spread}",
-            b.formula, b.file, b.identified, b.least_squares
+            "  beta[{k}] = {:<60} {:>12.5} {:>12.5} {:>12.5} {}",
+            b.formula,
+            b.file,
+            b.identified,
+            b.least_squares,
+            spread(&b.seen)
         );
     }
     let _ = writeln!(

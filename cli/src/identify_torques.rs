@@ -2,7 +2,7 @@
 //! drive (armature, friction), a report of the residuals per joint before and after on the
 //! training part and on the held-out end, and the identified robot file (with `drive:`).
 
-use crate::identify::{listed, residual_rows, write_identified, Options};
+use crate::identify::{listed, residual_rows, spread, write_identified, Options};
 use dh_identification::log::Log;
 use dh_identification::{identify_torque_log, Seen, TorqueLogIdentification, TorqueOptions};
 use dh_model::Loaded;
@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 /// `--sigma` as one value per joint, or `None` to estimate them.
-fn noise(sigma: &[f64], joints: usize) -> Result<Option<Vec<f64>>, String> {
+pub fn noise(sigma: &[f64], joints: usize) -> Result<Option<Vec<f64>>, String> {
     match sigma.len() {
         0 => Ok(None),
         1 => Ok(Some(vec![sigma[0]; joints])),
@@ -21,12 +21,29 @@ fn noise(sigma: &[f64], joints: usize) -> Result<Option<Vec<f64>>, String> {
     }
 }
 
-fn joints(values: &[f64]) -> String {
+pub fn joints(values: &[f64]) -> String {
     values
         .iter()
         .map(|v| format!("{v:9.4}"))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// The drives of `robot`, one line per joint.
+pub fn drives(text: &mut String, robot: &dh_model::Robot) {
+    let _ = writeln!(
+        text,
+        "Drives identified (armature, viscous, Coulomb, smoothing, offset):"
+    );
+    for joint in &robot.joints {
+        let d = &joint.drive;
+        let f = &d.friction;
+        let _ = writeln!(
+            text,
+            "  {:<12} {:>10.5} {:>10.5} {:>10.5} {:>8} {:>10.5}",
+            joint.name, d.armature, f.viscous, f.coulomb, f.smoothing, f.offset
+        );
+    }
 }
 
 pub fn run(
@@ -46,8 +63,17 @@ pub fn run(
     if options.plots.is_some() {
         return Err("--plots draws the sensor's residuals; it has no figures for a fit of the joint torques".into());
     }
+    let sigma = match (options.sigma.is_empty(), options.sigma_torques.is_empty()) {
+        (_, true) => &options.sigma,
+        (true, false) => &options.sigma_torques,
+        (false, false) => {
+            return Err(
+                "--sigma and --sigma-torques both give the torques' noise here: give one".into(),
+            )
+        }
+    };
     let torque_options = TorqueOptions {
-        noise: noise(&options.sigma, n)?,
+        noise: noise(sigma, n)?,
         ..TorqueOptions::default()
     };
     let result = identify_torque_log(&loaded.robot, log, options.held_out, &torque_options)
@@ -63,7 +89,7 @@ pub fn run(
         ),
         out,
     )?;
-    Ok(report(&result, log, out, options.sigma.is_empty()))
+    Ok(report(&result, log, out, sigma.is_empty()))
 }
 
 fn report(result: &TorqueLogIdentification, log: &Log, out: &Path, estimated: bool) -> String {
@@ -75,14 +101,12 @@ fn report(result: &TorqueLogIdentification, log: &Log, out: &Path, estimated: bo
         text,
         "Fitted: the joint torques tau1..tau{n} (links and drives)"
     );
-    let _ = writeln!(
-        text,
-        "Rows: {} for training, {} held out (the log's end); qd, qdd {:?}",
-        result.training_rows, result.held_out_rows, log.estimated
+    crate::identify::write_rows_and_notes(
+        &mut text,
+        result.training_rows,
+        result.held_out_rows,
+        log,
     );
-    for note in log.notes() {
-        let _ = writeln!(text, "{note}");
-    }
     let header: String = (1..=n)
         .map(|i| format!("{:>10}", format!("joint{i}")))
         .collect();
@@ -109,19 +133,7 @@ fn report(result: &TorqueLogIdentification, log: &Log, out: &Path, estimated: bo
         ]),
         |v: &Vec<f64>| joints(v),
     );
-    let _ = writeln!(
-        text,
-        "Drives identified (armature, viscous, Coulomb, smoothing, offset):"
-    );
-    for joint in &id.robot.joints {
-        let d = &joint.drive;
-        let f = &d.friction;
-        let _ = writeln!(
-            text,
-            "  {:<12} {:>10.5} {:>10.5} {:>10.5} {:>8} {:>10.5}",
-            joint.name, d.armature, f.viscous, f.coulomb, f.smoothing, f.offset
-        );
-    }
+    drives(&mut text, &id.robot);
     let identified = id
         .parameters
         .iter()
@@ -150,14 +162,14 @@ fn report(result: &TorqueLogIdentification, log: &Log, out: &Path, estimated: bo
         id.parameters.len()
     );
     for (k, b) in id.parameters.iter().enumerate() {
-        let spread = match &b.seen {
-            Seen::Identified { standard_deviation } => format!("{standard_deviation:>10.2e}"),
-            _ => "    held (not excited)".to_owned(),
-        };
         let _ = writeln!(
             text,
-            "  theta[{k}] = {:<60} {:>12.5} {:>12.5} {:>12.5} {spread}",
-            b.formula, b.file, b.identified, b.least_squares
+            "  theta[{k}] = {:<60} {:>12.5} {:>12.5} {:>12.5} {}",
+            b.formula,
+            b.file,
+            b.identified,
+            b.least_squares,
+            spread(&b.seen)
         );
     }
     let not_excited: Vec<String> = id

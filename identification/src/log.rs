@@ -11,6 +11,11 @@
 
 use std::fmt;
 
+mod columns;
+mod velocity_lag;
+pub use columns::{log_from_columns, LogColumns};
+pub use velocity_lag::VelocityLag;
+
 /// A log's rows, in SI units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Log {
@@ -43,6 +48,17 @@ pub enum Derivatives {
     Both,
 }
 
+/// Where the log's qd and qdd came from, as a report says it.
+impl fmt::Display for Derivatives {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Derivatives::Logged => "as logged",
+            Derivatives::Acceleration => "from the logged qd (qdd its filtered derivative)",
+            Derivatives::Both => "estimated from q (zero-phase filter)",
+        })
+    }
+}
+
 /// The steps between consecutive rows' time stamps, s.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TimeSteps {
@@ -70,6 +86,10 @@ pub struct LogReport {
     /// The coarsest rounding step those digits leave in q at its largest magnitude, rad (m
     /// for a prismatic joint).
     pub position_step: Option<f64>,
+    /// How far the logged qd lags the derivative of q (a controller's own, causally filtered
+    /// velocity), when qdd was estimated from qd and the lag is significant: taken out of qd
+    /// before (each row's qd is the logged one's that much later).
+    pub velocity_lag: Option<VelocityLag>,
     /// The cut-off of the derivative filter, Hz, if any derivative was estimated.
     pub cutoff_hz: Option<f64>,
     /// What the rounding of q adds to the estimated qdd, rad/s^2 RMS (white rounding noise
@@ -114,6 +134,15 @@ impl Log {
             notes.push(format!(
                 "Log: the time steps are uneven (off the median by over 1 %): {what} on a uniform grid of about {} (cubic interpolation), then interpolated back to each row's time",
                 ms(steps.median)
+            ));
+        }
+        if let Some(lag) = report.velocity_lag {
+            let ms = |s: f64| format!("{:.2} ms", s * 1e3);
+            notes.push(format!(
+                "Log: the logged qd lags the derivative of q by {} (+- {}; a controller's own filtered velocity): each row's qd taken from {} later in the log (cubic interpolation) before estimating qdd",
+                ms(lag.seconds),
+                ms(lag.deviation),
+                ms(lag.seconds)
             ));
         }
         if let Some(&first) = report.repeated_rows.first() {
@@ -177,6 +206,11 @@ impl fmt::Display for LogError {
 
 impl std::error::Error for LogError {}
 
+/// A log larger than this (16 GiB) is refused unread: the most rows `dh excite` writes, 10
+/// million, of a 7-joint robot with its wrench (28 columns of at most 23 characters) are some
+/// 6.5 GB.
+pub const MAX_LOG_BYTES: u64 = 1 << 34;
+
 /// The wrench columns, in the order of `Log::wrench`.
 pub const WRENCH: [&str; 6] = ["fx", "fy", "fz", "mx", "my", "mz"];
 
@@ -198,7 +232,13 @@ pub fn read_log(
         .map(str::to_owned)
         .collect();
     let columns = Columns::find(&header, dof, &at)?;
-    let mut log = read_rows(&mut reader, &columns, &at)?;
+    let log = read_rows(&mut reader, &columns, &at)?;
+    prepare(log, filter, &at)
+}
+
+/// What both readers (text, [`log_from_columns`]) do with the rows read: enough of them, the
+/// time steps, the repeated rows interpolated, the derivatives not logged estimated.
+fn prepare(mut log: Log, filter: &DerivativeFilter, at: &Located) -> Result<Log, LogError> {
     if log.t.len() < 3 {
         return Err(at.error(
             None,
@@ -212,7 +252,7 @@ pub fn read_log(
     let repeated = repeated_rows(&log);
     interpolate_rows(&mut log, &repeated);
     log.report.repeated_rows = repeated;
-    estimate_derivatives(&mut log, filter, &at)?;
+    estimate_derivatives(&mut log, filter, at)?;
     Ok(log)
 }
 
@@ -654,6 +694,13 @@ fn estimate_derivatives(
     let cutoff = filter.cutoff_hz.min(0.4 / step);
     check_gaps(log, cutoff, at)?;
     let second = log.estimated == Derivatives::Both;
+    if !second {
+        let lag = velocity_lag::velocity_lag(log, grid.as_ref(), step, cutoff);
+        if let Some(lag) = lag.filter(|lag| lag.significant(step)) {
+            velocity_lag::remove_lag(log, lag.seconds);
+            log.report.velocity_lag = Some(lag);
+        }
+    }
     let signal = if second { &log.q } else { &log.qd };
     let (first, other) = match &grid {
         None => differentiate(signal, step, cutoff, second),

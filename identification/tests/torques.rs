@@ -10,36 +10,15 @@ use dh_identification::{
 };
 use dh_model::drive::drive_torque;
 use dh_model::{parse_robot, reference, Chain, Drive, Friction, Robot};
-use rand::{Rng, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use support::{excitation, perturb_link, robot};
+use support::{excitation, perturbed_with_drives, robot};
 
 mod support;
 
 /// The torque noise, N*m.
 const NOISE: f64 = 0.05;
-
-/// The file's robot off by masses +-5 %, centres of mass +-20 mm and principal moments +-20 %
-/// (kept possible), with drives: Coulomb 0.3 to 1.3 N*m, viscous 0.03 to 0.2 N*m*s/rad,
-/// offsets +-0.05 N*m, armature 0.1 to 0.3 kg*m^2, and `smoothing` rad/s.
-fn perturbed(robot: &Robot, seed: u64, smoothing: f64) -> Robot {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut truth = robot.clone();
-    for joint in &mut truth.joints {
-        perturb_link(&mut joint.link, &mut rng);
-        joint.drive = Drive {
-            armature: rng.random_range(0.1..0.3),
-            friction: Friction {
-                viscous: rng.random_range(0.03..0.2),
-                coulomb: rng.random_range(0.3..1.3),
-                offset: rng.random_range(-0.05..0.05),
-                smoothing,
-            },
-        };
-    }
-    truth
-}
 
 /// What the truth's drives apply at a state.
 fn torques(truth: &Robot, chain: &Chain, state: &[Vec<f64>; 3]) -> Vec<f64> {
@@ -83,7 +62,7 @@ fn identifies_a_panda(smoothing: f64) {
         1000.0
     };
     let file = robot("franka_panda.yaml");
-    let truth = perturbed(&file, 7, smoothing);
+    let truth = perturbed_with_drives(&file, 7, smoothing);
     let chain = Chain::new(&truth);
     let (train, test) = (excitation(&file, 3), excitation(&file, 103));
     let rows = |seconds: f64| (seconds * rate) as usize;

@@ -36,6 +36,10 @@ pub struct Problem<'a> {
     pub free: &'a [bool],
     /// Unknowns that must stay >= 0, each with its value at d = 0 (the file's).
     pub nonnegative: &'a [(usize, f64)],
+    /// A point to start the barrier from where the equalities' own (their least-norm point)
+    /// is not strictly possible (a declared total mass spread evenly over the masses may leave a
+    /// light link with too little of it): used if it meets the equalities and is possible.
+    pub start: Option<&'a DVector<f64>>,
 }
 
 pub struct Solution {
@@ -242,7 +246,14 @@ pub fn solve(problem: &Problem) -> Result<Solution, String> {
             barrier_steps: None,
         });
     }
-    let mut d = particular;
+    let meets = |x: &DVector<f64>| {
+        let miss = problem.equalities * x - problem.equal_to;
+        miss.amax() <= 1e-9 * (1.0 + problem.equal_to.amax())
+    };
+    let start = problem
+        .start
+        .filter(|s| meets(s) && barrier.interior(problem, s).is_some());
+    let mut d = start.cloned().unwrap_or(particular);
     let mut interior = barrier.interior(problem, &d).ok_or(
         "the held parameters (a declared total mass, massless links) leave the file's bodies \
          physically impossible",
@@ -382,6 +393,7 @@ mod tests {
             nominal: &[nominal],
             free: &[true],
             nonnegative: &[],
+            start: None,
         };
         let solution = solve(&problem).unwrap();
         assert!(solution.barrier_steps.is_some());
@@ -427,6 +439,7 @@ mod tests {
             nominal: &[nominal],
             free: &[true],
             nonnegative: &[],
+            start: None,
         };
         let solution = solve(&problem).unwrap();
         assert!((solution.delta[0] - 0.25).abs() < 1e-12);
@@ -453,6 +466,7 @@ mod tests {
             nominal: &[nominal],
             free: &[true],
             nonnegative: &[(PARAMETERS, 0.2)],
+            start: None,
         };
         let solution = solve(&problem).unwrap();
         assert!(solution.barrier_steps.is_some());

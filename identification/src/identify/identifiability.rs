@@ -12,7 +12,7 @@
 
 use dh_model::base_parameters::{independent_columns, random_stacked_regressor, BaseParameters};
 use dh_model::chain::Chain;
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, DVector};
 
 /// Sensor axes, as the report names them.
 pub const AXES: [&str; 6] = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"];
@@ -47,13 +47,19 @@ pub fn confounded_with_offset(chain: &Chain, analysis: &BaseParameters) -> Vec<C
             full[(r, kept[c - 6])]
         }
     });
-    let (independent, dependent) = independent_columns(&stacked, 0..6 + p, INDEPENDENT);
+    confounded_columns(&stacked)
+}
+
+/// The columns after the first six of `stacked` (the offsets') that the offsets and the
+/// columns before them explain: base parameter `c - 6` for column c, with its offset axes.
+pub fn confounded_columns(stacked: &DMatrix<f64>) -> Vec<Confounded> {
+    let (independent, dependent) = independent_columns(stacked, 0..stacked.ncols(), INDEPENDENT);
     dependent
         .into_iter()
         .filter(|&c| c >= 6)
         .map(|c| Confounded {
             parameter: c - 6,
-            axes: explaining_offsets(&stacked, &independent, c),
+            axes: explaining_offsets(stacked, &independent, c),
         })
         .collect()
 }
@@ -86,6 +92,39 @@ pub fn identifiable_columns(
     order: impl IntoIterator<Item = usize>,
 ) -> (Vec<usize>, Vec<usize>) {
     independent_columns(factor, order, INDEPENDENT)
+}
+
+/// Whether `c`, a linear function of `matrix`'s unknowns (its columns), is a combination of
+/// its rows: what data of that form determine. Columns are scaled to unit norm first, so that
+/// the units do not decide the rank.
+pub fn in_row_space(matrix: &DMatrix<f64>, c: &DVector<f64>) -> bool {
+    let scales: Vec<f64> = (0..matrix.ncols())
+        .map(|k| match matrix.column(k).norm() {
+            n if n > 0.0 => n,
+            _ => 1.0,
+        })
+        .collect();
+    let scaled = DMatrix::from_fn(matrix.nrows(), matrix.ncols(), |r, k| {
+        matrix[(r, k)] / scales[k]
+    });
+    let v = DVector::from_fn(c.len(), |k, _| c[k] / scales[k]);
+    let norm = v.norm();
+    if norm == 0.0 {
+        return true;
+    }
+    let svd = scaled.svd(false, true);
+    let Some(v_t) = svd.v_t else {
+        return false;
+    };
+    let largest = svd.singular_values.max();
+    let mut rest = v.clone();
+    for (k, &sigma) in svd.singular_values.iter().enumerate() {
+        if sigma > 1e-9 * largest {
+            let row = v_t.row(k).transpose();
+            rest -= &row * row.dot(&v);
+        }
+    }
+    rest.norm() <= 1e-6 * norm
 }
 
 /// "the Fz offset", "the Mx and My offsets".

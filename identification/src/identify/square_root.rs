@@ -20,20 +20,30 @@ const FOLD_ROWS: usize = 256;
 /// Folds `rows` (any number, `r.ncols()` columns) into the upper-triangular `r`: afterwards
 /// r^T r gains rows^T rows. `rows` is left zero. Each reflection touches only R's row j and
 /// the new rows, so a fold costs about 2 b k^2 for b rows of k columns.
+///
+/// Each reflection is computed on its column scaled by a power of two near the column's
+/// largest entry: exact (the same bits) where nothing under- or overflows, and a column of
+/// tiny entries (what earlier reflections leave of a column that repeats another, 1e-160)
+/// no longer squares to a subnormal whose reciprocal is infinite.
 pub(super) fn fold(r: &mut DMatrix<f64>, rows: &mut DMatrix<f64>) {
     let k = r.ncols();
     let b = rows.nrows();
     for j in 0..k {
-        let below: f64 = rows.column(j).norm_squared();
-        if below == 0.0 {
+        let largest = rows.column(j).amax();
+        if largest == 0.0 {
             continue;
         }
         let top = r[(j, j)];
-        let norm = (top * top + below).sqrt();
+        let exponent = largest.max(top.abs()).log2().floor().clamp(-1000.0, 1000.0);
+        let scale = 2f64.powi(-(exponent as i32));
+        rows.column_mut(j).scale_mut(scale);
+        // The reflection's vector v = [v0, rows(.., j)], scaled; tau = 2 / |v|^2.
+        let below: f64 = rows.column(j).norm_squared();
+        let norm = ((top * scale).powi(2) + below).sqrt();
         let diagonal = if top >= 0.0 { -norm } else { norm };
-        let v0 = top - diagonal;
+        let v0 = top * scale - diagonal;
         let tau = 2.0 / (v0 * v0 + below);
-        r[(j, j)] = diagonal;
+        r[(j, j)] = diagonal / scale;
         for c in j + 1..k {
             let mut dot = v0 * r[(j, c)];
             for i in 0..b {
@@ -127,56 +137,67 @@ pub(super) struct SquareRootData {
 /// A sample's joint state and reading, waiting for its batch's regressors.
 type Pending = ([Vec<f64>; 3], [f64; 6]);
 
-impl SquareRootData {
-    /// The factors over `samples`, each checked first (an error names the first bad one);
-    /// `kept` are the base parameters' columns of the full regressor and `beta_file` their
-    /// values in the file.
-    pub fn accumulate<'a>(
-        chain: &Chain,
-        kept: &[usize],
-        beta_file: &[f64],
-        samples: impl IntoIterator<Item = Sample<'a>>,
-    ) -> Result<SquareRootData, String> {
-        let n = chain.steps.len();
+/// The factors as samples arrive one at a time (a fit of several sources streams each sample
+/// into each source's data).
+pub(super) struct Accumulator<'c> {
+    chain: &'c Chain,
+    kept: &'c [usize],
+    beta_file: &'c [f64],
+    data: SquareRootData,
+    pending: Vec<Pending>,
+}
+
+impl<'c> Accumulator<'c> {
+    pub fn new(chain: &'c Chain, kept: &'c [usize], beta_file: &'c [f64]) -> Self {
         let base = kept.len();
-        let mut data = SquareRootData {
-            axes: (0..6).map(|_| AxisFactor::new(base + 2)).collect(),
-            count: 0,
-            base,
-        };
-        let mut pending: Vec<Pending> = Vec::with_capacity(BATCH);
-        for (index, sample) in samples.into_iter().enumerate() {
-            let wrench = checked_reading(index, &sample, n)?;
-            pending.push((
-                [sample.q.to_vec(), sample.qd.to_vec(), sample.qdd.to_vec()],
-                wrench,
-            ));
-            if pending.len() == BATCH {
-                data.add_batch(chain, kept, beta_file, &mut pending);
-            }
+        Accumulator {
+            chain,
+            kept,
+            beta_file,
+            data: SquareRootData {
+                axes: (0..6).map(|_| AxisFactor::new(base + 2)).collect(),
+                count: 0,
+                base,
+            },
+            pending: Vec::with_capacity(BATCH),
         }
-        data.add_batch(chain, kept, beta_file, &mut pending);
-        for axis in &mut data.axes {
-            axis.flush();
-        }
-        if data.count == 0 {
-            return Err("no samples".into());
-        }
-        Ok(data)
     }
 
-    fn add_batch(
-        &mut self,
-        chain: &Chain,
-        kept: &[usize],
-        beta_file: &[f64],
-        pending: &mut Vec<Pending>,
-    ) {
-        let regressors = full_regressors(chain, pending.len(), |k| pending[k].0.clone());
+    /// Sample `index`, checked first.
+    pub fn push(&mut self, index: usize, sample: &Sample) -> Result<(), String> {
+        let wrench = checked_reading(index, sample, self.chain.steps.len())?;
+        self.pending.push((
+            [sample.q.to_vec(), sample.qd.to_vec(), sample.qdd.to_vec()],
+            wrench,
+        ));
+        if self.pending.len() == BATCH {
+            self.add_batch();
+        }
+        Ok(())
+    }
+
+    pub fn finish(mut self) -> Result<SquareRootData, String> {
+        self.add_batch();
+        for axis in &mut self.data.axes {
+            axis.flush();
+        }
+        if self.data.count == 0 {
+            return Err("no samples".into());
+        }
+        Ok(self.data)
+    }
+
+    fn add_batch(&mut self) {
+        let pending = &mut self.pending;
+        let regressors = full_regressors(self.chain, pending.len(), |k| pending[k].0.clone());
         for (w, (_, wrench)) in regressors.iter().zip(pending.iter()) {
-            for (a, axis) in self.axes.iter_mut().enumerate() {
-                let row: Vec<f64> = kept.iter().map(|&c| w[(a, c)]).collect();
-                let predicted: f64 = row.iter().zip(beta_file).map(|(w, b)| w * b).sum();
+            for (a, axis) in self.data.axes.iter_mut().enumerate() {
+                let row: Vec<f64> = self
+                    .kept
+                    .iter()
+                    .map(|&c| if c < w.ncols() { w[(a, c)] } else { 0.0 })
+                    .collect();
+                let predicted: f64 = row.iter().zip(self.beta_file).map(|(w, b)| w * b).sum();
                 let target = wrench[a] - predicted;
                 axis.push(
                     std::iter::once(1.0)
@@ -185,8 +206,27 @@ impl SquareRootData {
                 );
             }
         }
-        self.count += pending.len();
+        self.data.count += pending.len();
         pending.clear();
+    }
+}
+
+impl SquareRootData {
+    /// The factors over `samples`, each checked first (an error names the first bad one);
+    /// `kept` are the base parameters' columns of the full regressor (an index past its
+    /// columns is a term the base never sees, a drive's: zero) and `beta_file` their values in
+    /// the file.
+    pub fn accumulate<'a>(
+        chain: &Chain,
+        kept: &[usize],
+        beta_file: &[f64],
+        samples: impl IntoIterator<Item = Sample<'a>>,
+    ) -> Result<SquareRootData, String> {
+        let mut accumulator = Accumulator::new(chain, kept, beta_file);
+        for (index, sample) in samples.into_iter().enumerate() {
+            accumulator.push(index, &sample)?;
+        }
+        accumulator.finish()
     }
 
     /// Columns of the weighted factor: the six offsets, then the P base parameters, then the
@@ -250,6 +290,32 @@ fn checked_reading(index: usize, sample: &Sample, n: usize) -> Result<[f64; 6], 
 mod tests {
     use super::*;
 
+    /// A column of entries so small that their squares underflow (1e-160) folds into a
+    /// finite factor, the same as that column scaled up and R's row scaled back.
+    #[test]
+    fn columns_of_rounding_sized_entries_stay_finite() {
+        let mut random = dh_model::random::SplitMix(5);
+        let a = DMatrix::from_fn(40, 4, |_, c| {
+            random.uniform(-1.0, 1.0) * if c == 2 { 1e-160 } else { 1.0 }
+        });
+        let r = triangular_factor(&a);
+        assert!(r.iter().all(|v| v.is_finite()), "{r}");
+        let mut scaled = a.clone();
+        scaled.column_mut(2).scale_mut(1e160);
+        let reference = triangular_factor(&scaled);
+        for i in 0..4 {
+            for j in 0..4 {
+                let unscale = if j == 2 { 1e-160 } else { 1.0 };
+                let expected = reference[(i, j)] * unscale;
+                assert!(
+                    (r[(i, j)] - expected).abs() <= 1e-12 * expected.abs().max(unscale),
+                    "{i} {j}: {} vs {expected}",
+                    r[(i, j)]
+                );
+            }
+        }
+    }
+
     /// R from folds in uneven batches is nalgebra's R up to the rows' signs: R^T R is A^T A.
     #[test]
     fn folding_in_batches_gives_the_factor_of_the_whole() {
@@ -274,5 +340,69 @@ mod tests {
                 (r[(i, i)].abs() - reference[(i, i)].abs()).abs() < 1e-10 * reference[(i, i)].abs()
             );
         }
+    }
+
+    #[test]
+    fn a_column_of_tiny_entries_folds_without_underflow() {
+        let a = DMatrix::from_row_slice(
+            3,
+            3,
+            &[1.0, 1e-160, 2.0, 2.0, 2e-160, -1.0, 3.0, -1e-160, 0.5],
+        );
+        let r = triangular_factor(&a);
+        assert!(r.iter().all(|v| v.is_finite()), "{r}");
+        let expected = a.transpose() * &a;
+        let found = r.transpose() * &r;
+        for i in 0..3 {
+            for j in 0..3 {
+                let scale = (expected[(i, i)] * expected[(j, j)]).sqrt();
+                assert!(
+                    (found[(i, j)] - expected[(i, j)]).abs() <= 1e-12 * scale,
+                    "{i} {j}: {found} {expected}"
+                );
+            }
+        }
+        // Ordinary columns: the same bits as the plain reflection (scaling by a power of two
+        // is exact).
+        let mut random = dh_model::random::SplitMix(5);
+        let b = DMatrix::from_fn(40, 5, |_, c| {
+            random.uniform(-1.0, 1.0) * 10f64.powi(c as i32)
+        });
+        let plain = plain_factor(&b);
+        assert_eq!(triangular_factor(&b), plain);
+    }
+
+    /// The reflection without scaling, as `fold` computed it before.
+    fn plain_factor(a: &DMatrix<f64>) -> DMatrix<f64> {
+        let k = a.ncols();
+        let mut r = DMatrix::zeros(k, k);
+        let mut rows = a.clone();
+        let b = rows.nrows();
+        for j in 0..k {
+            let below: f64 = rows.column(j).norm_squared();
+            if below == 0.0 {
+                continue;
+            }
+            let top: f64 = r[(j, j)];
+            let norm = (top * top + below).sqrt();
+            let diagonal = if top >= 0.0 { -norm } else { norm };
+            let v0 = top - diagonal;
+            let tau = 2.0 / (v0 * v0 + below);
+            r[(j, j)] = diagonal;
+            for c in j + 1..k {
+                let mut dot = v0 * r[(j, c)];
+                for i in 0..b {
+                    dot += rows[(i, j)] * rows[(i, c)];
+                }
+                let f = tau * dot;
+                r[(j, c)] -= f * v0;
+                for i in 0..b {
+                    let v = rows[(i, j)];
+                    rows[(i, c)] -= f * v;
+                }
+            }
+            rows.column_mut(j).fill(0.0);
+        }
+        r
     }
 }

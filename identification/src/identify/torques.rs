@@ -17,25 +17,21 @@
 //!    viscous and Coulomb friction non-negative (the same barrier, scalar terms), no prior on
 //!    the drive terms (the file's are often absent, and the torques see them well).
 
-mod data;
+pub(super) mod data;
 mod log;
-mod physical;
 
 pub use data::{TorqueSample, SMOOTHING_GRID};
 pub use log::{identify_torque_log, TorqueLogIdentification};
 
-use super::{
-    bodies, identified_robot, subset_fit, IdentifiedBase, Prior, Seen, SubsetFit, PER_LINK,
-};
+use super::bodies::{bodies, identified_robot};
+use super::least_squares::{noise_of, subset_fit, SubsetFit};
+use super::physical::{self, unit_row};
+use super::{IdentifiedBase, Prior, Seen, NOISE_ROUNDS, PER_LINK};
 use data::{drive_index, file_theta, torque_parameters, TorqueData, LINEAR_DRIVE_TERMS};
 use dh_model::base_parameters::full_name;
 use dh_model::chain::Chain;
 use dh_model::{Friction, Robot};
 use nalgebra::DMatrix;
-use physical::{physical_solution, PhysicalInputs};
-
-/// Rounds of noise estimation at most.
-const NOISE_ROUNDS: usize = 8;
 
 /// How the torque fit runs.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -107,7 +103,7 @@ pub struct TorqueIdentified {
 }
 
 /// `M3`, `armature2`: a column of theta.
-fn theta_name(index: usize, bodies: usize) -> String {
+pub(super) fn theta_name(index: usize, bodies: usize) -> String {
     let drives = PER_LINK * bodies;
     if index < drives {
         full_name(index)
@@ -122,7 +118,7 @@ fn theta_name(index: usize, bodies: usize) -> String {
 }
 
 /// `armature1 + ZZ1`: what a combination of theta is.
-fn formula(terms: &[(usize, f64)], bodies: usize) -> String {
+pub(super) fn formula(terms: &[(usize, f64)], bodies: usize) -> String {
     let mut text = String::new();
     for (i, &(k, a)) in terms.iter().enumerate() {
         let name = theta_name(k, bodies);
@@ -144,15 +140,6 @@ fn formula(terms: &[(usize, f64)], bodies: usize) -> String {
 fn round_for_names(v: f64) -> String {
     let text = format!("{v:.6}");
     text.trim_end_matches('0').trim_end_matches('.').to_owned()
-}
-
-/// The noise per joint that what a fit leaves implies, floored far below any drive's.
-fn noise_of(squares: &[f64], count: usize, parameters: usize, floor: f64) -> Vec<f64> {
-    let freedom = (count as f64 - parameters as f64 / squares.len() as f64).max(1.0);
-    squares
-        .iter()
-        .map(|s| (s / freedom).sqrt().max(floor))
-        .collect()
 }
 
 /// What the fit works with at each step.
@@ -192,24 +179,6 @@ impl Fitting<'_> {
             .collect()
     }
 
-    /// Each joint's smoothing candidate: the one whose least squares over that joint's rows
-    /// leaves the smallest residual (the first, the file's, where all leave the same: a joint
-    /// that does not move).
-    fn search_smoothing(&self) -> Vec<usize> {
-        (0..self.coulomb_file.len())
-            .map(|i| {
-                let mut best = (f64::INFINITY, 0);
-                for g in 0..self.data.choices() {
-                    let residual = self.data.channel_residual(i, g);
-                    if residual < best.0 {
-                        best = (residual, g);
-                    }
-                }
-                best.1
-            })
-            .collect()
-    }
-
     /// Noise re-estimated from the identifiable fit until it settles.
     fn iterate_noise(
         &self,
@@ -221,7 +190,13 @@ impl Fitting<'_> {
         for _ in 0..NOISE_ROUNDS {
             let (_, columns, fit) = self.identifiable(sigma, choice, drive_first);
             let squares = self.squares(&fit.solution, choice);
-            let next = noise_of(&squares, self.data.count, columns.len(), floor);
+            let next = noise_of(
+                &squares,
+                self.data.count,
+                columns.len(),
+                squares.len(),
+                floor,
+            );
             let change = next
                 .iter()
                 .zip(sigma.iter())
@@ -232,6 +207,69 @@ impl Fitting<'_> {
             }
         }
     }
+}
+
+/// Each joint's Coulomb friction in `robot`.
+pub(super) fn coulomb_of(robot: &Robot) -> Vec<f64> {
+    robot
+        .joints
+        .iter()
+        .map(|j| j.drive.friction.coulomb)
+        .collect()
+}
+
+/// Each joint's smoothing candidates: the file's (a robot built in code may lack a usable one,
+/// a file's is always > 0), then [`SMOOTHING_GRID`].
+pub(super) fn smoothing_candidates(robot: &Robot) -> Vec<Vec<f64>> {
+    let usable = |s: f64| {
+        if s.is_finite() && s > 0.0 {
+            s
+        } else {
+            Friction::SMOOTHING
+        }
+    };
+    robot
+        .joints
+        .iter()
+        .map(|j| {
+            std::iter::once(usable(j.drive.friction.smoothing))
+                .chain(SMOOTHING_GRID)
+                .collect()
+        })
+        .collect()
+}
+
+/// Writes the identified drives into `robot`: each joint's linear terms from theta (armature
+/// and viscous friction clamped to the law's >= 0, the barrier's hair below it), its Coulomb
+/// friction and smoothing.
+pub(super) fn set_drives(robot: &mut Robot, theta: &[f64], coulomb: &[f64], smoothing: &[f64]) {
+    let bodies = robot.dof() + 1;
+    for (i, joint) in robot.joints.iter_mut().enumerate() {
+        let linear = |term: usize| theta[drive_index(bodies, i, term)];
+        joint.drive.armature = linear(0).max(0.0);
+        joint.drive.friction.viscous = linear(1).max(0.0);
+        joint.drive.friction.offset = linear(2);
+        joint.drive.friction.coulomb = coulomb[i];
+        joint.drive.friction.smoothing = smoothing[i];
+    }
+}
+
+/// The drive terms that must stay >= 0, with their file values: each joint's armature and
+/// viscous friction in theta, and its Coulomb friction (the unknowns after theta).
+pub(super) fn drive_bounds(
+    theta_file: &[f64],
+    coulomb_file: &[f64],
+    bodies: usize,
+) -> Vec<(usize, f64)> {
+    let mut bounds = Vec::new();
+    for (i, &coulomb) in coulomb_file.iter().enumerate() {
+        for term in [0, 1] {
+            let k = drive_index(bodies, i, term);
+            bounds.push((k, theta_file[k]));
+        }
+        bounds.push((theta_file.len() + i, coulomb));
+    }
+    bounds
 }
 
 /// Identifies every body's inertial parameters and every joint's drive (armature, viscous and
@@ -250,29 +288,14 @@ pub fn identify_torques<'a>(
     let beta_file = analysis.values(&theta_file);
     let kept = analysis.kept();
     let p = kept.len();
-    let coulomb_file: Vec<f64> = robot
-        .joints
-        .iter()
-        .map(|j| j.drive.friction.coulomb)
-        .collect();
-    let smoothing_file: Vec<f64> = robot
-        .joints
-        .iter()
-        .map(|j| j.drive.friction.smoothing)
-        .collect();
-    // A robot built in code may lack a usable smoothing (a file's is always > 0).
-    let usable = |s: f64| {
-        if s.is_finite() && s > 0.0 {
-            s
-        } else {
-            Friction::SMOOTHING
-        }
-    };
-    let candidates: Vec<Vec<f64>> = smoothing_file
-        .iter()
-        .map(|&s| std::iter::once(usable(s)).chain(SMOOTHING_GRID).collect())
-        .collect();
-    let data = TorqueData::accumulate(&chain, &kept, &beta_file, candidates, samples)?;
+    let coulomb_file = coulomb_of(robot);
+    let data = TorqueData::accumulate(
+        &chain,
+        &kept,
+        &beta_file,
+        smoothing_candidates(robot),
+        samples,
+    )?;
     let count = data.count;
     let fitting = Fitting {
         data: &data,
@@ -295,8 +318,8 @@ pub fn identify_torques<'a>(
     let mut sigma = options
         .noise
         .clone()
-        .unwrap_or_else(|| noise_of(&before, count, n, floor));
-    let choice = fitting.search_smoothing();
+        .unwrap_or_else(|| noise_of(&before, count, n, n, floor));
+    let choice = data.search_smoothing();
     if options.noise.is_none() {
         fitting.iterate_noise(&mut sigma, &choice, &drive_first, floor);
     }
@@ -324,15 +347,24 @@ pub fn identify_torques<'a>(
             .filter(|i| !columns.contains(&(p + i)))
             .map(|i| theta_count + i),
     );
-    let solution = physical_solution(&PhysicalInputs {
+    let unknowns = theta_count + n;
+    let held: Vec<_> = held_drives
+        .iter()
+        .map(|&k| (unit_row(unknowns, k), 0.0))
+        .collect();
+    let direct: Vec<usize> = (p..p + n).collect();
+    let solution = physical::solve(&physical::Inputs {
         factor: &factor,
         analysis: &analysis,
+        combinations_at: 0,
+        direct: &direct,
+        theta_file: &theta_file,
         bodies: &bodies,
         fixed: &fixed,
-        held_drives: &held_drives,
-        theta_file: &theta_file,
-        coulomb_file: &coulomb_file,
         prior: &options.prior,
+        held: &held,
+        nonnegative: &drive_bounds(&theta_file, &coulomb_file, bodies_count),
+        links_scaled: None,
     })?;
     let theta: Vec<f64> = (0..theta_count)
         .map(|k| theta_file[k] + solution.delta[k])
@@ -342,14 +374,7 @@ pub fn identify_torques<'a>(
         .collect();
     let links = &theta[..PER_LINK * bodies_count];
     let (mut identified_robot, massless) = identified_robot(robot, links, &fixed)?;
-    for (i, joint) in identified_robot.joints.iter_mut().enumerate() {
-        let linear = |term: usize| theta[drive_index(bodies_count, i, term)];
-        joint.drive.armature = linear(0).max(0.0);
-        joint.drive.friction.viscous = linear(1).max(0.0);
-        joint.drive.friction.offset = linear(2);
-        joint.drive.friction.coulomb = coulomb[i];
-        joint.drive.friction.smoothing = smoothing[i];
-    }
+    set_drives(&mut identified_robot, &theta, &coulomb, &smoothing);
     // The identified robot's own theta (the drive terms as written, clamped).
     let theta_written = file_theta(
         &identified_robot,

@@ -84,35 +84,17 @@ pub fn identify_log(
     log: &Log,
     config: &LogIdentificationConfig,
 ) -> Result<LogIdentification, String> {
-    if !(0.0..=0.9).contains(&config.held_out) {
-        return Err(format!(
-            "the held-out fraction must be within 0 and 0.9, found {}",
-            config.held_out
-        ));
-    }
-    let readings = log.wrench_readings()?;
     let rows = log.t.len();
-    let training = ((rows as f64) * (1.0 - config.held_out)).round() as usize;
-    let training = training.clamp(1, rows);
+    let training = training_rows(rows, config.held_out)?;
+    let readings = log.wrench_readings()?;
     let sample = |k: usize| Sample {
         q: &log.q[k],
         qd: &log.qd[k],
         qdd: &log.qdd[k],
         wrench: Wrench::from_array(readings[k]),
     };
-    let identified = identify(robot, (0..training).map(sample), &config.options).map_err(|e| {
-        // Sample indices are rows of the log: name the file line.
-        match e
-            .strip_prefix("sample ")
-            .and_then(|rest| rest.split_once(':'))
-        {
-            Some((index, what)) => match index.parse::<usize>() {
-                Ok(i) if i < log.lines.len() => format!("line {}:{what}", log.lines[i]),
-                _ => e,
-            },
-            None => e,
-        }
-    })?;
+    let identified =
+        identify(robot, (0..training).map(sample), &config.options).map_err(|e| line_of(e, log))?;
     let (held_out_before, held_out_after, held_out_least_squares) = if training < rows {
         let fits = [
             &identified.file_fit(),
@@ -135,4 +117,29 @@ pub fn identify_log(
         held_out_rows: rows - training,
         identified,
     })
+}
+
+/// Sample indices are rows of the log: an error about a sample names the file line instead.
+pub(super) fn line_of(e: String, log: &Log) -> String {
+    match e
+        .strip_prefix("sample ")
+        .and_then(|rest| rest.split_once(':'))
+    {
+        Some((index, what)) => match index.parse::<usize>() {
+            Ok(i) if i < log.lines.len() => format!("line {}:{what}", log.lines[i]),
+            _ => e,
+        },
+        None => e,
+    }
+}
+
+/// The number of training rows of a log of `rows` with the fraction `held_out` (0 to 0.9) at
+/// its end held out: at least one.
+pub(super) fn training_rows(rows: usize, held_out: f64) -> Result<usize, String> {
+    if !(0.0..=0.9).contains(&held_out) {
+        return Err(format!(
+            "the held-out fraction must be within 0 and 0.9, found {held_out}"
+        ));
+    }
+    Ok((((rows as f64) * (1.0 - held_out)).round() as usize).clamp(1, rows))
 }

@@ -1,9 +1,11 @@
 //! What the identification tests share: the bundled robots, a link put off its file by the
-//! issue's errors, and a quick excitation design.
+//! issue's errors, drives of a real Panda's size, and a quick excitation design. (Each test
+//! file uses some of it.)
+#![allow(dead_code)]
 
 use dh_identification::excitation::{design, Excitation, ExcitationConfig};
-use dh_model::{Link, Robot};
-use rand::Rng;
+use dh_model::{Drive, Friction, Link, Robot};
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 pub fn robot(file: &str) -> Robot {
@@ -44,4 +46,25 @@ pub fn excitation(robot: &Robot, seed: u64) -> Excitation {
         ..ExcitationConfig::default()
     };
     design(robot, &config, |_| {}).unwrap().excitation
+}
+
+/// The file's robot off by masses +-5 %, centres of mass +-20 mm and principal moments +-20 %
+/// (kept possible), with drives: Coulomb 0.3 to 1.3 N*m, viscous 0.03 to 0.2 N*m*s/rad,
+/// offsets +-0.05 N*m, armature 0.1 to 0.3 kg*m^2, and `smoothing` rad/s.
+pub fn perturbed_with_drives(robot: &Robot, seed: u64, smoothing: f64) -> Robot {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut truth = robot.clone();
+    for joint in &mut truth.joints {
+        perturb_link(&mut joint.link, &mut rng);
+        joint.drive = Drive {
+            armature: rng.random_range(0.1..0.3),
+            friction: Friction {
+                viscous: rng.random_range(0.03..0.2),
+                coulomb: rng.random_range(0.3..1.3),
+                offset: rng.random_range(-0.05..0.05),
+                smoothing,
+            },
+        };
+    }
+    truth
 }

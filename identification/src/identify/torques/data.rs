@@ -113,6 +113,7 @@ pub struct TorqueData {
 }
 
 impl TorqueData {
+    /// The factors over `samples`, each checked first (an error names the first bad one).
     pub fn accumulate<'a>(
         chain: &Chain,
         kept: &[usize],
@@ -120,38 +121,11 @@ impl TorqueData {
         candidates: Vec<Vec<f64>>,
         samples: impl IntoIterator<Item = TorqueSample<'a>>,
     ) -> Result<TorqueData, String> {
-        let n = chain.steps.len();
-        let base = kept.len();
-        let width = base + candidates[0].len() + 1;
-        let mut data = TorqueData {
-            channels: (0..n).map(|_| AxisFactor::new(width)).collect(),
-            count: 0,
-            base,
-            candidates,
-        };
+        let mut accumulator = TorqueAccumulator::new(chain, kept, beta_file, candidates);
         for (index, sample) in samples.into_iter().enumerate() {
-            checked(index, &sample, n)?;
-            let e = extended_regressor(chain, sample.q, sample.qd, sample.qdd);
-            for (i, channel) in data.channels.iter_mut().enumerate() {
-                let row: Vec<f64> = kept.iter().map(|&c| e[(i, c)]).collect();
-                let predicted: f64 = row.iter().zip(beta_file).map(|(w, b)| w * b).sum();
-                let turns = data.candidates[i].iter().map(|s| (sample.qd[i] / s).tanh());
-                channel.push(
-                    row.iter()
-                        .copied()
-                        .chain(turns)
-                        .chain(std::iter::once(sample.tau[i] - predicted)),
-                );
-            }
-            data.count += 1;
+            accumulator.push(index, &sample)?;
         }
-        for channel in &mut data.channels {
-            channel.flush();
-        }
-        if data.count == 0 {
-            return Err("no samples".into());
-        }
-        Ok(data)
+        accumulator.finish()
     }
 
     /// What least squares over joint i's rows alone leaves (every column free, its Coulomb
@@ -165,6 +139,24 @@ impl TorqueData {
         let factor = super::super::square_root::triangular_factor(&picked);
         let end = columns.len() - 1;
         factor[(end, end)].abs()
+    }
+
+    /// Each joint's smoothing candidate: the one whose least squares over that joint's rows
+    /// leaves the smallest residual (the first, the file's, where all leave the same: a joint
+    /// that does not move).
+    pub fn search_smoothing(&self) -> Vec<usize> {
+        (0..self.channels.len())
+            .map(|i| {
+                let mut best = (f64::INFINITY, 0);
+                for g in 0..self.choices() {
+                    let residual = self.channel_residual(i, g);
+                    if residual < best.0 {
+                        best = (residual, g);
+                    }
+                }
+                best.1
+            })
+            .collect()
     }
 
     /// Smoothing candidates per joint.
@@ -210,6 +202,70 @@ impl TorqueData {
             }
         }
         super::super::square_root::triangular_factor(&stacked)
+    }
+}
+
+/// The factors as samples arrive one at a time: `kept` are the columns of E that the fit's
+/// combinations keep, `beta_file` their values in the file.
+pub struct TorqueAccumulator<'c> {
+    chain: &'c Chain,
+    kept: &'c [usize],
+    beta_file: &'c [f64],
+    data: TorqueData,
+}
+
+impl<'c> TorqueAccumulator<'c> {
+    pub fn new(
+        chain: &'c Chain,
+        kept: &'c [usize],
+        beta_file: &'c [f64],
+        candidates: Vec<Vec<f64>>,
+    ) -> Self {
+        let n = chain.steps.len();
+        let base = kept.len();
+        let width = base + candidates[0].len() + 1;
+        TorqueAccumulator {
+            chain,
+            kept,
+            beta_file,
+            data: TorqueData {
+                channels: (0..n).map(|_| AxisFactor::new(width)).collect(),
+                count: 0,
+                base,
+                candidates,
+            },
+        }
+    }
+
+    /// Sample `index`, checked first.
+    pub fn push(&mut self, index: usize, sample: &TorqueSample) -> Result<(), String> {
+        let n = self.chain.steps.len();
+        checked(index, sample, n)?;
+        let e = extended_regressor(self.chain, sample.q, sample.qd, sample.qdd);
+        let data = &mut self.data;
+        for (i, channel) in data.channels.iter_mut().enumerate() {
+            let row: Vec<f64> = self.kept.iter().map(|&c| e[(i, c)]).collect();
+            let predicted: f64 = row.iter().zip(self.beta_file).map(|(w, b)| w * b).sum();
+            let turns = data.candidates[i].iter().map(|s| (sample.qd[i] / s).tanh());
+            channel.push(
+                row.iter()
+                    .copied()
+                    .chain(turns)
+                    .chain(std::iter::once(sample.tau[i] - predicted)),
+            );
+        }
+        data.count += 1;
+        Ok(())
+    }
+
+    pub fn finish(mut self) -> Result<TorqueData, String> {
+        for channel in &mut self.data.channels {
+            channel.flush();
+        }
+        if self.data.count == 0 {
+            return Err("no samples".into());
+        }
+        Ok(self.data)
     }
 }
 

@@ -2,6 +2,7 @@
 //! sensor's columns: the first part trains, the last part (never seen by the fit) tells how
 //! well each model predicts the torques.
 
+use super::super::workflow::{line_of, training_rows};
 use super::{
     identify_torques, torque_prediction_rms, TorqueIdentified, TorqueOptions, TorqueSample,
 };
@@ -29,17 +30,12 @@ pub fn identify_torque_log(
     held_out: f64,
     options: &TorqueOptions,
 ) -> Result<TorqueLogIdentification, String> {
-    if !(0.0..=0.9).contains(&held_out) {
-        return Err(format!(
-            "the held-out fraction must be within 0 and 0.9, found {held_out}"
-        ));
-    }
+    let rows = log.t.len();
+    let training = training_rows(rows, held_out)?;
     let tau = log
         .tau
         .as_ref()
         .ok_or("the log has no joint torques (tau1..tauN columns)")?;
-    let rows = log.t.len();
-    let training = (((rows as f64) * (1.0 - held_out)).round() as usize).clamp(1, rows);
     let sample = |k: usize| TorqueSample {
         q: &log.q[k],
         qd: &log.qd[k],
@@ -70,18 +66,4 @@ pub fn identify_torque_log(
         held_out_after,
         held_out_least_squares,
     })
-}
-
-/// Sample indices are rows of the log: an error names the file line instead.
-fn line_of(e: String, log: &Log) -> String {
-    match e
-        .strip_prefix("sample ")
-        .and_then(|rest| rest.split_once(':'))
-    {
-        Some((index, what)) => match index.parse::<usize>() {
-            Ok(i) if i < log.lines.len() => format!("line {}:{what}", log.lines[i]),
-            _ => e,
-        },
-        None => e,
-    }
 }
