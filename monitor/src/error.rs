@@ -25,7 +25,8 @@ pub enum Stage {
     Bias,
     /// A contact's impulse or pose.
     Impulse,
-    /// The joint monitor's mass matrix, bias torques or residual.
+    /// An observer's model values or residual: the joint monitor's mass matrix, bias torques
+    /// or residual; the base momentum monitor's momentum, gravity wrench or residual.
     Observer,
 }
 

@@ -5,6 +5,8 @@
 //!
 //! - [`collision`]: the [`CollisionMonitor`] on the base force/torque sensor, with announced
 //!   payload changes;
+//! - [`base_momentum`]: the [`BaseMomentumMonitor`], a momentum observer on the base sensor
+//!   and the encoders, which needs no accelerations;
 //! - [`joint_monitor`]: the [`JointMonitor`], a momentum observer on the drives' torques, and
 //!   [`identify_friction`];
 //! - [`localisation`]: where on the robot's capsules a contact was, from the base wrench or
@@ -12,21 +14,26 @@
 //! - the estimators beside a controller: [`PayloadEstimator`] (what the robot carries, from
 //!   contact-free samples) and [`FrictionEstimator`] with [`JointFriction`];
 //! - what the monitors share: `error` (what a refused sample or setting reports), `detector`
-//!   (debounce and hysteresis), `input` (the checks every sample passes), `ring` (the last
-//!   samples, without allocation), `surface` (capsule geometry).
+//!   (debounce and hysteresis), `judgement` (a base wrench's six axes against their
+//!   thresholds), `contact_run` (a base contact's impulse and pose), `input` (the checks every
+//!   sample passes), `ring` (the last samples, without allocation), `surface` (capsule
+//!   geometry).
 
 #![no_std]
 
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod base_momentum;
 pub mod collision;
+mod contact_run;
 mod detector;
 mod error;
 mod friction;
 mod impulse_history;
 mod input;
 pub mod joint_monitor;
+mod judgement;
 pub mod localisation;
 mod payload_estimation;
 mod ring;
@@ -35,6 +42,7 @@ mod surface;
 // The value types the monitors work on, named at the root as the modules write them.
 use dh_core::{Axis, Capsule, JointAxis, Payload, PayloadError, RobotDynamics, Wrench};
 
+pub use base_momentum::{BaseMomentumConfig, BaseMomentumMonitor, MomentumStatus, SensorSampling};
 pub use collision::{
     CollisionEvent, CollisionMonitor, ContactImpulse, Health, Limits, MonitorConfig, MonitorError,
     PayloadChangeConfig, PayloadPhase, Status,

@@ -186,18 +186,7 @@ impl<R: RobotDynamics<N>, const N: usize> CollisionMonitor<R, N> {
     /// The impulse of the active contact so far, or of the last one if none is active; `None`
     /// before the first contact and after a reset.
     pub fn contact_impulse(&self) -> Option<ContactImpulse<N>> {
-        let s = &self.state;
-        if !s.has_contact || s.weight_sum <= 0.0 {
-            return None;
-        }
-        Some(ContactImpulse {
-            start: s.onset,
-            integrated_from: s.integrated_from,
-            end: s.last_loud,
-            impulse: Wrench::from_array(s.impulse_until_loud),
-            pose: s.pose_sum.map(|p| p / s.weight_sum),
-            cleared: !self.in_contact(),
-        })
+        self.state.run.contact_impulse(!self.in_contact())
     }
 
     /// The first input of a sample that is not finite or not plausible.

@@ -4,16 +4,11 @@
 //! the thresholds and handed to the detector ([`State::step`]).
 
 use super::{CollisionEvent, MonitorConfig, MonitorError, PayloadPhase, Stage, Status};
+use crate::contact_run::ContactRun;
 use crate::detector::{Debounce, Detector, Sample};
 use crate::input::all_finite;
-use crate::ring::Ring;
+use crate::judgement::Judgement;
 use crate::{Axis, Payload, RobotDynamics, Wrench};
-use dh_core::math::sqrt;
-
-/// A contact's impulse starts this many samples before its run above threshold: the filter and
-/// the threshold let the first milliseconds of a contact pass, and the momentum the robot took
-/// then is handed to the base later like the rest.
-const LEAD_SAMPLES: usize = 5;
 
 /// Everything a sample changes, kept apart from the robot and the settings so that a sample
 /// is evaluated on a copy and accepted only whole.
@@ -25,19 +20,8 @@ pub(super) struct State<const N: usize> {
     pub(super) last_time: Option<f64>,
     /// Debounce and hysteresis; while quiet, the bias follows slow drift.
     pub(super) detector: Detector,
-    /// First sample of the current (or last) run above threshold, s.
-    pub(super) onset: f64,
-    pub(super) impulse: [f64; 6],
-    pub(super) impulse_until_loud: [f64; 6],
-    /// The last samples' compensated wrench times their time step, and their times (zero and
-    /// infinite where no sample is held yet).
-    pub(super) recent: Ring<([f64; 6], f64), LEAD_SAMPLES>,
-    /// The earliest sample in the current (or last) run's integral, s.
-    pub(super) integrated_from: f64,
-    pub(super) pose_sum: [f64; N],
-    pub(super) weight_sum: f64,
-    pub(super) last_loud: f64,
-    pub(super) has_contact: bool,
+    /// The current (or last) run above threshold: its impulse and pose.
+    pub(super) run: ContactRun<N>,
 }
 
 impl<const N: usize> State<N> {
@@ -48,15 +32,7 @@ impl<const N: usize> State<N> {
             filtered: Wrench::ZERO,
             last_time: None,
             detector: Detector::Quiet,
-            onset: 0.0,
-            impulse: [0.0; 6],
-            impulse_until_loud: [0.0; 6],
-            recent: Ring::new(([0.0; 6], f64::INFINITY)),
-            integrated_from: 0.0,
-            pose_sum: [0.0; N],
-            weight_sum: 0.0,
-            last_loud: 0.0,
-            has_contact: false,
+            run: ContactRun::new(),
         }
     }
 
@@ -68,12 +44,7 @@ impl<const N: usize> State<N> {
         if !self.filtered.is_finite() {
             return Some(Stage::Filter);
         }
-        let impulse_finite = all_finite(&self.impulse)
-            && all_finite(&self.impulse_until_loud)
-            && self.recent.slots().iter().all(|(r, _)| all_finite(r))
-            && all_finite(&self.pose_sum)
-            && self.weight_sum.is_finite();
-        (!impulse_finite).then_some(Stage::Impulse)
+        (!self.run.is_finite()).then_some(Stage::Impulse)
     }
 
     /// A sample taken while nothing is watched (a payload change settling): the time moves on,
@@ -95,48 +66,7 @@ impl<const N: usize> State<N> {
         self.filtered = Wrench::ZERO;
         self.last_time = None;
         self.detector = Detector::Quiet;
-        self.has_contact = false;
-        self.recent.clear();
-    }
-
-    fn start_run(&mut self) {
-        // The lead-in: the samples before this one (`accumulate` adds this one).
-        let mut lead = [0.0; 6];
-        for (sample, _) in self.recent.slots() {
-            for (l, x) in lead.iter_mut().zip(sample) {
-                *l += x;
-            }
-        }
-        self.impulse = lead;
-        let times = self.recent.slots().iter().map(|(_, t)| *t);
-        self.integrated_from = times.fold(self.onset, f64::min);
-        self.impulse_until_loud = [0.0; 6];
-        self.pose_sum = [0.0; N];
-        self.weight_sum = 0.0;
-        self.has_contact = false;
-    }
-
-    /// Adds a sample of a run to its impulse and pose (up to `window` after the onset).
-    fn accumulate(&mut self, window: f64, compensated: &[f64; 6], r: &Reading<N>, quiet: bool) {
-        if r.t - self.onset > window {
-            return;
-        }
-        for (i, c) in self.impulse.iter_mut().zip(compensated) {
-            *i += c * r.dt;
-        }
-        let weight = sqrt(
-            compensated[0] * compensated[0]
-                + compensated[1] * compensated[1]
-                + compensated[2] * compensated[2],
-        );
-        for (p, x) in self.pose_sum.iter_mut().zip(r.q) {
-            *p += weight * x;
-        }
-        self.weight_sum += weight;
-        if !quiet {
-            self.impulse_until_loud = self.impulse;
-            self.last_loud = r.t;
-        }
+        self.run.clear();
     }
 
     /// One sample on this state: compensated, filtered, judged against the thresholds, and
@@ -151,9 +81,14 @@ impl<const N: usize> State<N> {
         let (compensated, dynamic) = self.compensate(robot, compensation, r)?;
         let filtered = self.filter(config, &compensated, r);
         let threshold = thresholds(config, compensation, &dynamic)?;
-        let judged = Judgement::of(config, &filtered, &compensated, &threshold);
+        let judged = Judgement::of(
+            (config.release_ratio, config.combined_threshold),
+            &filtered,
+            &compensated,
+            &threshold,
+        );
         let event = self.detect(config, compensation, r, &compensated, &judged);
-        self.recent.push((compensated.map(|c| c * r.dt), r.t));
+        self.run.remember(&compensated, (r.t, r.dt));
         Ok(Status {
             compensated: self.filtered,
             threshold: Wrench::from_array(threshold),
@@ -227,19 +162,21 @@ impl<const N: usize> State<N> {
             release: config.release_samples,
         };
         let window = config.impulse_window;
+        let at = (r.t, r.dt);
         match self.detector.step(judged.above, judged.quiet, debounce) {
-            Sample::Contact { .. } => self.accumulate(window, compensated, r, judged.quiet),
+            Sample::Contact { .. } => {
+                (self.run).accumulate(window, compensated, at, r.q, judged.quiet)
+            }
             Sample::Run { first, raised } => {
                 if first {
-                    self.onset = r.t;
-                    self.start_run();
+                    self.run.start(r.t);
                 }
-                self.accumulate(window, compensated, r, judged.quiet);
+                (self.run).accumulate(window, compensated, at, r.q, judged.quiet);
                 if raised {
-                    self.has_contact = true;
+                    self.run.raise();
                     return Some(CollisionEvent {
                         time: r.t,
-                        onset: self.onset,
+                        onset: self.run.onset,
                         wrench: self.filtered,
                         axis: Axis::ALL[judged.axis],
                         ratio: judged.ratio,
@@ -294,48 +231,6 @@ fn thresholds(
         return Err(MonitorError::NonFiniteResult(Stage::Threshold));
     }
     Ok(threshold)
-}
-
-/// The filtered wrench against the thresholds.
-struct Judgement {
-    /// The axis furthest above its threshold, and |value| / threshold there.
-    axis: usize,
-    ratio: f64,
-    /// Above threshold: on one axis, or on all together ([`MonitorConfig::combined_threshold`]).
-    above: bool,
-    /// Below the release level on every axis.
-    quiet: bool,
-}
-
-impl Judgement {
-    /// `filtered` is judged; `sample` (this sample's own compensated wrench) must be loud too,
-    /// at least at the release level on some axis, for the sample to count as above: the
-    /// filter spreads one outlier over the samples after it (140 N made 47, 31 and 21 N with
-    /// the defaults, three samples above 20 N), but those samples' own readings are quiet.
-    fn of(
-        config: &MonitorConfig,
-        filtered: &[f64; 6],
-        sample: &[f64; 6],
-        threshold: &[f64; 6],
-    ) -> Judgement {
-        let release = config.release_ratio;
-        let loud = (0..6).any(|k| sample[k].abs() >= release * threshold[k]);
-        let (axis, ratio) = (0..6)
-            .map(|k| (k, filtered[k].abs() / threshold[k]))
-            .fold((0, 0.0), |best, x| if x.1 > best.1 { x } else { best });
-        let combined = sqrt(
-            (0..6)
-                .map(|k| (filtered[k] / threshold[k]) * (filtered[k] / threshold[k]))
-                .sum::<f64>(),
-        );
-        let limit = config.combined_threshold;
-        Judgement {
-            axis,
-            ratio,
-            above: loud && (ratio > 1.0 || (limit > 0.0 && combined > limit)),
-            quiet: (0..6).all(|k| filtered[k].abs() < release * threshold[k]),
-        }
-    }
 }
 
 /// What a sample is compensated and judged with.
