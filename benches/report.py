@@ -276,6 +276,9 @@ for name, what in [
     out.append(f"| {what} | {fmt(measured / 1e3 if measured else None, 3)} us | {fmt(measured / 1e4 if measured else None, 3)} % |")
 if plain and carrying:
     out.append(f"\nCarrying a payload costs {fmt(carrying / plain, 2)} times the plain one pass, measured in the same run.\n")
+python_section = results / "python.md"
+if python_section.exists():
+    out.append(python_section.read_text())
 out.append("## Findings\n")
 out.append("- Every joint's sin and cos used to cost one glibc `sincos` call, about 7 ns. A scalar "
            "inlined `sin_cos` (Cody-Waite reduction, minimax kernels, branches per quadrant) was slower "

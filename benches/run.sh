@@ -51,6 +51,12 @@ for file in robots/*.yaml benches/robots/*.yaml; do
   echo "$stem $("$bench" "$results/$stem.model" "$fixture" $only)" >> "$results/pinocchio.txt"
 done
 
+echo "== the Python module: batched joint_torques against a Python loop over pinocchio.rnea and the runtime model in Rust" >&2
+# --no-build-isolation: the venv's pinned maturin builds it (found on PATH), nothing fetched.
+PATH="$PWD/validation/.venv/bin:$PATH" CARGO_TARGET_DIR="$PWD/target/python" validation/.venv/bin/pip install --quiet --disable-pip-version-check \
+  --no-build-isolation --no-deps --force-reinstall ./python >&2
+$py python/bench.py > "$results/python.md"
+
 echo "== one pass against rnea, each pair timed seconds apart" >&2
 bash benches/adjacent.sh "$results" "$bench"
 

@@ -26,15 +26,16 @@
 //! robot, and, with the `std` feature, `dh-model` the runtime model. Its modules:
 //!
 //! - [`generated`]: what `dh_robot!` generates, function by function;
-//! - [`collision`], [`joint_monitor`], [`localisation`]: the monitors on the base sensor and the
+//! - [`collision`], [`base_momentum`], [`joint_monitor`], [`localisation`]: the monitors on the
+//!   base sensor (from accelerations, and from the robot's momentum without them) and the
 //!   drives' torques, and where a contact was (re-exported from `dh-monitor`);
 //! - [`dispatch`], [`trig`]: how generated code picks its copy for the CPU, and its
 //!   trigonometry; [`nalgebra`]: the linear-algebra crate of the value types;
 //! - [`model`] (with `std`): robot files at run time, the runtime model, the robot-file writer.
 //!
 //! With `default-features = false` the crate is `#![no_std]`: generated code, [`Wrench`],
-//! [`RobotDynamics`], the [`CollisionMonitor`], the [`JointMonitor`] on the drives' torques and
-//! localisation, with `libm` for trigonometry.
+//! [`RobotDynamics`], the [`CollisionMonitor`], the [`BaseMomentumMonitor`], the
+//! [`JointMonitor`] on the drives' torques and localisation, with `libm` for trigonometry.
 //! The `std` feature (default) adds the runtime model of `dh-model` ([`Robot`],
 //! [`RuntimeRobot`], the robot-file writer); identification from logs is the
 //! `dh-identification` crate.
@@ -51,17 +52,18 @@ pub use dh_core::dispatch;
 pub use dh_core::nalgebra;
 pub use dh_core::trig;
 pub use dh_core::{
-    Axis, Capsule, Implausible, JointAxis, Lanes, Payload, PayloadError, PayloadLimits,
+    Axis, Capsule, Implausible, JointAxis, Lanes, Momentum, Payload, PayloadError, PayloadLimits,
     PayloadRegressor, Real, RobotDynamics, SampleLimits, Wrench, PAYLOAD_LIMITS, SAMPLE_LIMITS,
 };
-pub use dh_monitor::{collision, joint_monitor, localisation};
+pub use dh_monitor::{base_momentum, collision, joint_monitor, localisation};
 pub use dh_monitor::{
     fit_contact, fit_contact_on, fit_contact_with_joints, identify_friction, locate_contact,
-    CollisionEvent, CollisionMonitor, ContactEstimate, ContactFit, ContactImpulse, DriveSample,
-    EstimatorConfig, EstimatorError, FrictionError, FrictionEstimator, Health, ImpulseHistory,
-    JointEvent, JointFriction, JointImpulse, JointMonitor, JointMonitorConfig, JointStatus, Limits,
-    LineOfAction, MonitorConfig, MonitorError, PayloadChangeConfig, PayloadEstimate,
-    PayloadEstimator, PayloadPhase, Status, MAX_REGRESSOR_ENTRY,
+    BaseMomentumConfig, BaseMomentumMonitor, CollisionEvent, CollisionMonitor, ContactEstimate,
+    ContactFit, ContactImpulse, DriveSample, EstimatorConfig, EstimatorError, FrictionError,
+    FrictionEstimator, Health, ImpulseHistory, JointEvent, JointFriction, JointImpulse,
+    JointMonitor, JointMonitorConfig, JointStatus, Limits, LineOfAction, MomentumStatus,
+    MonitorConfig, MonitorError, PayloadChangeConfig, PayloadEstimate, PayloadEstimator,
+    PayloadPhase, SensorSampling, Status, MAX_REGRESSOR_ENTRY,
 };
 
 /// The runtime model: robot files read at run time, the recursion and each generated
@@ -135,7 +137,39 @@ pub mod __private {
     pub use dh_core::math::{cos, sin, sin_cos};
     pub use dh_core::nalgebra::{ArrayStorage, SMatrix};
     pub use dh_core::{
-        Capsule, JointAxis, Lanes, Payload, PayloadRegressor, Real, RobotDynamics, Wrench,
+        Capsule, JointAxis, Lanes, Momentum, Payload, PayloadRegressor, Real, RobotDynamics, Wrench,
     };
     pub use dh_macro::dh_robot_impl;
+}
+
+/// The Rust blocks of README.md and the docs' pages, compiled and run as documentation tests
+/// (fragments are marked `rust,ignore`; `tests/docs_code.rs` parses those).
+#[cfg(doctest)]
+mod documentation {
+    #[doc = include_str!("../README.md")]
+    struct Readme;
+    #[doc = include_str!("../docs/architecture.md")]
+    struct Architecture;
+    #[doc = include_str!("../docs/base-momentum-monitor.md")]
+    struct BaseMomentumMonitor;
+    #[doc = include_str!("../docs/case-study.md")]
+    struct CaseStudy;
+    #[doc = include_str!("../docs/cli.md")]
+    struct Cli;
+    #[doc = include_str!("../docs/identification.md")]
+    struct Identification;
+    #[doc = include_str!("../docs/joint-monitor.md")]
+    struct JointMonitor;
+    #[doc = include_str!("../docs/payload.md")]
+    struct Payload;
+    #[doc = include_str!("../docs/python.md")]
+    struct Python;
+    #[doc = include_str!("../docs/robot-file.md")]
+    struct RobotFile;
+    #[doc = include_str!("../docs/urdf.md")]
+    struct Urdf;
+    #[doc = include_str!("../docs/validation.md")]
+    struct Validation;
+    #[doc = include_str!("../docs/variants.md")]
+    struct Variants;
 }

@@ -163,30 +163,35 @@ fn drive_forward_dynamics_inverts_drive_torques() {
 }
 
 /// Pinocchio's drive torques (its `rnea` with `model.armature`, plus the friction law written in
-/// Python from the file) and its forward dynamics with the armature.
+/// Python from the file) and its forward dynamics with the armature; and MuJoCo's, with its
+/// joints' `armature` and `damping` (the viscous term) and the rest of the law added.
 #[test]
-fn drive_torques_and_their_inverse_agree_with_pinocchio() {
+fn drive_torques_and_their_inverse_agree_with_pinocchio_and_mujoco() {
     let fixture = support::Fixture::load("drives/franka_panda_with_drives");
     let robot = FrankaPandaWithDrives;
     let joints = |prefix: &'static str| (1..=7).map(move |i| format!("{prefix}{i}"));
     let array = |v: Vec<f64>| -> [f64; 7] { v.try_into().unwrap() };
     assert!(fixture.rows.len() >= 100);
-    let mut worst = [0.0f64; 2];
+    // Torques, accelerations: Pinocchio's, then MuJoCo's.
+    let mut worst = [0.0f64; 4];
     for row in &fixture.rows {
-        let [q, qd, qdd, tau, aba] =
-            ["q", "qd", "qdd", "tau", "aba"].map(|p| array(fixture.columns(row, joints(p))));
+        let [q, qd, qdd, tau, aba, mj_tau, mj_aba] =
+            ["q", "qd", "qdd", "tau", "aba", "mj_tau", "mj_aba"]
+                .map(|p| array(fixture.columns(row, joints(p))));
         let scale = tau.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        let qdd_scale = qdd.iter().fold(1.0f64, |m, v| m.max(v.abs()));
         let ours = robot.drive_torques(&q, &qd, &qdd);
         let back = robot.drive_forward_dynamics(&q, &qd, &tau);
         for j in 0..7 {
             worst[0] = worst[0].max((ours[j] - tau[j]).abs() / scale);
-            worst[1] = worst[1]
-                .max((back[j] - aba[j]).abs() / qdd.iter().fold(1.0f64, |m, v| m.max(v.abs())));
+            worst[1] = worst[1].max((back[j] - aba[j]).abs() / qdd_scale);
+            worst[2] = worst[2].max((ours[j] - mj_tau[j]).abs() / scale);
+            worst[3] = worst[3].max((back[j] - mj_aba[j]).abs() / qdd_scale);
         }
     }
     println!(
-        "drive torques and accelerations against Pinocchio: {:.1e} {:.1e}",
-        worst[0], worst[1]
+        "drive torques and accelerations against Pinocchio: {:.1e} {:.1e}; MuJoCo: {:.1e} {:.1e}",
+        worst[0], worst[1], worst[2], worst[3]
     );
-    assert!(worst[0] <= 1e-9 && worst[1] <= 1e-9, "{worst:?}");
+    assert!(worst.iter().all(|w| *w <= 1e-9), "{worst:?}");
 }

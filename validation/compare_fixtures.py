@@ -8,6 +8,7 @@ ulp or two).
     python compare_fixtures.py COMMITTED_DIR FRESH_DIR
     python compare_fixtures.py --plain COMMITTED.csv FRESH.csv   (every column, 1e-9 of its scale)
     python compare_fixtures.py --f32 COMMITTED_DIR FRESH_DIR      (collision data, .f32z tables)
+    python compare_fixtures.py --logs COMMITTED_DIR FRESH_DIR     (CSV logs and index.json)
 """
 
 import csv
@@ -83,7 +84,24 @@ def compare_f32(committed, fresh):
         sys.exit(f"{committed}/index.json changed ({difference}); rerun {script}")
 
 
+def compare_logs(committed, fresh):
+    """Simulated logs (drive_identification_data.py's): every CSV the generator wrote, as
+    `compare_plain` compares them, and index.json as `compare_f32` does."""
+    committed, fresh = pathlib.Path(committed), pathlib.Path(fresh)
+    for path in sorted(fresh.glob("*.csv")):
+        if not (committed / path.name).exists():
+            sys.exit(f"{committed / path.name}: not committed; rerun the script that made {path.name}")
+        compare_plain(committed / path.name, path)
+    difference = json_close(json.loads((committed / "index.json").read_text()),
+                            json.loads((fresh / "index.json").read_text()))
+    if difference:
+        sys.exit(f"{committed}/index.json changed ({difference}); rerun the script that made it")
+
+
 def main():
+    if sys.argv[1] == "--logs":
+        compare_logs(sys.argv[2], sys.argv[3])
+        return
     if sys.argv[1] == "--f32":
         compare_f32(sys.argv[2], sys.argv[3])
         return

@@ -1,11 +1,16 @@
-"""Drive torques (format 1.2) by Pinocchio: for each robot file with drives, random states with
-Pinocchio's `rnea` under `model.armature` (which adds armature * qdd itself, since Pinocchio 3)
-plus the friction law, and Pinocchio's forward dynamics with the armature (`aba` under the drive
-torques less friction), which must give the state's qdd back. Checks on the way: `rnea` with
-the armature less `rnea` without it is armature * qdd.
+"""Drive torques (format 1.2) by Pinocchio and MuJoCo: for each robot file with drives, random
+states with Pinocchio's `rnea` under `model.armature` (which adds armature * qdd itself, since
+Pinocchio 3) plus the friction law, and Pinocchio's forward dynamics with the armature (`aba`
+under the drive torques less friction), which must give the state's qdd back. Checks on the
+way: `rnea` with the armature less `rnea` without it is armature * qdd.
 
-Writes validation/fixtures/drives/<stem>.csv: q, qd, qdd, then `tau` (drive torques) and `aba`
-(Pinocchio's accelerations from tau).
+MuJoCo on its own terms: the joint's `armature` (added to the mass matrix's diagonal) and
+`damping` (the viscous term, a passive force MuJoCo's inverse dynamics counts), with the rest of
+the law (Coulomb's tanh and the offset, which `frictionloss`, a constraint, is not) added in
+Python; `mj_inverse` for the torques, `mj_forward` under them for the accelerations.
+
+Writes validation/fixtures/drives/<stem>.csv: q, qd, qdd, then `tau` (Pinocchio's drive
+torques), `aba` (Pinocchio's accelerations from tau), `mj_tau` and `mj_aba` (MuJoCo's).
 
     python make_drive_fixtures.py [--out DIR] [--states N] robot.yaml ...
 """
@@ -18,7 +23,7 @@ import numpy as np
 import pinocchio as pin
 
 import robot_file
-from engines import PinocchioRobot
+from engines import MujocoRobot, PinocchioRobot
 
 # Pinocchio's aba with armature against the state's qdd, relative to its scale.
 ABA_AGREES = 1e-9
@@ -33,6 +38,9 @@ def fixture(path, count):
     bare = model.copy()
     bare_data = bare.createData()
     model.armature = armature
+    mj = MujocoRobot(robot)
+    mj.model.dof_armature[:] = armature
+    mj.model.dof_damping[:] = [j.drive[1] for j in robot.joints]
     rng = np.random.default_rng(20271222 + n)
     rows = []
     worst = 0.0
@@ -54,9 +62,18 @@ def fixture(path, count):
         if err > ABA_AGREES:
             sys.exit(f"{robot.name}: Pinocchio's aba with armature misses qdd by {err:.3e}")
         worst = max(worst, err)
+        # MuJoCo: armature and damping its own, the rest of the law added.
+        rest = friction - np.array([j.drive[1] for j in robot.joints]) * qd
+        _, _, mj_links = mj.dynamics(q, qd, qdd)
+        mj_tau = mj_links + rest
+        mj_qdd = mj.forward(q, qd, tau - rest)
+        for what, ours, theirs in (("torques", mj_tau, tau), ("accelerations", mj_qdd, qdd)):
+            gap = float(np.max(np.abs(ours - theirs))) / max(1.0, float(np.max(np.abs(theirs))))
+            if gap > ABA_AGREES:
+                sys.exit(f"{robot.name}: MuJoCo's drive {what} differ from Pinocchio's by {gap:.3e}")
         rows.append([repr(float(x)) for x in np.concatenate([q, qd, qdd])] +
-                    [f"{x:.17g}" for x in np.concatenate([tau, qdd_back])])
-    header = [f"{k}{i + 1}" for k in ("q", "qd", "qdd", "tau", "aba") for i in range(n)]
+                    [f"{x:.17g}" for x in np.concatenate([tau, qdd_back, mj_tau, mj_qdd])])
+    header = [f"{k}{i + 1}" for k in ("q", "qd", "qdd", "tau", "aba", "mj_tau", "mj_aba") for i in range(n)]
     return robot, header, rows, worst
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Creates validation/.venv with Pinocchio, MuJoCo, numpy, PyYAML, matplotlib and
-# example-robot-data from PyPI (about 850 MB). Idempotent: reinstalls only when
-# requirements.txt changed.
+# Creates validation/.venv with Pinocchio, MuJoCo, numpy, PyYAML, matplotlib,
+# example-robot-data, and maturin and pytest (the Python module's build and tests) from PyPI
+# (about 850 MB). Idempotent: reinstalls only when requirements.txt changed.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 venv="$here/.venv"

@@ -11,7 +11,9 @@ fn main() {
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(4);
     let run = || -> Result<(), String> {
         let study = fused::FusedStudy::run(&data::kuka_model()?, repeats, seconds)?;
-        study.print();
+        let mut report = String::new();
+        study.report(&mut report);
+        print!("{report}");
         Ok(())
     };
     if let Err(e) = run() {

@@ -6,7 +6,9 @@ fn main() {
         .and_then(|file| kuka_case_study::studies::identification::IdentificationStudy::run(&file));
     match result {
         Ok(study) => {
-            study.print();
+            let mut report = String::new();
+            study.report(&mut report);
+            print!("{report}");
             println!(
                 "{}",
                 serde_json::to_string_pretty(&study.summary()["identification"])

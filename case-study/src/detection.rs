@@ -401,13 +401,19 @@ impl DetectionResults {
 
 /// Prints the detection table of `columns` (label, results), every one run with `config`:
 /// detections by peak force, then each column's localisation by force and its summary line.
-pub fn print_table(config: &MonitorConfig, columns: &[(&str, &DetectionResults)]) {
-    println!(
+pub fn write_table(
+    out: &mut String,
+    config: &MonitorConfig,
+    columns: &[(&str, &DetectionResults)],
+) {
+    outln!(
+            out,
         "\nCollision detection (thresholds {} N / {} N*m + {} of the dynamic wrench, axes together {}, {} ms filter, {} samples debounce):",
         config.force_threshold, config.moment_threshold, config.dynamic_fraction, config.combined_threshold, config.filter_time_constant * 1e3, config.debounce_samples
     );
     let first = columns[0].1;
-    println!(
+    outln!(
+        out,
         "  peak force   ramps detected   impacts detected   {}",
         columns
             .iter()
@@ -427,13 +433,19 @@ pub fn print_table(config: &MonitorConfig, columns: &[(&str, &DetectionResults)]
                 )
             })
             .collect();
-        println!(
+        outln!(
+            out,
             "  {:>7.0} N   {:>4}/{:<4}        {:>4}/{:<4}          {rates}",
-            f.force_n, f.ramp.detected, f.ramp.trials, f.impact.detected, f.impact.trials
+            f.force_n,
+            f.ramp.detected,
+            f.ramp.trials,
+            f.impact.detected,
+            f.impact.trials
         );
     }
     for (label, r) in columns {
-        println!(
+        outln!(
+            out,
             "  {label}, median localisation error (contact impulse fitted to the capsules): {}",
             r.by_force
                 .iter()
@@ -448,7 +460,7 @@ pub fn print_table(config: &MonitorConfig, columns: &[(&str, &DetectionResults)]
         );
     }
     for (label, r) in columns {
-        print_line(label, r);
+        write_line(out, label, r);
     }
 }
 
@@ -457,9 +469,10 @@ fn mm(v: Option<f64>) -> String {
 }
 
 /// One column's figures on one line.
-fn print_line(label: &str, r: &DetectionResults) {
+fn write_line(out: &mut String, label: &str, r: &DetectionResults) {
     let ms = |v: Option<f64>| v.map_or("n/a".to_owned(), |v| format!("{v:.1} ms"));
-    println!(
+    outln!(
+            out,
         "  {label}: 100 N detected {:.1} %, delay median {} p95 {} (impacts {}, ramps {}); {} false positives in {:.0} s without contact; \
          localisation error median {} (>= 100 N: {}; ramps {}, impacts {}; p90 {}), right link {:.0} % ({} contacts; {} unreachable ones left out); {} alarms before onset",
         100.0 * r.detection_rate(100.0).unwrap_or(0.0),

@@ -1,8 +1,8 @@
 //! The drives' side of fused detection on `validation/collision/drives/` (joint friction in the
 //! simulated robot, the drive torques logged), measured by [`DriveMeasurement`] (torque noise
 //! of 0.5 % of each joint's peak, 16-bit converters, velocities from motor encoders): the
-//! joint monitor's settings, friction identified from the measured excitation, the base and
-//! joint monitors fed side by side, and what the base compensation is left with when it takes
+//! joint monitor's settings, friction identified from the measured excitation (or the whole
+//! drive model, from its joint torques), the base and joint monitors fed side by side, and what the base compensation is left with when it takes
 //! the accelerations the drive torques give.
 
 use crate::data::{Dataset, Row};
@@ -13,8 +13,11 @@ use crate::stats::RootMeanSquare;
 use crate::{Robot, N};
 use dh_dynamics::{
     identify_friction, CollisionMonitor, ContactImpulse, DriveSample, ImpulseHistory,
-    JointFriction, JointMonitor, JointMonitorConfig, Payload,
+    JointFriction, JointMonitor, JointMonitorConfig, Payload, RobotDynamics,
 };
+use dh_identification::log::{read_log, DerivativeFilter};
+use dh_identification::{identify_torque_log, TorqueLogIdentification, TorqueOptions};
+use std::fmt::Write as _;
 
 /// The joint monitor's settings for these drives: thresholds of 7 times the residual's noise
 /// (the torque noise through the observer's first-order filter, a = K dt / (1 + K dt):
@@ -41,15 +44,18 @@ struct DriveReading {
     tau: [f64; N],
 }
 
-/// Friction identified from the dataset's contact-free excitation as the drives measure it.
-pub fn identify(data: &Dataset, peak: &[f64; N], seed: u64) -> Result<JointFriction<N>, String> {
+/// The dataset's contact-free excitation as the drives measure it (`seed`: their noise).
+fn measured_excitation(
+    data: &Dataset,
+    peak: &[f64; N],
+    seed: u64,
+) -> Result<Vec<DriveReading>, String> {
     let rows = data
         .identification
         .as_ref()
         .ok_or("the dataset has no identification run")?;
     let mut drives = DriveMeasurement::new(seed, peak);
-    let measured: Vec<DriveReading> = rows
-        .iter()
+    rows.iter()
         .map(|r| {
             let d = r.drive.as_ref().ok_or("a row without drive columns")?;
             Ok(DriveReading {
@@ -59,7 +65,12 @@ pub fn identify(data: &Dataset, peak: &[f64; N], seed: u64) -> Result<JointFrict
                 tau: drives.torque(&d.tau),
             })
         })
-        .collect::<Result<_, String>>()?;
+        .collect()
+}
+
+/// Friction identified from the dataset's contact-free excitation as the drives measure it.
+pub fn identify(data: &Dataset, peak: &[f64; N], seed: u64) -> Result<JointFriction<N>, String> {
+    let measured = measured_excitation(data, peak, seed)?;
     identify_friction(
         &Robot,
         &Payload::NONE,
@@ -74,6 +85,46 @@ pub fn identify(data: &Dataset, peak: &[f64; N], seed: u64) -> Result<JointFrict
         0.002,
     )
     .map_err(|e| e.to_string())
+}
+
+/// The robot file identified from the same measured excitation as [`identify`]'s, from its
+/// joint torques: links, armature and friction (viscous, Coulomb with its smoothing, offset),
+/// as `dh identify --from torques` does it (the rows as CSV text, `t, q, qd, tau`, through
+/// `read_log` and `identify_torque_log` with `options`, nothing held out), from `file`; and
+/// the reader's notes on the log.
+pub fn identify_drive_model(
+    data: &Dataset,
+    file: &dh_dynamics::Robot,
+    peak: &[f64; N],
+    seed: u64,
+    options: &TorqueOptions,
+) -> Result<(TorqueLogIdentification, Vec<String>), String> {
+    let measured = measured_excitation(data, peak, seed)?;
+    let mut text = String::from("t");
+    for prefix in ["q", "qd", "tau"] {
+        for i in 1..=N {
+            let _ = write!(text, ",{prefix}{i}");
+        }
+    }
+    text.push('\n');
+    // Each torque is held from its sample over the next step, so it explains the motion over
+    // that step: written with the state at the step's middle (halfway between the samples).
+    for pair in measured.windows(2) {
+        let (now, next) = (&pair[0], &pair[1]);
+        let _ = write!(text, "{}", 0.5 * (now.t + next.t));
+        let middle = |a: &[f64; N], b: &[f64; N]| -> [f64; N] {
+            std::array::from_fn(|i| 0.5 * (a[i] + b[i]))
+        };
+        let (q, qd) = (middle(&now.q, &next.q), middle(&now.qd, &next.qd));
+        for v in q.iter().chain(&qd).chain(&now.tau) {
+            let _ = write!(text, ",{v}");
+        }
+        text.push('\n');
+    }
+    let log = read_log("identification.csv", &text, N, &DerivativeFilter::default())
+        .map_err(|e| e.to_string())?;
+    let fit = identify_torque_log(file, &log, 0.0, options)?;
+    Ok((fit, log.notes()))
 }
 
 /// What one sample gave both monitors.
@@ -94,10 +145,12 @@ pub struct Impulses {
     pub joints: Option<[f64; N]>,
 }
 
-/// Both monitors of one run, tared on the first cycle's rest.
-pub struct Monitors {
+/// Both monitors of one run, tared on the first cycle's rest; the joint monitor's model `J`
+/// (the compiled robot with friction identified apart, or a robot file identified with its
+/// drives).
+pub struct Monitors<J = Robot> {
     pub base: CollisionMonitor<Robot, N>,
-    pub joint: JointMonitor<Robot, N>,
+    pub joint: JointMonitor<J, N>,
     sensor: Measurement,
     drives: DriveMeasurement,
     /// Each joint's peak drive torque (its noise is a fraction of it).
@@ -106,13 +159,14 @@ pub struct Monitors {
     history: Box<ImpulseHistory<N, 512>>,
 }
 
-impl Monitors {
-    pub fn new(seed: u64, peak: &[f64; N], friction: JointFriction<N>, rest: &[Row]) -> Self {
+impl<J: RobotDynamics<N>> Monitors<J> {
+    /// The base monitor tared on `rest`, and `joint`.
+    pub fn new(seed: u64, peak: &[f64; N], joint: JointMonitor<J, N>, rest: &[Row]) -> Self {
         let mut sensor = Measurement::new(seed);
         let base = tared(Robot, exact_model_config(), rest, &mut sensor);
         Monitors {
             base,
-            joint: JointMonitor::new(Robot, joint_config(peak), friction).expect("valid settings"),
+            joint,
             sensor,
             drives: DriveMeasurement::new(seed ^ 0x5eed, peak),
             peak: *peak,

@@ -2,13 +2,15 @@
 //! compensation against a MuJoCo simulation in the role of ADAMS (the article's Table 2;
 //! `validation/case_study.py` made the data, see its header for the trajectory, controller and
 //! integrator), and the base force/torque sensor's collision monitor on simulated contacts.
-//! The binary (`src/main.rs`) runs every study, prints its figures, and writes `summary.json`,
-//! the identified robot file and the plots; this library holds the parts, so that the tests in
-//! `tests/` and the examples in `examples/` can reach them.
+//! The binary (`src/main.rs`) runs every study, writes each one's full tables to `report.txt`,
+//! `summary.json`, the identified robot file and the plots, and prints a screen of headlines
+//! ([`headlines`]); this library holds the parts, so that the tests in `tests/` and the
+//! examples in `examples/` can reach them.
 //!
-//! The studies ([`studies`], each with `run`, `print` and `summary`):
+//! The studies ([`studies`], each with `run`, `report` and `summary`):
 //! [`studies::compensation`], [`studies::collision`], [`studies::mismatch`],
-//! [`studies::identification`], [`studies::carrying`], [`studies::fused`].
+//! [`studies::identification`], [`studies::clean_logs`], [`studies::drive_identification`],
+//! [`studies::carrying`], [`studies::fused`].
 //!
 //! What they share:
 //!
@@ -26,8 +28,20 @@
 //!   printed and summarised;
 //! - [`drives`]: the drives' side of fused detection;
 //! - [`stats`]: percentiles, fractions, maxima, root mean squares;
-//! - [`report`]: the files written and `summary.json` put together;
+//! - [`report`]: the files written and `summary.json` put together; [`headlines`]: the
+//!   closing screen, each study's figure against its goal, read from `summary.json`;
 //! - [`plots`]: the figures, as SVG and PNG.
+
+/// `writeln!` into a study's report text (writing to a `String` cannot fail).
+macro_rules! outln {
+    ($out:expr) => {
+        $out.push('\n')
+    };
+    ($out:expr, $($arg:tt)*) => {{
+        use std::fmt::Write as _;
+        let _ = writeln!($out, $($arg)*);
+    }};
+}
 
 pub mod batch;
 pub mod contact;
@@ -35,6 +49,7 @@ pub mod data;
 pub mod detection;
 pub mod drives;
 pub mod f32z;
+pub mod headlines;
 pub mod measurement;
 pub mod plots;
 pub mod replay;

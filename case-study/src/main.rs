@@ -4,34 +4,47 @@
 //!
 //! `cargo run --release -p kuka-case-study [-- --out DIR]`
 //!
-//! Runs the studies of [`kuka_case_study::studies`] and prints each: the article's Table 2
-//! (maximum error per axis, in percent, of the theoretical compensation against the simulated
-//! sensor) for the simulator's exact joint state and for a state estimated from the encoder
-//! positions alone, plus the compensated reading (raw - compensation), then collision
-//! detection on simulated contacts (exact model, mismatch, identification, carrying loads,
-//! fused with the drives). Writes the figures (SVG and PNG), the identified robot file and
-//! `summary.json` to DIR (default `target/kuka_case_study` in the workspace).
+//! Runs the studies of [`kuka_case_study::studies`]: the article's Table 2 (maximum error per
+//! axis, in percent, of the theoretical compensation against the simulated sensor) for the
+//! simulator's exact joint state and for a state estimated from the encoder positions alone,
+//! then collision detection on simulated contacts (exact model, mismatch, identification,
+//! carrying loads, fused with the drives), and identification from joint-torque logs. Shows each study's progress (a spinner on a
+//! terminal, a line when done otherwise) and closes with a screen of headlines
+//! ([`kuka_case_study::headlines`]). Writes every study's full tables (`report.txt`), the
+//! figures (SVG and PNG), the identified robot file and `summary.json` to DIR: by default
+//! `kuka_case_study` in the target folder (`$CARGO_TARGET_DIR` when set, else the workspace's
+//! `target/`).
 
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use kuka_case_study::settings::HOUR;
 use kuka_case_study::studies::carrying::CarryingStudy;
 use kuka_case_study::studies::clean_logs::CleanLogStudy;
 use kuka_case_study::studies::collision::CollisionStudy;
 use kuka_case_study::studies::compensation::CompensationStudy;
+use kuka_case_study::studies::drive_identification::DriveIdentificationStudy;
 use kuka_case_study::studies::fused::{FusedStudy, FUSED_REPEATS};
 use kuka_case_study::studies::identification::IdentificationStudy;
 use kuka_case_study::studies::mismatch::MismatchStudy;
-use kuka_case_study::{data, plots, report};
+use kuka_case_study::{data, headlines, plots, report};
+use std::io::IsTerminal;
 use std::path::PathBuf;
+use std::time::Instant;
 
 fn out_dir() -> Result<PathBuf, String> {
     let mut args = std::env::args().skip(1);
-    let mut out = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../target/kuka_case_study"
-    ));
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../target")));
+    let mut out = target.join("kuka_case_study");
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--out" => out = PathBuf::from(args.next().ok_or("--out needs a folder")?),
+            "-h" | "--help" => {
+                return Err(
+                    "usage: kuka_case_study [--out DIR]  (default: kuka_case_study in the target folder)"
+                        .into(),
+                )
+            }
             other => {
                 return Err(format!(
                     "unknown argument `{other}`; usage: kuka_case_study [--out DIR]"
@@ -42,58 +55,129 @@ fn out_dir() -> Result<PathBuf, String> {
     Ok(out)
 }
 
+/// Each study's progress: a spinner per running study on a terminal, a line per finished
+/// study otherwise (CI logs, pipes).
+struct Progress {
+    bars: Option<MultiProgress>,
+}
+
+impl Progress {
+    fn new() -> Progress {
+        let terminal = std::io::stderr().is_terminal();
+        Progress {
+            bars: terminal.then(|| MultiProgress::with_draw_target(ProgressDrawTarget::stderr())),
+        }
+    }
+
+    /// Runs `study`, showing `name` while it runs and its time once done.
+    fn run<T>(&self, name: &str, study: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+        let start = Instant::now();
+        let bar = self.bars.as_ref().map(|bars| {
+            let bar = bars.add(ProgressBar::new_spinner());
+            bar.set_style(
+                ProgressStyle::with_template("{spinner} {elapsed:>4} {msg}")
+                    .unwrap_or_else(|_| ProgressStyle::default_spinner()),
+            );
+            bar.set_message(name.to_owned());
+            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            bar
+        });
+        let result = study();
+        let seconds = start.elapsed().as_secs_f64();
+        let verdict = if result.is_ok() { "done" } else { "failed" };
+        let line = format!("{name}: {verdict} in {seconds:.0} s");
+        match bar {
+            Some(bar) => bar.finish_with_message(line),
+            None => eprintln!("{line}"),
+        }
+        result
+    }
+}
+
 fn run() -> Result<(), String> {
     let out = out_dir()?;
-    let compensation = CompensationStudy::run()?;
-    compensation.print();
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    eprintln!(
+        "KUKA KR 1000 titan case study: seven studies on MuJoCo data, a few minutes; full tables \
+         go to {}",
+        out.display()
+    );
+    let progress = Progress::new();
+    let compensation = progress.run(
+        "compensation (the article's Table 2)",
+        CompensationStudy::run,
+    )?;
     let robot = data::kuka_model()?;
 
     // The studies share nothing: two run on another thread while this one runs the others
-    // (CI has two cores); each is printed in this order once done.
+    // (CI has two cores).
     let (drives, sensor) = std::thread::scope(|scope| {
         let drives = scope.spawn(|| -> Result<_, String> {
-            let identification = IdentificationStudy::run(&robot)?;
-            let fused = FusedStudy::run(&robot, FUSED_REPEATS, HOUR)?;
+            let identification = progress.run("identification from the sensor", || {
+                IdentificationStudy::run(&robot)
+            })?;
+            let fused = progress.run("fused detection: base sensor and drives", || {
+                FusedStudy::run(&robot, FUSED_REPEATS, HOUR)
+            })?;
             Ok((identification, fused))
         });
         let sensor = (|| -> Result<_, String> {
-            let collision = CollisionStudy::run(&robot)?;
-            let mismatch = MismatchStudy::run(&robot)?;
-            let clean_logs = CleanLogStudy::run()?;
-            Ok((collision, mismatch, CarryingStudy::run()?, clean_logs))
+            let collision =
+                progress.run("collision, exact model", || CollisionStudy::run(&robot))?;
+            let mismatch = progress.run("model mismatch and identified", || {
+                MismatchStudy::run(&robot)
+            })?;
+            let clean_logs = progress.run("identification on clean logs", CleanLogStudy::run)?;
+            let torques = progress.run(
+                "identification from joint torques",
+                DriveIdentificationStudy::run,
+            )?;
+            let carrying = progress.run("carrying loads", CarryingStudy::run)?;
+            Ok((collision, mismatch, carrying, clean_logs, torques))
         })();
         let drives = drives
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
         (drives, sensor)
     });
-    let (collision, mismatch, carrying, clean_logs) = sensor?;
+    let (collision, mismatch, carrying, clean_logs, torques) = sensor?;
     let (identification, fused) = drives?;
 
-    collision.print(&mismatch);
-    mismatch.print();
+    let mut full = String::new();
+    compensation.report(&mut full);
+    collision.report(&mismatch, &mut full);
+    mismatch.report(&mut full);
+    carrying.report(&mut full);
+    identification.report(&mut full);
+    clean_logs.report(&mut full);
+    torques.report(&mut full);
+    fused.report(&mut full);
+    report::write(&out, "report.txt", &full)?;
     report::write(
         &out,
         "kuka_kr1000_identified.yaml",
         &mismatch.identified_yaml(),
     )?;
     plots::write_all(&out, &compensation, &collision, &mismatch)?;
-    carrying.print();
-    identification.print();
-    clean_logs.print();
-    fused.print();
-    let summary = report::summary_text([
+    let parts = [
         compensation.summary(),
         collision.summary(),
         mismatch.summary(),
         carrying.summary(),
         identification.summary(),
         clean_logs.summary(),
+        torques.summary(),
         fused.summary(),
-    ])?;
+    ];
+    let summary = report::summary_text(parts)?;
     report::write(&out, "summary.json", &summary)?;
-    println!("\nPlots and summary.json written to {}", out.display());
+    let merged: serde_json::Value = serde_json::from_str(&summary).map_err(|e| e.to_string())?;
+    println!("\n{}", headlines::screen(&headlines::headlines(&merged)));
+    println!(
+        "Full tables: {}; figures: summary.json, plots and the identified robot file beside it \
+         (what each study shows: docs/case-study.md)",
+        out.join("report.txt").display()
+    );
     Ok(())
 }
 

@@ -123,9 +123,13 @@ pub fn run(loaded: &Loaded, out: &Path, options: &Options) -> Result<String, Str
             [_, _, _] => " (defaults: the file gives no limits)".to_owned(),
             some => format!(" (defaults for {}: the file gives none)", some.join(", ")),
         };
+        let unit = match joint.kind {
+            dh_model::JointKind::Revolute => "rad",
+            dh_model::JointKind::Prismatic => "m",
+        };
         let _ = writeln!(
             report,
-            "  {:<24} q in [{low:.4}, {high:.4}], |qd| <= {velocity:.4}, |qdd| <= {acceleration:.4}{default}",
+            "  {:<24} q in [{low:.4}, {high:.4}] {unit}, |qd| <= {velocity:.4} {unit}/s, |qdd| <= {acceleration:.4} {unit}/s^2{default}",
             joint.name
         );
     }

@@ -142,6 +142,38 @@ fn check_summarises_and_expand_prints_code() {
 }
 
 #[test]
+fn check_and_expand_take_a_urdfs_tip_and_locks() {
+    let panda = "validation/urdf/panda_description/panda.urdf";
+    // The fingers' mimic joint: the message says which option locks it.
+    let (ok, _, error) = dh(&["check", panda]);
+    assert!(!ok);
+    assert!(error.contains("panda.urdf:342:5:"), "{error}");
+    assert!(error.contains("with `--lock JOINT=POSITION`"), "{error}");
+    let fingers = [
+        "--lock",
+        "panda_finger_joint1=0",
+        "--lock",
+        "panda_finger_joint2=0",
+    ];
+    let (ok, text, error) = dh(&[&["check", panda][..], &fingers].concat());
+    assert!(ok, "{error}");
+    assert!(text.starts_with("panda (type `Panda`): 7 joints"), "{text}");
+    let (ok, text, error) = dh(&[&["expand", panda, "--tip", "panda_hand"][..], &fingers].concat());
+    assert!(ok, "{error}");
+    assert!(
+        text.contains("chain from `panda_link0` to `panda_hand`"),
+        "{error}"
+    );
+    // A robot file says these itself.
+    let (ok, _, error) = dh(&["check", "robots/kuka_kr1000.yaml", "--tip", "link6"]);
+    assert!(!ok);
+    assert!(
+        error.contains("--tip, --lock and --name are for URDFs"),
+        "{error}"
+    );
+}
+
+#[test]
 fn bad_inputs_are_errors_with_file_and_line() {
     let (ok, _, errors) = dh(&["check", "tests/ui/robots/urdf_zero_axis.urdf"]);
     assert!(!ok);
@@ -282,8 +314,13 @@ fn write_log(truth: &Robot, trajectory: &str, payload: Option<&dh_core::Payload>
 }
 
 /// A log of `truth`'s joint torques along `trajectory` (t, q, qd, qdd): the recursion plus
-/// drives of this robot's size (`truth`'s, set here), with 2 N*m of noise.
-fn write_torque_log(truth: &Robot, trajectory: &str, path: &Path) {
+/// `truth`'s drives, optionally carrying a payload, with 2 N*m of noise.
+fn write_torque_log(
+    truth: &Robot,
+    trajectory: &str,
+    payload: Option<&dh_core::Payload>,
+    path: &Path,
+) {
     use rand_distr::{Distribution, Normal};
     let chain = Chain::new(truth);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
@@ -292,7 +329,12 @@ fn write_torque_log(truth: &Robot, trajectory: &str, path: &Path) {
     for line in trajectory.lines().skip(1) {
         let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
         let (q, qd, qdd) = (&v[1..7], &v[7..13], &v[13..19]);
-        let links = reference(&chain, q, qd, qdd).joint_torques;
+        let links = match payload {
+            Some(p) => {
+                dh_model::reference_with_payload(&chain, q, qd, qdd, &p.parameters()).joint_torques
+            }
+            None => reference(&chain, q, qd, qdd).joint_torques,
+        };
         let tau: Vec<String> = (0..6)
             .map(|i| {
                 let drive = dh_model::drive::drive_torque(&truth.joints[i].drive, &qd[i], &qdd[i]);
@@ -303,6 +345,19 @@ fn write_torque_log(truth: &Robot, trajectory: &str, path: &Path) {
         out += &format!("{},{},{}\n", v[0], state.join(","), tau.join(","));
     }
     std::fs::write(path, out).unwrap();
+}
+
+/// A sensor log and a torque log of the same rows as one log with both (the torque log's
+/// columns after the state's nineteen).
+fn joined(sensor: &str, torques: &str) -> String {
+    sensor
+        .lines()
+        .zip(torques.lines())
+        .map(|(a, b)| {
+            let tau: Vec<&str> = b.split(',').skip(19).collect();
+            format!("{a},{}\n", tau.join(","))
+        })
+        .collect()
 }
 
 #[test]
@@ -551,20 +606,10 @@ fn excite_identify_and_payload_from_logs() {
         .unwrap();
     assert!((mass - 400.0).abs() < 0.5, "{report}");
     assert!(report.starts_with("Log: time steps 20.000 ms"), "{report}");
-    // A log of the joint torques alone: `dh payload` needs the sensor, `dh identify` fits the
-    // links and the drives and writes a robot file with `drive:` that reads back.
+    // A log of the joint torques alone: `dh identify` fits the links and the drives and
+    // writes a robot file with `drive:` that reads back.
     let torques = dir.join("torques.csv");
-    write_torque_log(&truth, &text, &torques);
-    let (ok, _, errors) = dh(&[
-        "payload",
-        "robots/kuka_kr1000.yaml",
-        torques.to_str().unwrap(),
-    ]);
-    assert!(!ok);
-    assert!(
-        errors.contains("torques.csv: the log has no fx..mz columns"),
-        "{errors}"
-    );
+    write_torque_log(&truth, &text, None, &torques);
     let from_torques = dir.join("from_torques.yaml");
     let (ok, report, errors) = dh(&[
         "identify",
@@ -601,28 +646,173 @@ fn excite_identify_and_payload_from_logs() {
     }
     let (ok, _, errors) = dh(&["check", from_torques.to_str().unwrap()]);
     assert!(ok, "{errors}");
-    // A log with both the sensor and the torques must say which to fit.
+    // A log with both the sensor and the torques: one fit of both, by default.
     let both = dir.join("both.csv");
-    let mut both_text = String::new();
     let logged = std::fs::read_to_string(&log).unwrap();
     let torque_text = std::fs::read_to_string(&torques).unwrap();
-    for (a, b) in logged.lines().zip(torque_text.lines()) {
-        let tau: Vec<&str> = b.split(',').skip(19).collect();
-        both_text += &format!("{a},{}\n", tau.join(","));
+    std::fs::write(&both, joined(&logged, &torque_text)).unwrap();
+    let from_both = dir.join("from_both.yaml");
+    let (ok, report, errors) = dh(&[
+        "identify",
+        "robots/kuka_kr1000.yaml",
+        both.to_str().unwrap(),
+        "--out",
+        from_both.to_str().unwrap(),
+    ]);
+    assert!(ok, "{errors}");
+    assert!(
+        report.contains("Fitted: the sensor's fx..mz and the joint torques tau1..tau6 together"),
+        "{report}"
+    );
+    // Held out, both channels at about their noise (2 N and 2 N*m): the first table's
+    // held-out row is the sensor's, the second's the joints'.
+    let held_out: Vec<Vec<f64>> = report
+        .lines()
+        .filter(|l| l.contains("held out, identified"))
+        .map(|l| {
+            l.split_whitespace()
+                .skip(3)
+                .map(|v| v.parse().unwrap())
+                .collect()
+        })
+        .collect();
+    assert_eq!(held_out.len(), 2, "{report}");
+    for rms in &held_out {
+        assert!(rms.len() == 6 && rms.iter().all(|&r| r < 2.6), "{report}");
     }
-    std::fs::write(&both, both_text).unwrap();
+    // The base separates the first joint's armature from its link's ZZ, which the torques
+    // alone see only together.
+    let only_both = report
+        .lines()
+        .find(|l| l.starts_with("Identified only with both"))
+        .unwrap();
+    assert!(only_both.contains("armature1"), "{report}");
+    let (ok, _, errors) = dh(&["check", from_both.to_str().unwrap()]);
+    assert!(ok, "{errors}");
+    assert!(std::fs::read_to_string(&from_both)
+        .unwrap()
+        .contains("drive:"));
+    // Either source alone, on request; a source the log lacks is named.
+    let (ok, report, errors) = dh(&[
+        "identify",
+        "robots/kuka_kr1000.yaml",
+        both.to_str().unwrap(),
+        "--out",
+        from_both.to_str().unwrap(),
+        "--from",
+        "torques",
+    ]);
+    assert!(ok, "{errors}");
+    assert!(report.contains("Fitted: the joint torques tau1..tau6 (links and drives)"));
+    let (ok, _, errors) = dh(&[
+        "identify",
+        "robots/kuka_kr1000.yaml",
+        log.to_str().unwrap(),
+        "--out",
+        from_both.to_str().unwrap(),
+        "--from",
+        "both",
+    ]);
+    assert!(!ok);
+    assert!(
+        errors.contains("log.csv: --from both needs the joint torques tau1..tau6"),
+        "{errors}"
+    );
+    let (ok, _, errors) = dh(&[
+        "identify",
+        "robots/kuka_kr1000.yaml",
+        log.to_str().unwrap(),
+        "--out",
+        from_both.to_str().unwrap(),
+        "--sigma-torques",
+        "2",
+    ]);
+    assert!(!ok);
+    assert!(
+        errors.contains("--sigma-torques is for a fit of the joint torques"),
+        "{errors}"
+    );
+    // A bad row of the combined log names its line.
+    let broken = std::fs::read_to_string(&both)
+        .unwrap()
+        .replacen("\n0.1,", "\n0.1,nan,", 1);
+    std::fs::write(&both, broken).unwrap();
     let (ok, _, errors) = dh(&[
         "identify",
         "robots/kuka_kr1000.yaml",
         both.to_str().unwrap(),
         "--out",
-        from_torques.to_str().unwrap(),
+        from_both.to_str().unwrap(),
     ]);
     assert!(!ok);
-    assert!(
-        errors.contains("--from sensor or --from torques"),
-        "{errors}"
-    );
+    assert!(errors.contains("both.csv:7: "), "{errors}");
+    // A payload from the joint torques, and from both: the file knows the robot's drives
+    // (what the file's model leaves of the torques is the payload).
+    let mut with_drives = file.clone();
+    for (joint, true_joint) in with_drives.joints.iter_mut().zip(&truth.joints) {
+        joint.drive = true_joint.drive;
+    }
+    let driven = dir.join("kuka_with_drives.yaml");
+    std::fs::write(
+        &driven,
+        dh_model::robot_file::to_yaml(&with_drives, "kuka_with_drives", "test"),
+    )
+    .unwrap();
+    let carrying_torques = dir.join("carrying_torques.csv");
+    write_torque_log(&with_drives, &text, Some(&payload), &carrying_torques);
+    let carrying_sensor = dir.join("carrying_sensor.csv");
+    write_log(&with_drives, &text, Some(&payload), &carrying_sensor);
+    let carrying_both = dir.join("carrying_both.csv");
+    std::fs::write(
+        &carrying_both,
+        joined(
+            &std::fs::read_to_string(&carrying_sensor).unwrap(),
+            &std::fs::read_to_string(&carrying_torques).unwrap(),
+        ),
+    )
+    .unwrap();
+    let payload_of = |log: &Path, from: Option<&str>| -> (String, f64, [f64; 3]) {
+        let mut args = vec!["payload", driven.to_str().unwrap(), log.to_str().unwrap()];
+        if let Some(from) = from {
+            args.extend(["--from", from]);
+        }
+        let (ok, report, errors) = dh(&args);
+        assert!(ok, "{errors}");
+        let line = report.lines().find(|l| l.starts_with("Mass ")).unwrap();
+        let mass: f64 = line.split_whitespace().nth(1).unwrap().parse().unwrap();
+        let inside = &line[line.find('[').unwrap() + 1..line.find(']').unwrap()];
+        let com: Vec<f64> = inside.split(", ").map(|v| v.parse().unwrap()).collect();
+        (report, mass, [com[0], com[1], com[2]])
+    };
+    for (log, from, fitted) in [
+        (
+            &carrying_torques,
+            None,
+            Some("Fitted: the joint torques tau1..tau6"),
+        ),
+        (
+            &carrying_both,
+            None,
+            Some("Fitted: the sensor's fx..mz and the joint torques"),
+        ),
+        (&carrying_both, Some("sensor"), None),
+    ] {
+        let (report, mass, com) = payload_of(log, from);
+        assert!((mass - 400.0).abs() < 0.5, "{report}");
+        for (c, t) in com.iter().zip([0.0, 0.05, 0.2]) {
+            assert!((c - t).abs() < 0.005, "{report}");
+        }
+        match fitted {
+            Some(line) => {
+                assert!(report.contains(line), "{report}");
+                assert!(
+                    report.contains("Not identifiable from these channels (no reading sees them; the prior keeps them near none): none"),
+                    "{report}"
+                );
+            }
+            None => assert!(!report.contains("Fitted:"), "{report}"),
+        }
+    }
     // An output over an input is refused, and the input is untouched.
     let before = std::fs::read_to_string(&log).unwrap();
     for over in [log.to_str().unwrap(), "robots/kuka_kr1000.yaml"] {
@@ -651,4 +841,49 @@ fn excite_identify_and_payload_from_logs() {
     assert!(!ok);
     assert!(errors.contains("log.csv:7: "), "{errors}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// README's identification example on the bundled sample log (validation/make_sample_log.py:
+/// MuJoCo's Panda off its file, with drives the file lacks, 0.5 N / 0.05 N*m sensor noise and
+/// 0.05 N*m torque noise): both sources fitted together, and the identified model leaves the
+/// held-out rows at the noise on every axis and joint, where the file's model leaves 2-25 times it.
+#[test]
+fn the_readme_example_identifies_the_sample_log() {
+    let out = std::env::temp_dir().join(format!("dh-sample-{}.yaml", std::process::id()));
+    let (ok, text, error) = dh(&[
+        "identify",
+        "robots/franka_panda.yaml",
+        "examples/logs/panda_excitation.csv",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{error}");
+    assert!(
+        text.contains("Fitted: the sensor's fx..mz and the joint torques"),
+        "{text}"
+    );
+    let held_out = |label: &str, block: &str| -> Vec<f64> {
+        let start = text.find(block).expect("the residual table");
+        let line = text[start..]
+            .lines()
+            .find(|l| l.trim_start().starts_with(label))
+            .expect("the row");
+        line[line.find(label).unwrap() + label.len()..]
+            .split_whitespace()
+            .map(|v| v.parse().unwrap())
+            .collect()
+    };
+    let noise = [0.5, 0.5, 0.5, 0.05, 0.05, 0.05];
+    let axes = held_out("held out, identified", "Residual RMS per axis");
+    for (rms, sigma) in axes.iter().zip(noise) {
+        assert!(*rms < 1.1 * sigma, "{axes:?}");
+    }
+    let joints = held_out("held out, identified", "Residual RMS per joint");
+    assert_eq!(joints.len(), 7);
+    assert!(joints.iter().all(|rms| *rms < 0.055), "{joints:?}");
+    let file = held_out("held out, file model", "Residual RMS per joint");
+    assert!(file.iter().all(|rms| *rms > 0.2), "{file:?}");
+    let identified = std::fs::read_to_string(&out).unwrap();
+    assert!(dh_model::Robot::parse("identified.yaml", &identified).is_ok());
+    let _ = std::fs::remove_file(out);
 }

@@ -12,6 +12,8 @@ use dh_model::{Chain, Robot};
 pub enum Output {
     /// Force then moment in {S}.
     Wrench,
+    /// Linear then angular momentum (about the origin of {S}) in {S}.
+    Momentum,
     /// One value per joint, named `<label><joint>` in generated code.
     JointVector(&'static str),
     /// The wrench, then one torque per joint.

@@ -82,13 +82,15 @@ impl<'a> Emitter<'a> {
     }
 
     /// The result type of `function` for `scalar`: the trait's types for f64, arrays for the
-    /// variants (wrenches as `[fx, fy, fz, mx, my, mz]`).
+    /// variants (wrenches as `[fx, fy, fz, mx, my, mz]`, momenta as `[px, py, pz, lx, ly, lz]`).
     pub fn output_type(&self, output: Output, scalar: Scalar) -> TokenStream {
         let (p, n) = (&self.p, &self.n);
         let ty = scalar.ty(p);
         match (output, scalar) {
             (Output::Wrench, Scalar::F64) => quote! { #p::Wrench },
             (Output::Wrench, _) => quote! { [#ty; 6] },
+            (Output::Momentum, Scalar::F64) => quote! { #p::Momentum },
+            (Output::Momentum, _) => quote! { [#ty; 6] },
             (Output::JointVector(_), _) => quote! { [#ty; #n] },
             (Output::WrenchAndTorques, Scalar::F64) => quote! { (#p::Wrench, [#ty; #n]) },
             (Output::WrenchAndTorques, _) => quote! { ([#ty; 6], [#ty; #n]) },
@@ -112,6 +114,13 @@ impl<'a> Emitter<'a> {
         let robot = || self.robot.expect("only a robot's functions have values");
         match output {
             Output::Wrench => wrench(outputs),
+            Output::Momentum => match scalar {
+                Scalar::F64 => {
+                    let (linear, angular) = outputs.split_at(3);
+                    quote! { #p::Momentum::from_arrays([#(#linear),*], [#(#angular),*]) }
+                }
+                Scalar::F32 | Scalar::Lanes => quote! { [#(#outputs),*] },
+            },
             Output::JointVector(_) => quote! { [#(#outputs),*] },
             Output::WrenchAndTorques => {
                 let (w, torques) = outputs.split_at(6);

@@ -91,14 +91,27 @@ fn resolve(relative: &str, manifest_dir: &Path) -> Result<Found, String> {
         );
     }
     Err(format!(
-        "no robot file `{relative}`: looked at {} (paths are relative to the crate's Cargo.toml{})",
+        "no robot file `{relative}`: looked at {} (paths are relative to the crate's Cargo.toml{}){}",
         looked.join(", "),
         if bare {
             "; bare names are also looked up among the robot files bundled with dh-dynamics"
         } else {
             ""
-        }
+        },
+        bundled_hint(relative)
     ))
+}
+
+/// For a path whose file name is one of the bundled robot files (`robots/kuka_kr1000.yaml`
+/// in a crate that has no such folder): how to name the bundled one.
+fn bundled_hint(relative: &str) -> String {
+    let name = relative.rsplit(['/', '\\']).next().unwrap_or(relative);
+    match bundled() {
+        Some((_, names)) if names.iter().any(|n| n == name) => format!(
+            "; `{name}` is bundled with dh-dynamics: write `dh_robot!(\"{name}\")` to use it"
+        ),
+        _ => String::new(),
+    }
 }
 
 /// Expands `[krate] "path/to/robot.yaml"` (what the facade's `dh_robot!` forwards).

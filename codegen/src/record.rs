@@ -197,6 +197,10 @@ fn output_names(output: Output, robot: &Robot) -> Vec<String> {
     };
     match output {
         Output::Wrench => wrench().collect(),
+        Output::Momentum => ["linear", "angular"]
+            .into_iter()
+            .flat_map(|part| ["x", "y", "z"].map(|axis| format!("{part}_{axis}")))
+            .collect(),
         Output::JointVector(label) => (1..=n).map(|i| format!("{label}{i}")).collect(),
         Output::WrenchAndTorques => wrench().chain((1..=n).map(|i| format!("tau{i}"))).collect(),
         Output::JointMatrix(label) => (0..n * n)

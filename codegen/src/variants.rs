@@ -4,7 +4,7 @@
 //! batch functions evaluate `L` states per call on [`Lanes`](dh_core::Lanes), SIMD across
 //! the states. Which functions have them is the API table's `variants` column.
 
-use crate::api::Function;
+use crate::api::{Function, Output};
 use crate::emit::{statements, Scalar};
 use crate::emitter::Emitter;
 use crate::multiversion::Multiversion;
@@ -126,16 +126,20 @@ pub(crate) fn emit_variant(
         }
     };
     let plain = function.name();
+    let layout = match function.row.output {
+        Output::Momentum => "Momenta as `[px, py, pz, lx, ly, lz]`.",
+        _ => "Wrenches as `[fx, fy, fz, mx, my, mz]`.",
+    };
     let doc = match scalar {
         Scalar::Lanes => format!(
             " `{plain}` for `L` states at once, lane k of every argument and result belonging \
              to state k (`Lanes::gather`, `Lanes::scatter`); each lane is bit for bit \
-             `{plain}` of its state. Wrenches as `[fx, fy, fz, mx, my, mz]`."
+             `{plain}` of its state. {layout}"
         ),
         Scalar::F32 | Scalar::F64 => format!(
             " `{plain}` in single precision, for controllers with an f32 FPU: the same \
              operations in the same order as the f64 function's unfused (baseline) copy. \
-             Wrenches as `[fx, fy, fz, mx, my, mz]`."
+             {layout}"
         ),
     };
     if scalar != Scalar::Lanes || part_of.is_some() {

@@ -1,6 +1,9 @@
 //! The macro's work (parse, validate, generate) never panics, whatever the file holds: many
 //! mutations of real robot files, each either generating code or returning located problems.
 
+#[path = "support/cases.rs"]
+mod cases;
+
 use dh_codegen::{generate, parse_robot, Source};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -145,10 +148,11 @@ fn mutated_robot_files_never_panic() {
         .unwrap()
         .map(|e| std::fs::read_to_string(e.unwrap().path()).unwrap())
         .collect();
-    // Two halves of 1500 on two threads (CI has two cores).
+    // Two halves on two threads (CI has two cores); `.ci/run` draws 3000 in all.
+    let half = cases::cases(300, 1500) as usize;
     let (a, b) = std::thread::scope(|scope| {
-        let first = scope.spawn(|| mutations(&originals, 2026, 1500));
-        let second = mutations(&originals, 2027, 1500);
+        let first = scope.spawn(|| mutations(&originals, 2026, half));
+        let second = mutations(&originals, 2027, half);
         let first = first
             .join()
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
@@ -157,7 +161,7 @@ fn mutated_robot_files_never_panic() {
     let (accepted, rejected) = (a.0 + b.0, a.1 + b.1);
     // The mutations must exercise both paths.
     assert!(
-        accepted > 100 && rejected > 1000,
+        accepted > half / 15 && rejected > 2 * half / 3,
         "accepted {accepted}, rejected {rejected}"
     );
 }

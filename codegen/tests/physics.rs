@@ -125,7 +125,7 @@ fn robot_files_obey_physics() {
 }
 
 proptest! {
-    #![proptest_config(Config { cases: 60, ..Config::default() })]
+    #![proptest_config(Config { cases: support::cases(20, 60), ..Config::default() })]
     #[test]
     fn random_robots_obey_physics(text in robot_file(), seed in 0.0..10.0f64) {
         let robot = parse_robot("random.yaml", &text).map_err(|e| TestCaseError::fail(e.to_string()))?;

@@ -12,6 +12,7 @@ use dh_model::{reference, reference_with_payload, Chain};
 mod support;
 use proptest::prelude::*;
 use proptest::test_runner::Config;
+use support::physics;
 use support::random_robot::robot_file;
 
 /// Five joint states (q, qd, qdd) from a seed; xorshift is enough for test states.
@@ -45,7 +46,7 @@ fn close(generated: &[f64], expected: &[f64], what: &str) -> Result<(), TestCase
 }
 
 proptest! {
-    #![proptest_config(Config { cases: 200, ..Config::default() })]
+    #![proptest_config(Config { cases: support::cases(50, 200), ..Config::default() })]
 
     #[test]
     fn generated_graph_matches_reference(text in robot_file(), seed in any::<u64>()) {
@@ -82,6 +83,19 @@ proptest! {
                 };
                 let wrench: Vec<f64> = source.force.iter().chain(source.moment.iter()).copied().collect();
                 match function.row.name {
+                    // Each link's (and the payload's) textbook momentum, about {S}, in {S}.
+                    "base_momentum" => {
+                        let o = robot.sensor.origin;
+                        let (mut p, mut l) = physics::momentum(&robot, &q, qd, &o);
+                        if function.with_payload() {
+                            let carried = (payload.mass(), &payload.com(), &payload.inertia_about_com());
+                            let (pp, pa) = physics::carried_momentum(&robot, &q, qd, &o, carried);
+                            (p, l) = (p + pp, l + pa);
+                        }
+                        let rt = robot.sensor.rotation().transpose();
+                        close(&out[..3], (rt * p).as_slice(), "linear momentum")?;
+                        close(&out[3..], (rt * l).as_slice(), "angular momentum")?;
+                    }
                     // The random files have no drives: their drive torques are the links'.
                     "joint_torques" | "drive_torques" => {
                         close(&out, &source.joint_torques, function.row.name)?
@@ -195,7 +209,7 @@ fn check_joint_space(
 }
 
 proptest! {
-    #![proptest_config(Config { cases: 200, ..Config::default() })]
+    #![proptest_config(Config { cases: support::cases(50, 200), ..Config::default() })]
 
     /// Regrouping inertial parameters changes no output.
     #[test]
@@ -213,7 +227,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(Config { cases: 100, ..Config::default() })]
+    #![proptest_config(Config { cases: support::cases(25, 100), ..Config::default() })]
 
     /// Both ways to M(q), the composite bodies and the unit accelerations, on the regrouped and
     /// the file's parameters, with a payload regrouped to any depth: M qdd plus the torques at

@@ -8,9 +8,9 @@
 //!   where it has one (the same inputs, then `payload: &Payload`);
 //! - `inputs`: joint vectors, each `&[f64; N]`, from `q`, `qd`, `qdd` and `tau` (an input left
 //!   out is zero);
-//! - `output`: the result's shape, one of `Wrench`, `JointVector label`, `WrenchAndTorques`,
-//!   `JointMatrix label`, `PayloadRegressor`, `Capsules`, `JointAxes` (`label` names the
-//!   entries in generated code: `tau3`, `m2_1`);
+//! - `output`: the result's shape, one of `Wrench`, `Momentum`, `JointVector label`,
+//!   `WrenchAndTorques`, `JointMatrix label`, `PayloadRegressor`, `Capsules`, `JointAxes`
+//!   (`label` names the entries in generated code: `tau3`, `m2_1`);
 //! - `kind`: `NewtonEuler` (one pass of the recursion), `JointSpace` (straight-line only up to
 //!   the generator's joint limit, the trait's default beyond it), `Regressor` or `Kinematics`;
 //! - `variants`: `f32, batch` where `dh_robot!(.., f32, batch)` also emits `<name>_f32` and
@@ -26,7 +26,8 @@
 //! it; `dh-model` implements the trait for its runtime model (each row's recording, over
 //! `f64`); `dh-codegen` renders the generated functions, their trait impl and the stub for a
 //! robot file with errors; the facade lists the rows in `dh_dynamics::generated`; a test
-//! builds a model with only the required methods. Adding a function is a row here, its
+//! builds a model with only the required methods; the Python module (`python/`) makes each row
+//! a method over numpy arrays. Adding a function is a row here, its
 //! recording in `dh-model` (`algorithms/recordings.rs`), and tests.
 
 /// Calls `$callback! { rows }` with the table of the generated API (see the [module
@@ -57,6 +58,22 @@ macro_rules! robot_api {
                 variants: [f32, batch],
                 default: [],
                 doc: "The base wrench with `qd = qdd = 0`: the static (gravity) load on the sensor",
+            }
+            {
+                name: base_momentum,
+                with_payload: [base_momentum_with_payload],
+                inputs: [q, qd],
+                output: [Momentum],
+                kind: NewtonEuler,
+                variants: [f32, batch],
+                default: [],
+                doc: "The robot's linear momentum (N*s) and its angular momentum about the origin \
+                      of {S} (N*m*s), both in {S}, for joint positions `q` and velocities `qd`: \
+                      `base_wrench(q, qd, qdd) - gravity_wrench(q)` is minus its rate of change, \
+                      so that the sensor's integral over a period can be held against its change \
+                      without accelerations. It is minus the base wrench of the robot without \
+                      gravity accelerating at `qd` from rest, so the generated code is the \
+                      recursion's, velocities where accelerations stand (`wd<i>`, `vd<i>`)",
             }
             {
                 name: joint_torques,

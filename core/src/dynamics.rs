@@ -14,6 +14,7 @@ pub type PayloadRegressor = nalgebra::SMatrix<f64, 6, 10>;
 #[macro_export]
 macro_rules! __api_output_type {
     ([Wrench], $n:ident) => { $crate::Wrench };
+    ([Momentum], $n:ident) => { $crate::Momentum };
     ([JointVector $label:ident], $n:ident) => { [f64; $n] };
     ([WrenchAndTorques], $n:ident) => { ($crate::Wrench, [f64; $n]) };
     ([JointMatrix $label:ident], $n:ident) => { [[f64; $n]; $n] };

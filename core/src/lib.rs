@@ -6,9 +6,9 @@
 //!
 //! - The API: [`api`] (the table of generated functions, and the trait's [defaults]), the
 //!   [`RobotDynamics`] trait, [`ldl`] (the one LDL^T solve).
-//! - Values: [`Wrench`] and [`Axis`], [`Payload`], [`Capsule`] and segment distances,
-//!   [`JointAxis`], [`inertia`] and [`pseudo_inertia`] (the physical-possibility rules),
-//!   [`sample_limits`] (what a sample of a robot's state and wrench may hold).
+//! - Values: [`Wrench`] and [`Axis`], [`Momentum`], [`Payload`], [`Capsule`] and segment
+//!   distances, [`JointAxis`], [`inertia`] and [`pseudo_inertia`] (the physical-possibility
+//!   rules), [`sample_limits`] (what a sample of a robot's state and wrench may hold).
 //! - What generated code runs on: [`Real`] (f64, f32 and [`Lanes`], SIMD across states),
 //!   [`trig`] (the branch-free sine and cosine kernel), [`dispatch`] (a body's copies per
 //!   instruction set, chosen once at run time), [`math`] (the float functions `core` lacks,
@@ -26,12 +26,14 @@ extern crate std;
 pub mod api;
 mod capsule;
 pub mod dispatch;
+mod display;
 mod dynamics;
 pub mod inertia;
 mod joint_axis;
 mod lanes;
 pub mod ldl;
 pub mod math;
+mod momentum;
 mod payload;
 pub mod pseudo_inertia;
 mod real;
@@ -46,6 +48,7 @@ pub use dynamics::{PayloadRegressor, RobotDynamics};
 pub use inertia::{check_inertia, InertiaProblem};
 pub use joint_axis::JointAxis;
 pub use lanes::Lanes;
+pub use momentum::Momentum;
 pub use payload::{Payload, PayloadError, PayloadLimits, PAYLOAD_LIMITS};
 pub use real::Real;
 pub use sample_limits::{Implausible, SampleLimits, SAMPLE_LIMITS};

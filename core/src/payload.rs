@@ -9,7 +9,7 @@ use core::fmt;
 use nalgebra::{Matrix3, Vector3};
 
 /// A payload on the last link.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, PartialEq)]
 pub struct Payload {
     mass: f64,
     com: Vector3<f64>,
@@ -160,6 +160,12 @@ impl Payload {
     /// Centre of mass in {N}, m.
     pub fn com(&self) -> Vector3<f64> {
         self.com
+    }
+
+    /// `[xx, yy, zz, xy, xz, yz]` about the centre of mass, axes of {N}, kg*m^2: the entries
+    /// `Payload::new` took.
+    pub fn inertia(&self) -> [f64; 6] {
+        self.inertia
     }
 
     /// The tensor about the centre of mass, axes of {N}.

@@ -46,7 +46,7 @@ impl Axis {
 /// A force (N) and a moment (N*m) in one frame, the moment about that frame's origin.
 ///
 /// As an array or a `Vector6` it is `[fx, fy, fz, mx, my, mz]`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Default, PartialEq)]
 pub struct Wrench {
     pub force: Vector3<f64>,
     pub moment: Vector3<f64>,

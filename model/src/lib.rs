@@ -11,11 +11,13 @@
 //! reader and its exact conversion), `algorithms/` (over any scalar). Beside them: the
 //! validated model (`robot`, its types at the crate's root), `loading` (the one entry point
 //! for robot files, URDFs and files that refer to URDFs), `reading` (what both readers share),
-//! `diagnostics` (located problems), `runtime` ([`RuntimeRobot`]), `angle`, `scalar`, `random`.
+//! `diagnostics` (located problems), `runtime` ([`RuntimeRobot`]), `angle`, `scalar`, `dual`
+//! (a scalar that carries a derivative), `random`.
 
 mod algorithms;
 pub mod angle;
 pub mod diagnostics;
+pub mod dual;
 mod loading;
 pub mod random;
 mod reading;
@@ -30,10 +32,11 @@ pub use algorithms::{
 };
 pub use chain::Chain;
 pub use diagnostics::FileError;
+pub use dual::Dual;
 pub use loading::{is_urdf, load_robot, read_text, Loaded, TextFileError};
 pub use newton_euler::{
     inverse_dynamics, inverse_dynamics_with_payload, joint_torque_regressors, link_regressors,
-    payload_regressor, reference, reference_with_payload, Dynamics,
+    payload_regressor, payload_torque_regressor, reference, reference_with_payload, Dynamics,
 };
 pub use reading::MAX_JOINTS;
 pub use robot::{

@@ -6,7 +6,7 @@ use crate::diagnostics::FileError;
 use crate::recordings::{self, Inputs, Options};
 use crate::robot::{JointKind, Robot};
 use dh_core::inertia::PARAMETERS;
-use dh_core::{Capsule, JointAxis, Payload, PayloadRegressor, RobotDynamics, Wrench};
+use dh_core::{Capsule, JointAxis, Momentum, Payload, PayloadRegressor, RobotDynamics, Wrench};
 use std::fmt;
 use std::path::Path;
 use std::str::FromStr;
@@ -104,6 +104,12 @@ trait FromOutputs: Sized {
 impl FromOutputs for Wrench {
     fn from_outputs(v: &[f64], _: &Robot) -> Self {
         Wrench::from_arrays([v[0], v[1], v[2]], [v[3], v[4], v[5]])
+    }
+}
+
+impl FromOutputs for Momentum {
+    fn from_outputs(v: &[f64], _: &Robot) -> Self {
+        Momentum::from_arrays([v[0], v[1], v[2]], [v[3], v[4], v[5]])
     }
 }
 

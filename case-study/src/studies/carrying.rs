@@ -298,11 +298,12 @@ impl CarryingStudy {
         Ok(CarryingStudy { config, results })
     }
 
-    pub fn print(&self) {
+    pub fn report(&self, out: &mut String) {
         let (r, p) = (&self.results, &self.results.payload);
         let fmt = |v: Option<f64>| v.map_or("-".to_owned(), |v| format!("{v:.3}"));
-        println!("\nCarrying loads of 100 to 1000 kg (payload announced at each grasp and release, estimated, adopted):");
-        println!(
+        outln!(out, "\nCarrying loads of 100 to 1000 kg (payload announced at each grasp and release, estimated, adopted):");
+        outln!(
+            out,
             "  grasps: {} adopted, {} not; mass error p95 {} % (entered load {} %), COM error p95 {} mm (entered {} mm), {} s from grasp to adoption",
             p.mass_error_pct.len(),
             p.grasps_not_adopted,
@@ -313,18 +314,26 @@ impl CarryingStudy {
             fmt(max(&p.seconds_to_estimate)),
         );
         for f in &r.by_force {
-            println!(
+            outln!(
+                out,
                 "  {} N contacts while carrying: {} of {} raised",
-                f.force_n, f.detections.detected, f.detections.trials
+                f.force_n,
+                f.detections.detected,
+                f.detections.trials
             );
         }
-        println!(
+        outln!(
+            out,
             "  200 N contacts while carrying 900 kg or more: {} of {} raised",
-            r.heavy_200n.detected, r.heavy_200n.trials
+            r.heavy_200n.detected,
+            r.heavy_200n.trials
         );
-        println!(
+        outln!(
+            out,
             "  contact-free: {} false alarms in {:.0} s; {} alarms before onset in the trials",
-            r.false_positives, r.collision_free_seconds, r.false_alarms_before_onset_in_trials
+            r.false_positives,
+            r.collision_free_seconds,
+            r.false_alarms_before_onset_in_trials
         );
     }
 

@@ -255,32 +255,37 @@ impl CleanLogStudy {
         }})
     }
 
-    pub fn print(&self) {
+    pub fn report(&self, out: &mut String) {
         let axes = |v: &[f64; 6]| v.map(|x| format!("{x:8.5}")).join(" ");
-        println!("\n== Identification on clean logs: KUKA and Panda off their files, 3 seeds, with and without an offset");
-        println!("held-out error against the truth, RMS over the cases   fx       fy       fz       mx       my       mz");
-        println!(
+        outln!(out, "\n== Identification on clean logs: KUKA and Panda off their files, 3 seeds, with and without an offset");
+        outln!(out, "held-out error against the truth, RMS over the cases   fx       fy       fz       mx       my       mz");
+        outln!(
+            out,
             "  identified file                              {}",
             axes(&self.pooled(|c| c.held_out))
         );
-        println!(
+        outln!(
+            out,
             "  plain least squares, same rows               {}",
             axes(&self.pooled(|c| c.held_out_least_squares))
         );
         let ratios = |v: [f64; 6]| v.map(|x| format!("{x:8.2}")).join(" ");
-        println!(
+        outln!(
+            out,
             "  worst case over least squares (goal <= {GOAL_OVER_LEAST_SQUARES}) {}",
             ratios(self.worst_over_least_squares())
         );
-        println!(
+        outln!(
+            out,
             "  worst case over the noise (goal <= {GOAL_OVER_NOISE})        {}",
             ratios(self.worst_over_noise())
         );
-        println!(
+        outln!(
+            out,
             "What the base cannot see (held at the file's values, the offset takes the rest):"
         );
         for name in self.confounded() {
-            println!("  {name}");
+            outln!(out, "  {name}");
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use super::mismatch::MismatchStudy;
 use crate::data::{load_collision, COLLISION};
-use crate::detection::{evaluate, print_table, DetectionResults, ORACLE_SNR_NEEDED};
+use crate::detection::{evaluate, write_table, DetectionResults, ORACLE_SNR_NEEDED};
 use crate::settings::{exact_model_config, settings_json, HOUR, NOISE_REPEATS};
 use crate::Robot;
 use dh_dynamics::MonitorConfig;
@@ -31,15 +31,17 @@ impl CollisionStudy {
 
     /// The detection table with the mismatched robot's column beside (same settings), and the
     /// share of contacts beyond any detector's 10 ms.
-    pub fn print(&self, mismatch: &MismatchStudy) {
-        print_table(
+    pub fn report(&self, mismatch: &MismatchStudy, out: &mut String) {
+        write_table(
+            out,
             &self.config,
             &[
                 ("exact model", &self.exact_model),
                 ("model mismatch", &mismatch.exact_thresholds),
             ],
         );
-        println!(
+        outln!(
+            out,
             "  exact model: {:.1} % of the 100 N contacts show too little at the base in their first 10 ms for any \
              detector to catch them by then (an ideal matched filter's SNR below {})",
             100.0 * self.exact_model.beyond_10ms_for_any_detector_100n,

@@ -93,23 +93,29 @@ impl CompensationStudy {
     }
 
     /// Table 2 for the exact and the estimated state, and the compensated reading's maxima.
-    pub fn print(&self) {
-        println!(
+    pub fn report(&self, out: &mut String) {
+        outln!(
+            out,
             "KUKA KR 1000 titan case study: {} logged steps over {:.1} s, MuJoCo simulation as the reference",
             self.samples.len(),
             self.samples.last().map_or(0.0, |s| s.t)
         );
-        print_table(
+        write_table(
+            out,
             "Table 2, simulator's exact joint state (max error per axis):",
             &self.exact_errors,
         );
-        print_table(
+        write_table(
+            out,
             "Table 2, velocities and accelerations estimated from 1 kHz encoder positions:",
             &self.estimated_errors,
         );
-        println!("\nCompensated reading raw - compensation, max |.| per axis:");
-        print_residual("exact state:    ", &self.residual);
-        print_residual("estimated state:", &self.residual_estimated);
+        outln!(
+            out,
+            "\nCompensated reading raw - compensation, max |.| per axis:"
+        );
+        write_residual(out, "exact state:    ", &self.residual);
+        write_residual(out, "estimated state:", &self.residual_estimated);
     }
 
     /// `summary.json`'s `robot`, `samples`, Table 2 for both states, the compensated
@@ -135,20 +141,23 @@ impl CompensationStudy {
     }
 }
 
-fn print_table(title: &str, errors: &[f64; 6]) {
-    println!("\n{title}");
-    println!("  axis       ours [%]    article [%]");
+fn write_table(out: &mut String, title: &str, errors: &[f64; 6]) {
+    outln!(out, "\n{title}");
+    outln!(out, "  axis       ours [%]    article [%]");
     for (axis, e) in AXES.iter().zip(errors) {
-        println!(
+        outln!(
+            out,
             "  {axis:<4} {e:>14.3e}    {:.3} to {:.3}",
-            ARTICLE_RANGE_PCT.0, ARTICLE_RANGE_PCT.1
+            ARTICLE_RANGE_PCT.0,
+            ARTICLE_RANGE_PCT.1
         );
     }
 }
 
 /// One state's compensated maxima: forces, then moments.
-fn print_residual(state: &str, r: &[f64; 6]) {
-    println!(
+fn write_residual(out: &mut String, state: &str, r: &[f64; 6]) {
+    outln!(
+            out,
         "  {state} force [N] {:>10.3e} {:>10.3e} {:>10.3e}   moment [N*m] {:>10.3e} {:>10.3e} {:>10.3e}",
         r[0], r[1], r[2], r[3], r[4], r[5]
     );

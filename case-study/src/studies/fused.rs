@@ -14,14 +14,17 @@
 
 use crate::contact::TrueContact;
 use crate::data::{Dataset, Trial};
-use crate::drives::{self, applied_acceleration_residuals, BaseResiduals, Monitors};
+use crate::drives::{self, applied_acceleration_residuals, joint_config, BaseResiduals, Monitors};
 use crate::measurement::{Measurement, GEAR_RATIO, TORQUE_NOISE};
 use crate::replay::{back_to_back, trial_seed};
 use crate::stats::{fraction, median, p95, Detections};
 use crate::{Robot, N};
+use dh_dynamics::model::Drive;
 use dh_dynamics::{
-    fit_contact_on, fit_contact_with_joints, ContactFit, JointFriction, JointImpulse,
+    fit_contact_on, fit_contact_with_joints, ContactFit, JointFriction, JointImpulse, JointMonitor,
+    RobotDynamics, RuntimeRobot,
 };
+use dh_identification::{TorqueLogIdentification, TorqueOptions};
 
 /// How often the case study replays each trial with fresh noise here.
 pub const FUSED_REPEATS: usize = 2;
@@ -130,12 +133,12 @@ impl FusedResults {
 }
 
 /// Every trial `repeats` times with fresh noise, and the contact-free cycles for
-/// `free_seconds`.
-pub fn evaluate_fused(
+/// `free_seconds`, the joint monitor a copy of `joint` each run.
+pub fn evaluate_fused<J: RobotDynamics<N> + Clone>(
     data: &Dataset,
     robot: &dh_dynamics::Robot,
     peak: &[f64; N],
-    friction: JointFriction<N>,
+    joint: &JointMonitor<J, N>,
     seed: u64,
     repeats: usize,
     free_seconds: f64,
@@ -144,11 +147,12 @@ pub fn evaluate_fused(
     let mut r = FusedResults::default();
     for (k, trial) in data.trials.iter().enumerate() {
         for repeat in 0..repeats {
-            let mut m = Monitors::new(trial_seed(seed, k, repeats, repeat), peak, friction, rest);
+            let seed = trial_seed(seed, k, repeats, repeat);
+            let mut m = Monitors::new(seed, peak, joint.clone(), rest);
             run_trial(&mut m, trial, robot, &mut r);
         }
     }
-    let mut m = Monitors::new(seed ^ 0xf00d, peak, friction, rest);
+    let mut m = Monitors::new(seed ^ 0xf00d, peak, joint.clone(), rest);
     r.collision_free_seconds = back_to_back(&data.free, free_seconds, |sample| {
         if sample.starts_cycle {
             m.new_recording();
@@ -159,7 +163,12 @@ pub fn evaluate_fused(
     r
 }
 
-fn run_trial(m: &mut Monitors, trial: &Trial, robot: &dh_dynamics::Robot, r: &mut FusedResults) {
+fn run_trial<J: RobotDynamics<N>>(
+    m: &mut Monitors<J>,
+    trial: &Trial,
+    robot: &dh_dynamics::Robot,
+    r: &mut FusedResults,
+) {
     let (mut fused, mut joint_only) = (None, None);
     // The base impulse once the contact has cleared, and the joints' over its interval.
     let mut impulse = None;
@@ -241,9 +250,29 @@ pub struct FusedStudy {
     pub true_friction: JointFriction<N>,
     pub friction: JointFriction<N>,
     pub results: FusedResults,
+    /// The joint monitor on a robot file identified with its drives from the same measured
+    /// excitation ([`drives::identify_drive_model`], `JointMonitor::with_drives`): the same
+    /// trials, noise draws and contact-free replay.
+    pub identified: IdentifiedDrives,
     pub repeats: usize,
     /// [`applied_acceleration_residuals`].
     pub base_residuals: BaseResiduals,
+}
+
+/// The fused evaluation with the joint monitor on the identified drive model.
+pub struct IdentifiedDrives {
+    pub fit: TorqueLogIdentification,
+    /// The log reader's notes on the measured excitation.
+    pub notes: Vec<String>,
+    pub results: FusedResults,
+}
+
+impl IdentifiedDrives {
+    pub fn drives(&self) -> Vec<Drive> {
+        (self.fit.identified.robot.joints.iter())
+            .map(|j| j.drive)
+            .collect()
+    }
 }
 
 fn numbers<const K: usize>(value: &serde_json::Value, what: &str) -> Result<[f64; K], String> {
@@ -289,13 +318,27 @@ impl FusedStudy {
         .map_err(|e| e.to_string())?;
         let data = crate::data::load_collision(dir)?;
         let friction = drives::identify(&data, &peak, 2041)?;
-        let results = evaluate_fused(&data, robot, &peak, friction, 2042, repeats, free_seconds);
+        let joint = JointMonitor::new(crate::Robot, joint_config(&peak), friction)
+            .map_err(|e| e.to_string())?;
+        let results = evaluate_fused(&data, robot, &peak, &joint, 2042, repeats, free_seconds);
+        let (fit, notes) =
+            drives::identify_drive_model(&data, robot, &peak, 2041, &TorqueOptions::default())?;
+        let model =
+            RuntimeRobot::<N>::new(fit.identified.robot.clone()).map_err(|e| e.to_string())?;
+        let joint =
+            JointMonitor::with_drives(model, joint_config(&peak)).map_err(|e| e.to_string())?;
+        let identified = IdentifiedDrives {
+            results: evaluate_fused(&data, robot, &peak, &joint, 2042, repeats, free_seconds),
+            fit,
+            notes,
+        };
         let base_residuals = applied_acceleration_residuals(&data, &peak, friction, 2043);
         Ok(FusedStudy {
             peak,
             true_friction,
             friction,
             results,
+            identified,
             repeats,
             base_residuals,
         })
@@ -314,109 +357,179 @@ impl FusedStudy {
         }
     }
 
-    pub fn print(&self) {
+    pub fn report(&self, out: &mut String) {
         let r = &self.results;
-        println!(
+        outln!(
+            out,
             "\nFused detection (base sensor + drive torques), {} noise draws per trial",
             self.repeats
         );
         let error = self.friction_error();
-        println!(
+        outln!(
+            out,
             "  friction identified: viscous {:?} N*m*s/rad, Coulomb {:?} N*m (worst errors {:.1} %, {:.1} %)",
             self.friction.viscous.map(|x| (x * 1000.0).round() / 1000.0),
             self.friction.coulomb.map(|x| (x * 1000.0).round() / 1000.0),
             100.0 * error.viscous,
             100.0 * error.coulomb
         );
-        println!(
-            "  100 N detected {:.1} % (joint residual alone {:.1} %), delay p95 {:.1} ms",
-            100.0 * r.detection_rate_100n(),
-            100.0 * r.joint_only_rate_100n(),
-            r.delay_ms_p95().unwrap_or(f64::NAN)
-        );
-        println!(
-            "  false positives {} in {:.0} s, before onset in trials {}",
-            r.false_positives, r.collision_free_seconds, r.trial_false_alarms
-        );
+        write_detection(out, r);
         let show = |v: &[f64; 6]| v.map(|x| format!("{x:.1}")).join(" ");
-        println!(
+        outln!(
+            out,
             "  base residual RMS contact-free (clean sensor), commanded qdd: {}\n    with the applied torques' qdd: {}",
             show(&self.base_residuals.commanded),
             show(&self.base_residuals.applied)
         );
-        for (what, base_only) in [("both impulses", false), ("base impulse alone", true)] {
-            let median = |keep: &dyn Fn(&Localised) -> bool| {
-                r.localisation_error_mm_median(keep, base_only)
-                    .unwrap_or(f64::NAN)
-            };
-            println!(
-                "  fit of the {what}: right link {:.1} % of {} (100 N: {:.1} %), localisation median {:.1} mm (100 N: {:.1} mm; ramps {:.1}, impacts {:.1})",
-                100.0 * r.right_link_fraction(|_| true, base_only),
-                r.localised.len(),
-                100.0 * r.right_link_fraction(|l| l.peak_n == 100.0, base_only),
-                median(&|_| true),
-                median(&|l| l.peak_n == 100.0),
-                median(&|l| l.peak_n == 100.0 && !l.impact),
-                median(&|l| l.peak_n == 100.0 && l.impact),
-            );
-        }
-        let (nearer, farther) = r.nearer_and_farther_with_joints();
-        println!(
-            "  the joints' impulse brought the fit nearer on {nearer} contacts, farther on {farther}; {} unreachable left out",
-            r.unreachable
+        write_localisation(out, r);
+        let drives = self.identified.drives();
+        let terms = |term: fn(&Drive) -> f64| -> Vec<f64> {
+            drives
+                .iter()
+                .map(|d| (term(d) * 1000.0).round() / 1000.0)
+                .collect()
+        };
+        outln!(
+            out,
+            "  The joint monitor on the drive model identified from the joint torques (JointMonitor::with_drives):"
         );
+        outln!(
+            out,
+            "    armature {:?} kg*m^2, viscous {:?} N*m*s/rad, Coulomb {:?} N*m over {:?} rad/s, offset {:?} N*m",
+            terms(|d| d.armature),
+            terms(|d| d.friction.viscous),
+            terms(|d| d.friction.coulomb),
+            terms(|d| d.friction.smoothing),
+            terms(|d| d.friction.offset),
+        );
+        write_detection(out, &self.identified.results);
+        write_localisation(out, &self.identified.results);
     }
 
     /// `summary.json`'s `collision_fused`: the keys of `collision`'s figures plus `right_link`
     /// (`localisation_error_mm_median` over every force, as there; the goal's 100 N figure
-    /// beside it), and the same contacts' fit of the base impulse alone.
+    /// beside it), and the same contacts' fit of the base impulse alone; under
+    /// `identified_drive_model` the same figures with the joint monitor on the drive model
+    /// identified from the joint torques.
     pub fn summary(&self) -> serde_json::Value {
-        let r = &self.results;
         let error = self.friction_error();
-        let (nearer, farther) = r.nearer_and_farther_with_joints();
-        let at_100n = |l: &Localised| l.peak_n == 100.0;
-        serde_json::json!({ "collision_fused": {
-            "detection_rate_100n": r.detection_rate_100n(),
-            "detection_rate_100n_joint_residual_alone": r.joint_only_rate_100n(),
-            "delay_ms_p95": r.delay_ms_p95(),
-            "false_positives": r.false_positives,
-            "collision_free_seconds": r.collision_free_seconds,
-            "false_alarms_before_onset_in_trials": r.trial_false_alarms,
-            "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, false),
-            "localisation_error_mm_median_100n": r.localisation_error_mm_median(at_100n, false),
-            "localisation_error_mm_median_100n_ramps":
-                r.localisation_error_mm_median(|l| at_100n(l) && !l.impact, false),
-            "localisation_error_mm_median_100n_impacts":
-                r.localisation_error_mm_median(|l| at_100n(l) && l.impact, false),
-            "right_link": r.right_link_fraction(|_| true, false),
-            "right_link_100n": r.right_link_fraction(at_100n, false),
-            "joint_impulse_brought_the_fit_nearer_and_farther": [nearer, farther],
-            "localised_contacts": r.localised.len(),
-            "unreachable_contacts_left_out": r.unreachable,
-            "contacts_without_joint_impulse": r.without_joint_impulse,
-            "localised_by": "the single force on the capsules that explains the base impulse and the joints' impulse together",
-            "base_impulse_alone": {
-                "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, true),
-                "localisation_error_mm_median_100n": r.localisation_error_mm_median(at_100n, true),
-                "right_link": r.right_link_fraction(|_| true, true),
-                "right_link_100n": r.right_link_fraction(at_100n, true),
-            },
-            "base_residual_rms_contact_free": {
-                "commanded_acceleration": self.base_residuals.commanded.to_vec(),
-                "applied_torque_acceleration": self.base_residuals.applied.to_vec(),
-            },
-            "noise_repeats": self.repeats,
-            "friction_identified": {
-                "viscous_nm_s_per_rad": self.friction.viscous.to_vec(),
-                "coulomb_nm": self.friction.coulomb.to_vec(),
-                "worst_error_viscous": error.viscous,
-                "worst_error_coulomb": error.coulomb,
-            },
-            "drives": {
-                "torque_noise_of_peak": TORQUE_NOISE,
-                "peak_torque_nm": self.peak.to_vec(),
-                "gear_ratio": GEAR_RATIO,
-            },
-        }})
+        let mut fused = detection_summary(&self.results);
+        let base_residuals = serde_json::json!({
+            "commanded_acceleration": self.base_residuals.commanded.to_vec(),
+            "applied_torque_acceleration": self.base_residuals.applied.to_vec(),
+        });
+        fused.insert("base_residual_rms_contact_free".into(), base_residuals);
+        fused.insert("noise_repeats".into(), self.repeats.into());
+        let friction = serde_json::json!({
+            "viscous_nm_s_per_rad": self.friction.viscous.to_vec(),
+            "coulomb_nm": self.friction.coulomb.to_vec(),
+            "worst_error_viscous": error.viscous,
+            "worst_error_coulomb": error.coulomb,
+        });
+        fused.insert("friction_identified".into(), friction);
+        let drives = serde_json::json!({
+            "torque_noise_of_peak": TORQUE_NOISE,
+            "peak_torque_nm": self.peak.to_vec(),
+            "gear_ratio": GEAR_RATIO,
+        });
+        fused.insert("drives".into(), drives);
+        let fit = &self.identified.fit.identified;
+        let mut identified = detection_summary(&self.identified.results);
+        let model = serde_json::json!({
+            "identified_by": "identify_torque_log on the measured excitation's joint torques (dh identify --from torques), JointMonitor::with_drives",
+            "armature": self.identified.drives().iter().map(|d| d.armature).collect::<Vec<_>>(),
+            "viscous_nm_s_per_rad": self.identified.drives().iter().map(|d| d.friction.viscous).collect::<Vec<_>>(),
+            "coulomb_nm": self.identified.drives().iter().map(|d| d.friction.coulomb).collect::<Vec<_>>(),
+            "smoothing_rad_s": self.identified.drives().iter().map(|d| d.friction.smoothing).collect::<Vec<_>>(),
+            "offset_nm": self.identified.drives().iter().map(|d| d.friction.offset).collect::<Vec<_>>(),
+            "noise_found_nm": fit.noise,
+            "training_rms_nm": fit.rms_after,
+            "log_notes": self.identified.notes,
+        });
+        identified.insert("drive_model".into(), model);
+        fused.insert("identified_drive_model".into(), identified.into());
+        serde_json::json!({ "collision_fused": fused })
+    }
+}
+
+/// Detection figures of one fused evaluation.
+fn write_detection(out: &mut String, r: &FusedResults) {
+    outln!(
+        out,
+        "  100 N detected {:.1} % (joint residual alone {:.1} %), delay p95 {:.1} ms",
+        100.0 * r.detection_rate_100n(),
+        100.0 * r.joint_only_rate_100n(),
+        r.delay_ms_p95().unwrap_or(f64::NAN)
+    );
+    outln!(
+        out,
+        "  false positives {} in {:.0} s, before onset in trials {}",
+        r.false_positives,
+        r.collision_free_seconds,
+        r.trial_false_alarms
+    );
+}
+
+/// Localisation figures of one fused evaluation.
+fn write_localisation(out: &mut String, r: &FusedResults) {
+    for (what, base_only) in [("both impulses", false), ("base impulse alone", true)] {
+        let median = |keep: &dyn Fn(&Localised) -> bool| {
+            r.localisation_error_mm_median(keep, base_only)
+                .unwrap_or(f64::NAN)
+        };
+        outln!(
+            out,
+            "  fit of the {what}: right link {:.1} % of {} (100 N: {:.1} %), localisation median {:.1} mm (100 N: {:.1} mm; ramps {:.1}, impacts {:.1})",
+            100.0 * r.right_link_fraction(|_| true, base_only),
+            r.localised.len(),
+            100.0 * r.right_link_fraction(|l| l.peak_n == 100.0, base_only),
+            median(&|_| true),
+            median(&|l| l.peak_n == 100.0),
+            median(&|l| l.peak_n == 100.0 && !l.impact),
+            median(&|l| l.peak_n == 100.0 && l.impact),
+        );
+    }
+    let (nearer, farther) = r.nearer_and_farther_with_joints();
+    outln!(
+            out,
+        "  the joints' impulse brought the fit nearer on {nearer} contacts, farther on {farther}; {} unreachable left out",
+        r.unreachable
+    );
+}
+
+/// The detection and localisation keys of `collision_fused` for one evaluation.
+fn detection_summary(r: &FusedResults) -> serde_json::Map<String, serde_json::Value> {
+    let (nearer, farther) = r.nearer_and_farther_with_joints();
+    let at_100n = |l: &Localised| l.peak_n == 100.0;
+    let value = serde_json::json!({
+        "detection_rate_100n": r.detection_rate_100n(),
+        "detection_rate_100n_joint_residual_alone": r.joint_only_rate_100n(),
+        "delay_ms_p95": r.delay_ms_p95(),
+        "false_positives": r.false_positives,
+        "collision_free_seconds": r.collision_free_seconds,
+        "false_alarms_before_onset_in_trials": r.trial_false_alarms,
+        "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, false),
+        "localisation_error_mm_median_100n": r.localisation_error_mm_median(at_100n, false),
+        "localisation_error_mm_median_100n_ramps":
+            r.localisation_error_mm_median(|l| at_100n(l) && !l.impact, false),
+        "localisation_error_mm_median_100n_impacts":
+            r.localisation_error_mm_median(|l| at_100n(l) && l.impact, false),
+        "right_link": r.right_link_fraction(|_| true, false),
+        "right_link_100n": r.right_link_fraction(at_100n, false),
+        "joint_impulse_brought_the_fit_nearer_and_farther": [nearer, farther],
+        "localised_contacts": r.localised.len(),
+        "unreachable_contacts_left_out": r.unreachable,
+        "contacts_without_joint_impulse": r.without_joint_impulse,
+        "localised_by": "the single force on the capsules that explains the base impulse and the joints' impulse together",
+        "base_impulse_alone": {
+            "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, true),
+            "localisation_error_mm_median_100n": r.localisation_error_mm_median(at_100n, true),
+            "right_link": r.right_link_fraction(|_| true, true),
+            "right_link_100n": r.right_link_fraction(at_100n, true),
+        },
+    });
+    match value {
+        serde_json::Value::Object(map) => map,
+        _ => serde_json::Map::new(),
     }
 }

@@ -500,10 +500,10 @@ impl IdentificationStudy {
         serde_json::json!({ "identification": summary })
     }
 
-    pub fn print(&self) {
+    pub fn report(&self, out: &mut String) {
         let axes = |v: &[f64; 6]| v.map(|x| format!("{x:8.2}")).join(" ");
         let h = &self.held_out;
-        println!("\n== Identification from the controller's logs: KUKA 5 % / 20 mm / 20 % off its file, 3 seeds, 60 s excitation");
+        outln!(out, "\n== Identification from the controller's logs: KUKA 5 % / 20 mm / 20 % off its file, 3 seeds, 60 s excitation");
         for (state, title) in [
             (
                 LoggedState::Controller,
@@ -514,26 +514,35 @@ impl IdentificationStudy {
                 "logs of positions alone (qd, qdd estimated offline)",
             ),
         ] {
-            println!("held-out residual RMS, {title}");
-            println!(
+            outln!(out, "held-out residual RMS, {title}");
+            outln!(
+                out,
                 "                                  fx       fy       fz       mx       my       mz"
             );
-            println!("  file model               {}", axes(h.file.get(state)));
-            println!(
+            outln!(
+                out,
+                "  file model               {}",
+                axes(h.file.get(state))
+            );
+            outln!(
+                out,
                 "  identified, such logs    {}",
                 axes(h.identified_from(state).get(state))
             );
-            println!(
+            outln!(
+                out,
                 "  identified, other logs   {}",
                 axes(h.identified_from(state.other()).get(state))
             );
-            println!(
+            outln!(
+                out,
                 "  true parameters          {}",
                 axes(h.true_parameters.get(state))
             );
         }
         for which in Detection::ALL {
-            println!(
+            outln!(
+                out,
                 "{}: {:.1} % of 100 N contacts, {} false alarms ({:.1} s in alarm) in {:.0} s",
                 which.describe(),
                 100.0 * self.detection_rate_100n(which),

@@ -5,7 +5,7 @@
 //! back).
 
 use crate::data::{load_collision, Dataset, Row, COLLISION_MISMATCH};
-use crate::detection::{evaluate, print_table, DetectionResults};
+use crate::detection::{evaluate, write_table, DetectionResults};
 use crate::measurement::Measurement;
 use crate::settings::{exact_model_config, identified_model_config, HOUR, NOISE_REPEATS};
 use crate::{Robot, N};
@@ -112,18 +112,21 @@ impl MismatchStudy {
     /// The raised thresholds' table, the identification, the identified model's table (the
     /// exact settings' column is printed beside the exact model's, by
     /// [`super::collision::CollisionStudy::print`]).
-    pub fn print(&self) {
-        print_table(
+    pub fn report(&self, out: &mut String) {
+        write_table(
+            out,
             &self.raised,
             &[("model mismatch, raised thresholds", &self.raised_thresholds)],
         );
-        println!(
+        outln!(
+            out,
             "\nIdentified from {} contact-free samples of the mismatched robot: residual RMS per axis {} -> {} (N, N*m)",
             self.identified.samples,
             fmt_axes(&self.identified.rms_before),
             fmt_axes(&self.identified.rms_after),
         );
-        print_table(
+        write_table(
+            out,
             &self.identified_config,
             &[("model mismatch, identified", &self.identified_model)],
         );

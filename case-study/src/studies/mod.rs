@@ -12,6 +12,8 @@
 //!   the same rows, and what a base sensor cannot see;
 //! - [`identification`]: identification from the controller's logs of robots further off
 //!   their file, held-out residuals, detection with the identified models;
+//! - [`drive_identification`]: identification from joint torques on logs as controllers
+//!   write them (a Panda, and a KUKA with motor-side torques), held-out torques per joint;
 //! - [`carrying`]: payloads announced, estimated and adopted, contacts while carrying;
 //! - [`fused`]: detection fusing the base sensor with the drives' torques.
 
@@ -19,6 +21,7 @@ pub mod carrying;
 pub mod clean_logs;
 pub mod collision;
 pub mod compensation;
+pub mod drive_identification;
 pub mod fused;
 pub mod identification;
 pub mod mismatch;

@@ -1,2 +1,5 @@
 pub mod physics;
 pub mod random_robot;
+
+mod cases;
+pub use cases::cases;

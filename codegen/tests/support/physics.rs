@@ -133,6 +133,32 @@ pub fn momentum(
     (p, l)
 }
 
+/// The momentum of a body fixed to the last link (mass, centre of mass in the last link's
+/// frame {N}, inertia about it with the axes of {N}): linear, and angular about `point`, in
+/// {0}.
+pub fn carried_momentum(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    point: &Vector3<f64>,
+    (mass, com, inertia): (f64, &Vector3<f64>, &Matrix3<f64>),
+) -> (Vector3<f64>, Vector3<f64>) {
+    let bodies = bodies(robot, q);
+    let (last, (v, w)) = (
+        bodies.last().expect("a joint"),
+        velocities(robot, q, qd).pop().expect("a joint"),
+    );
+    let r = rotation(&last.pose);
+    let at = origin(&last.pose) + r * com;
+    // The body turns with the last link: its centre moves as that link's points do.
+    let velocity = v + w.cross(&(at - last.com));
+    let linear = velocity * mass;
+    (
+        linear,
+        (at - point).cross(&linear) + r * inertia * r.transpose() * w,
+    )
+}
+
 /// The static load on the sensor, in {S}: total weight and sum r x m g about the origin of {S}.
 pub fn static_wrench(robot: &Robot, q: &[f64]) -> (Vector3<f64>, Vector3<f64>) {
     let o = robot.sensor.origin;

@@ -16,7 +16,9 @@ use dh_core::inertia::PARAMETERS;
 use nalgebra::{Matrix3, Vector3};
 
 mod regressors;
-pub use regressors::{joint_torque_regressors, link_regressors, payload_regressor};
+pub use regressors::{
+    joint_torque_regressors, link_regressors, payload_regressor, payload_torque_regressor,
+};
 
 /// What one pass of the recursion yields.
 #[derive(Clone, Debug, PartialEq)]

@@ -107,6 +107,30 @@ pub fn gravity_wrench<S: Scalar>(
     base_wrench(robot, chain, inputs, options)
 }
 
+/// Linear momentum, then angular momentum about the origin of {S}, in {S}. Without gravity the
+/// base wrench is minus the momentum's rate of change, `-A(q) qdd - dA/dt qd` for the momentum
+/// `A(q) qd`; from rest (`qd = 0`) that is `-A(q) qdd`. So the momentum at `qd` is minus the
+/// weightless base wrench of the acceleration `qd` from rest: the recursion's forward pass then
+/// carries the links' velocities where it carries accelerations, and its backward pass sums
+/// their momenta to {S}, the same operations as a pass written for velocities (every product
+/// with the zero angular velocity folds away). The fixed base and the payload's share regrouped
+/// onto it do not move, and without gravity they add nothing.
+pub fn base_momentum<S: Scalar>(
+    _robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    options: &Options,
+) -> Vec<S> {
+    let weightless = Chain {
+        gravity: nalgebra::Vector3::zeros(),
+        ..chain.clone()
+    };
+    let at_rest = vec![S::zero(); chain.dof()];
+    let payload = carried(inputs, options);
+    let d = joint_space::dynamics(&weightless, inputs.q, &at_rest, inputs.qd, payload);
+    wrench(&d).into_iter().map(|v| -v).collect()
+}
+
 pub fn joint_torques<S: Scalar>(
     _robot: &Robot,
     chain: &Chain,

@@ -53,14 +53,17 @@ pub enum LockHint {
     RobotFile,
     /// On `dh`'s command line: `--lock JOINT=POSITION`.
     CommandLine,
+    /// In Python: `dh_dynamics.Robot(path, lock={"JOINT": POSITION})`.
+    Keyword,
 }
 
 impl LockHint {
-    /// How to lock `what`: the robot file's words, or `dh`'s option.
+    /// How to lock `what`: the robot file's words, `dh`'s option or Python's keyword.
     pub(crate) fn lock(self, what: &str, in_robot_file: &str) -> String {
         match self {
             LockHint::RobotFile => format!("lock {what} {in_robot_file}"),
             LockHint::CommandLine => format!("lock {what} with `--lock JOINT=POSITION`"),
+            LockHint::Keyword => format!("lock {what} with `lock={{\"JOINT\": POSITION}}`"),
         }
     }
 }
@@ -117,7 +120,7 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
         .map_or(Location { line: 1, column: 1 }, |byte| {
             positions.location(byte)
         });
-    let chain = tree::serial_chain(&document, options, robot_at).map_err(fail)?;
+    let chain = tree::serial_chain(&document, options, robot_at, file).map_err(fail)?;
     let name = options
         .name
         .clone()
@@ -293,7 +296,19 @@ mod tests {
             "<axis xyz=\"1 0 0\"/>",
             "<axis xyz=\"1 0 0\"/><mimic joint=\"j1\"/>",
         );
-        assert!(error(&named, &no_options).contains("it mimics joint `j1`"));
+        let e = error(&named, &no_options);
+        assert!(e.contains("it mimics joint `j1`"), "{e}");
+        // For dh_robot!, the robot file that locks both, line by line.
+        assert!(
+            e.contains("\n    urdf: arm.urdf\n    locked: {j1: 0, j2: 0}"),
+            "{e}"
+        );
+        let command_line = UrdfOptions {
+            lock_hint: LockHint::CommandLine,
+            ..UrdfOptions::default()
+        };
+        assert!(error(&named, &command_line)
+            .contains("lock it and the joint it follows with `--lock JOINT=POSITION`"));
     }
 
     #[test]

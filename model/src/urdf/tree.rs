@@ -79,6 +79,8 @@ struct Tree<'a> {
     parent: HashMap<&'a str, &'a XmlJoint>,
     locked: HashMap<&'a str, JointPosition>,
     lock_hint: LockHint,
+    /// The URDF's path as the user wrote it, for the robot file a message shows.
+    file: &'a str,
 }
 
 /// The chain from the root to the tip, or every problem that stops it.
@@ -86,9 +88,10 @@ pub fn serial_chain(
     document: &Document,
     options: &UrdfOptions,
     document_at: Location,
+    file: &str,
 ) -> Result<SerialChain, Vec<Problem>> {
     let mut problems = Vec::new();
-    let tree = index(document, options, &mut problems);
+    let tree = index(document, options, file, &mut problems);
     if !problems.is_empty() {
         return Err(problems);
     }
@@ -229,7 +232,9 @@ fn branch_problem(several: &[&XmlJoint], hint: LockHint) -> Problem {
             names(several.iter().map(|j| j.name.as_str())),
             match hint {
                 LockHint::RobotFile => "write a robot file that refers to this URDF and locks the joints of every branch but one (`locked:`)".to_owned(),
-                LockHint::CommandLine => hint.lock("the joints of every branch but one", ""),
+                LockHint::CommandLine | LockHint::Keyword => {
+                    hint.lock("the joints of every branch but one", "")
+                }
             }
         ),
     )
@@ -354,7 +359,7 @@ fn collect_body<'a>(
                             format!(
                                 "<joint name=\"{}\">: {mimics}; mimic joints are not supported ({})",
                                 joint.name,
-                                tree.lock_hint.lock("it", "in a robot file that refers to this URDF")
+                                mimic_lock(tree, joint)
                             ),
                         ))
                     }
@@ -369,6 +374,29 @@ fn collect_body<'a>(
     // The links in the order met, the reference first; `moving` in file order.
     moving.sort_by_key(|j| j.at);
     (body, moving)
+}
+
+/// How to lock a mimic joint and the joint it follows. For `dh_robot!` (a robot file), the
+/// three lines of a robot file that refers to this URDF and locks both.
+fn mimic_lock(tree: &Tree, joint: &XmlJoint) -> String {
+    let leader = joint.mimic.as_deref().filter(|l| !l.is_empty());
+    match tree.lock_hint {
+        LockHint::RobotFile => {
+            let file = std::path::Path::new(tree.file)
+                .file_name()
+                .map_or(tree.file.to_owned(), |f| f.to_string_lossy().into_owned());
+            let locked = match leader {
+                Some(leader) => format!("{{{leader}: 0, {}: 0}}", joint.name),
+                None => format!("{{{}: 0}}", joint.name),
+            };
+            format!(
+                "lock it and the joint it follows in a robot file beside this URDF, and name that \
+                 file instead:\n    # {stem}_locked.yaml, beside {file}\n    urdf: {file}\n    locked: {locked}",
+                stem = file.trim_end_matches(".urdf")
+            )
+        }
+        hint => hint.lock("it and the joint it follows", ""),
+    }
 }
 
 /// A cylinder or capsule along its frame's z axis, centred on its origin; a sphere as a

@@ -5,7 +5,9 @@
 //! files they name live in the repository's `tests/ui/robots` and `tests/ui_pass` (the CLI's
 //! tests read some of them too), so the macro resolves their paths from the repository's root.
 
+// Minutes of nested builds: `.ci/run` runs it (`cargo test --workspace --test compile_errors -- --ignored`).
 #[test]
+#[ignore = "slow (nested builds of every case); .ci/run runs it"]
 fn bad_robot_files_are_compile_errors() {
     // trybuild builds the cases in its own folder; point the macro at the repository's root.
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

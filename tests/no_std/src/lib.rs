@@ -4,8 +4,9 @@
 #![no_std]
 
 use dh_dynamics::{
-    fit_contact, fit_contact_with_joints, locate_contact, CollisionMonitor, ImpulseHistory,
-    JointImpulse, JointStatus, MonitorConfig, MonitorError, RobotDynamics, Status, Wrench,
+    fit_contact, fit_contact_with_joints, locate_contact, BaseMomentumConfig, BaseMomentumMonitor,
+    CollisionMonitor, ImpulseHistory, JointImpulse, JointStatus, MomentumStatus, MonitorConfig,
+    MonitorError, RobotDynamics, Status, Wrench,
 };
 
 dh_dynamics::dh_robot!("../../robots/kuka_kr1000.yaml", f32);
@@ -28,6 +29,33 @@ pub fn tared_monitor(q: &[f64; 6]) -> Result<CollisionMonitor<KukaKr1000Titan, 6
     let rest = KukaKr1000Titan.gravity_wrench(q);
     monitor.tare([(&rest, q)])?;
     Ok(monitor)
+}
+
+/// One cycle of the base momentum monitor: encoder positions and velocities and the sensor's
+/// mean over the period, no accelerations.
+pub fn watch_momentum(
+    monitor: &mut BaseMomentumMonitor<KukaKr1000Titan, 6>,
+    t: f64,
+    q: &[f64; 6],
+    qd: &[f64; 6],
+    mean: &Wrench,
+) -> Result<MomentumStatus, MonitorError> {
+    monitor.update(t, q, qd, mean)
+}
+
+/// A base momentum monitor tared at `q` with the robot at rest.
+pub fn tared_momentum_monitor(
+    q: &[f64; 6],
+) -> Result<BaseMomentumMonitor<KukaKr1000Titan, 6>, MonitorError> {
+    let mut monitor = BaseMomentumMonitor::new(KukaKr1000Titan, BaseMomentumConfig::default())?;
+    let rest = KukaKr1000Titan.gravity_wrench(q);
+    monitor.tare([(&rest, q)])?;
+    Ok(monitor)
+}
+
+/// The robot's momentum in single precision.
+pub fn momentum_f32(q: &[f32; 6], qd: &[f32; 6]) -> [f32; 6] {
+    KukaKr1000Titan::base_momentum_f32(q, qd)
 }
 
 /// Where a contact wrench acts on the robot at `q`, both ways.

@@ -205,27 +205,59 @@ pub fn payload_regressor<S: Scalar>(
         (&last.w, &last.wd, &last.vd, &last.u),
         poses.last().expect("one pose per frame"),
     );
-    // The parameters are given about {N}; the chain's last frame may differ (standard D-H):
-    // the parameters map linearly, so each column is a constant combination of these.
+    let moved = flange_map(chain);
+    std::array::from_fn(|row| {
+        let last_body: [S; PARAMETERS] = std::array::from_fn(|j| {
+            if row < 3 {
+                in_sensor[j].0[row].clone()
+            } else {
+                in_sensor[j].1[row - 3].clone()
+            }
+        });
+        about_flange(&last_body, &moved)
+    })
+}
+
+/// What a payload adds to each joint's torque (N*m, or N for a prismatic joint) per unit of
+/// each of its ten parameters: N rows (joint order) of ten (the layout of
+/// `Payload::parameters`, about {N}): the last body's columns of [`joint_torque_regressors`],
+/// mapped from {N} to the chain's last frame as in [`payload_regressor`].
+pub fn payload_torque_regressor<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+) -> Vec<[S; PARAMETERS]> {
+    let moved = flange_map(chain);
+    joint_torque_regressors(chain, q, qd, qdd)
+        .into_iter()
+        .map(|row| about_flange(row.last().expect("a chain has at least one joint"), &moved))
+        .collect()
+}
+
+/// The parameters are given about {N}; the chain's last frame may differ (standard D-H): they
+/// map linearly, so a payload's parameter k is the combination `moved[k]` of the last frame's.
+fn flange_map(chain: &Chain) -> Vec<[f64; PARAMETERS]> {
     let (turn, offset) = &chain.flange;
-    let moved: Vec<[f64; PARAMETERS]> = (0..PARAMETERS)
+    (0..PARAMETERS)
         .map(|k| {
             let mut p = [0.0; PARAMETERS];
             p[k] = 1.0;
             let (m, h, j) = payload_in_frame_parameters(&p, turn, offset);
             inertial_parameters(m, &h, &j)
         })
-        .collect();
-    std::array::from_fn(|row| {
-        std::array::from_fn(|k| {
-            (0..PARAMETERS).fold(S::zero(), |sum, j| {
-                let part = if row < 3 {
-                    &in_sensor[j].0[row]
-                } else {
-                    &in_sensor[j].1[row - 3]
-                };
-                sum + part.clone() * c::<S>(moved[k][j])
-            })
+        .collect()
+}
+
+/// A row of the last body's columns (per unit of its parameters in the chain's last frame) as
+/// the payload's (per unit of its parameters about {N}).
+fn about_flange<S: Scalar>(
+    last_body: &[S; PARAMETERS],
+    moved: &[[f64; PARAMETERS]],
+) -> [S; PARAMETERS] {
+    std::array::from_fn(|k| {
+        (0..PARAMETERS).fold(S::zero(), |sum, j| {
+            sum + last_body[j].clone() * c::<S>(moved[k][j])
         })
     })
 }
@@ -238,4 +270,45 @@ fn payload_in_frame_parameters(
 ) -> (f64, Vector3<f64>, Matrix3<f64>) {
     let (m, h, j) = from_inertial_parameters(p);
     moved_parameters(&m, &h, &j, rotation, offset)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::newton_euler::{reference, reference_with_payload};
+    use crate::random::SplitMix;
+    use crate::robot_file::read::parse_robot;
+
+    /// The joint torques with a payload are those without it plus the payload's regressor
+    /// times its parameters: on a modified D-H arm and on a standard D-H one (whose last frame
+    /// is not {N}).
+    #[test]
+    fn the_payload_torque_regressor_is_what_the_payload_adds_to_the_torques() {
+        let payload = [3.0, 0.3, -0.15, 0.6, 0.4, 0.01, -0.02, 0.35, 0.03, 0.2];
+        for file in ["franka_panda.yaml", "stanford_arm.yaml"] {
+            let path = format!("{}/../robots/{file}", env!("CARGO_MANIFEST_DIR"));
+            let robot = parse_robot(file, &std::fs::read_to_string(path).unwrap()).unwrap();
+            let chain = Chain::new(&robot);
+            let n = robot.dof();
+            let mut random = SplitMix(17);
+            for _ in 0..20 {
+                let [q, qd, qdd] = [3.0, 2.0, 5.0]
+                    .map(|r| -> Vec<f64> { (0..n).map(|_| random.uniform(-r, r)).collect() });
+                let without = reference(&chain, &q, &qd, &qdd).joint_torques;
+                let with = reference_with_payload(&chain, &q, &qd, &qdd, &payload).joint_torques;
+                let rows = payload_torque_regressor(&chain, &q, &qd, &qdd);
+                assert_eq!(rows.len(), n);
+                for i in 0..n {
+                    let added: f64 = rows[i].iter().zip(&payload).map(|(y, p)| y * p).sum();
+                    let scale = with[i].abs().max(1.0);
+                    assert!(
+                        (without[i] + added - with[i]).abs() <= 1e-12 * scale,
+                        "{file} joint {i}: {} vs {}",
+                        without[i] + added,
+                        with[i]
+                    );
+                }
+            }
+        }
+    }
 }

@@ -12,6 +12,7 @@ use std::collections::{HashMap, HashSet};
 pub(super) fn index<'a>(
     document: &'a Document,
     options: &'a UrdfOptions,
+    file: &'a str,
     problems: &mut Vec<Problem>,
 ) -> Tree<'a> {
     let links = link_indices(document, problems);
@@ -24,6 +25,7 @@ pub(super) fn index<'a>(
         parent: relations.parent,
         locked,
         lock_hint: options.lock_hint,
+        file,
     }
 }
 
