@@ -9,6 +9,14 @@ difference in gravity and inertia over that half step (up to 13 N*m at the base 
 trajectories) is not a contact. The contact and the servo's response to it (the PD part of
 the torque) are in neither quantity.
 
+Two sensors are logged. fx..tz: the wrench at the row's instant under the torque the
+controller applies from there on (an ideal sensor that reads at the torque step's instant, the
+feed-forward acceleration's). fx_mean..tz_mean: the sensor's mean over the 1 ms step ending at
+the row (what a real sensor that averages over its sample period reads; Simpson's rule over the
+step's start, its middle (a copy of the state advanced by dt/2) and its end, under the torque
+and contact held over it). A real sensor's latency is applied by the Rust evaluation
+(`case-study/src/measurement.rs`), as the rest of the measurement model is.
+
 Physics only: the measurement model (sensor noise, bias drift, quantisation, encoder
 quantisation) is applied by the Rust evaluation from a seed, so one dataset serves every
 noise setting. MuJoCo integrates the robot (RK4, 1 ms; computed-torque feed-forward evaluated at the middle
@@ -48,7 +56,9 @@ contact-free cycles without --drives (41362, 4917, 4046, 3529, 432, 6.58 N*m), r
 significant figures: fv = (410, 49, 40, 35, 4.3, 0.066) N*m*s/rad, fc = (620, 74, 61, 53, 6.5,
 0.099) N*m. Two more groups of columns: qd1..qd6, the simulated robot's joint velocity at the
 sample, and tau1..tau6, the torque the drives apply from the sample over the next step
-(feed-forward, friction compensation and PD; the friction itself not included). index.json
+(feed-forward, friction compensation and PD; the friction itself not included); then
+q1_fine..q6_fine, what float32 rounds off each q (up to 1.2e-7 rad, coarser than a motor
+encoder behind its gear resolves: q + q_fine is the position to 1e-14 rad). index.json
 also holds "drives": true, "friction" (the parameters) and "peak_drive_torque_nm" (per joint,
 max |tau| over this run's contact-free cycles, compensation included: within 3 % of the
 figures above). On those cycles the friction reaches 2-6 % of the peak drive torque (1.4 kN*m
@@ -84,8 +94,9 @@ PROFILES = ["ramp", "impact"]
 WINDOW = 0.5
 ONSET = 0.2
 COLUMNS = ["t"] + [f"q{i}" for i in range(1, 7)] + [f"qd_cmd{i}" for i in range(1, 7)] + \
-    [f"qdd_ff{i}" for i in range(1, 7)] + ["fx", "fy", "fz", "tx", "ty", "tz", "contact_n"]
-DRIVE_COLUMNS = [f"qd{i}" for i in range(1, 7)] + [f"tau{i}" for i in range(1, 7)]
+    [f"qdd_ff{i}" for i in range(1, 7)] + ["fx", "fy", "fz", "tx", "ty", "tz", "contact_n"] + \
+    ["fx_mean", "fy_mean", "fz_mean", "tx_mean", "ty_mean", "tz_mean"]
+DRIVE_COLUMNS = [f"qd{i}" for i in range(1, 7)] + [f"tau{i}" for i in range(1, 7)] + [f"q{i}_fine" for i in range(1, 7)]
 # --drives: joint friction, from the peak drive torques of the contact-free cycles without it
 # (see the module's documentation).
 VISCOUS = [410.0, 49.0, 40.0, 35.0, 4.3, 0.066]  # N*m*s/rad
@@ -256,6 +267,29 @@ class Simulation:
         joint velocity now (held over the step, as tau is)."""
         return tau if self.friction is None else tau + self.friction(self.sim.data.qvel)
 
+    def wrench_now(self):
+        """What the robot exerts on the sensor now, under the applied forces as they are set."""
+        m, d = self.sim.model, self.sim.data
+        mujoco.mj_forward(m, d)
+        force, torque = self.sim.sensor_reading()
+        return -np.concatenate([force, torque])
+
+    def wrench_at_middle(self):
+        """The same half a step on (a copy of the state advanced by RK4 over dt/2 under the
+        forces set for the step); the simulation itself does not move."""
+        m, d = self.sim.model, self.sim.data
+        if getattr(self, "scratch", None) is None:
+            self.scratch = mujoco.MjData(m)
+        half = self.scratch
+        mujoco.mj_copyData(half, m, d)
+        m.opt.timestep = DT / 2
+        try:
+            mujoco.mj_step(m, half)
+        finally:
+            m.opt.timestep = DT
+        mujoco.mj_forward(m, half)
+        return -half.sensordata[0:6].copy()
+
     def step(self, contact=None):
         """One 1 ms step; contact = (link index, point in the link frame, force in the link
         frame) held over the step. Returns the row logged at the new time (with friction,
@@ -273,7 +307,14 @@ class Simulation:
         self.vary(d.time + DT / 2)
         tau, _, _ = self.control()
         d.qfrc_applied[:] = self.applied(tau)
+        start, middle = self.wrench_now(), self.wrench_at_middle()
         mujoco.mj_step(m, d)
+        # The step's end under what acted over it (the torque and the contact held), before the
+        # controller's next torque: with its start and middle, the sensor's mean over the step
+        # by Simpson's rule (the wrench is smooth within a step; off by dt^4/2880 times its
+        # fourth derivative).
+        end = self.wrench_now()
+        mean = (start + 4.0 * middle + end) / 6.0
         # The sensor at the new instant, under the torque the controller applies there.
         self.vary(d.time)
         tau, qdr, qdd_ff = self.control()
@@ -281,8 +322,13 @@ class Simulation:
         mujoco.mj_forward(m, d)
         force, torque = self.sim.sensor_reading()
         magnitude = float(np.linalg.norm(force_on(contact))) if contact is not None else 0.0
-        row = [d.time, *d.qpos, *qdr, *qdd_ff, *(-force), *(-torque), magnitude]
-        return row if self.friction is None else row + [*d.qvel, *tau]
+        row = [d.time, *d.qpos, *qdr, *qdd_ff, *(-force), *(-torque), magnitude, *mean]
+        if self.friction is None:
+            return row
+        # What float32 rounds off q (up to 1.2e-7 rad, coarser than a motor encoder's step):
+        # q1..6 + q1_fine..q6_fine is q to 1e-14 rad.
+        fine = d.qpos - d.qpos.astype(np.float32).astype(np.float64)
+        return row + [*d.qvel, *tau, *fine]
 
 
 def run_cycles(sim, period, starts):
@@ -449,7 +495,8 @@ def main():
         starts = [lead_steps(start) for _, _, trial, start in trials if trial == name]
         rows, snapshots[name] = run_cycles(sim, period, starts)
         if args.drives:
-            peak_drive = np.maximum(peak_drive, np.max(np.abs(np.array(rows)[:, -robot.dof:]), axis=0))
+            tau = slice(len(COLUMNS) + robot.dof, len(COLUMNS) + 2 * robot.dof)
+            peak_drive = np.maximum(peak_drive, np.max(np.abs(np.array(rows)[:, tau]), axis=0))
         f32z.write(args.out / f"free_{name}.f32z", rows)
         index["free"].append({"trajectory": name, "file": f"free_{name}.f32z", "rows": len(rows), "seconds": period})
 
