@@ -21,6 +21,11 @@ use nalgebra::DMatrix;
 /// Drive terms linear in the torque, per joint, in theta's order after the bodies.
 pub const LINEAR_DRIVE_TERMS: [&str; 3] = ["armature", "viscous", "offset"];
 
+/// How much better than the file's a smoothing must explain a joint's torque to replace it,
+/// in units of the noise variance: the 0.1 % point of chi-square with one degree of freedom
+/// (one parameter more).
+pub const SMOOTHING_EVIDENCE: f64 = 10.83;
+
 /// Smoothing speeds tried for each joint's Coulomb friction, rad/s (m/s), besides the file's:
 /// the R10 series (ten steps a decade, 26 % apart) from 0.005 to 0.2. Coarser costs accuracy:
 /// a Panda whose drives turn over 0.03 rad/s, fitted from a grid a factor 2 to 2.5 apart
@@ -141,10 +146,15 @@ impl TorqueData {
         factor[(end, end)].abs()
     }
 
-    /// Each joint's smoothing candidate: the one whose least squares over that joint's rows
-    /// leaves the smallest residual (the first, the file's, where all leave the same: a joint
-    /// that does not move).
+    /// Each joint's smoothing candidate: the file's (the first), unless the one whose least
+    /// squares over that joint's rows leaves the smallest residual explains more than noise
+    /// would: its residual's square smaller than the file's by more than
+    /// [`SMOOTHING_EVIDENCE`] times the noise variance that its residual shows. A joint whose
+    /// Coulomb friction is near its torque noise cannot tell one smoothing from another, and a
+    /// smoothing fitted to noise turns the friction wrongly at every reversal.
     pub fn search_smoothing(&self) -> Vec<usize> {
+        // Each fit has the base combinations, one Coulomb column and the target.
+        let dof = self.count.saturating_sub(self.base + 1).max(1) as f64;
         (0..self.channels.len())
             .map(|i| {
                 let mut best = (f64::INFINITY, 0);
@@ -154,7 +164,13 @@ impl TorqueData {
                         best = (residual, g);
                     }
                 }
-                best.1
+                let file = self.channel_residual(i, 0);
+                let variance = best.0 * best.0 / dof;
+                let evidence = file * file - best.0 * best.0;
+                match evidence > SMOOTHING_EVIDENCE * variance {
+                    true => best.1,
+                    false => 0,
+                }
             })
             .collect()
     }
