@@ -2,8 +2,12 @@
 //! kuka-case-study --example identification`.
 
 fn main() {
-    let result = kuka_case_study::data::kuka_model()
-        .and_then(|file| kuka_case_study::studies::identification::IdentificationStudy::run(&file));
+    let result = kuka_case_study::data::kuka_model().and_then(|file| {
+        kuka_case_study::studies::identification::IdentificationStudy::run(
+            &file,
+            kuka_case_study::data::Sensor::Ideal,
+        )
+    });
     match result {
         Ok(study) => {
             let mut report = String::new();

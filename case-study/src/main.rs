@@ -16,6 +16,7 @@
 //! `target/`).
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use kuka_case_study::data::Sensor;
 use kuka_case_study::settings::HOUR;
 use kuka_case_study::studies::carrying::CarryingStudy;
 use kuka_case_study::studies::clean_logs::CleanLogStudy;
@@ -24,8 +25,10 @@ use kuka_case_study::studies::compensation::CompensationStudy;
 use kuka_case_study::studies::drive_identification::DriveIdentificationStudy;
 use kuka_case_study::studies::fused::{FusedStudy, FUSED_REPEATS};
 use kuka_case_study::studies::identification::IdentificationStudy;
+use kuka_case_study::studies::measured::{MeasuredStudy, MEASURED_REPEATS};
 use kuka_case_study::studies::mismatch::MismatchStudy;
 use kuka_case_study::{data, headlines, plots, report};
+use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -94,12 +97,33 @@ impl Progress {
     }
 }
 
+impl Progress {
+    /// Runs `study` under the ideal sensor, then under the real one.
+    fn both<T>(
+        &self,
+        name: &str,
+        study: impl Fn(Sensor) -> Result<T, String>,
+    ) -> Result<(T, T), String> {
+        let ideal = self.run(name, || study(Sensor::Ideal))?;
+        let real = self.run(&format!("{name}, real sensor"), || study(Sensor::Real))?;
+        Ok((ideal, real))
+    }
+}
+
+/// A study's run under the ideal (`.0`) or the real sensor (`.1`).
+fn pick<T>(pair: &(T, T), sensor: Sensor) -> &T {
+    match sensor {
+        Sensor::Ideal => &pair.0,
+        Sensor::Real => &pair.1,
+    }
+}
+
 fn run() -> Result<(), String> {
     let out = out_dir()?;
     std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     eprintln!(
-        "KUKA KR 1000 titan case study: seven studies on MuJoCo data, a few minutes; full tables \
-         go to {}",
+        "KUKA KR 1000 titan case study: nine studies on MuJoCo data (those of the base sensor \
+         under an ideal and a real sensor), a few minutes; full tables go to {}",
         out.display()
     );
     let progress = Progress::new();
@@ -109,30 +133,34 @@ fn run() -> Result<(), String> {
     )?;
     let robot = data::kuka_model()?;
 
-    // The studies share nothing: two run on another thread while this one runs the others
-    // (CI has two cores).
+    // The studies share nothing: some run on another thread while this one runs the others
+    // (CI has two cores). Those of the base sensor run under the ideal and the real sensor.
     let (drives, sensor) = std::thread::scope(|scope| {
         let drives = scope.spawn(|| -> Result<_, String> {
-            let identification = progress.run("identification from the sensor", || {
-                IdentificationStudy::run(&robot)
+            let identification = progress.both("identification from the sensor", |sensor| {
+                IdentificationStudy::run(&robot, sensor)
             })?;
-            let fused = progress.run("fused detection: base sensor and drives", || {
-                FusedStudy::run(&robot, FUSED_REPEATS, HOUR)
+            let fused = progress.both("fused detection: base sensor and drives", |sensor| {
+                FusedStudy::run(&robot, FUSED_REPEATS, HOUR, sensor)
             })?;
-            Ok((identification, fused))
+            let measured = progress.run("measured state and real sensor only", || {
+                MeasuredStudy::run(&robot, MEASURED_REPEATS, HOUR)
+            })?;
+            Ok((identification, fused, measured))
         });
         let sensor = (|| -> Result<_, String> {
-            let collision =
-                progress.run("collision, exact model", || CollisionStudy::run(&robot))?;
-            let mismatch = progress.run("model mismatch and identified", || {
-                MismatchStudy::run(&robot)
+            let collision = progress.both("collision, exact model", |sensor| {
+                CollisionStudy::run(&robot, sensor)
+            })?;
+            let mismatch = progress.both("model mismatch and identified", |sensor| {
+                MismatchStudy::run(&robot, sensor)
             })?;
             let clean_logs = progress.run("identification on clean logs", CleanLogStudy::run)?;
             let torques = progress.run(
                 "identification from joint torques",
                 DriveIdentificationStudy::run,
             )?;
-            let carrying = progress.run("carrying loads", CarryingStudy::run)?;
+            let carrying = progress.both("carrying loads", CarryingStudy::run)?;
             Ok((collision, mismatch, carrying, clean_logs, torques))
         })();
         let drives = drives
@@ -141,33 +169,52 @@ fn run() -> Result<(), String> {
         (drives, sensor)
     });
     let (collision, mismatch, carrying, clean_logs, torques) = sensor?;
-    let (identification, fused) = drives?;
+    let (identification, fused, measured) = drives?;
 
     let mut full = String::new();
     compensation.report(&mut full);
-    collision.report(&mismatch, &mut full);
-    mismatch.report(&mut full);
-    carrying.report(&mut full);
-    identification.report(&mut full);
+    for sensor in Sensor::BOTH {
+        let _ = writeln!(
+            full,
+            "\n==== The base sensor's studies, {} ({}) ====",
+            sensor.name(),
+            sensor.description()
+        );
+        pick(&collision, sensor).report(pick(&mismatch, sensor), &mut full);
+        pick(&mismatch, sensor).report(&mut full);
+        pick(&carrying, sensor).report(&mut full);
+        pick(&identification, sensor).report(&mut full);
+        pick(&fused, sensor).report(&mut full);
+    }
+    let _ = writeln!(
+        full,
+        "\n==== Identification on clean logs and from joint torques; measured state only ===="
+    );
     clean_logs.report(&mut full);
     torques.report(&mut full);
-    fused.report(&mut full);
+    measured.report(&mut full);
     report::write(&out, "report.txt", &full)?;
     report::write(
         &out,
         "kuka_kr1000_identified.yaml",
-        &mismatch.identified_yaml(),
+        &mismatch.0.identified_yaml(),
     )?;
-    plots::write_all(&out, &compensation, &collision, &mismatch)?;
+    plots::write_all(&out, &compensation, &collision.0, &mismatch.0)?;
     let parts = [
         compensation.summary(),
-        collision.summary(),
-        mismatch.summary(),
-        carrying.summary(),
-        identification.summary(),
+        collision.0.summary(),
+        report::under_real_sensor(collision.1.summary()),
+        mismatch.0.summary(),
+        report::under_real_sensor(mismatch.1.summary()),
+        carrying.0.summary(),
+        report::under_real_sensor(carrying.1.summary()),
+        identification.0.summary(),
+        report::under_real_sensor(identification.1.summary()),
         clean_logs.summary(),
         torques.summary(),
-        fused.summary(),
+        fused.0.summary(),
+        report::under_real_sensor(fused.1.summary()),
+        measured.summary(),
     ];
     let summary = report::summary_text(parts)?;
     report::write(&out, "summary.json", &summary)?;

@@ -39,6 +39,19 @@ pub fn summary_text(parts: impl IntoIterator<Item = serde_json::Value>) -> Resul
     Ok(text)
 }
 
+/// A study's part of `summary.json` from its run under the real sensor: each top-level key's
+/// figures go under that key's `real_sensor`, beside the ideal sensor's.
+pub fn under_real_sensor(part: serde_json::Value) -> serde_json::Value {
+    match part {
+        serde_json::Value::Object(map) => map
+            .into_iter()
+            .map(|(key, value)| (key, serde_json::json!({ "real_sensor": value })))
+            .collect::<serde_json::Map<_, _>>()
+            .into(),
+        other => serde_json::json!({ "real_sensor": other }),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -56,5 +69,19 @@ mod tests {
             serde_json::json!({ "a": 1, "collision": { "x": 1, "y": { "z": 2 } } })
         );
         assert!(text.ends_with("}\n"));
+    }
+
+    #[test]
+    fn the_real_sensors_figures_go_beside_the_ideal_ones() {
+        let text = summary_text([
+            serde_json::json!({ "collision": { "rate": 1.0 } }),
+            under_real_sensor(serde_json::json!({ "collision": { "rate": 0.9 } })),
+        ])
+        .unwrap();
+        let value: serde_json::Value = serde_json::from_str(&text).unwrap();
+        assert_eq!(
+            value,
+            serde_json::json!({ "collision": { "rate": 1.0, "real_sensor": { "rate": 0.9 } } })
+        );
     }
 }

@@ -3,12 +3,13 @@
 //! contact-free replay (the binary runs four draws and the hour).
 
 use kuka_case_study::data::carrying::{load_carrying, CARRYING};
+use kuka_case_study::data::Sensor;
 use kuka_case_study::stats::p95;
 use kuka_case_study::studies::carrying::{carrying_config, evaluate_carrying};
 
 #[test]
 fn carrying_loads_meets_the_goals() {
-    let data = load_carrying(CARRYING).unwrap();
+    let data = load_carrying(CARRYING, Sensor::Ideal).unwrap();
     assert!(data.cycles.len() >= 10 && data.trials.len() >= 48);
     let r = evaluate_carrying(&data, carrying_config(), 2031, 1, 300.0);
     // Every grasp's estimate adopted, within 0.5 % and 5 mm (the goals), 2.5 s after the

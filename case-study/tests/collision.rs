@@ -2,7 +2,7 @@
 //! (the binary runs eight draws and the hour).
 
 use dh_dynamics::RuntimeRobot;
-use kuka_case_study::data::{self, kuka_model, load_collision};
+use kuka_case_study::data::{self, kuka_model, load_collision, Sensor};
 use kuka_case_study::detection::evaluate;
 use kuka_case_study::settings::{exact_model_config, identified_model_config};
 use kuka_case_study::studies::mismatch::identify;
@@ -11,7 +11,7 @@ use kuka_case_study::{Robot, N};
 #[test]
 fn collision_detection_with_the_exact_model() {
     let model = kuka_model().unwrap();
-    let data = load_collision(data::COLLISION).unwrap();
+    let data = load_collision(data::COLLISION, Sensor::Ideal).unwrap();
     // Each trial with two noise draws and a minute of contact-free replay here; the
     // binary runs eight draws and the hour.
     let r = evaluate(&Robot, &data, &model, exact_model_config(), 2026, 2, 60.0);
@@ -46,7 +46,7 @@ fn collision_detection_with_the_exact_model() {
 #[test]
 fn identification_brings_the_mismatched_robot_back() {
     let model = kuka_model().unwrap();
-    let data = load_collision(data::COLLISION_MISMATCH).unwrap();
+    let data = load_collision(data::COLLISION_MISMATCH, Sensor::Ideal).unwrap();
     // Every 10th sample of the excitation here; the binary takes all of them.
     let identified = identify(&data, &model, 2029, 10).unwrap();
     // From hundreds of N*m down to the sensor's noise (5 N, 5 N*m) and a little.

@@ -1,14 +1,14 @@
 //! The identification study on one simulated robot (seed 1, the one whose controller leaves the
 //! largest residual); the binary runs all three seeds and the detection figures.
 
-use kuka_case_study::data::{kuka_model, load_collision, with_links};
+use kuka_case_study::data::{kuka_model, load_collision, with_links, Sensor};
 use kuka_case_study::measurement::Measurement;
 use kuka_case_study::studies::identification::{fit_seed, LoggedState, IDENTIFICATION};
 
 #[test]
 fn identified_from_the_controllers_logs_predicts_held_out_cycles_as_the_true_parameters_do() {
     let file = kuka_model().unwrap();
-    let data = load_collision(&format!("{IDENTIFICATION}/seed1")).unwrap();
+    let data = load_collision(&format!("{IDENTIFICATION}/seed1"), Sensor::Ideal).unwrap();
     let fits = fit_seed(1, &data, &file).unwrap();
     let noise = Measurement::SIGMA;
     let h = &fits.held_out;
@@ -49,7 +49,7 @@ fn identified_from_the_controllers_logs_predicts_held_out_cycles_as_the_true_par
 #[test]
 fn from_positions_alone_the_state_estimate_is_the_bound_not_the_parameters() {
     let file = kuka_model().unwrap();
-    let data = load_collision(&format!("{IDENTIFICATION}/seed1")).unwrap();
+    let data = load_collision(&format!("{IDENTIFICATION}/seed1"), Sensor::Ideal).unwrap();
     let fits = fit_seed(1, &data, &file).unwrap();
     let h = &fits.held_out;
     let noise = Measurement::SIGMA;
@@ -85,7 +85,7 @@ fn the_true_parameters_reproduce_the_clean_simulation() {
     use dh_identification::log::{Derivatives, Log, LogReport};
     use dh_identification::residual_rms;
     let file = kuka_model().unwrap();
-    let data = load_collision(&format!("{IDENTIFICATION}/seed1")).unwrap();
+    let data = load_collision(&format!("{IDENTIFICATION}/seed1"), Sensor::Ideal).unwrap();
     let truth = with_links(&file, data.simulated_links.as_deref().unwrap()).unwrap();
     let seam = data.free.last().unwrap();
     let log = Log {

@@ -5,7 +5,7 @@
 //! up to 20 mm off the truth). Contact-free cycles, each with its own load, and contacts
 //! while carrying.
 
-use super::{rows_from, Row};
+use super::{rows_from, Layout, Row, Sensor};
 use dh_dynamics::Payload;
 
 /// Where the data is.
@@ -97,25 +97,20 @@ fn segment(entry: &serde_json::Value, rows: &[Row], what: &str) -> Result<Segmen
     })
 }
 
-/// Reads the carrying dataset in `dir` ([`CARRYING`]).
-pub fn load_carrying(dir: &str) -> Result<CarryingData, String> {
+/// Reads the carrying dataset in `dir` ([`CARRYING`]) as `sensor` delivers it.
+pub fn load_carrying(dir: &str, sensor: Sensor) -> Result<CarryingData, String> {
     let read = |name: &str| {
         std::fs::read(format!("{dir}/{name}")).map_err(|e| format!("cannot read {dir}/{name}: {e}"))
     };
     let index: serde_json::Value = serde_json::from_slice(&read("index.json")?)
         .map_err(|e| format!("{dir}/index.json: {e}"))?;
-    let columns = index["columns"].as_array().map_or(0, Vec::len);
-    if columns < 26 {
-        return Err(format!(
-            "{dir}/index.json: {columns} columns, expected 26 or more"
-        ));
-    }
+    let columns = Layout::of(&index, dir)?;
     let mut parts = Vec::new();
     for (list, default_file) in [("cycles", "cycles.f32z"), ("trials", "trials.f32z")] {
         let file = index[format!("{list}_file")]
             .as_str()
             .unwrap_or(default_file);
-        let all = rows_from(&read(file)?, file, columns)?;
+        let all = rows_from(&read(file)?, file, &columns, sensor)?;
         let mut at = 0;
         let mut segments = Vec::new();
         for (k, entry) in index[list]

@@ -6,6 +6,7 @@
 //! an hour of cycles back to back, each cycle with its own load.
 
 use crate::data::carrying::{load_carrying, CarryingData, CarryingTrial, Segment, CARRYING};
+use crate::data::Sensor;
 use crate::measurement::Measurement;
 use crate::replay::{feed, tared, trial_seed, SAMPLE_PERIOD};
 use crate::settings::{exact_model_config, settings_json, HOUR};
@@ -291,9 +292,9 @@ pub struct CarryingStudy {
 }
 
 impl CarryingStudy {
-    pub fn run() -> Result<Self, String> {
+    pub fn run(sensor: Sensor) -> Result<Self, String> {
         let config = carrying_config();
-        let data = load_carrying(CARRYING)?;
+        let data = load_carrying(CARRYING, sensor)?;
         let results = evaluate_carrying(&data, config, 2031, CARRYING_REPEATS, HOUR);
         Ok(CarryingStudy { config, results })
     }

@@ -3,7 +3,7 @@
 //! how many of the 100 N contacts no detector could catch within 10 ms.
 
 use super::mismatch::MismatchStudy;
-use crate::data::{load_collision, COLLISION};
+use crate::data::{load_collision, Sensor, COLLISION};
 use crate::detection::{evaluate, write_table, DetectionResults, ORACLE_SNR_NEEDED};
 use crate::settings::{exact_model_config, settings_json, HOUR, NOISE_REPEATS};
 use crate::Robot;
@@ -18,10 +18,11 @@ pub struct CollisionStudy {
 
 impl CollisionStudy {
     /// Every trial of [`COLLISION`] replayed [`NOISE_REPEATS`] times and the contact-free
-    /// cycles for [`HOUR`], against `robot` (the robot file's model) as the truth.
-    pub fn run(robot: &dh_dynamics::Robot) -> Result<Self, String> {
+    /// cycles for [`HOUR`], against `robot` (the robot file's model) as the truth, read by
+    /// `sensor`.
+    pub fn run(robot: &dh_dynamics::Robot, sensor: Sensor) -> Result<Self, String> {
         let config = exact_model_config();
-        let data = load_collision(COLLISION)?;
+        let data = load_collision(COLLISION, sensor)?;
         let exact_model = evaluate(&Robot, &data, robot, config, 2026, NOISE_REPEATS, HOUR);
         Ok(CollisionStudy {
             config,

@@ -11,7 +11,7 @@
 //! rest is the state the log hands over, which no parameters fix). Then collision detection
 //! with the identified models and the exact-model thresholds.
 
-use crate::data::{load_collision, with_links, Dataset, Row};
+use crate::data::{load_collision, with_links, Dataset, Row, Sensor};
 use crate::detection::{evaluate, DetectionResults};
 use crate::measurement::Measurement;
 use crate::settings::{exact_model_config, identified_model_config, HOUR, NOISE_REPEATS};
@@ -370,10 +370,10 @@ impl SeedResult {
 }
 
 impl IdentificationStudy {
-    pub fn run(file: &Robot) -> Result<Self, String> {
+    pub fn run(file: &Robot, sensor: Sensor) -> Result<Self, String> {
         let mut seeds = Vec::new();
         for seed in SEEDS {
-            let data = load_collision(&format!("{IDENTIFICATION}/seed{seed}"))?;
+            let data = load_collision(&format!("{IDENTIFICATION}/seed{seed}"), sensor)?;
             seeds.push(seed_result(seed, &data, file)?);
         }
         let held_out = HeldOut::pooled(

@@ -4,7 +4,7 @@
 //! and with the model identified from its contact-free excitation (what identification buys
 //! back).
 
-use crate::data::{load_collision, Dataset, Row, COLLISION_MISMATCH};
+use crate::data::{load_collision, Dataset, Row, Sensor, COLLISION_MISMATCH};
 use crate::detection::{evaluate, write_table, DetectionResults};
 use crate::measurement::Measurement;
 use crate::settings::{exact_model_config, identified_model_config, HOUR, NOISE_REPEATS};
@@ -71,8 +71,8 @@ pub fn identify(
 impl MismatchStudy {
     /// Every evaluation on [`COLLISION_MISMATCH`], each trial replayed [`NOISE_REPEATS`] times
     /// and the contact-free cycles for [`HOUR`], against `robot` (the robot file's model).
-    pub fn run(robot: &dh_dynamics::Robot) -> Result<Self, String> {
-        let data = load_collision(COLLISION_MISMATCH)?;
+    pub fn run(robot: &dh_dynamics::Robot, sensor: Sensor) -> Result<Self, String> {
+        let data = load_collision(COLLISION_MISMATCH, sensor)?;
         let config = exact_model_config();
         let exact_thresholds = evaluate(&Robot, &data, robot, config, 2027, NOISE_REPEATS, HOUR);
         // What mismatch costs: thresholds raised until it stops raising false alarms.
@@ -111,7 +111,7 @@ impl MismatchStudy {
 
     /// The raised thresholds' table, the identification, the identified model's table (the
     /// exact settings' column is printed beside the exact model's, by
-    /// [`super::collision::CollisionStudy::print`]).
+    /// [`super::collision::CollisionStudy::report`]).
     pub fn report(&self, out: &mut String) {
         write_table(
             out,
