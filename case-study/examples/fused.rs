@@ -10,7 +10,8 @@ fn main() {
     let seconds: f64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(3600.0);
     let repeats: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(4);
     let run = || -> Result<(), String> {
-        let study = fused::FusedStudy::run(&data::kuka_model()?, repeats, seconds)?;
+        let study =
+            fused::FusedStudy::run(&data::kuka_model()?, repeats, seconds, data::Sensor::Ideal)?;
         let mut report = String::new();
         study.report(&mut report);
         print!("{report}");

@@ -145,13 +145,56 @@ pub struct Impulses {
     pub joints: Option<[f64; N]>,
 }
 
-/// Both monitors of one run, tared on the first cycle's rest; the joint monitor's model `J`
-/// (the compiled robot with friction identified apart, or a robot file identified with its
-/// drives).
-pub struct Monitors<J = Robot> {
-    pub base: CollisionMonitor<Robot, N>,
-    pub joint: JointMonitor<J, N>,
+/// What fused detection needs of its base side: a monitor of the base sensor, fed one row at a
+/// time with the motor encoders' position and velocity of that row beside (the base momentum
+/// monitor takes its state from them).
+pub trait BaseSide {
+    /// One sample at the row's time `t`; whether it raised a contact.
+    fn sample(&mut self, t: f64, row: &Row, q: &[f64; N], qd: &[f64; N]) -> bool;
+    fn in_contact(&self) -> bool;
+    fn contact_impulse(&self) -> Option<ContactImpulse<N>>;
+    /// How much later than its row's instant a sample reaches the monitor, s (a detection
+    /// counts from then).
+    fn latency(&self) -> f64 {
+        0.0
+    }
+    /// The recorded cycles are not continuous with each other.
+    fn new_recording(&mut self) {}
+}
+
+/// The collision monitor as every base-sensor study feeds it: the controller's commanded
+/// velocity and feed-forward acceleration, the sensor's readings under [`Measurement`].
+pub struct CommandedBase {
+    pub monitor: CollisionMonitor<Robot, N>,
     sensor: Measurement,
+}
+
+impl CommandedBase {
+    /// The exact model's monitor ([`exact_model_config`]), tared on `rest`.
+    pub fn new(seed: u64, rest: &[Row]) -> Self {
+        let mut sensor = Measurement::new(seed);
+        let monitor = tared(Robot, exact_model_config(), rest, &mut sensor);
+        CommandedBase { monitor, sensor }
+    }
+}
+
+impl BaseSide for CommandedBase {
+    fn sample(&mut self, t: f64, row: &Row, _: &[f64; N], _: &[f64; N]) -> bool {
+        feed(&mut self.monitor, &mut self.sensor, row, t).is_some_and(|s| s.event.is_some())
+    }
+    fn in_contact(&self) -> bool {
+        self.monitor.in_contact()
+    }
+    fn contact_impulse(&self) -> Option<ContactImpulse<N>> {
+        self.monitor.contact_impulse()
+    }
+}
+
+/// Both monitors of one run: the base side `B` and the joint monitor, whose model `J` is the
+/// compiled robot with friction identified apart, or a robot file identified with its drives.
+pub struct Monitors<J = Robot, B = CommandedBase> {
+    pub base: B,
+    pub joint: JointMonitor<J, N>,
     drives: DriveMeasurement,
     /// Each joint's peak drive torque (its noise is a fraction of it).
     pub peak: [f64; N],
@@ -160,25 +203,30 @@ pub struct Monitors<J = Robot> {
 }
 
 impl<J: RobotDynamics<N>> Monitors<J> {
-    /// The base monitor tared on `rest`, and `joint`.
+    /// The collision monitor tared on `rest` ([`CommandedBase`]), and `joint`.
     pub fn new(seed: u64, peak: &[f64; N], joint: JointMonitor<J, N>, rest: &[Row]) -> Self {
-        let mut sensor = Measurement::new(seed);
-        let base = tared(Robot, exact_model_config(), rest, &mut sensor);
+        Monitors::with_base(CommandedBase::new(seed, rest), seed, peak, joint)
+    }
+}
+
+impl<J: RobotDynamics<N>, B: BaseSide> Monitors<J, B> {
+    /// `base` and `joint`, the drives' noise drawn from `seed`.
+    pub fn with_base(base: B, seed: u64, peak: &[f64; N], joint: JointMonitor<J, N>) -> Self {
         Monitors {
             base,
             joint,
-            sensor,
             drives: DriveMeasurement::new(seed ^ 0x5eed, peak),
             peak: *peak,
             history: Box::default(),
         }
     }
 
-    /// The recorded cycles are not continuous with each other: the observer and the velocity
-    /// estimate start again at each (the base monitor carries on).
+    /// The recorded cycles are not continuous with each other: the observers and the
+    /// velocity estimate start again at each (the collision monitor carries on).
     pub fn new_recording(&mut self) {
         self.joint.reset();
         self.drives.restart();
+        self.base.new_recording();
     }
 
     /// The base monitor's contact impulse and the joints' impulse over the same samples.
@@ -190,15 +238,14 @@ impl<J: RobotDynamics<N>> Monitors<J> {
         })
     }
 
-    /// One sample at time `t`: the base monitor fed as every study feeds it, the joint monitor
-    /// with the drives' readings.
+    /// One sample at time `t`: the base side with the row, the joint monitor with the drives'
+    /// readings.
     pub fn update(&mut self, t: f64, row: &Row) -> FusedSample {
         let d = row.drive.expect("the drives dataset");
-        let base =
-            feed(&mut self.base, &mut self.sensor, row, t).is_some_and(|s| s.event.is_some());
         let q = Measurement::encoder(&row.q);
         let qd = self.drives.velocity(&row.q, &d.qd, SAMPLE_PERIOD);
         let tau = self.drives.torque(&d.tau);
+        let base = self.base.sample(t, row, &self.drives.position(&row.q), &qd);
         let (joint, ratios) = match self.joint.update(t, &q, &qd, &tau) {
             Ok(s) => {
                 self.history.push(t, &s);

@@ -16,10 +16,8 @@ pub struct Headline {
 }
 
 /// The number at `path` (`a.b.c`), if there is one.
-fn number(summary: &Value, path: &str) -> Option<f64> {
-    path.split('.')
-        .try_fold(summary, |v, key| v.get(key))?
-        .as_f64()
+fn number(summary: &Value, at: &str) -> Option<f64> {
+    path(summary, at)?.as_f64()
 }
 
 /// The largest of the numbers in the arrays at `paths`.
@@ -194,6 +192,60 @@ fn fused(s: &Value) -> Option<Headline> {
     })
 }
 
+fn real_sensor(s: &Value) -> Option<Headline> {
+    let rate = number(s, "collision.real_sensor.detection_rate_100n")?;
+    let p95 = number(s, "collision.real_sensor.delay_ms_p95")?;
+    let false_alarms = number(s, "collision.real_sensor.false_positives")?;
+    let fused = number(s, "collision_fused.real_sensor.detection_rate_100n");
+    let fused = fused.map_or(String::new(), |f| format!("; fused {:.1} %", 100.0 * f));
+    Some(Headline {
+        study: "collision, exact model, real sensor",
+        figure: format!(
+            "100 N: {:.1} % detected, p95 delay {p95:.0} ms, {false_alarms:.0} false alarms in 1 h{fused}",
+            100.0 * rate
+        ),
+        goal: "none: the ideal sensor's figures above, with what reality costs them",
+        met: None,
+        meaning: "a sensor that averages over its period, 1 ms late, against the acceleration \
+                  the controller hands over: each study has both (summary.json's real_sensor)",
+    })
+}
+
+fn measured(s: &Value) -> Option<Headline> {
+    let rate = number(s, "collision_measured.detection_rate_100n")?;
+    let p95 = number(s, "collision_measured.delay_ms_p95")?;
+    let false_alarms = number(s, "collision_measured.false_positives")?;
+    let link = number(s, "collision_measured.right_link_100n")?;
+    let mm = number(s, "collision_measured.localisation_error_mm_median_100n")?;
+    let suffice = path(s, "collision_measured.exact_model_thresholds_suffice")?.as_bool()?;
+    Some(Headline {
+        study: "measured signals only, identified",
+        figure: format!(
+            "100 N: {:.1} % detected, p95 {p95:.0} ms, {false_alarms:.0} false alarms in 1 h, \
+             right link {:.0} %, median {mm:.0} mm; exact-model thresholds {}",
+            100.0 * rate,
+            100.0 * link,
+            if suffice { "suffice" } else { "do not suffice" }
+        ),
+        goal: ">= 99 %, <= 15 ms, none, >= 95 %, <= 25 mm, thresholds suffice",
+        met: Some(
+            rate >= 0.99
+                && p95 <= 15.0
+                && false_alarms == 0.0
+                && link >= 0.95
+                && mm <= 25.0
+                && suffice,
+        ),
+        meaning: "real sensor, motor encoders and drive torques, no accelerations: the base \
+                  momentum observer and the joints' on one identified file",
+    })
+}
+
+/// The value at `path` (`a.b.c`), if there is one.
+fn path<'a>(summary: &'a Value, path: &str) -> Option<&'a Value> {
+    path.split('.').try_fold(summary, |v, key| v.get(key))
+}
+
 /// Every study's headline that `summary` has, in the run's order.
 pub fn headlines(summary: &Value) -> Vec<Headline> {
     [
@@ -205,6 +257,8 @@ pub fn headlines(summary: &Value) -> Vec<Headline> {
         torques,
         carrying,
         fused,
+        real_sensor,
+        measured,
     ]
     .iter()
     .filter_map(|headline| headline(summary))
@@ -216,12 +270,12 @@ pub fn screen(headlines: &[Headline]) -> String {
     let mut text = String::new();
     for h in headlines {
         let verdict = match h.met {
-            Some(true) => "meets",
-            Some(false) => "MISSES",
+            Some(true) => " [meets]",
+            Some(false) => " [MISSES]",
             None => "",
         };
         outln!(text, "{:<38} {}", h.study, h.figure);
-        outln!(text, "{:<38} goal {} [{verdict}]", "", h.goal);
+        outln!(text, "{:<38} goal {}{verdict}", "", h.goal);
         outln!(text, "{:<38} {}", "", h.meaning);
     }
     text

@@ -103,6 +103,15 @@ impl DriveMeasurement {
         })
     }
 
+    /// The joint position the motor encoder gives (behind the gear, [`GEAR_RATIO`]).
+    pub fn position(&self, q: &[f64; N]) -> [f64; N] {
+        let step = Self::MOTOR_STEP;
+        q.map(|x| (x / step).round() * step)
+    }
+
+    /// The motor encoder's step in joint angle, rad: 2^20 counts per motor turn.
+    pub const MOTOR_STEP: f64 = std::f64::consts::TAU / 1_048_576.0 / GEAR_RATIO;
+
     /// Forgets the positions: the next recording is not continuous with the last.
     pub fn restart(&mut self) {
         self.history = None;
@@ -111,8 +120,7 @@ impl DriveMeasurement {
     /// The joint velocity the drives report at this sample (position `q`, samples `dt` apart):
     /// the true one until two earlier positions are known.
     pub fn velocity(&mut self, q: &[f64; N], qd: &[f64; N], dt: f64) -> [f64; N] {
-        let step = std::f64::consts::TAU / 1_048_576.0 / GEAR_RATIO;
-        let now = q.map(|x| (x / step).round() * step);
+        let now = self.position(q);
         let v = match self.history {
             Some((last, Some(before))) => {
                 std::array::from_fn(|i| (3.0 * now[i] - 4.0 * last[i] + before[i]) / (2.0 * dt))

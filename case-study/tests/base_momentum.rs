@@ -11,7 +11,7 @@ use dh_dynamics::{
     BaseMomentumConfig, BaseMomentumMonitor, MomentumStatus, SensorSampling, Wrench,
 };
 use kuka_case_study::contact::TrueContact;
-use kuka_case_study::data::{self, kuka_model, load_collision, Row};
+use kuka_case_study::data::{self, kuka_model, load_collision, Row, Sensor};
 use kuka_case_study::{Robot, N};
 
 /// The joints' friction as the dataset simulates it: -(fv qd + fc tanh(qd / smooth)), held over
@@ -110,7 +110,7 @@ fn largest(statuses: &[MomentumStatus]) -> (f64, f64) {
 
 #[test]
 fn on_mujocos_simulation() {
-    let data = load_collision(data::COLLISION_DRIVES).unwrap();
+    let data = load_collision(data::COLLISION_DRIVES, Sensor::Ideal).unwrap();
     let friction = Friction::of_dataset();
     let (mut means, mut instants) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
     for cycle in &data.free {
@@ -184,4 +184,39 @@ fn on_mujocos_simulation() {
         100.0 * worst_share
     );
     assert!(pushes >= 16, "{pushes}");
+}
+
+/// The dataset's own period means (`fx_mean..tz_mean`: Simpson's rule over each step's start,
+/// middle and end in MuJoCo, `validation/collision_data.py`) are what a sensor that averages
+/// over its period reads: they agree with the means rebuilt above from the instants' readings
+/// (the trapezoidal rule, off by dt^2/12 times the wrench's second derivative), and the
+/// monitor fed them stays as quiet contact-free as with those.
+#[test]
+fn the_datasets_period_means_are_the_steps_means() {
+    let data = load_collision(data::COLLISION_DRIVES, Sensor::Ideal).unwrap();
+    let friction = Friction::of_dataset();
+    let (mut apart, mut quiet) = ((0.0f64, 0.0f64), (0.0f64, 0.0f64));
+    for cycle in &data.free {
+        let means: Vec<Wrench> = (cycle.iter())
+            .map(|r| r.mean_wrench.expect("fx_mean..tz_mean"))
+            .collect();
+        for (rebuilt, mean) in step_means(cycle, &friction).iter().zip(&means).skip(1) {
+            let off = *rebuilt - *mean;
+            apart = (
+                apart.0.max(off.force.norm()),
+                apart.1.max(off.moment.norm()),
+            );
+        }
+        let statuses = observe(cycle, &means, SensorSampling::PeriodMean);
+        assert!(statuses.iter().all(|s| s.event.is_none()), "a false alarm");
+        let (f, m) = largest(&statuses);
+        quiet = (quiet.0.max(f), quiet.1.max(m));
+    }
+    println!(
+        "period means against the rebuilt ones: up to {:.3} N, {:.3} N*m apart; the monitor on \
+         them up to {:.2} N, {:.2} N*m contact-free",
+        apart.0, apart.1, quiet.0, quiet.1
+    );
+    assert!(apart.0 < 1.0 && apart.1 < 1.0, "{apart:?}");
+    assert!(quiet.0 < 1.5 && quiet.1 < 1.8, "{quiet:?}");
 }

@@ -4,12 +4,12 @@
 //! the link and the point found by the joint residual and the base impulse together; and the
 //! same with the joint monitor on the drive model identified from the joint torques.
 
-use kuka_case_study::data::kuka_model;
+use kuka_case_study::data::{kuka_model, Sensor};
 use kuka_case_study::studies::fused::{FusedStudy, Localised};
 
 #[test]
 fn fused_detection_on_the_drives_dataset() {
-    let study = FusedStudy::run(&kuka_model().unwrap(), 1, 300.0).unwrap();
+    let study = FusedStudy::run(&kuka_model().unwrap(), 1, 300.0, Sensor::Ideal).unwrap();
     // The simulated friction (1 % and 1.5 % of each joint's peak torque) recovered from 20 s of
     // measured excitation within 5 %.
     let error = study.friction_error();

@@ -13,8 +13,10 @@
 //! [`JointMonitor`]: dh_dynamics::JointMonitor
 
 use crate::contact::TrueContact;
-use crate::data::{Dataset, Trial};
-use crate::drives::{self, applied_acceleration_residuals, joint_config, BaseResiduals, Monitors};
+use crate::data::{Dataset, Sensor, Trial};
+use crate::drives::{
+    self, applied_acceleration_residuals, joint_config, BaseResiduals, BaseSide, Monitors,
+};
 use crate::measurement::{Measurement, GEAR_RATIO, TORQUE_NOISE};
 use crate::replay::{back_to_back, trial_seed};
 use crate::stats::{fraction, median, p95, Detections};
@@ -42,6 +44,8 @@ pub struct FusedResults {
     /// Delays of the detected 100 N contacts, ms: fused (ramps and impacts together).
     pub delays_100n: Vec<f64>,
     pub false_positives: usize,
+    /// Of them, those the joint residual raised.
+    pub false_positives_joint: usize,
     pub collision_free_seconds: f64,
     /// Every localised contact: the fit of both impulses and that of the base impulse alone.
     pub localised: Vec<Localised>,
@@ -144,27 +148,40 @@ pub fn evaluate_fused<J: RobotDynamics<N> + Clone>(
     free_seconds: f64,
 ) -> FusedResults {
     let rest = &data.free[0][..200.min(data.free[0].len())];
+    let monitors = |seed| Monitors::new(seed, peak, joint.clone(), rest);
+    evaluate_fused_with(data, robot, monitors, seed, repeats, free_seconds)
+}
+
+/// [`evaluate_fused`] with the monitors that `monitors` makes from a run's seed.
+pub fn evaluate_fused_with<J: RobotDynamics<N>, B: BaseSide>(
+    data: &Dataset,
+    robot: &dh_dynamics::Robot,
+    monitors: impl Fn(u64) -> Monitors<J, B>,
+    seed: u64,
+    repeats: usize,
+    free_seconds: f64,
+) -> FusedResults {
     let mut r = FusedResults::default();
     for (k, trial) in data.trials.iter().enumerate() {
         for repeat in 0..repeats {
-            let seed = trial_seed(seed, k, repeats, repeat);
-            let mut m = Monitors::new(seed, peak, joint.clone(), rest);
+            let mut m = monitors(trial_seed(seed, k, repeats, repeat));
             run_trial(&mut m, trial, robot, &mut r);
         }
     }
-    let mut m = Monitors::new(seed ^ 0xf00d, peak, joint.clone(), rest);
+    let mut m = monitors(seed ^ 0xf00d);
     r.collision_free_seconds = back_to_back(&data.free, free_seconds, |sample| {
         if sample.starts_cycle {
             m.new_recording();
         }
         let s = m.update(sample.t, sample.row);
         r.false_positives += usize::from(s.base || s.joint);
+        r.false_positives_joint += usize::from(s.joint);
     });
     r
 }
 
-fn run_trial<J: RobotDynamics<N>>(
-    m: &mut Monitors<J>,
+fn run_trial<J: RobotDynamics<N>, B: BaseSide>(
+    m: &mut Monitors<J, B>,
     trial: &Trial,
     robot: &dh_dynamics::Robot,
     r: &mut FusedResults,
@@ -174,6 +191,8 @@ fn run_trial<J: RobotDynamics<N>>(
     let mut impulse = None;
     // Per joint, the largest |residual| / threshold within ISOLATION_WINDOW of the detection.
     let mut peak = [0.0f64; N];
+    // The base side's samples reach it this much after their row's instant.
+    let latency = m.base.latency();
     for row in &trial.rows {
         let s = m.update(row.t, row);
         if fused.is_some_and(|d: f64| row.t - trial.onset <= d + ISOLATION_WINDOW) {
@@ -184,7 +203,12 @@ fn run_trial<J: RobotDynamics<N>>(
         if (s.base || s.joint) && row.t + 1e-9 < trial.onset {
             r.trial_false_alarms += 1;
         } else if s.base || s.joint {
-            fused.get_or_insert(row.t - trial.onset);
+            let at = match s.joint {
+                true => row.t,
+                false => row.t + latency,
+            };
+            let earliest = fused.map_or(at - trial.onset, |d: f64| d.min(at - trial.onset));
+            fused = Some(earliest);
             if s.joint {
                 joint_only.get_or_insert(row.t - trial.onset);
             }
@@ -275,7 +299,10 @@ impl IdentifiedDrives {
     }
 }
 
-fn numbers<const K: usize>(value: &serde_json::Value, what: &str) -> Result<[f64; K], String> {
+pub(crate) fn numbers<const K: usize>(
+    value: &serde_json::Value,
+    what: &str,
+) -> Result<[f64; K], String> {
     let list: Vec<f64> = value
         .as_array()
         .ok_or(format!("drives/index.json: no {what}"))?
@@ -300,6 +327,7 @@ impl FusedStudy {
         robot: &dh_dynamics::Robot,
         repeats: usize,
         free_seconds: f64,
+        sensor: Sensor,
     ) -> Result<Self, String> {
         let dir = crate::data::COLLISION_DRIVES;
         let index: serde_json::Value = serde_json::from_slice(
@@ -316,7 +344,7 @@ impl FusedStudy {
                 .ok_or("drives/index.json: no smooth_rad_s")?,
         )
         .map_err(|e| e.to_string())?;
-        let data = crate::data::load_collision(dir)?;
+        let data = crate::data::load_collision(dir, sensor)?;
         let friction = drives::identify(&data, &peak, 2041)?;
         let joint = JointMonitor::new(crate::Robot, joint_config(&peak), friction)
             .map_err(|e| e.to_string())?;
@@ -453,7 +481,7 @@ impl FusedStudy {
 }
 
 /// Detection figures of one fused evaluation.
-fn write_detection(out: &mut String, r: &FusedResults) {
+pub(crate) fn write_detection(out: &mut String, r: &FusedResults) {
     outln!(
         out,
         "  100 N detected {:.1} % (joint residual alone {:.1} %), delay p95 {:.1} ms",
@@ -463,15 +491,16 @@ fn write_detection(out: &mut String, r: &FusedResults) {
     );
     outln!(
         out,
-        "  false positives {} in {:.0} s, before onset in trials {}",
+        "  false positives {} ({} by the joint residual) in {:.0} s, before onset in trials {}",
         r.false_positives,
+        r.false_positives_joint,
         r.collision_free_seconds,
         r.trial_false_alarms
     );
 }
 
 /// Localisation figures of one fused evaluation.
-fn write_localisation(out: &mut String, r: &FusedResults) {
+pub(crate) fn write_localisation(out: &mut String, r: &FusedResults) {
     for (what, base_only) in [("both impulses", false), ("base impulse alone", true)] {
         let median = |keep: &dyn Fn(&Localised) -> bool| {
             r.localisation_error_mm_median(keep, base_only)
@@ -498,7 +527,7 @@ fn write_localisation(out: &mut String, r: &FusedResults) {
 }
 
 /// The detection and localisation keys of `collision_fused` for one evaluation.
-fn detection_summary(r: &FusedResults) -> serde_json::Map<String, serde_json::Value> {
+pub(crate) fn detection_summary(r: &FusedResults) -> serde_json::Map<String, serde_json::Value> {
     let (nearer, farther) = r.nearer_and_farther_with_joints();
     let at_100n = |l: &Localised| l.peak_n == 100.0;
     let value = serde_json::json!({
@@ -506,6 +535,7 @@ fn detection_summary(r: &FusedResults) -> serde_json::Map<String, serde_json::Va
         "detection_rate_100n_joint_residual_alone": r.joint_only_rate_100n(),
         "delay_ms_p95": r.delay_ms_p95(),
         "false_positives": r.false_positives,
+        "false_positives_joint_residual": r.false_positives_joint,
         "collision_free_seconds": r.collision_free_seconds,
         "false_alarms_before_onset_in_trials": r.trial_false_alarms,
         "localisation_error_mm_median": r.localisation_error_mm_median(|_| true, false),

@@ -15,7 +15,13 @@
 //! - [`drive_identification`]: identification from joint torques on logs as controllers
 //!   write them (a Panda, and a KUKA with motor-side torques), held-out torques per joint;
 //! - [`carrying`]: payloads announced, estimated and adopted, contacts while carrying;
-//! - [`fused`]: detection fusing the base sensor with the drives' torques.
+//! - [`fused`]: detection fusing the base sensor with the drives' torques;
+//! - [`measured`]: the same from measured signals only (the real sensor, motor encoders, drive
+//!   torques; no commanded velocity or acceleration), the base momentum monitor on an
+//!   identified file.
+//!
+//! The studies of the base sensor (collision, mismatch, identification, carrying, fused) run
+//! under the ideal and under the real sensor ([`crate::data::Sensor`]).
 
 pub mod carrying;
 pub mod clean_logs;
@@ -24,4 +30,5 @@ pub mod compensation;
 pub mod drive_identification;
 pub mod fused;
 pub mod identification;
+pub mod measured;
 pub mod mismatch;
