@@ -2,7 +2,7 @@
 //! number, `{:.1}` for one decimal), and `Debug` with plain arrays where nalgebra's own would
 //! nest brackets (`[[1.0, 2.0, 3.0]]`).
 
-use crate::{Capsule, JointAxis, Payload, Wrench};
+use crate::{Capsule, JointAxis, Payload, Pose, Wrench};
 use core::fmt;
 use nalgebra::Vector3;
 
@@ -111,6 +111,33 @@ impl fmt::Display for JointAxis {
     }
 }
 
+/// `rotation [[r11, r12, r13], [r21, r22, r23], [r31, r32, r33]], origin [x, y, z] m`: the
+/// rotation row by row (dimensionless), the origin in metres.
+impl fmt::Display for Pose {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str("rotation [")?;
+        for (r, row) in self.rotation_rows().iter().enumerate() {
+            if r > 0 {
+                f.write_str(", ")?;
+            }
+            write_numbers(f, row)?;
+        }
+        f.write_str("], origin ")?;
+        write_vector(f, &self.origin)?;
+        f.write_str(" m")
+    }
+}
+
+impl fmt::Debug for Pose {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let rows = self.rotation_rows();
+        f.debug_struct("Pose")
+            .field("rotation", &rows.each_ref().map(|row| Plain(row)))
+            .field("origin", &Plain(self.origin.as_slice()))
+            .finish()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     extern crate std;
@@ -158,6 +185,26 @@ mod tests {
         assert_eq!(
             format!("{a}"),
             "revolute axis [0, 0, 1] through [0, 0, 0.5] m"
+        );
+    }
+
+    #[test]
+    fn pose_prints_rows_and_metres() {
+        let p = Pose::from_arrays(
+            [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]],
+            [0.5, 0.0, 1.25],
+        );
+        assert_eq!(
+            format!("{p}"),
+            "rotation [[0, -1, 0], [1, 0, 0], [0, 0, 1]], origin [0.5, 0, 1.25] m"
+        );
+        assert_eq!(
+            format!("{p:.1}"),
+            "rotation [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]], origin [0.5, 0.0, 1.2] m"
+        );
+        assert_eq!(
+            format!("{p:?}"),
+            "Pose { rotation: [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]], origin: [0.5, 0.0, 1.25] }"
         );
     }
 }

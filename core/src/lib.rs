@@ -6,7 +6,7 @@
 //!
 //! - The API: [`api`] (the table of generated functions, and the trait's [defaults]), the
 //!   [`RobotDynamics`] trait, [`ldl`] (the one LDL^T solve).
-//! - Values: [`Wrench`] and [`Axis`], [`Momentum`], [`Payload`], [`Capsule`] and segment
+//! - Values: [`Wrench`] and [`Axis`], [`Momentum`], [`Payload`], [`Pose`], [`Capsule`] and segment
 //!   distances, [`JointAxis`], [`inertia`] and [`pseudo_inertia`] (the physical-possibility
 //!   rules), [`sample_limits`] (what a sample of a robot's state and wrench may hold).
 //! - What generated code runs on: [`Real`] (f64, f32 and [`Lanes`], SIMD across states),
@@ -35,6 +35,7 @@ pub mod ldl;
 pub mod math;
 mod momentum;
 mod payload;
+mod pose;
 pub mod pseudo_inertia;
 mod real;
 pub mod sample_limits;
@@ -50,6 +51,7 @@ pub use joint_axis::JointAxis;
 pub use lanes::Lanes;
 pub use momentum::Momentum;
 pub use payload::{Payload, PayloadError, PayloadLimits, PAYLOAD_LIMITS};
+pub use pose::Pose;
 pub use real::Real;
 pub use sample_limits::{Implausible, SampleLimits, SAMPLE_LIMITS};
 pub use wrench::{Axis, Wrench};
