@@ -40,8 +40,8 @@ pub use newton_euler::{
 };
 pub use reading::MAX_JOINTS;
 pub use robot::{
-    inertia_problem, type_name_of, Capsule, Convention, Drive, Friction, Inertia, Joint, JointKind,
-    JointLimits, Link, Robot, SensorPose, STANDARD_GRAVITY,
+    inertia_problem, type_name_of, Capsule, Convention, Drive, FixedPose, Friction, Inertia, Joint,
+    JointKind, JointLimits, Link, Robot, SensorPose, STANDARD_GRAVITY,
 };
 pub use robot_file::read::{
     declared_type, parse_robot, read_document, RobotFile, UrdfReference, MAX_REPORTED,

@@ -150,23 +150,33 @@ impl JointLimits {
     }
 }
 
-/// Pose of the sensor frame {S} in the base frame {0}.
+/// A fixed frame's pose in another, as a robot file writes it (`origin`, `rpy`): the sensor
+/// frame {S} in the base frame {0}, the tool frame in the last link frame {N}.
 #[derive(Clone, Debug, PartialEq)]
-pub struct SensorPose {
+pub struct FixedPose {
     pub origin: Vector3<f64>,
     /// roll, pitch, yaw: R = Rz(yaw) Ry(pitch) Rx(roll).
     pub rpy: [Angle; 3],
 }
 
-impl SensorPose {
+/// Pose of the sensor frame {S} in the base frame {0}.
+pub type SensorPose = FixedPose;
+
+impl FixedPose {
     pub fn identity() -> Self {
-        SensorPose {
+        FixedPose {
             origin: Vector3::zeros(),
             rpy: [Angle::ZERO; 3],
         }
     }
 
-    /// Rotation from {S} coordinates to {0} coordinates, with exact entries for quarter turns.
+    /// Whether this is the identity, as an absent key means.
+    pub fn is_identity(&self) -> bool {
+        *self == FixedPose::identity()
+    }
+
+    /// Rotation from this frame's coordinates to the other's ({S} to {0}, the tool to {N}),
+    /// with exact entries for quarter turns.
     pub fn rotation(&self) -> Matrix3<f64> {
         let [(sr, cr), (sp, cp), (sy, cy)] = self.rpy.map(Angle::sin_cos);
         let (rz, ry, rx) = (rot_z(sy, cy), rot_y(sp, cp), rot_x(sr, cr));
@@ -185,6 +195,8 @@ pub struct Robot {
     /// m/s^2 in {0}.
     pub gravity: Vector3<f64>,
     pub sensor: SensorPose,
+    /// The flange's pose in the last link frame {N} (format 1.2 `tool`; identity without).
+    pub tool: FixedPose,
     pub base: Option<Link>,
     pub joints: Vec<Joint>,
 }

@@ -4,7 +4,7 @@
 //! and back cannot always be exact; the shortest such decimal is written).
 
 use crate::angle::Angle;
-use crate::robot::{JointKind, Link, Robot};
+use crate::robot::{FixedPose, JointKind, Link, Robot};
 use nalgebra::Vector3;
 use std::fmt::Write as _;
 
@@ -99,6 +99,14 @@ fn link(out: &mut String, indent: &str, link: &Link) {
     }
 }
 
+/// `key:` with its `origin` (m) and `rpy` (degrees).
+fn pose(out: &mut String, key: &str, pose: &FixedPose) {
+    let [roll, pitch, yaw] = pose.rpy.map(degrees);
+    let _ = writeln!(out, "{key}:");
+    let _ = writeln!(out, "  origin: {}", vector(&pose.origin));
+    let _ = writeln!(out, "  rpy: [{roll}, {pitch}, {yaw}]");
+}
+
 /// The robot file of `robot`, under a new `name` and `description`.
 pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
     let mut out = String::new();
@@ -108,16 +116,10 @@ pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
     let _ = writeln!(out, "convention: {}", robot.convention.as_str());
     let _ = writeln!(out, "units: {{length: m, angle: deg, inertia: kg*m^2}}");
     let _ = writeln!(out, "gravity: {}", vector(&robot.gravity));
-    let rpy = robot.sensor.rpy;
-    let _ = writeln!(out, "sensor:");
-    let _ = writeln!(out, "  origin: {}", vector(&robot.sensor.origin));
-    let _ = writeln!(
-        out,
-        "  rpy: [{}, {}, {}]",
-        degrees(rpy[0]),
-        degrees(rpy[1]),
-        degrees(rpy[2])
-    );
+    pose(&mut out, "sensor", &robot.sensor);
+    if !robot.tool.is_identity() {
+        pose(&mut out, "tool", &robot.tool);
+    }
     if let Some(base) = &robot.base {
         let _ = writeln!(out, "base:");
         link(&mut out, "  ", base);

@@ -15,7 +15,7 @@ use super::LENGTH_TOLERANCE_M;
 use crate::angle::Angle;
 use crate::chain::BodyInertia;
 use crate::frames::{rot_x_of, rot_z_of};
-use crate::robot::{Capsule, Inertia, Joint, Link, SensorPose};
+use crate::robot::{Capsule, FixedPose, Inertia, Joint, Link, SensorPose};
 use nalgebra::{Matrix3, Vector3};
 
 /// Sines of angles below this are taken as parallel lines.
@@ -45,6 +45,8 @@ pub struct Converted {
     pub gravity: Vector3<f64>,
     pub base: Option<Link>,
     pub joints: Vec<Joint>,
+    /// The tip link's frame in {N}, as the robot file's `tool` (roll, pitch, yaw).
+    pub tool: FixedPose,
     /// The tip link's frame in {N}.
     pub tip_in_flange: Pose,
 }
@@ -84,10 +86,18 @@ pub fn to_dh(
     let root_in_base = base_frame.inverse();
     let base = link_in(&chain.bodies[0], &root_in_base);
     let sensor_in_base = root_in_base.then(sensor_in_root);
-    let sensor = sensor_pose(&sensor_in_base);
+    let sensor = fixed_pose(&sensor_in_base);
     if (sensor.rotation() - sensor_in_base.rotation).amax() > 1e-12 {
         return Err(
             "the sensor pose found does not rebuild the root frame (a bug in the URDF conversion)"
+                .into(),
+        );
+    }
+    let tip_in_flange = frames[n].pose().inverse().then(&zero.tip);
+    let tool = fixed_pose(&tip_in_flange);
+    if (tool.rotation() - tip_in_flange.rotation).amax() > 1e-12 {
+        return Err(
+            "the tool pose found does not rebuild the tip link's frame (a bug in the URDF conversion)"
                 .into(),
         );
     }
@@ -96,7 +106,8 @@ pub fn to_dh(
         gravity: root_in_base.rotation * gravity,
         base: (base.mass > 0.0).then_some(base),
         joints,
-        tip_in_flange: frames[n].pose().inverse().then(&zero.tip),
+        tool,
+        tip_in_flange,
     })
 }
 
@@ -316,8 +327,9 @@ fn link_in(body: &Body, body_in_frame: &Pose) -> Link {
     }
 }
 
-/// The sensor pose of the root frame: origin and R = Rz(yaw) Ry(pitch) Rx(roll).
-fn sensor_pose(root: &Pose) -> SensorPose {
+/// A pose as a robot file writes one (the sensor's in {0}, the tool's in {N}): origin and
+/// R = Rz(yaw) Ry(pitch) Rx(roll).
+fn fixed_pose(root: &Pose) -> FixedPose {
     let r = &root.rotation;
     let pitch = f64::atan2(-r[(2, 0)], (r[(0, 0)].powi(2) + r[(1, 0)].powi(2)).sqrt());
     let (roll, yaw) = if r[(0, 0)].abs() < 1e-12 && r[(1, 0)].abs() < 1e-12 {
@@ -329,7 +341,7 @@ fn sensor_pose(root: &Pose) -> SensorPose {
             f64::atan2(r[(1, 0)], r[(0, 0)]),
         )
     };
-    SensorPose {
+    FixedPose {
         origin: root.origin.map(snap_length),
         rpy: [roll, pitch, yaw].map(Angle::from_radians),
     }

@@ -180,6 +180,7 @@ pub fn parse_urdf(file: &str, text: &str, options: &UrdfOptions) -> Result<Conve
             convention: Convention::Modified,
             gravity: converted.gravity,
             sensor: converted.sensor,
+            tool: converted.tool,
             base: converted.base,
             joints: converted.joints,
         },

@@ -1,5 +1,5 @@
 //! The sections of a D-H robot file, read into the model: the top-level keys, the units,
-//! the sensor, the joints with their limits and links, the inertias and the capsules.
+//! the sensor and the tool, the joints with their limits and links, the inertias and the capsules.
 
 use super::{Fields, Reader};
 use crate::angle::Angle;
@@ -25,6 +25,7 @@ impl Reader {
                 "units",
                 "gravity",
                 "sensor",
+                "tool",
                 "base",
                 "joints",
             ],
@@ -57,6 +58,11 @@ impl Reader {
             Some(s) => self.sensor(s, &root.key("sensor")),
             None => Some(SensorPose::identity()),
         };
+        // The tool's pose in {N} reads as the sensor's in {0} does.
+        let tool = match fields.get("tool") {
+            Some(t) => self.sensor(t, &root.key("tool")),
+            None => Some(SensorPose::identity()),
+        };
         let base = match fields.get("base") {
             Some(b) => self.link(b, &root.key("base"), false).map(Some),
             None => Some(None),
@@ -71,6 +77,7 @@ impl Reader {
             convention: convention?,
             gravity: gravity?,
             sensor: sensor?,
+            tool: tool?,
             base: base?,
             joints: joints?,
         })
