@@ -53,7 +53,8 @@ pub use dh_core::nalgebra;
 pub use dh_core::trig;
 pub use dh_core::{
     Axis, Capsule, Implausible, JointAxis, Lanes, Momentum, Payload, PayloadError, PayloadLimits,
-    PayloadRegressor, Real, RobotDynamics, SampleLimits, Wrench, PAYLOAD_LIMITS, SAMPLE_LIMITS,
+    PayloadRegressor, Pose, Real, RobotDynamics, SampleLimits, Wrench, PAYLOAD_LIMITS,
+    SAMPLE_LIMITS,
 };
 pub use dh_monitor::{base_momentum, collision, joint_monitor, localisation};
 pub use dh_monitor::{
@@ -109,7 +110,8 @@ macro_rules! document_generated_functions {
         /// the runtime model and the generator are made. Beside them, for robots the
         /// base-parameter analysis covers, the type has `base_wrench_regressor` with
         /// `BASE_PARAMETERS`, `BASE_PARAMETER_NAMES` and `base_parameters()`, for
-        /// identification.
+        /// identification. Every type also has the trait's `jacobian_at(q, link, point)`: the
+        /// Jacobian of a point fixed to a link, from `forward_kinematics` and `joint_axes`.
         ///
         $(
             #[doc = concat!(
@@ -137,7 +139,8 @@ pub mod __private {
     pub use dh_core::math::{cos, sin, sin_cos};
     pub use dh_core::nalgebra::{ArrayStorage, SMatrix};
     pub use dh_core::{
-        Capsule, JointAxis, Lanes, Momentum, Payload, PayloadRegressor, Real, RobotDynamics, Wrench,
+        Capsule, JointAxis, Lanes, Momentum, Payload, PayloadRegressor, Pose, Real, RobotDynamics,
+        Wrench,
     };
     pub use dh_macro::dh_robot_impl;
 }

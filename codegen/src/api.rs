@@ -26,6 +26,14 @@ pub enum Output {
     Capsules,
     /// Each joint's axis: six values per joint.
     JointAxes,
+    /// Each link frame's pose: twelve values per joint (the rotation row by row, the origin).
+    Poses,
+    /// One pose: twelve values.
+    Pose,
+    /// 6 x N, row by row: linear, then angular rows.
+    Jacobian,
+    /// Six values: a linear vector, then an angular one.
+    LinearAngular,
 }
 
 /// How a row is computed, and so how it is generated.

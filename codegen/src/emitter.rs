@@ -98,6 +98,10 @@ impl<'a> Emitter<'a> {
             (Output::PayloadRegressor, _) => quote! { #p::PayloadRegressor },
             (Output::Capsules, _) => quote! { [#p::Option<#p::Capsule>; #n] },
             (Output::JointAxes, _) => quote! { [#p::JointAxis; #n] },
+            (Output::Poses, _) => quote! { [#p::Pose; #n] },
+            (Output::Pose, _) => quote! { #p::Pose },
+            (Output::Jacobian, _) => quote! { [[#ty; #n]; 6] },
+            (Output::LinearAngular, _) => quote! { [#ty; 6] },
         }
     }
 
@@ -170,6 +174,18 @@ impl<'a> Emitter<'a> {
                     });
                 quote! { [#(#entries),*] }
             }
+            Output::Poses => {
+                let poses = outputs.chunks(12).map(|v| pose(p, v));
+                quote! { [#(#poses),*] }
+            }
+            Output::Pose => pose(p, outputs),
+            Output::Jacobian => {
+                let rows = outputs
+                    .chunks(outputs.len() / 6)
+                    .map(|row| quote! { [#(#row),*] });
+                quote! { [#(#rows),*] }
+            }
+            Output::LinearAngular => quote! { [#(#outputs),*] },
         }
     }
 
@@ -193,4 +209,14 @@ impl<'a> Emitter<'a> {
             },
         }
     }
+}
+
+/// A pose from its twelve values: `[R | o]` row by row.
+fn pose(p: &TokenStream, v: &[TokenStream]) -> TokenStream {
+    let rows = v.chunks(4).map(|row| {
+        let rotation = &row[..3];
+        quote! { [#(#rotation),*] }
+    });
+    let origin = v.chunks(4).map(|row| &row[3]);
+    quote! { #p::Pose::from_arrays([#(#rows),*], [#(#origin),*]) }
 }

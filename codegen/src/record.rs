@@ -195,6 +195,17 @@ fn output_names(output: Output, robot: &Robot) -> Vec<String> {
             .into_iter()
             .flat_map(|part| ["x", "y", "z"].map(|axis| format!("{part}_{axis}")))
     };
+    // `[R | o]` row by row: `rotation<i>_<row><column>` and `origin<i>_<axis>`.
+    let pose = |i: &str| {
+        let i = i.to_owned();
+        (0..3).flat_map(move |r| {
+            let row = (1..=3).map({
+                let i = i.clone();
+                move |k| format!("rotation{i}_{}{k}", r + 1)
+            });
+            row.chain(std::iter::once(format!("origin{i}_{}", ["x", "y", "z"][r])))
+        })
+    };
     match output {
         Output::Wrench => wrench().collect(),
         Output::Momentum => ["linear", "angular"]
@@ -215,6 +226,15 @@ fn output_names(output: Output, robot: &Robot) -> Vec<String> {
             .collect(),
         Output::JointAxes => (1..=n)
             .flat_map(|i| xyz("point", i).into_iter().chain(xyz("direction", i)))
+            .collect(),
+        Output::Poses => (1..=n).flat_map(|i| pose(&i.to_string())).collect(),
+        Output::Pose => pose("").collect(),
+        Output::Jacobian => (0..6 * n)
+            .map(|k| format!("j{}_{}", k / n + 1, k % n + 1))
+            .collect(),
+        Output::LinearAngular => ["linear", "angular"]
+            .into_iter()
+            .flat_map(|part| ["x", "y", "z"].map(|axis| format!("{part}_{axis}")))
             .collect(),
     }
 }

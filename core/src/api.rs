@@ -9,7 +9,8 @@
 //! - `inputs`: joint vectors, each `&[f64; N]`, from `q`, `qd`, `qdd` and `tau` (an input left
 //!   out is zero);
 //! - `output`: the result's shape, one of `Wrench`, `Momentum`, `JointVector label`,
-//!   `WrenchAndTorques`, `JointMatrix label`, `PayloadRegressor`, `Capsules`, `JointAxes`
+//!   `WrenchAndTorques`, `JointMatrix label`, `PayloadRegressor`, `Capsules`, `JointAxes`,
+//!   `Poses`, `Pose`, `Jacobian` (6 x N), `LinearAngular` (six values, linear then angular)
 //!   (`label` names the entries in generated code: `tau3`, `m2_1`);
 //! - `kind`: `NewtonEuler` (one pass of the recursion), `JointSpace` (straight-line only up to
 //!   the generator's joint limit, the trait's default beyond it), `Regressor` or `Kinematics`;
@@ -212,6 +213,56 @@ macro_rules! robot_api {
                 doc: "Each joint's axis in {S} at joint positions `q`: a force `F` at a point `p` \
                       of a link that joint i moves gives it the torque \
                       `joint_axes(q)[i].lever(p).dot(F)`",
+            }
+            {
+                name: forward_kinematics,
+                with_payload: [],
+                inputs: [q],
+                output: [Poses],
+                kind: Kinematics,
+                variants: [],
+                default: [],
+                doc: "Each link frame in {S} at joint positions `q`: element i is frame {i+1} \
+                      of the robot file (rotation, and origin in m), the frame in which link \
+                      i+1's centre of mass, inertia and capsule are given",
+            }
+            {
+                name: flange_pose,
+                with_payload: [],
+                inputs: [q],
+                output: [Pose],
+                kind: Kinematics,
+                variants: [],
+                default: [],
+                doc: "The flange in {S} at joint positions `q`: the last link frame {N} \
+                      composed with the robot file's fixed `tool` pose (the identity without \
+                      one; for a URDF, the tip link's frame)",
+            }
+            {
+                name: flange_jacobian,
+                with_payload: [],
+                inputs: [q],
+                output: [Jacobian],
+                kind: Kinematics,
+                variants: [],
+                default: [],
+                doc: "The flange's geometric Jacobian at joint positions `q`: rows 0-2 the \
+                      linear velocity of the flange's origin, rows 3-5 the angular velocity, \
+                      both in {S}, per unit of each joint's velocity (`[row][joint]`), so that \
+                      the flange's twist is `J qd`",
+            }
+            {
+                name: flange_jacobian_dot_qd,
+                with_payload: [],
+                inputs: [q, qd],
+                output: [LinearAngular],
+                kind: Kinematics,
+                variants: [],
+                default: [],
+                doc: "The acceleration bias `dJ/dt qd` of the flange at joint positions `q` \
+                      and velocities `qd`: the classical acceleration of the flange's origin \
+                      (m/s^2), then the angular acceleration (rad/s^2), both in {S}, when \
+                      `qdd = 0`; the flange accelerates at `J qdd + flange_jacobian_dot_qd`",
             }
         }
     };

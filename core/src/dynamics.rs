@@ -21,6 +21,10 @@ macro_rules! __api_output_type {
     ([PayloadRegressor], $n:ident) => { $crate::PayloadRegressor };
     ([Capsules], $n:ident) => { [Option<$crate::Capsule>; $n] };
     ([JointAxes], $n:ident) => { [$crate::JointAxis; $n] };
+    ([Poses], $n:ident) => { [$crate::Pose; $n] };
+    ([Pose], $n:ident) => { $crate::Pose };
+    ([Jacobian], $n:ident) => { [[f64; $n]; 6] };
+    ([LinearAngular], $n:ident) => { [f64; 6] };
 }
 
 /// The trait and its `&R` impl, from the API table's rows.
@@ -51,6 +55,42 @@ macro_rules! robot_dynamics_trait {
                 robot_dynamics_trait!(@declare $name $inputs $output $default $doc);
                 robot_dynamics_trait!(@declare_payload $with_payload $name $inputs $output $default);
             )*
+
+            /// The Jacobian of a point fixed to a link, at joint positions `q`: rows 0-2 the
+            /// point's linear velocity, rows 3-5 the link's angular velocity, both in {S}, per
+            /// unit of each joint's velocity, so that `v = J qd`. `link` counts as the arrays
+            /// of [`forward_kinematics`](Self::forward_kinematics) and `capsules` do (0 for the
+            /// link the first joint moves, frame {1}); `point` is given in that link's frame,
+            /// m. Joints after the link move it not, and their columns are zero. `None` when
+            /// `link` is not below `N`.
+            ///
+            /// What contact localisation needs at a contact point; at the flange it is
+            /// [`flange_jacobian`](Self::flange_jacobian). Built from `forward_kinematics` and
+            /// `joint_axes`: column j is [`JointAxis::lever`](crate::JointAxis::lever) at the
+            /// point, then the axis's direction for a revolute joint (zero for a prismatic one).
+            fn jacobian_at(
+                &self,
+                q: &[f64; N],
+                link: usize,
+                point: &[f64; 3],
+            ) -> Option<[[f64; N]; 6]> {
+                let frame = self.forward_kinematics(q).get(link).copied()?;
+                let at = frame.act(&nalgebra::Vector3::from(*point));
+                let axes = self.joint_axes(q);
+                let mut jacobian = [[0.0; N]; 6];
+                for (j, axis) in axes.iter().enumerate().take(link + 1) {
+                    let linear = axis.lever(&at);
+                    let angular = match axis.revolute {
+                        true => axis.direction,
+                        false => nalgebra::Vector3::zeros(),
+                    };
+                    for k in 0..3 {
+                        jacobian[k][j] = linear[k];
+                        jacobian[3 + k][j] = angular[k];
+                    }
+                }
+                Some(jacobian)
+            }
         }
 
         impl<R: RobotDynamics<N> + ?Sized, const N: usize> RobotDynamics<N> for &R {
@@ -67,6 +107,15 @@ macro_rules! robot_dynamics_trait {
                 robot_dynamics_trait!(@forward $name $inputs $output);
                 robot_dynamics_trait!(@forward_payload $with_payload $inputs $output);
             )*
+            #[inline]
+            fn jacobian_at(
+                &self,
+                q: &[f64; N],
+                link: usize,
+                point: &[f64; 3],
+            ) -> Option<[[f64; N]; 6]> {
+                (**self).jacobian_at(q, link, point)
+            }
         }
     };
     (@declare $name:ident [$($input:ident),*] $output:tt [] $doc:literal) => {

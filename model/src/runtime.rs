@@ -6,7 +6,9 @@ use crate::diagnostics::FileError;
 use crate::recordings::{self, Inputs, Options};
 use crate::robot::{JointKind, Robot};
 use dh_core::inertia::PARAMETERS;
-use dh_core::{Capsule, JointAxis, Momentum, Payload, PayloadRegressor, RobotDynamics, Wrench};
+use dh_core::{
+    Capsule, JointAxis, Momentum, Payload, PayloadRegressor, Pose, RobotDynamics, Wrench,
+};
 use std::fmt;
 use std::path::Path;
 use std::str::FromStr;
@@ -129,9 +131,10 @@ impl<const N: usize> FromOutputs for (Wrench, [f64; N]) {
     }
 }
 
-impl<const N: usize> FromOutputs for [[f64; N]; N] {
+/// Row by row: the joint-space matrices (N x N) and the Jacobian (6 x N).
+impl<const ROWS: usize, const COLUMNS: usize> FromOutputs for [[f64; COLUMNS]; ROWS] {
     fn from_outputs(v: &[f64], _: &Robot) -> Self {
-        core::array::from_fn(|i| core::array::from_fn(|j| v[i * N + j]))
+        core::array::from_fn(|i| core::array::from_fn(|j| v[i * COLUMNS + j]))
     }
 }
 
@@ -159,6 +162,22 @@ impl<const N: usize> FromOutputs for [JointAxis; N] {
             let revolute = robot.joints[i].kind == JointKind::Revolute;
             JointAxis::new([v[0], v[1], v[2]], [v[3], v[4], v[5]], revolute)
         })
+    }
+}
+
+impl FromOutputs for Pose {
+    fn from_outputs(v: &[f64], _: &Robot) -> Self {
+        // [R | o] row by row.
+        Pose::from_arrays(
+            [[v[0], v[1], v[2]], [v[4], v[5], v[6]], [v[8], v[9], v[10]]],
+            [v[3], v[7], v[11]],
+        )
+    }
+}
+
+impl<const N: usize> FromOutputs for [Pose; N] {
+    fn from_outputs(v: &[f64], robot: &Robot) -> Self {
+        core::array::from_fn(|i| Pose::from_outputs(&v[12 * i..12 * i + 12], robot))
     }
 }
 

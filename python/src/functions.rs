@@ -27,6 +27,10 @@ enum Output {
     PayloadRegressor,
     Capsules,
     JointAxes,
+    Poses,
+    Pose,
+    Jacobian,
+    LinearAngular,
 }
 
 impl Output {
@@ -47,6 +51,11 @@ impl Output {
             Output::PayloadRegressor => vec![vec![6, dh_core::inertia::PARAMETERS]],
             Output::Capsules => vec![vec![capsules, 6]],
             Output::JointAxes => vec![vec![n, 6]],
+            // [R | o], the top three rows of each homogeneous matrix.
+            Output::Poses => vec![vec![n, 3, 4]],
+            Output::Pose => vec![vec![3, 4]],
+            Output::Jacobian => vec![vec![6, n]],
+            Output::LinearAngular => vec![vec![6]],
         }
     }
 }
@@ -271,6 +280,10 @@ macro_rules! python_functions {
     (@output [PayloadRegressor]) => { Output::PayloadRegressor };
     (@output [Capsules]) => { Output::Capsules };
     (@output [JointAxes]) => { Output::JointAxes };
+    (@output [Poses]) => { Output::Poses };
+    (@output [Pose]) => { Output::Pose };
+    (@output [Jacobian]) => { Output::Jacobian };
+    (@output [LinearAngular]) => { Output::LinearAngular };
     (@shapes [Wrench]) => {
         "Returns shape (6,) for (N,) inputs, (k, 6) for (k, N) inputs: [fx, fy, fz, mx, my, mz]."
     };
@@ -299,6 +312,23 @@ macro_rules! python_functions {
     (@shapes [JointAxes]) => {
         "Returns shape (N, 6), or (k, N, 6): each joint's axis as [point x, y, z, direction x, \
          y, z] (`joint_types` says which turn and which slide)."
+    };
+    (@shapes [Poses]) => {
+        "Returns shape (N, 3, 4), or (k, N, 3, 4): each link frame {i} in {S} as [R | o], the \
+         rotation's columns its axes and o its origin (m): the top three rows of its \
+         homogeneous matrix."
+    };
+    (@shapes [Pose]) => {
+        "Returns shape (3, 4), or (k, 3, 4): [R | o] in {S}, the top three rows of the \
+         homogeneous matrix (o in m)."
+    };
+    (@shapes [Jacobian]) => {
+        "Returns shape (6, N), or (k, 6, N): rows vx, vy, vz (m/s), wx, wy, wz (rad/s) in {S} \
+         per unit of each joint's velocity."
+    };
+    (@shapes [LinearAngular]) => {
+        "Returns shape (6,), or (k, 6): the linear acceleration (m/s^2), then the angular \
+         acceleration (rad/s^2), in {S}."
     };
 }
 

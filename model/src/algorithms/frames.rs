@@ -5,7 +5,7 @@
 
 use crate::angle::Angle;
 use crate::robot::SensorPose;
-use crate::scalar::{c, constant_matrix, constant_vector, cross, mat_vec, Scalar};
+use crate::scalar::{c, constant_matrix, constant_vector, cross, mat_mul, mat_vec, Scalar};
 use nalgebra::{Matrix3, Vector3};
 
 /// Rotation about x by the angle whose sine and cosine are `s`, `co`.
@@ -165,6 +165,11 @@ impl SensorFrame {
     pub fn point<S: Scalar>(&self, p: &Vector3<S>) -> Vector3<S> {
         let r_t = constant_matrix::<S>(&self.rotation.transpose());
         mat_vec(&r_t, &(p.clone() - constant_vector(&self.origin)))
+    }
+
+    /// A frame's axes given in {0} (the columns of `rotation`), in {S}.
+    pub fn rotation<S: Scalar>(&self, rotation: &Matrix3<S>) -> Matrix3<S> {
+        mat_mul(&constant_matrix::<S>(&self.rotation.transpose()), rotation)
     }
 
     /// A direction given in {0}, in {S}.

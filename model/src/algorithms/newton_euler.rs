@@ -255,6 +255,31 @@ fn forward_pass<S: Scalar>(
     frames
 }
 
+/// The classical acceleration of `point`, fixed to the last link and given in the chain's last
+/// joint frame, then the last link's angular acceleration, both in that frame: the forward pass
+/// without gravity (the base at rest), `vd + wd x p + w x (w x p)` at the point.
+pub fn last_link_acceleration<S: Scalar>(
+    chain: &Chain,
+    q: &[S],
+    qd: &[S],
+    qdd: &[S],
+    point: &Vector3<f64>,
+) -> (Vector3<S>, Vector3<S>) {
+    let weightless = Chain {
+        gravity: Vector3::zeros(),
+        ..chain.clone()
+    };
+    let frames = forward_pass(&weightless, q, qd, qdd, |_, _| {});
+    match frames.last() {
+        Some(last) => (
+            last.vd.clone() + mat_vec(&last.u, &constant_vector(point)),
+            last.wd.clone(),
+        ),
+        // A robot has at least one joint; without any, nothing moves.
+        None => (Vector3::zeros(), Vector3::zeros()),
+    }
+}
+
 /// A payload's ten parameters (the layout of `dh_core::inertia::inertial_parameters`, about
 /// the file's frame {N}) as mass, first moment and inertia in the chain's last joint frame.
 fn payload_in_last_frame<S: Scalar>(chain: &Chain, p: &[S; PARAMETERS]) -> Parameters<S> {

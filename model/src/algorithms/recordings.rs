@@ -3,11 +3,15 @@
 //! `dh_robot!` emits, with `f64` it is what [`RuntimeRobot`](crate::RuntimeRobot) evaluates.
 //! Each is named after its row and returns the row's outputs flat, in the order of its shape:
 //! a wrench as force then moment, matrices row by row, capsules and axes joint by joint (six
-//! values each, capsules only for links that have one).
+//! values each, capsules only for links that have one), poses as the top three rows of their
+//! homogeneous matrix `[R | o]`, row by row (twelve values each).
 
 use crate::chain::Chain;
 use crate::joint_space::{self, Carried, MassMatrixMethod};
-use crate::kinematics::{capsule_points, joint_axis_values};
+use crate::kinematics::{
+    capsule_points, flange_acceleration_bias, flange_in_sensor_frame, flange_jacobian_rows,
+    joint_axis_values, link_frames_in_sensor_frame, Frame,
+};
 use crate::newton_euler::Dynamics;
 use crate::robot::Robot;
 use crate::scalar::Scalar;
@@ -276,4 +280,55 @@ pub fn joint_axes<S: Scalar>(
     (joint_axis_values(robot, inputs.q).into_iter())
         .flatten()
         .collect()
+}
+
+/// A pose's twelve values: the top three rows of its homogeneous matrix `[R | o]`, row by row
+/// (each row of the rotation, then that coordinate of the origin).
+fn pose_values<S: Scalar>((rotation, origin): &Frame<S>) -> impl Iterator<Item = S> + '_ {
+    (0..3).flat_map(move |r| {
+        let row = (0..3).map(move |k| rotation[(r, k)].clone());
+        row.chain(std::iter::once(origin[r].clone()))
+    })
+}
+
+/// Each link frame {i} in {S}, twelve values each.
+pub fn forward_kinematics<S: Scalar>(
+    robot: &Robot,
+    _chain: &Chain,
+    inputs: &Inputs<S>,
+    _options: &Options,
+) -> Vec<S> {
+    let frames = link_frames_in_sensor_frame(robot, inputs.q);
+    frames.iter().flat_map(pose_values).collect()
+}
+
+/// The flange in {S}: twelve values.
+pub fn flange_pose<S: Scalar>(
+    robot: &Robot,
+    _chain: &Chain,
+    inputs: &Inputs<S>,
+    _options: &Options,
+) -> Vec<S> {
+    pose_values(&flange_in_sensor_frame(robot, inputs.q)).collect()
+}
+
+/// Six rows of one entry per joint, row by row.
+pub fn flange_jacobian<S: Scalar>(
+    robot: &Robot,
+    _chain: &Chain,
+    inputs: &Inputs<S>,
+    _options: &Options,
+) -> Vec<S> {
+    flange_jacobian_rows(robot, inputs.q).concat()
+}
+
+/// Linear, then angular acceleration of the flange at `qdd = 0`.
+pub fn flange_jacobian_dot_qd<S: Scalar>(
+    robot: &Robot,
+    chain: &Chain,
+    inputs: &Inputs<S>,
+    _options: &Options,
+) -> Vec<S> {
+    let bias = flange_acceleration_bias(robot, chain, inputs.q, inputs.qd);
+    bias.iter().flat_map(|v| v.iter().cloned()).collect()
 }
