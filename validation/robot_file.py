@@ -42,6 +42,9 @@ class Robot:
     sensor_rotation: np.ndarray  # {S} -> {0}
     base: Body | None
     joints: list = field(default_factory=list)
+    # Format 1.2 `tool`: the flange's pose in {N}, R = Rz(yaw) Ry(pitch) Rx(roll); identity if absent.
+    tool_origin: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    tool_rotation: np.ndarray = field(default_factory=lambda: np.eye(3))  # tool -> {N}
 
     @property
     def dof(self):
@@ -101,6 +104,8 @@ def load(path):
 
     sensor = doc.get("sensor", {})
     roll, pitch, yaw = vec(sensor.get("rpy", [0, 0, 0]), angle)
+    tool = doc.get("tool", {})
+    tool_rpy = vec(tool.get("rpy", [0, 0, 0]), angle)
     joints = []
     for i, j in enumerate(doc["joints"]):
         capsule = j["link"].get("capsule")
@@ -131,6 +136,8 @@ def load(path):
         sensor_rotation=rot_z(yaw) @ rot_y(pitch) @ rot_x(roll),
         base=body(doc["base"]) if "base" in doc else None,
         joints=joints,
+        tool_origin=vec(tool.get("origin", [0, 0, 0]), length),
+        tool_rotation=rot_z(tool_rpy[2]) @ rot_y(tool_rpy[1]) @ rot_x(tool_rpy[0]),
     )
 
 
