@@ -464,3 +464,25 @@ fn flange_pose_is_frame_n_with_the_tool() {
     let rows = tool.rotation_rows();
     assert!((rows[0][0] - c).abs() < 1e-12 && (rows[1][0] - s).abs() < 1e-12);
 }
+
+/// `dh convert` writes the tip's pose as `tool`: the file it writes has the URDF's flange.
+#[test]
+fn a_converted_urdf_keeps_its_tool() {
+    for stem in ["kinova", "skew_chain"] {
+        let robot = urdf_robot(stem);
+        let text = dh_model::robot_file::to_yaml(&robot, &robot.name, "converted");
+        assert!(text.contains("\ntool:\n"), "{stem}");
+        let back = Robot::parse("converted.yaml", &text).unwrap_or_else(|e| panic!("{e}"));
+        let (urdf, file) = (
+            RuntimeRobot::<6>::new(robot).unwrap(),
+            RuntimeRobot::<6>::new(back).unwrap(),
+        );
+        for q in [[0.0; 6], [0.3, -1.1, 0.7, 2.0, -0.4, 1.3]] {
+            let (a, b) = (urdf.flange_pose(&q), file.flange_pose(&q));
+            assert!(
+                (a.rotation - b.rotation).amax() < 1e-14 && (a.origin - b.origin).amax() < 1e-14,
+                "{stem}"
+            );
+        }
+    }
+}

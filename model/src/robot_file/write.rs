@@ -295,6 +295,33 @@ mod tests {
         }
     }
 
+    /// Format 1.2: the tool's pose is read in the file's units (mm, degrees here), absent means
+    /// the identity and writes nothing, and it is written back as read; bad keys are named.
+    #[test]
+    fn the_tool_round_trips_and_bad_keys_are_named() {
+        let joint = "joints:\n  - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, link: {mass: 2, com: [0, 0, 100], inertia: {xx: 0.1, yy: 0.1, zz: 0.1}}}\n";
+        let head = "name: arm\nconvention: modified\nunits: {length: mm, angle: deg}\n";
+        let text = format!("{head}tool: {{origin: [0, 0, 150], rpy: [90, 0, -30]}}\n{joint}");
+        let robot = parse_robot("arm.yaml", &text).unwrap();
+        assert_eq!(robot.tool.origin, Vector3::new(0.0, 0.0, 0.15));
+        assert_eq!(robot.tool.rpy[0].quarter_turns(), Some(1));
+        assert!((robot.tool.rpy[2].radians() + 30f64.to_radians()).abs() < 1e-15);
+        let written = to_yaml(&robot, "arm", "d");
+        assert!(written.contains("tool:\n  origin: [0.0, 0.0, 0.15]\n  rpy: [90.0, 0.0, -30.0]\n"));
+        let back = parse_robot("written.yaml", &written).unwrap();
+        assert_eq!(back.tool.origin, robot.tool.origin);
+        assert!((back.tool.rotation() - robot.tool.rotation()).amax() < 1e-15);
+        let bare = parse_robot("arm.yaml", &format!("{head}{joint}")).unwrap();
+        assert!(bare.tool.is_identity());
+        assert!(!to_yaml(&bare, "arm", "d").contains("tool"));
+        let bad = parse_robot(
+            "arm.yaml",
+            &format!("{head}tool: {{xyz: [0, 0, 1]}}\n{joint}"),
+        );
+        let message = bad.unwrap_err().to_string();
+        assert!(message.contains("tool.xyz: unknown key `xyz`"), "{message}");
+    }
+
     /// Format 1.2: the drive is read in SI units whatever the file's units, written back the
     /// same, and a file without it has none; bad terms are named.
     #[test]
