@@ -163,6 +163,8 @@ mod documentation {
     struct Identification;
     #[doc = include_str!("../docs/joint-monitor.md")]
     struct JointMonitor;
+    #[doc = include_str!("../docs/kinematics.md")]
+    struct Kinematics;
     #[doc = include_str!("../docs/payload.md")]
     struct Payload;
     #[doc = include_str!("../docs/python.md")]
