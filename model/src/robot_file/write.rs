@@ -4,7 +4,7 @@
 //! and back cannot always be exact; the shortest such decimal is written).
 
 use crate::angle::Angle;
-use crate::robot::{JointKind, Link, Robot};
+use crate::robot::{FixedPose, JointKind, Link, Robot};
 use nalgebra::Vector3;
 use std::fmt::Write as _;
 
@@ -99,6 +99,14 @@ fn link(out: &mut String, indent: &str, link: &Link) {
     }
 }
 
+/// `key:` with its `origin` (m) and `rpy` (degrees).
+fn pose(out: &mut String, key: &str, pose: &FixedPose) {
+    let [roll, pitch, yaw] = pose.rpy.map(degrees);
+    let _ = writeln!(out, "{key}:");
+    let _ = writeln!(out, "  origin: {}", vector(&pose.origin));
+    let _ = writeln!(out, "  rpy: [{roll}, {pitch}, {yaw}]");
+}
+
 /// The robot file of `robot`, under a new `name` and `description`.
 pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
     let mut out = String::new();
@@ -108,16 +116,10 @@ pub fn to_yaml(robot: &Robot, name: &str, description: &str) -> String {
     let _ = writeln!(out, "convention: {}", robot.convention.as_str());
     let _ = writeln!(out, "units: {{length: m, angle: deg, inertia: kg*m^2}}");
     let _ = writeln!(out, "gravity: {}", vector(&robot.gravity));
-    let rpy = robot.sensor.rpy;
-    let _ = writeln!(out, "sensor:");
-    let _ = writeln!(out, "  origin: {}", vector(&robot.sensor.origin));
-    let _ = writeln!(
-        out,
-        "  rpy: [{}, {}, {}]",
-        degrees(rpy[0]),
-        degrees(rpy[1]),
-        degrees(rpy[2])
-    );
+    pose(&mut out, "sensor", &robot.sensor);
+    if !robot.tool.is_identity() {
+        pose(&mut out, "tool", &robot.tool);
+    }
     if let Some(base) = &robot.base {
         let _ = writeln!(out, "base:");
         link(&mut out, "  ", base);
@@ -291,6 +293,33 @@ mod tests {
                 )
             );
         }
+    }
+
+    /// Format 1.2: the tool's pose is read in the file's units (mm, degrees here), absent means
+    /// the identity and writes nothing, and it is written back as read; bad keys are named.
+    #[test]
+    fn the_tool_round_trips_and_bad_keys_are_named() {
+        let joint = "joints:\n  - {type: revolute, alpha: 0, a: 0, d: 0, theta: 0, link: {mass: 2, com: [0, 0, 100], inertia: {xx: 0.1, yy: 0.1, zz: 0.1}}}\n";
+        let head = "name: arm\nconvention: modified\nunits: {length: mm, angle: deg}\n";
+        let text = format!("{head}tool: {{origin: [0, 0, 150], rpy: [90, 0, -30]}}\n{joint}");
+        let robot = parse_robot("arm.yaml", &text).unwrap();
+        assert_eq!(robot.tool.origin, Vector3::new(0.0, 0.0, 0.15));
+        assert_eq!(robot.tool.rpy[0].quarter_turns(), Some(1));
+        assert!((robot.tool.rpy[2].radians() + 30f64.to_radians()).abs() < 1e-15);
+        let written = to_yaml(&robot, "arm", "d");
+        assert!(written.contains("tool:\n  origin: [0.0, 0.0, 0.15]\n  rpy: [90.0, 0.0, -30.0]\n"));
+        let back = parse_robot("written.yaml", &written).unwrap();
+        assert_eq!(back.tool.origin, robot.tool.origin);
+        assert!((back.tool.rotation() - robot.tool.rotation()).amax() < 1e-15);
+        let bare = parse_robot("arm.yaml", &format!("{head}{joint}")).unwrap();
+        assert!(bare.tool.is_identity());
+        assert!(!to_yaml(&bare, "arm", "d").contains("tool"));
+        let bad = parse_robot(
+            "arm.yaml",
+            &format!("{head}tool: {{xyz: [0, 0, 1]}}\n{joint}"),
+        );
+        let message = bad.unwrap_err().to_string();
+        assert!(message.contains("tool.xyz: unknown key `xyz`"), "{message}");
     }
 
     /// Format 1.2: the drive is read in SI units whatever the file's units, written back the
