@@ -26,15 +26,25 @@ pub struct OpCount {
     pub tanh: usize,
 }
 
+/// `count` and the noun, plural unless the count is one ("1 negation", "2 negations").
+fn counted(count: usize, noun: &str) -> String {
+    match count {
+        1 => format!("1 {noun}"),
+        _ => format!("{count} {noun}s"),
+    }
+}
+
 impl fmt::Display for OpCount {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{} multiplications, {} additions, {} negations, ",
-            self.multiplications, self.additions, self.negations
+            "{}, {}, {}, ",
+            counted(self.multiplications, "multiplication"),
+            counted(self.additions, "addition"),
+            counted(self.negations, "negation")
         )?;
         if self.divisions > 0 {
-            write!(f, "{} divisions, ", self.divisions)?;
+            write!(f, "{}, ", counted(self.divisions, "division"))?;
         }
         write!(f, "{} sin/cos", self.sin_cos)?;
         if self.tanh > 0 {
