@@ -282,17 +282,7 @@ fn report(result: &LogIdentification, log: &Log, out: &Path, estimated: bool) ->
         id.base.len(),
         id.condition_number
     );
-    match id.constrained {
-        Some(steps) => {
-            let _ = writeln!(text, "Physical consistency: the fit had an impossible body; solved under the constraint ({steps} Newton steps)");
-        }
-        None => {
-            let _ = writeln!(
-                text,
-                "Physical consistency: every body of the fit is possible"
-            );
-        }
-    }
+    write_consistency(&mut text, id.constrained, false);
     let _ = writeln!(
         text,
         "Base parameters ({}): file, identified, least squares, standard deviation from the data",
@@ -352,4 +342,26 @@ fn report(result: &LogIdentification, log: &Log, out: &Path, estimated: bool) ->
         );
     }
     text
+}
+
+/// The report's line on physical consistency: whether the fit needed the constraints (and how
+/// many Newton steps), for a fit of the bodies alone or (`drives`) with drive terms too.
+pub fn write_consistency(text: &mut String, constrained: Option<usize>, drives: bool) {
+    let (impossible, possible) = match drives {
+        true => (
+            "an impossible body or a negative drive term; solved under the constraints",
+            "every body of the fit is possible and every drive term non-negative",
+        ),
+        false => (
+            "an impossible body; solved under the constraint",
+            "every body of the fit is possible",
+        ),
+    };
+    let _ = match constrained {
+        Some(steps) => writeln!(
+            text,
+            "Physical consistency: the fit had {impossible} ({steps} Newton steps)"
+        ),
+        None => writeln!(text, "Physical consistency: {possible}"),
+    };
 }

@@ -4,7 +4,9 @@
 //! part and on the held-out end, what only the two together identify, and the identified robot
 //! file (with `drive:`).
 
-use crate::identify::{axes, listed, noise, residual_rows, spread, write_identified, Options};
+use crate::identify::{
+    axes, listed, noise, residual_rows, spread, write_consistency, write_identified, Options,
+};
 use crate::identify_torques::{drives, joints};
 use dh_identification::log::Log;
 use dh_identification::{identify_combined_log, CombinedLogIdentification, CombinedOptions, Seen};
@@ -141,17 +143,7 @@ fn report(
         id.parameters.len(),
         id.condition_number
     );
-    match id.constrained {
-        Some(steps) => {
-            let _ = writeln!(text, "Physical consistency: the fit had an impossible body or a negative drive term; solved under the constraints ({steps} Newton steps)");
-        }
-        None => {
-            let _ = writeln!(
-                text,
-                "Physical consistency: every body of the fit is possible and every drive term non-negative"
-            );
-        }
-    }
+    write_consistency(&mut text, id.constrained, true);
     let _ = writeln!(
         text,
         "Parameters both see ({}): file, identified, least squares, standard deviation from the data, which source alone would fix it",

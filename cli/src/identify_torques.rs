@@ -2,7 +2,9 @@
 //! drive (armature, friction), a report of the residuals per joint before and after on the
 //! training part and on the held-out end, and the identified robot file (with `drive:`).
 
-use crate::identify::{listed, residual_rows, spread, write_identified, Options};
+use crate::identify::{
+    listed, residual_rows, spread, write_consistency, write_identified, Options,
+};
 use dh_identification::log::Log;
 use dh_identification::{identify_torque_log, Seen, TorqueLogIdentification, TorqueOptions};
 use dh_model::Loaded;
@@ -145,17 +147,7 @@ fn report(result: &TorqueLogIdentification, log: &Log, out: &Path, estimated: bo
         id.parameters.len(),
         id.condition_number
     );
-    match id.constrained {
-        Some(steps) => {
-            let _ = writeln!(text, "Physical consistency: the fit had an impossible body or a negative drive term; solved under the constraints ({steps} Newton steps)");
-        }
-        None => {
-            let _ = writeln!(
-                text,
-                "Physical consistency: every body of the fit is possible and every drive term non-negative"
-            );
-        }
-    }
+    write_consistency(&mut text, id.constrained, true);
     let _ = writeln!(
         text,
         "Parameters the joints see ({}): file, identified, least squares, standard deviation from the data",
