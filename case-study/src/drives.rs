@@ -245,7 +245,9 @@ impl<J: RobotDynamics<N>, B: BaseSide> Monitors<J, B> {
         let q = Measurement::encoder(&row.q);
         let qd = self.drives.velocity(&row.q, &d.qd, SAMPLE_PERIOD);
         let tau = self.drives.torque(&d.tau);
-        let base = self.base.sample(t, row, &self.drives.position(&row.q), &qd);
+        let base = self
+            .base
+            .sample(t, row, &DriveMeasurement::position(&row.q), &qd);
         let (joint, ratios) = match self.joint.update(t, &q, &qd, &tau) {
             Ok(s) => {
                 self.history.push(t, &s);

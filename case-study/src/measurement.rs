@@ -104,7 +104,7 @@ impl DriveMeasurement {
     }
 
     /// The joint position the motor encoder gives (behind the gear, [`GEAR_RATIO`]).
-    pub fn position(&self, q: &[f64; N]) -> [f64; N] {
+    pub fn position(q: &[f64; N]) -> [f64; N] {
         let step = Self::MOTOR_STEP;
         q.map(|x| (x / step).round() * step)
     }
@@ -120,7 +120,7 @@ impl DriveMeasurement {
     /// The joint velocity the drives report at this sample (position `q`, samples `dt` apart):
     /// the true one until two earlier positions are known.
     pub fn velocity(&mut self, q: &[f64; N], qd: &[f64; N], dt: f64) -> [f64; N] {
-        let now = self.position(q);
+        let now = Self::position(q);
         let v = match self.history {
             Some((last, Some(before))) => {
                 std::array::from_fn(|i| (3.0 * now[i] - 4.0 * last[i] + before[i]) / (2.0 * dt))

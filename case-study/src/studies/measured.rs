@@ -127,7 +127,7 @@ fn excitation_log(data: &Dataset, peak: &[f64; N], seed: u64) -> Result<String, 
     let mut waiting: Option<Waiting> = None;
     for r in rows {
         let d = r.drive.as_ref().ok_or("a row without drive columns")?;
-        let q = drives.position(&r.q);
+        let q = DriveMeasurement::position(&r.q);
         let qd = drives.velocity(&r.q, &d.qd, SAMPLE_PERIOD);
         let tau = drives.torque(&d.tau);
         // The mean over the period ending at this row.
@@ -396,12 +396,11 @@ fn residual_rms<R: RobotDynamics<N> + Clone>(
         ..config
     };
     let mut base = MomentumBase::new(model.clone(), config, positions, 2053, rest);
-    let drives = DriveMeasurement::new(0, &[1.0; N]);
     let mut rms = RootMeanSquare::default();
     for cycle in &data.free {
         base.new_recording();
         for row in cycle {
-            base.sample(row.t, row, &drives.position(&row.q), &[0.0; N]);
+            base.sample(row.t, row, &DriveMeasurement::position(&row.q), &[0.0; N]);
             if base.monitor.health() == dh_dynamics::Health::Detecting {
                 rms.add(&base.monitor.residual().to_array(), 1.0);
             }

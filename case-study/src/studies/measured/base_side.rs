@@ -41,10 +41,14 @@ impl<R: RobotDynamics<N>> MomentumBase<R> {
     ) -> Self {
         let mut sensor = Measurement::new(seed);
         let mut monitor = BaseMomentumMonitor::new(model, config).expect("valid settings");
-        let drives = DriveMeasurement::new(0, &[1.0; N]);
         let samples: Vec<(Wrench, [f64; N])> = rest
             .iter()
-            .map(|r| (sensor.sensor(&period_mean(r), 0.0), drives.position(&r.q)))
+            .map(|r| {
+                (
+                    sensor.sensor(&period_mean(r), 0.0),
+                    DriveMeasurement::position(&r.q),
+                )
+            })
             .collect();
         monitor
             .tare(samples.iter().map(|(w, q)| (w, q)))
